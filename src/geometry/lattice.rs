@@ -1,0 +1,185 @@
+//! A surface's horseshoe lattice placed in the formation frame (`x`
+//! downstream along the free stream, `y` starboard, `z` up).
+
+use serde::{Deserialize, Serialize};
+
+use super::planform::BodyStrips;
+use crate::vortex::sheet::{Legs, Points, Sheet};
+
+/// Where the trailing legs of the horseshoes run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Wake {
+    /// Straight along each surface's own (root) chord line to infinity: the
+    /// paper's and AVL's convention. Behind a surface at incidence α the
+    /// legs descend at α, and may cross the ground plane downstream.
+    Chord,
+    /// Along the chord to the trailing edge, then along the free stream to
+    /// infinity: the physical wake of a planar lifting line.
+    #[default]
+    Freestream,
+}
+
+/// The placement of a surface: its incidence about its own root quarter
+/// chord, then the trim rotation of its aircraft about the aircraft's pivot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Root quarter-chord point in the formation frame.
+    pub position: [f64; 3],
+    /// Incidence, radians, positive nose up.
+    pub alpha: f64,
+    /// Point the trim rotation turns about (the aircraft's first surface's
+    /// root quarter chord).
+    pub pivot: [f64; 3],
+    /// Trim rotation, radians, positive nose up.
+    pub delta: f64,
+}
+
+/// Rotation about `+y` by `θ` (nose up for a surface whose `x` points aft).
+fn pitch(v: [f64; 3], theta: f64) -> [f64; 3] {
+    let (s, c) = theta.sin_cos();
+    [v[0] * c + v[2] * s, v[1], -v[0] * s + v[2] * c]
+}
+
+impl Pose {
+    /// The formation-frame position of a body-frame point.
+    pub fn point(&self, body: [f64; 3]) -> [f64; 3] {
+        let r = pitch(body, self.alpha);
+        let p = [self.position[0] + r[0] - self.pivot[0], self.position[1] + r[1] - self.pivot[1], self.position[2] + r[2] - self.pivot[2]];
+        let q = pitch(p, self.delta);
+        [self.pivot[0] + q[0], self.pivot[1] + q[1], self.pivot[2] + q[2]]
+    }
+    /// The formation-frame direction of a body-frame vector.
+    pub fn vector(&self, body: [f64; 3]) -> [f64; 3] {
+        pitch(body, self.alpha + self.delta)
+    }
+}
+
+/// A surface's lattice in the formation frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lattice {
+    /// Quarter-chord nodes, `N + 1`.
+    pub nodes: Points,
+    /// Trailing-edge points behind the nodes, `N + 1`.
+    pub te: Points,
+    /// Force points (quarter chord at each station), `N`.
+    pub stations: Points,
+    /// Control points (three-quarter chord at each station), `N`.
+    pub control: Points,
+    /// Unit normals at the control points, incidence and camber included.
+    pub normals: Vec<[f64; 3]>,
+    /// Bound-vortex vectors, node `i` to node `i + 1`.
+    pub bound: Vec<[f64; 3]>,
+    /// Chord at each station.
+    pub chords: Vec<f64>,
+    /// The root chord's direction, leading edge to trailing edge (unit).
+    pub chord_dir: [f64; 3],
+}
+
+fn normalize(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    [v[0] / n, v[1] / n, v[2] / n]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+/// Rodrigues rotation of `v` by `theta` about the unit axis `k`.
+fn rotate(v: [f64; 3], k: [f64; 3], theta: f64) -> [f64; 3] {
+    let (s, c) = theta.sin_cos();
+    let kxv = cross(k, v);
+    let kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+    std::array::from_fn(|i| v[i] * c + kxv[i] * s + k[i] * kv * (1.0 - c))
+}
+
+impl Lattice {
+    /// Places the body-frame strips at a pose.
+    pub fn new(body: &BodyStrips, pose: &Pose) -> Self {
+        let x_body = [1.0, 0.0, 0.0];
+        let mut nodes = Points::with_capacity(body.nodes.len());
+        let mut te = Points::with_capacity(body.nodes.len());
+        for (n, c) in body.nodes.iter().zip(&body.node_chords) {
+            nodes.push(pose.point(*n));
+            te.push(pose.point([n[0] + 0.75 * c, n[1], n[2]]));
+        }
+        let mut stations = Points::with_capacity(body.len());
+        let mut control = Points::with_capacity(body.len());
+        let mut normals = Vec::with_capacity(body.len());
+        let mut bound = Vec::with_capacity(body.len());
+        for i in 0..body.len() {
+            let s = body.stations[i];
+            stations.push(pose.point(s));
+            control.push(pose.point([s[0] + 0.5 * body.chords[i], s[1], s[2]]));
+            let (a, b) = (body.nodes[i], body.nodes[i + 1]);
+            let l = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+            let n0 = normalize(cross(x_body, l));
+            let n = rotate(n0, normalize(l), body.incidence[i]);
+            normals.push(pose.vector(n));
+            bound.push(pose.vector(l));
+        }
+        Lattice {
+            nodes,
+            te,
+            stations,
+            control,
+            normals,
+            bound,
+            chords: body.chords.clone(),
+            chord_dir: pose.vector(x_body),
+        }
+    }
+
+    /// Number of strips.
+    pub fn len(&self) -> usize {
+        self.normals.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.normals.is_empty()
+    }
+
+    /// The horseshoe sheet of this lattice for a wake convention.
+    pub fn sheet(&self, wake: Wake) -> Sheet {
+        let legs = match wake {
+            Wake::Chord => Legs::Straight { dir: self.chord_dir },
+            Wake::Freestream => Legs::Kinked {
+                te: self.te.clone(),
+                dir: [1.0, 0.0, 0.0],
+            },
+        };
+        Sheet {
+            nodes: self.nodes.clone(),
+            legs,
+            sign: 1.0,
+        }
+    }
+
+    /// Lowest `z` of any node, trailing-edge point or control point.
+    pub fn lowest_z(&self) -> f64 {
+        self.nodes.z.iter().chain(&self.te.z).chain(&self.control.z).fold(f64::INFINITY, |a, b| a.min(*b))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::spec::SurfaceSpec;
+
+    #[test]
+    fn pitch_is_nose_up_about_the_root_quarter_chord() {
+        let body = BodyStrips::new(&SurfaceSpec::rectangular("w", 2.0, 1.0, 2));
+        let pose = Pose {
+            position: [1.0, 0.0, 2.0],
+            alpha: 10f64.to_radians(),
+            pivot: [1.0, 0.0, 2.0],
+            delta: 0.0,
+        };
+        let l = Lattice::new(&body, &pose);
+        // The quarter-chord line stays; the trailing edge goes down.
+        assert!((l.nodes.z[0] - 2.0).abs() < 1e-15);
+        assert!(l.te.z[0] < 2.0 && l.control.z[0] < 2.0);
+        assert!((l.chord_dir[2] + 10f64.to_radians().sin()).abs() < 1e-15);
+        // The normal leans forward by −α… i.e. tilts towards +x: V∞·n = sin α.
+        assert!((l.normals[0][0] - 10f64.to_radians().sin()).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,263 @@
+//! The description of one lifting surface, as a user writes it in a scene.
+//!
+//! Body frame of a surface: origin at its root quarter-chord point, `x` aft
+//! along the root chord, `y` to starboard, `z` up. Lengths in the scene's
+//! unit, angles in degrees.
+
+use serde::{Deserialize, Serialize};
+
+use super::GeometryError;
+
+/// How the spanwise nodes of a section are distributed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Spacing {
+    /// Equal strip widths; the control point is at the middle of the strip.
+    Uniform,
+    /// On a surface: full-span Glauert spacing, nodes at
+    /// `η = −cos(πk/N)`, dense at both tips (so each half is a sine
+    /// distribution dense at its tip). On an outboard section: cosine across
+    /// the section, dense at both of its ends. As in AVL, the control point
+    /// of a strip is at the middle of the strip *in the angle* θ, not in `y`.
+    #[default]
+    Cosine,
+}
+
+/// The chord distribution of a single-section surface.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Planform {
+    /// Straight-tapered: the chord varies linearly from root to tip.
+    #[default]
+    Trapezoidal,
+    /// Elliptic: `c(η) = c_r·√(1 − η²)` about a straight quarter-chord line.
+    Elliptic,
+}
+
+/// A straight-tapered panel outboard of the surface's main section (a kink,
+/// a winglet), repeated on both sides of a symmetric surface.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionSpec {
+    /// Length of the section's quarter-chord line projected on the `y–z`
+    /// plane (for a winglet at 90° dihedral: its height).
+    pub length: f64,
+    /// Tip chord of this section over its root chord (the previous tip chord).
+    #[serde(default = "one")]
+    pub taper: f64,
+    /// Quarter-chord sweep, positive aft.
+    #[serde(default)]
+    pub sweep_deg: f64,
+    /// Dihedral, positive tip up.
+    #[serde(default)]
+    pub dihedral_deg: f64,
+    /// Twist at this section's tip relative to the surface root, positive
+    /// nose up (negative is wash-out); linear along the section.
+    #[serde(default)]
+    pub twist_deg: f64,
+    /// Strips on one side of the surface.
+    pub panels: usize,
+    #[serde(default)]
+    pub spacing: Spacing,
+}
+
+/// One lifting surface: a wing, a tailplane, a fin.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceSpec {
+    /// Unique name, used in every output.
+    pub id: String,
+    /// The aircraft this surface belongs to (default: its own id). The
+    /// surfaces of an aircraft are trimmed together and their forces summed.
+    #[serde(default)]
+    pub aircraft: Option<String>,
+    /// Tip-to-tip span of the main section, measured along the surface
+    /// (twice its quarter-chord line's projection on the `y–z` plane).
+    pub span: f64,
+    /// Root chord.
+    pub root_chord: f64,
+    /// Tip chord over root chord of the main section (trapezoidal only).
+    #[serde(default = "one")]
+    pub taper: f64,
+    /// Quarter-chord sweep of the main section, positive aft.
+    #[serde(default)]
+    pub sweep_deg: f64,
+    /// Dihedral of the main section, positive tip up.
+    #[serde(default)]
+    pub dihedral_deg: f64,
+    /// Twist at the tip of the main section relative to the root, positive
+    /// nose up (negative is wash-out); linear from root to tip.
+    #[serde(default)]
+    pub twist_deg: f64,
+    /// Incidence of the root chord to the free stream, positive nose up. The
+    /// surface is rotated by it about its root quarter-chord point.
+    #[serde(default)]
+    pub alpha_deg: f64,
+    /// Zero-lift angle of the sections (camber): a cambered section at
+    /// incidence α lifts like a flat plate at `α − zero_lift_alpha`.
+    #[serde(default)]
+    pub zero_lift_alpha_deg: f64,
+    /// Strips across the main section, both sides together.
+    pub panels: usize,
+    #[serde(default)]
+    pub spacing: Spacing,
+    #[serde(default)]
+    pub planform: Planform,
+    /// Outboard sections, from the main section's tip outwards.
+    #[serde(default)]
+    pub sections: Vec<SectionSpec>,
+    /// Mirror the surface about its root plane (false: a fin, or half a wing).
+    #[serde(default = "yes")]
+    pub symmetric: bool,
+    /// Root quarter-chord point in the formation frame.
+    #[serde(default)]
+    pub position: [f64; 3],
+    /// Reference area of the coefficients (default: the planform area).
+    #[serde(default)]
+    pub reference_area: Option<f64>,
+    /// Reference span of the rolling moment (default: the `y` extent).
+    #[serde(default)]
+    pub reference_span: Option<f64>,
+    /// Lift coefficient the constant-lift trim holds this aircraft at (on
+    /// its first surface only; default: the leader's lift coefficient).
+    #[serde(default)]
+    pub cl_target: Option<f64>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn yes() -> bool {
+    true
+}
+
+impl SurfaceSpec {
+    /// A flat rectangular wing of the given span and chord at the origin.
+    pub fn rectangular(id: &str, span: f64, chord: f64, panels: usize) -> Self {
+        SurfaceSpec {
+            id: id.to_owned(),
+            aircraft: None,
+            span,
+            root_chord: chord,
+            taper: 1.0,
+            sweep_deg: 0.0,
+            dihedral_deg: 0.0,
+            twist_deg: 0.0,
+            alpha_deg: 0.0,
+            zero_lift_alpha_deg: 0.0,
+            panels,
+            spacing: Spacing::Uniform,
+            planform: Planform::Trapezoidal,
+            sections: Vec::new(),
+            symmetric: true,
+            position: [0.0; 3],
+            reference_area: None,
+            reference_span: None,
+            cl_target: None,
+        }
+    }
+
+    /// The aircraft this surface belongs to.
+    pub fn aircraft_id(&self) -> &str {
+        self.aircraft.as_deref().unwrap_or(&self.id)
+    }
+
+    /// True when the two halves meet at an angle at the root (sweep or
+    /// dihedral), so that a node must lie on the root.
+    pub fn root_is_kink(&self) -> bool {
+        self.sweep_deg != 0.0 || self.dihedral_deg != 0.0 || !self.sections.is_empty()
+    }
+
+    /// Checks every value; the error names the key at fault.
+    pub fn validate(&self) -> Result<(), GeometryError> {
+        let bad = |key: &str, why: &str| {
+            Err(GeometryError::Invalid {
+                surface: self.id.clone(),
+                key: key.to_owned(),
+                why: why.to_owned(),
+            })
+        };
+        if self.id.trim().is_empty() {
+            return bad("id", "must not be empty");
+        }
+        let positive = [("span", self.span), ("root_chord", self.root_chord)];
+        for (key, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(key, &format!("must be a positive finite number, got {v}"));
+            }
+        }
+        if !(self.taper.is_finite() && self.taper >= 0.0) {
+            return bad("taper", &format!("must be finite and ≥ 0, got {}", self.taper));
+        }
+        let angles = [
+            ("sweep_deg", self.sweep_deg, 80.0),
+            ("dihedral_deg", self.dihedral_deg, 90.0),
+            ("twist_deg", self.twist_deg, 45.0),
+            ("alpha_deg", self.alpha_deg, 45.0),
+            ("zero_lift_alpha_deg", self.zero_lift_alpha_deg, 45.0),
+        ];
+        for (key, v, limit) in angles {
+            if !(v.is_finite() && v.abs() <= limit) {
+                return bad(key, &format!("must be finite with |value| ≤ {limit}°, got {v}"));
+            }
+        }
+        if self.panels == 0 {
+            return bad("panels", "must be at least 1");
+        }
+        if self.panels > 4000 {
+            return bad("panels", &format!("{} is more than the 4000 allowed", self.panels));
+        }
+        if self.symmetric && self.root_is_kink() && self.panels % 2 == 1 {
+            return bad(
+                "panels",
+                "must be even on a symmetric surface whose root is a kink (sweep, dihedral or sections): a node must lie on the root",
+            );
+        }
+        if self.planform == Planform::Elliptic && (self.taper != 1.0 || !self.sections.is_empty()) {
+            return bad("planform", "elliptic takes neither taper nor sections");
+        }
+        if self.planform == Planform::Trapezoidal && self.taper == 0.0 && !self.sections.is_empty() {
+            return bad("taper", "0 leaves no chord for the outboard sections");
+        }
+        if self.position.iter().any(|v| !v.is_finite()) {
+            return bad("position", "must be three finite numbers");
+        }
+        for (key, v) in [("reference_area", self.reference_area), ("reference_span", self.reference_span)] {
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0)
+            {
+                return bad(key, &format!("must be a positive finite number, got {v}"));
+            }
+        }
+        if let Some(cl) = self.cl_target
+            && !cl.is_finite()
+        {
+            return bad("cl_target", "must be finite");
+        }
+        for (i, s) in self.sections.iter().enumerate() {
+            let key = |k: &str| format!("sections[{i}].{k}");
+            if !(s.length.is_finite() && s.length > 0.0) {
+                return bad(&key("length"), &format!("must be a positive finite number, got {}", s.length));
+            }
+            if !(s.taper.is_finite() && s.taper >= 0.0) {
+                return bad(&key("taper"), &format!("must be finite and ≥ 0, got {}", s.taper));
+            }
+            if s.taper == 0.0 && i + 1 < self.sections.len() {
+                return bad(&key("taper"), "0 leaves no chord for the next section");
+            }
+            for (k, v, limit) in [
+                ("sweep_deg", s.sweep_deg, 80.0),
+                ("dihedral_deg", s.dihedral_deg, 90.0),
+                ("twist_deg", s.twist_deg, 45.0),
+            ] {
+                if !(v.is_finite() && v.abs() <= limit) {
+                    return bad(&key(k), &format!("must be finite with |value| ≤ {limit}°, got {v}"));
+                }
+            }
+            if s.panels == 0 || s.panels > 2000 {
+                return bad(&key("panels"), &format!("must be from 1 to 2000, got {}", s.panels));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,124 @@
+//! Vortex-core regularisation of the Biot–Savart kernel.
+//!
+//! Every kernel in [`super::kernel`] computes the singular (potential) velocity
+//! as `(e × r) · g / h²`, where `h` is the perpendicular distance from the
+//! vortex line and `g` its geometric factor. A [`CoreModel`] replaces the
+//! singular `1/h²` by a finite function of `h²`, which turns the line vortex
+//! into one with a viscous-like core of radius `r_c` (same length unit as the
+//! scene). The far field (`h ≫ r_c`) is unchanged.
+
+use serde::{Deserialize, Serialize};
+
+/// Relative distance below which a point counts as lying *on* a singular
+/// vortex line: it then receives zero velocity from that segment (the
+/// principal value, by symmetry), the convention of AVL.
+pub const ON_LINE_TOLERANCE: f64 = 1e-10;
+
+/// Which velocity profile the vortex core follows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CoreKind {
+    /// Vatistas n = 2: `v_θ = Γ/(2π) · h / sqrt(h⁴ + r_c⁴)`; the peak
+    /// tangential velocity is at `h = r_c`. Rational, so it vectorises.
+    #[default]
+    Vatistas,
+    /// Lamb–Oseen: `v_θ = Γ/(2πh) · (1 − exp(−1.25643 h²/r_c²))`; the peak
+    /// tangential velocity is at `h = r_c`.
+    LambOseen,
+}
+
+/// The constant of the Lamb–Oseen profile that puts its peak at `h = r_c`.
+pub const LAMB_OSEEN_ALPHA: f64 = 1.256_43;
+
+/// A core model with its radius, ready for the kernels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Core {
+    /// The paper's singular line vortex (core radius 0).
+    Singular,
+    /// Vatistas n = 2 with `r_c⁴` stored.
+    Vatistas { rc4: f64 },
+    /// Lamb–Oseen with `α / r_c²` stored.
+    LambOseen { a_over_rc2: f64 },
+}
+
+impl Core {
+    /// Builds the core for a radius `radius ≥ 0` (0 gives [`Core::Singular`]).
+    pub fn new(kind: CoreKind, radius: f64) -> Self {
+        if radius <= 0.0 {
+            return Core::Singular;
+        }
+        match kind {
+            CoreKind::Vatistas => Core::Vatistas {
+                rc4: radius.powi(4),
+            },
+            CoreKind::LambOseen => Core::LambOseen {
+                a_over_rc2: LAMB_OSEEN_ALPHA / (radius * radius),
+            },
+        }
+    }
+
+    /// The regularised `1/h²` for a point at squared perpendicular distance
+    /// `h2` from a line; `cut2` is the squared distance under which a point
+    /// is on a singular line (see [`ON_LINE_TOLERANCE`]).
+    #[inline(always)]
+    pub fn inv_h2(self, h2: f64, cut2: f64) -> f64 {
+        match self {
+            Core::Singular => {
+                if h2 > cut2 {
+                    1.0 / h2
+                } else {
+                    0.0
+                }
+            }
+            Core::Vatistas { rc4 } => {
+                let d = (h2 * h2 + rc4).sqrt();
+                if d > 0.0 { 1.0 / d } else { 0.0 }
+            }
+            Core::LambOseen { a_over_rc2 } => {
+                let x = a_over_rc2 * h2;
+                if x > 1e-12 {
+                    -(-x).exp_m1() / h2
+                } else {
+                    // Series of (1 − e^{−x})/h² = a/r_c² (1 − x/2 + …).
+                    a_over_rc2 * (1.0 - 0.5 * x)
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Far from the core every model tends to the potential vortex.
+    #[test]
+    fn far_field_is_potential() {
+        for kind in [CoreKind::Vatistas, CoreKind::LambOseen] {
+            let c = Core::new(kind, 0.01);
+            let h2 = 1.0;
+            assert!((c.inv_h2(h2, 0.0) - 1.0).abs() < 1e-7, "{kind:?}");
+        }
+    }
+
+    /// The tangential velocity `h · inv_h2` peaks at `h = r_c`.
+    #[test]
+    fn peak_at_core_radius() {
+        for kind in [CoreKind::Vatistas, CoreKind::LambOseen] {
+            let rc = 0.2;
+            let c = Core::new(kind, rc);
+            let v = |h: f64| h * c.inv_h2(h * h, 0.0);
+            let peak = (1..4000)
+                .map(|i| i as f64 * 1e-4)
+                .max_by(|a, b| v(*a).total_cmp(&v(*b)))
+                .unwrap();
+            assert!((peak - rc).abs() < 2e-3, "{kind:?}: peak at {peak}");
+        }
+    }
+
+    #[test]
+    fn singular_on_line_is_zero() {
+        assert_eq!(Core::Singular.inv_h2(1e-30, 1e-20), 0.0);
+        assert_eq!(Core::new(CoreKind::Vatistas, 0.0), Core::Singular);
+    }
+}

@@ -1,0 +1,4 @@
+//! Vortex elements: core models, Biot–Savart kernels and horseshoe sheets.
+pub mod core;
+pub mod kernel;
+pub mod sheet;
