@@ -10,3 +10,5 @@
 //! and radians inside.
 pub mod geometry;
 pub mod vortex;
+pub mod scene;
+pub mod solve;

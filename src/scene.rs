@@ -1,0 +1,154 @@
+//! A scene: the surfaces of a formation and the modelling choices, as read
+//! from YAML. Unknown keys are rejected; [`Scene::validate`] checks values.
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::GeometryError;
+use crate::geometry::lattice::Wake;
+use crate::geometry::spec::SurfaceSpec;
+use crate::vortex::core::CoreKind;
+
+/// Whether and how the surfaces' incidences are adjusted before the forces.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Trim {
+    /// Every surface flies at its own `alpha_deg`.
+    None,
+    /// The paper's condition: every aircraft but the leader is pitched so
+    /// that its lift coefficient equals its `cl_target`, or the leader's.
+    #[default]
+    ConstantLift,
+}
+
+/// The whole problem: surfaces plus modelling choices.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Trailing-leg convention.
+    #[serde(default)]
+    pub wake: Wake,
+    /// Vortex core radius, in the scene's length unit (0: singular vortex,
+    /// as in the paper).
+    #[serde(default)]
+    pub core_radius: f64,
+    /// Velocity profile of the core.
+    #[serde(default)]
+    pub core_model: CoreKind,
+    /// Height of the first surface's root quarter chord above a horizontal
+    /// ground plane (the paper's `h₁`); absent: no ground.
+    #[serde(default)]
+    pub ground_height: Option<f64>,
+    #[serde(default)]
+    pub trim: Trim,
+    /// The aircraft whose lift the others match (default: the first
+    /// surface's aircraft).
+    #[serde(default)]
+    pub leader: Option<String>,
+    pub surfaces: Vec<SurfaceSpec>,
+}
+
+/// A scene that cannot be solved as written.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum SceneError {
+    #[error("cannot parse the scene: {0}")]
+    Parse(String),
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+    #[error("`{key}` {why}")]
+    Invalid { key: String, why: String },
+}
+
+impl Scene {
+    /// Parses and validates a YAML scene.
+    pub fn from_yaml(text: &str) -> Result<Self, SceneError> {
+        let scene: Scene = serde_norway::from_str(text).map_err(|e| SceneError::Parse(e.to_string()))?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// The leader's aircraft id.
+    pub fn leader_id(&self) -> &str {
+        match &self.leader {
+            Some(l) => l,
+            None => self.surfaces.first().map(|s| s.aircraft_id()).unwrap_or(""),
+        }
+    }
+
+    /// The `z` of the ground plane, if any.
+    pub fn ground_z(&self) -> Option<f64> {
+        self.ground_height.map(|h| self.surfaces[0].position[2] - h)
+    }
+
+    /// Checks every value; the error names the key at fault.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let bad = |key: &str, why: String| Err(SceneError::Invalid { key: key.to_owned(), why });
+        if self.surfaces.is_empty() {
+            return bad("surfaces", "must list at least one surface".into());
+        }
+        if !(self.core_radius.is_finite() && self.core_radius >= 0.0) {
+            return bad("core_radius", format!("must be finite and ≥ 0, got {}", self.core_radius));
+        }
+        if let Some(h) = self.ground_height
+            && !(h.is_finite() && h > 0.0)
+        {
+            return bad("ground_height", format!("must be a positive finite number, got {h}"));
+        }
+        let mut seen = std::collections::HashSet::new();
+        let mut first_of_aircraft = std::collections::HashSet::new();
+        for (i, s) in self.surfaces.iter().enumerate() {
+            s.validate()?;
+            if !seen.insert(s.id.as_str()) {
+                return bad(&format!("surfaces[{i}].id"), format!("`{}` is used twice", s.id));
+            }
+            let first = first_of_aircraft.insert(s.aircraft_id().to_owned());
+            if !first && s.cl_target.is_some() {
+                return bad(
+                    &format!("surfaces[{i}].cl_target"),
+                    format!("only the first surface of aircraft `{}` may set it", s.aircraft_id()),
+                );
+            }
+        }
+        if !first_of_aircraft.contains(self.leader_id()) {
+            return bad("leader", format!("`{}` is not the aircraft of any surface", self.leader_id()));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MIN: &str = "surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 20}\n";
+
+    #[test]
+    fn defaults_fill_a_minimal_scene() {
+        let s = Scene::from_yaml(MIN).unwrap();
+        assert_eq!(s.wake, Wake::Freestream);
+        assert_eq!(s.trim, Trim::ConstantLift);
+        assert_eq!(s.surfaces[0].taper, 1.0);
+        assert!(s.surfaces[0].symmetric);
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let cases = [
+            ("surfaces:\n  - {id: w, span: -10, root_chord: 1, panels: 20}\n", "span"),
+            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 0}\n", "panels"),
+            ("surfaces:\n  - {id: w, span: .nan, root_chord: 1, panels: 2}\n", "span"),
+            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2, colour: red}\n", "colour"),
+            ("wings: []\nsurfaces: []\n", "wings"),
+            ("surfaces: []\n", "surfaces"),
+            ("ground_height: 0\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n", "ground_height"),
+            ("core_radius: -1\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n", "core_radius"),
+            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n", "surfaces[1].id"),
+            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 3, sweep_deg: 10}\n", "panels"),
+            ("leader: x\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n", "leader"),
+            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2, sections: [{length: -1, panels: 2}]}\n", "sections[0].length"),
+        ];
+        for (yaml, key) in cases {
+            let e = Scene::from_yaml(yaml).unwrap_err().to_string();
+            assert!(e.contains(key), "`{key}` not named in: {e}");
+        }
+    }
+}

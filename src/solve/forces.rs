@@ -1,0 +1,62 @@
+//! Near-field forces: Kutta–Joukowski on each bound vortex, with the
+//! velocity induced by every horseshoe and image at its force point (the
+//! paper's eq. 3, in vector form). Unlike a Trefftz-plane analysis this splits
+//! the drag correctly between interacting, staggered wings.
+//!
+//! Units: density 1, free-stream speed 1, so a force is `F/(ρV∞²)` in
+//! length² and a coefficient is `2F/S`.
+
+use crate::geometry::lattice::Lattice;
+use crate::vortex::sheet::Points;
+
+use super::assembly::VortexSystem;
+
+/// Forces and moments on one surface (formation frame, ρ = V∞ = 1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurfaceLoads {
+    /// Force of each strip.
+    pub strips: Vec<[f64; 3]>,
+    /// Total force: `x` drag, `y` side force, `z` lift.
+    pub force: [f64; 3],
+    /// Moment about the reference point given to [`loads`].
+    pub moment: [f64; 3],
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+/// The loads of every surface, moments about `moment_points[t]`.
+pub fn loads(system: &VortexSystem, lattices: &[Lattice], gamma: &[f64], moment_points: &[[f64; 3]]) -> Vec<SurfaceLoads> {
+    let mut all = Points::with_capacity(system.unknowns());
+    for l in lattices {
+        for i in 0..l.len() {
+            all.push(l.stations.get(i));
+        }
+    }
+    let v = system.velocities(&all, gamma);
+    lattices
+        .iter()
+        .enumerate()
+        .map(|(t, l)| {
+            let off = system.offsets[t];
+            let mut force = [0.0; 3];
+            let mut moment = [0.0; 3];
+            let strips = (0..l.len())
+                .map(|i| {
+                    let w = v[off + i];
+                    let f = cross([1.0 + w[0], w[1], w[2]], l.bound[i]).map(|c| c * gamma[off + i]);
+                    let p = l.stations.get(i);
+                    let r = std::array::from_fn(|d| p[d] - moment_points[t][d]);
+                    let m = cross(r, f);
+                    (0..3).for_each(|d| {
+                        force[d] += f[d];
+                        moment[d] += m[d];
+                    });
+                    f
+                })
+                .collect();
+            SurfaceLoads { strips, force, moment }
+        })
+        .collect()
+}

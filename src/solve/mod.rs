@@ -1,0 +1,275 @@
+//! Solving a scene: boundary conditions, constant-lift trim, loads, and the
+//! drag ratio to each aircraft flying alone.
+//!
+//! **Drag ratio.** As in the paper, `C_D/C_D,s` compares an aircraft's
+//! induced drag in the formation with that of the *same aircraft alone, out
+//! of ground effect, at the same lift coefficient* (its incidence re-trimmed
+//! for that lift). A surface's ratio compares it with itself in that solo
+//! flight. The formation total is `Σ D / Σ D_s` over the aircraft.
+
+pub mod assembly;
+pub mod forces;
+pub mod linear;
+pub mod model;
+pub mod trefftz;
+pub mod trim;
+
+use std::collections::HashMap;
+
+use serde::Serialize;
+
+use crate::geometry::lattice::Wake;
+use crate::scene::{Scene, SceneError, Trim};
+use linear::{LinearError, Method};
+use model::{Evaluation, Formation};
+use trim::{Target, trim};
+
+/// A scene that could not be solved.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum SolveError {
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error(transparent)]
+    Linear(#[from] LinearError),
+    #[error("surface `{surface}` reaches {depth:.3e} below the ground plane")]
+    BelowGround { surface: String, depth: f64 },
+    #[error("the trim Jacobian is singular: some aircraft's lift does not depend on its incidence")]
+    TrimSingular,
+    #[error("aircraft `{aircraft}` would need an incidence of {alpha_deg:.1}° to reach its lift coefficient")]
+    TrimOutOfRange { aircraft: String, alpha_deg: f64 },
+    #[error("trim did not converge in {iterations} evaluations (lift-coefficient error {residual:.2e})")]
+    TrimNotConverged { iterations: usize, residual: f64 },
+}
+
+/// Results for one surface. Coefficients on the surface's reference area.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SurfaceResult {
+    pub id: String,
+    pub aircraft: String,
+    /// Incidence after trim, degrees.
+    pub alpha_deg: f64,
+    pub cl: f64,
+    /// Near-field induced drag coefficient.
+    pub cdi: f64,
+    /// Side-force coefficient (positive to starboard).
+    pub cy: f64,
+    /// Rolling-moment coefficient about the aircraft's pivot, on the
+    /// surface's area and span, positive starboard wing down.
+    pub cl_roll: f64,
+    /// Induced drag coefficient of this surface in its aircraft's solo
+    /// flight (alone, out of ground effect, same lift coefficient).
+    pub cd_solo: Option<f64>,
+    /// `cdi / cd_solo` (absent when the aircraft carries no lift).
+    pub cd_ratio: Option<f64>,
+    /// `y` of each strip's station.
+    #[serde(skip)]
+    pub station_y: Vec<f64>,
+    /// Circulation of each strip (length units, V∞ = 1).
+    #[serde(skip)]
+    pub gamma: Vec<f64>,
+    /// Span loading `c·c_l / (C_L·c̄) = b Γ / ∫Γ ds`, whose mean is 1.
+    #[serde(skip)]
+    pub loading: Vec<f64>,
+}
+
+/// Results for one aircraft: its surfaces summed, coefficients on its main
+/// surface's reference area and span.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AircraftResult {
+    pub id: String,
+    pub cl: f64,
+    pub cdi: f64,
+    pub cl_roll: f64,
+    pub cd_solo: Option<f64>,
+    pub cd_ratio: Option<f64>,
+}
+
+/// The answer for a scene.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Solution {
+    pub surfaces: Vec<SurfaceResult>,
+    pub aircraft: Vec<AircraftResult>,
+    /// `Σ D / Σ D_s` over the aircraft.
+    pub total_cd_ratio: Option<f64>,
+    /// Near-field induced drag of the formation, `D/(q S_lead)`.
+    pub total_cdi: f64,
+    /// Trefftz-plane induced drag of the formation, `D/(q S_lead)`.
+    pub total_cdi_trefftz: f64,
+    /// Full evaluations the trim needed.
+    pub trim_iterations: usize,
+    /// How the linear system was solved.
+    pub solver: String,
+    /// Things the user should know about this result.
+    pub warnings: Vec<String>,
+}
+
+/// Solves a scene (validated here again).
+pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
+    scene.validate()?;
+    let f = Formation::new(scene);
+    let targets = targets(scene, &f);
+    let t = trim(&f, &targets)?;
+    let mut solo = SoloCache::default();
+    let solo_of: Vec<Option<SoloFlight>> = {
+        let cl = f.aircraft_cl(&t.eval);
+        (0..f.aircraft_count()).map(|a| solo.get(scene, &f, a, cl[a])).collect::<Result<_, _>>()?
+    };
+    Ok(assemble_solution(scene, &f, &t.eval, &t.delta, t.iterations, &solo_of))
+}
+
+fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
+    (0..f.aircraft_count())
+        .map(|a| match (scene.trim, f.specs[f.aircraft_main[a]].cl_target) {
+            (Trim::None, _) => Target::Free,
+            (Trim::ConstantLift, Some(cl)) => Target::Fixed(cl),
+            (Trim::ConstantLift, None) if a == f.leader => Target::Free,
+            (Trim::ConstantLift, None) => Target::Leader,
+        })
+        .collect()
+}
+
+/// An aircraft flying alone out of ground effect at a lift coefficient.
+#[derive(Clone, Debug)]
+struct SoloFlight {
+    /// Drag `D/(ρV²)` of each of its surfaces, in its surfaces' order.
+    surface_drag: Vec<f64>,
+}
+
+/// Solo flights already computed, keyed by the aircraft's shape and lift.
+#[derive(Default)]
+struct SoloCache(HashMap<String, Option<SoloFlight>>);
+
+impl SoloCache {
+    fn get(&mut self, scene: &Scene, f: &Formation, a: usize, cl: f64) -> Result<Option<SoloFlight>, SolveError> {
+        if cl.abs() < 1e-9 {
+            return Ok(None);
+        }
+        let pivot = f.pivot(a);
+        let surfaces: Vec<_> = f
+            .surfaces_of(a)
+            .map(|s| {
+                let mut spec = f.specs[s].clone();
+                spec.position = std::array::from_fn(|d| spec.position[d] - pivot[d]);
+                spec.cl_target = None;
+                spec
+            })
+            .collect();
+        let key = format!("{:?}|{:?}|{}|{:?}|{:.12e}", surfaces, scene.wake, scene.core_radius, scene.core_model, cl);
+        if let Some(hit) = self.0.get(&key) {
+            return Ok(hit.clone());
+        }
+        let mut surfaces = surfaces;
+        surfaces[0].cl_target = Some(cl);
+        let alone = Scene {
+            ground_height: None,
+            trim: Trim::ConstantLift,
+            leader: None,
+            surfaces,
+            ..scene.clone()
+        };
+        let fa = Formation::new(&alone);
+        let t = trim(&fa, &[Target::Fixed(cl)])?;
+        let flight = Some(SoloFlight {
+            surface_drag: t.eval.loads.iter().map(|l| l.force[0]).collect(),
+        });
+        self.0.insert(key, flight.clone());
+        Ok(flight)
+    }
+}
+
+fn ratio(d: f64, ds: f64) -> Option<f64> {
+    (ds.abs() > 0.0).then(|| d / ds)
+}
+
+fn assemble_solution(scene: &Scene, f: &Formation, e: &Evaluation, delta: &[f64], iterations: usize, solo: &[Option<SoloFlight>]) -> Solution {
+    let mut surfaces = Vec::new();
+    for (s, spec) in f.specs.iter().enumerate() {
+        let a = f.aircraft_of[s];
+        let (area, span) = (f.area(s), f.span(s));
+        let l = &e.loads[s];
+        let lat = &e.lattices[s];
+        let off = e.system.offsets[s];
+        let gamma = e.gamma[off..off + lat.len()].to_vec();
+        let widths: Vec<f64> = lat.bound.iter().map(|b| b[1].hypot(b[2])).collect();
+        let integral: f64 = gamma.iter().zip(&widths).map(|(g, w)| g * w).sum();
+        let rank = f.surfaces_of(a).position(|x| x == s).unwrap_or(0);
+        let cd_solo = solo[a].as_ref().map(|fl| 2.0 * fl.surface_drag[rank] / area);
+        let cdi = 2.0 * l.force[0] / area;
+        surfaces.push(SurfaceResult {
+            id: spec.id.clone(),
+            aircraft: f.aircraft_ids[a].clone(),
+            alpha_deg: spec.alpha_deg + delta[a].to_degrees(),
+            cl: 2.0 * l.force[2] / area,
+            cdi,
+            cy: 2.0 * l.force[1] / area,
+            cl_roll: -2.0 * l.moment[0] / (area * span),
+            cd_solo,
+            cd_ratio: cd_solo.and_then(|ds| ratio(cdi, ds)),
+            station_y: lat.stations.y.clone(),
+            loading: gamma.iter().map(|g| g * span / integral).collect(),
+            gamma,
+        });
+    }
+    let cl = f.aircraft_cl(e);
+    let drag = f.aircraft_drag(e);
+    let aircraft: Vec<AircraftResult> = (0..f.aircraft_count())
+        .map(|a| {
+            let main = f.aircraft_main[a];
+            let (area, span) = (f.area(main), f.span(main));
+            let roll: f64 = f.surfaces_of(a).map(|s| e.loads[s].moment[0]).sum();
+            let ds = solo[a].as_ref().map(|fl| fl.surface_drag.iter().sum::<f64>());
+            AircraftResult {
+                id: f.aircraft_ids[a].clone(),
+                cl: cl[a],
+                cdi: 2.0 * drag[a] / area,
+                cl_roll: -2.0 * roll / (area * span),
+                cd_solo: ds.map(|d| 2.0 * d / area),
+                cd_ratio: ds.and_then(|d| ratio(drag[a], d)),
+            }
+        })
+        .collect();
+    let solo_total: Option<f64> = solo.iter().map(|s| s.as_ref().map(|fl| fl.surface_drag.iter().sum::<f64>())).sum();
+    let total_drag: f64 = drag.iter().sum();
+    let lead_area = f.area(f.aircraft_main[f.leader]);
+    let trefftz = trefftz::trefftz_drag(&e.system.sheets, &e.system.images, &e.system.offsets, &e.gamma, f.core);
+    Solution {
+        surfaces,
+        aircraft,
+        total_cd_ratio: solo_total.and_then(|d| ratio(total_drag, d)),
+        total_cdi: 2.0 * total_drag / lead_area,
+        total_cdi_trefftz: 2.0 * trefftz / lead_area,
+        trim_iterations: iterations,
+        solver: match e.method {
+            Method::Single => "single LU".into(),
+            Method::BlockGaussSeidel { sweeps } => format!("block Gauss-Seidel, {sweeps} sweeps"),
+            Method::Dense => "dense LU".into(),
+        },
+        warnings: warnings(scene, f, e),
+    }
+}
+
+/// A `chord` wake that descends into the ground upstream of another surface.
+fn warnings(scene: &Scene, f: &Formation, e: &Evaluation) -> Vec<String> {
+    let mut out = Vec::new();
+    let (Some(zg), Wake::Chord) = (f.ground_z, scene.wake) else {
+        return out;
+    };
+    for (s, l) in e.lattices.iter().enumerate() {
+        let d = l.chord_dir;
+        if d[2] >= 0.0 {
+            continue;
+        }
+        let x_cross = (0..l.nodes.len())
+            .map(|k| l.nodes.x[k] + (l.nodes.z[k] - zg) / -d[2] * d[0])
+            .fold(f64::INFINITY, f64::min);
+        for (t, other) in e.lattices.iter().enumerate() {
+            if t != s && other.control.x.iter().any(|&x| x > x_cross) {
+                out.push(format!(
+                    "the chord wake of `{}` crosses the ground plane at x = {x_cross:.2}, upstream of `{}`: past that point its legs run below the ground and their images above it",
+                    f.specs[s].id, f.specs[t].id
+                ));
+            }
+        }
+    }
+    out
+}

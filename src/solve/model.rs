@@ -1,0 +1,168 @@
+//! A formation built from a scene, and one evaluation of it at given trim
+//! rotations: lattices, circulations and loads.
+
+use crate::geometry::lattice::{Lattice, Pose, Wake};
+use crate::geometry::planform::BodyStrips;
+use crate::geometry::spec::SurfaceSpec;
+use crate::scene::Scene;
+use crate::vortex::core::Core;
+
+use super::SolveError;
+use super::assembly::VortexSystem;
+use super::forces::{SurfaceLoads, loads};
+use super::linear::{BlockSolver, Method};
+
+/// The surfaces of a scene, discretised, grouped into aircraft.
+pub struct Formation {
+    pub specs: Vec<SurfaceSpec>,
+    pub bodies: Vec<BodyStrips>,
+    /// Aircraft index of each surface.
+    pub aircraft_of: Vec<usize>,
+    /// Aircraft ids, in order of first appearance.
+    pub aircraft_ids: Vec<String>,
+    /// First surface of each aircraft (its main wing: reference area, span
+    /// and trim pivot).
+    pub aircraft_main: Vec<usize>,
+    /// Index of the leading aircraft.
+    pub leader: usize,
+    pub wake: Wake,
+    pub core: Core,
+    pub ground_z: Option<f64>,
+}
+
+/// One evaluation: geometry at the trim rotations, circulations, loads.
+pub struct Evaluation {
+    pub lattices: Vec<Lattice>,
+    pub system: VortexSystem,
+    pub solver: BlockSolver,
+    /// Circulation of every horseshoe, concatenated per surface.
+    pub gamma: Vec<f64>,
+    pub loads: Vec<SurfaceLoads>,
+    pub method: Method,
+}
+
+impl Formation {
+    /// Builds a validated scene's formation.
+    pub fn new(scene: &Scene) -> Self {
+        let mut aircraft_ids: Vec<String> = Vec::new();
+        let mut aircraft_main = Vec::new();
+        let aircraft_of = scene
+            .surfaces
+            .iter()
+            .enumerate()
+            .map(|(i, s)| match aircraft_ids.iter().position(|a| a == s.aircraft_id()) {
+                Some(a) => a,
+                None => {
+                    aircraft_ids.push(s.aircraft_id().to_owned());
+                    aircraft_main.push(i);
+                    aircraft_ids.len() - 1
+                }
+            })
+            .collect();
+        let leader = aircraft_ids.iter().position(|a| a == scene.leader_id()).unwrap_or(0);
+        Formation {
+            bodies: scene.surfaces.iter().map(BodyStrips::new).collect(),
+            specs: scene.surfaces.clone(),
+            aircraft_of,
+            aircraft_ids,
+            aircraft_main,
+            leader,
+            wake: scene.wake,
+            core: Core::new(scene.core_model, scene.core_radius),
+            ground_z: scene.ground_z(),
+        }
+    }
+
+    /// Number of aircraft.
+    pub fn aircraft_count(&self) -> usize {
+        self.aircraft_ids.len()
+    }
+
+    /// Surfaces of aircraft `a`.
+    pub fn surfaces_of(&self, a: usize) -> impl Iterator<Item = usize> + '_ {
+        (0..self.specs.len()).filter(move |&s| self.aircraft_of[s] == a)
+    }
+
+    /// Reference area of a surface.
+    pub fn area(&self, s: usize) -> f64 {
+        self.specs[s].reference_area.unwrap_or(self.bodies[s].area)
+    }
+
+    /// Reference span of a surface.
+    pub fn span(&self, s: usize) -> f64 {
+        self.specs[s].reference_span.unwrap_or(self.bodies[s].y_extent)
+    }
+
+    /// Trim pivot of aircraft `a`: its main surface's root quarter chord.
+    pub fn pivot(&self, a: usize) -> [f64; 3] {
+        self.specs[self.aircraft_main[a]].position
+    }
+
+    /// Pose of every surface for per-aircraft trim rotations `delta` (rad).
+    pub fn poses(&self, delta: &[f64]) -> Vec<Pose> {
+        self.specs
+            .iter()
+            .enumerate()
+            .map(|(s, spec)| {
+                let a = self.aircraft_of[s];
+                Pose {
+                    position: spec.position,
+                    alpha: spec.alpha_deg.to_radians(),
+                    pivot: self.pivot(a),
+                    delta: delta[a],
+                }
+            })
+            .collect()
+    }
+
+    /// Solves the boundary conditions and the loads at trim rotations `delta`.
+    pub fn evaluate(&self, delta: &[f64]) -> Result<Evaluation, SolveError> {
+        let lattices: Vec<Lattice> = self.bodies.iter().zip(self.poses(delta)).map(|(b, p)| Lattice::new(b, &p)).collect();
+        if let Some(zg) = self.ground_z {
+            for (s, l) in lattices.iter().enumerate() {
+                let low = l.lowest_z();
+                if low <= zg {
+                    return Err(SolveError::BelowGround {
+                        surface: self.specs[s].id.clone(),
+                        depth: zg - low,
+                    });
+                }
+            }
+        }
+        let system = VortexSystem::new(lattices.iter().map(|l| l.sheet(self.wake)).collect(), self.ground_z, self.core);
+        let a = system.influence_matrix(&lattices);
+        let blocks = (0..lattices.len()).map(|t| system.offsets[t]..system.offsets[t + 1]).collect();
+        let mut order: Vec<usize> = (0..lattices.len()).collect();
+        order.sort_by(|&p, &q| self.specs[p].position[0].total_cmp(&self.specs[q].position[0]));
+        let mut solver = BlockSolver::new(a, blocks, order);
+        let rhs: Vec<f64> = lattices.iter().flat_map(|l| l.normals.iter().map(|n| -n[0])).collect();
+        let gamma = solver.solve(&rhs)?;
+        let moment_points: Vec<[f64; 3]> = (0..lattices.len()).map(|s| self.pivot(self.aircraft_of[s])).collect();
+        let loads = loads(&system, &lattices, &gamma, &moment_points);
+        let method = solver.method();
+        Ok(Evaluation {
+            lattices,
+            system,
+            solver,
+            gamma,
+            loads,
+            method,
+        })
+    }
+
+    /// Lift coefficient of each aircraft in an evaluation (on the main
+    /// surface's reference area).
+    pub fn aircraft_cl(&self, e: &Evaluation) -> Vec<f64> {
+        (0..self.aircraft_count())
+            .map(|a| {
+                let lift: f64 = self.surfaces_of(a).map(|s| e.loads[s].force[2]).sum();
+                2.0 * lift / self.area(self.aircraft_main[a])
+            })
+            .collect()
+    }
+
+    /// Induced drag `D/(ρV∞²)` of each aircraft.
+    pub fn aircraft_drag(&self, e: &Evaluation) -> Vec<f64> {
+        (0..self.aircraft_count()).map(|a| self.surfaces_of(a).map(|s| e.loads[s].force[0]).sum()).collect()
+    }
+}

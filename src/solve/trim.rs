@@ -1,0 +1,133 @@
+//! The paper's constant-lift condition: each trimmed aircraft is pitched
+//! about its pivot until its lift coefficient equals its target.
+//!
+//! Γ is linear in the boundary condition, so with the geometry frozen the
+//! sensitivity of every lift coefficient to every aircraft's pitch follows
+//! from one extra solve per aircraft with the factored system. That Jacobian
+//! starts a Newton iteration; Broyden updates then account for what it
+//! leaves out (the geometry moving, the induced part of the lift), so the
+//! iteration converges superlinearly in a few full evaluations.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::SolveError;
+use super::model::{Evaluation, Formation};
+
+/// Lift-coefficient error at which trim stops.
+pub const TRIM_TOLERANCE: f64 = 1e-12;
+const MAX_ITERATIONS: usize = 40;
+/// Largest pitch change of one Newton step, radians.
+const MAX_STEP: f64 = 0.1;
+/// Largest incidence a trimmed surface may reach, degrees.
+const MAX_ALPHA_DEG: f64 = 45.0;
+
+/// What an aircraft's lift coefficient is held at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    /// Not trimmed: flies at its own incidence.
+    Free,
+    /// A given lift coefficient.
+    Fixed(f64),
+    /// The leader's lift coefficient, whatever it is.
+    Leader,
+}
+
+/// A trimmed evaluation.
+pub struct Trimmed {
+    /// Trim rotation of each aircraft, radians.
+    pub delta: Vec<f64>,
+    pub eval: Evaluation,
+    /// Full evaluations used.
+    pub iterations: usize,
+    /// Largest lift-coefficient error left.
+    pub residual: f64,
+}
+
+fn residuals(f: &Formation, e: &Evaluation, targets: &[Target], unknowns: &[usize]) -> DVector<f64> {
+    let cl = f.aircraft_cl(e);
+    DVector::from_iterator(
+        unknowns.len(),
+        unknowns.iter().map(|&a| match targets[a] {
+            Target::Fixed(t) => cl[a] - t,
+            Target::Leader => cl[a] - cl[f.leader],
+            Target::Free => 0.0,
+        }),
+    )
+}
+
+/// `∂ residual / ∂ delta` with the geometry and induced lift frozen.
+fn frozen_jacobian(f: &Formation, e: &mut Evaluation, targets: &[Target], unknowns: &[usize]) -> Result<DMatrix<f64>, SolveError> {
+    let n = e.system.unknowns();
+    let na = f.aircraft_count();
+    // dCL[a] / d delta[b] for all aircraft a, trimmed b.
+    let mut dcl = DMatrix::zeros(na, unknowns.len());
+    for (col, &b) in unknowns.iter().enumerate() {
+        let mut rhs = vec![0.0; n];
+        for s in f.surfaces_of(b) {
+            let off = e.system.offsets[s];
+            for (i, nrm) in e.lattices[s].normals.iter().enumerate() {
+                // Pitching by dδ turns n by ŷ × n; rhs = −x̂·n.
+                rhs[off + i] = -nrm[2];
+            }
+        }
+        let dg = e.solver.solve(&rhs)?;
+        for (s, l) in e.lattices.iter().enumerate() {
+            let off = e.system.offsets[s];
+            let dlift: f64 = l.bound.iter().enumerate().map(|(i, b)| dg[off + i] * b[1]).sum();
+            let a = f.aircraft_of[s];
+            dcl[(a, col)] += 2.0 * dlift / f.area(f.aircraft_main[a]);
+        }
+    }
+    let mut j = DMatrix::zeros(unknowns.len(), unknowns.len());
+    for (row, &a) in unknowns.iter().enumerate() {
+        for col in 0..unknowns.len() {
+            j[(row, col)] = dcl[(a, col)] - if targets[a] == Target::Leader { dcl[(f.leader, col)] } else { 0.0 };
+        }
+    }
+    Ok(j)
+}
+
+/// Trims the formation to the targets (one per aircraft).
+pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
+    let unknowns: Vec<usize> = (0..f.aircraft_count()).filter(|&a| targets[a] != Target::Free).collect();
+    let mut delta = vec![0.0; f.aircraft_count()];
+    let mut eval = f.evaluate(&delta)?;
+    let mut r = residuals(f, &eval, targets, &unknowns);
+    let mut iterations = 1;
+    if unknowns.is_empty() || r.amax() <= TRIM_TOLERANCE {
+        return Ok(Trimmed { delta, eval, iterations, residual: r.amax() });
+    }
+    let mut j = frozen_jacobian(f, &mut eval, targets, &unknowns)?;
+    while iterations < MAX_ITERATIONS {
+        let step = j.clone().lu().solve(&(-&r)).ok_or(SolveError::TrimSingular)?;
+        let scale = (MAX_STEP / step.amax().max(f64::MIN_POSITIVE)).min(1.0);
+        let step = step * scale;
+        for (k, &a) in unknowns.iter().enumerate() {
+            delta[a] += step[k];
+            let alpha = f.specs[f.aircraft_main[a]].alpha_deg + delta[a].to_degrees();
+            if alpha.abs() > MAX_ALPHA_DEG {
+                return Err(SolveError::TrimOutOfRange {
+                    aircraft: f.aircraft_ids[a].clone(),
+                    alpha_deg: alpha,
+                });
+            }
+        }
+        eval = f.evaluate(&delta)?;
+        iterations += 1;
+        let r_new = residuals(f, &eval, targets, &unknowns);
+        if r_new.amax() <= TRIM_TOLERANCE {
+            return Ok(Trimmed { delta, eval, iterations, residual: r_new.amax() });
+        }
+        // Broyden's good update.
+        let dr = &r_new - &r;
+        let denom = step.dot(&step);
+        if denom > 0.0 {
+            j += (dr - &j * &step) * step.transpose() / denom;
+        }
+        r = r_new;
+    }
+    Err(SolveError::TrimNotConverged {
+        iterations,
+        residual: r.amax(),
+    })
+}
