@@ -9,6 +9,6 @@
 //! coefficient is dimensionless. Angles are in degrees at the API surface
 //! and radians inside.
 pub mod geometry;
-pub mod vortex;
 pub mod scene;
 pub mod solve;
+pub mod vortex;

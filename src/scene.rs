@@ -61,7 +61,8 @@ pub enum SceneError {
 impl Scene {
     /// Parses and validates a YAML scene.
     pub fn from_yaml(text: &str) -> Result<Self, SceneError> {
-        let scene: Scene = serde_norway::from_str(text).map_err(|e| SceneError::Parse(e.to_string()))?;
+        let scene: Scene =
+            serde_norway::from_str(text).map_err(|e| SceneError::Parse(e.to_string()))?;
         scene.validate()?;
         Ok(scene)
     }
@@ -81,35 +82,55 @@ impl Scene {
 
     /// Checks every value; the error names the key at fault.
     pub fn validate(&self) -> Result<(), SceneError> {
-        let bad = |key: &str, why: String| Err(SceneError::Invalid { key: key.to_owned(), why });
+        let bad = |key: &str, why: String| {
+            Err(SceneError::Invalid {
+                key: key.to_owned(),
+                why,
+            })
+        };
         if self.surfaces.is_empty() {
             return bad("surfaces", "must list at least one surface".into());
         }
         if !(self.core_radius.is_finite() && self.core_radius >= 0.0) {
-            return bad("core_radius", format!("must be finite and ≥ 0, got {}", self.core_radius));
+            return bad(
+                "core_radius",
+                format!("must be finite and ≥ 0, got {}", self.core_radius),
+            );
         }
         if let Some(h) = self.ground_height
             && !(h.is_finite() && h > 0.0)
         {
-            return bad("ground_height", format!("must be a positive finite number, got {h}"));
+            return bad(
+                "ground_height",
+                format!("must be a positive finite number, got {h}"),
+            );
         }
         let mut seen = std::collections::HashSet::new();
         let mut first_of_aircraft = std::collections::HashSet::new();
         for (i, s) in self.surfaces.iter().enumerate() {
             s.validate()?;
             if !seen.insert(s.id.as_str()) {
-                return bad(&format!("surfaces[{i}].id"), format!("`{}` is used twice", s.id));
+                return bad(
+                    &format!("surfaces[{i}].id"),
+                    format!("`{}` is used twice", s.id),
+                );
             }
             let first = first_of_aircraft.insert(s.aircraft_id().to_owned());
             if !first && s.cl_target.is_some() {
                 return bad(
                     &format!("surfaces[{i}].cl_target"),
-                    format!("only the first surface of aircraft `{}` may set it", s.aircraft_id()),
+                    format!(
+                        "only the first surface of aircraft `{}` may set it",
+                        s.aircraft_id()
+                    ),
                 );
             }
         }
         if !first_of_aircraft.contains(self.leader_id()) {
-            return bad("leader", format!("`{}` is not the aircraft of any surface", self.leader_id()));
+            return bad(
+                "leader",
+                format!("`{}` is not the aircraft of any surface", self.leader_id()),
+            );
         }
         Ok(())
     }
@@ -133,18 +154,48 @@ mod tests {
     #[test]
     fn errors_name_the_key() {
         let cases = [
-            ("surfaces:\n  - {id: w, span: -10, root_chord: 1, panels: 20}\n", "span"),
-            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 0}\n", "panels"),
-            ("surfaces:\n  - {id: w, span: .nan, root_chord: 1, panels: 2}\n", "span"),
-            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2, colour: red}\n", "colour"),
+            (
+                "surfaces:\n  - {id: w, span: -10, root_chord: 1, panels: 20}\n",
+                "span",
+            ),
+            (
+                "surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 0}\n",
+                "panels",
+            ),
+            (
+                "surfaces:\n  - {id: w, span: .nan, root_chord: 1, panels: 2}\n",
+                "span",
+            ),
+            (
+                "surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2, colour: red}\n",
+                "colour",
+            ),
             ("wings: []\nsurfaces: []\n", "wings"),
             ("surfaces: []\n", "surfaces"),
-            ("ground_height: 0\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n", "ground_height"),
-            ("core_radius: -1\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n", "core_radius"),
-            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n", "surfaces[1].id"),
-            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 3, sweep_deg: 10}\n", "panels"),
-            ("leader: x\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n", "leader"),
-            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2, sections: [{length: -1, panels: 2}]}\n", "sections[0].length"),
+            (
+                "ground_height: 0\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n",
+                "ground_height",
+            ),
+            (
+                "core_radius: -1\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n",
+                "core_radius",
+            ),
+            (
+                "surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n",
+                "surfaces[1].id",
+            ),
+            (
+                "surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 3, sweep_deg: 10}\n",
+                "panels",
+            ),
+            (
+                "leader: x\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n",
+                "leader",
+            ),
+            (
+                "surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2, sections: [{length: -1, panels: 2}]}\n",
+                "sections[0].length",
+            ),
         ];
         for (yaml, key) in cases {
             let e = Scene::from_yaml(yaml).unwrap_err().to_string();

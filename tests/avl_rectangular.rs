@@ -10,7 +10,12 @@ use formation_drag::scene::Trim;
 use formation_drag::solve::solve;
 
 fn solo(panels: usize, spacing: Spacing, alpha: f64) -> formation_drag::solve::SurfaceResult {
-    let s = scene(vec![wing("w", 10.0, 1.0, panels, spacing, alpha)], Wake::Chord, Trim::None, None);
+    let s = scene(
+        vec![wing("w", 10.0, 1.0, panels, spacing, alpha)],
+        Wake::Chord,
+        Trim::None,
+        None,
+    );
     solve(&s).unwrap().surfaces.remove(0)
 }
 

@@ -45,9 +45,17 @@ impl Pose {
     /// The formation-frame position of a body-frame point.
     pub fn point(&self, body: [f64; 3]) -> [f64; 3] {
         let r = pitch(body, self.alpha);
-        let p = [self.position[0] + r[0] - self.pivot[0], self.position[1] + r[1] - self.pivot[1], self.position[2] + r[2] - self.pivot[2]];
+        let p = [
+            self.position[0] + r[0] - self.pivot[0],
+            self.position[1] + r[1] - self.pivot[1],
+            self.position[2] + r[2] - self.pivot[2],
+        ];
         let q = pitch(p, self.delta);
-        [self.pivot[0] + q[0], self.pivot[1] + q[1], self.pivot[2] + q[2]]
+        [
+            self.pivot[0] + q[0],
+            self.pivot[1] + q[1],
+            self.pivot[2] + q[2],
+        ]
     }
     /// The formation-frame direction of a body-frame vector.
     pub fn vector(&self, body: [f64; 3]) -> [f64; 3] {
@@ -82,7 +90,11 @@ fn normalize(v: [f64; 3]) -> [f64; 3] {
 }
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// Rodrigues rotation of `v` by `theta` about the unit axis `k`.
@@ -141,22 +153,25 @@ impl Lattice {
     /// The horseshoe sheet of this lattice for a wake convention.
     pub fn sheet(&self, wake: Wake) -> Sheet {
         let legs = match wake {
-            Wake::Chord => Legs::Straight { dir: self.chord_dir },
+            Wake::Chord => Legs::Straight {
+                dir: self.chord_dir,
+            },
             Wake::Freestream => Legs::Kinked {
                 te: self.te.clone(),
                 dir: [1.0, 0.0, 0.0],
             },
         };
-        Sheet {
-            nodes: self.nodes.clone(),
-            legs,
-            sign: 1.0,
-        }
+        Sheet::new(self.nodes.clone(), legs, 1.0)
     }
 
     /// Lowest `z` of any node, trailing-edge point or control point.
     pub fn lowest_z(&self) -> f64 {
-        self.nodes.z.iter().chain(&self.te.z).chain(&self.control.z).fold(f64::INFINITY, |a, b| a.min(*b))
+        self.nodes
+            .z
+            .iter()
+            .chain(&self.te.z)
+            .chain(&self.control.z)
+            .fold(f64::INFINITY, |a, b| a.min(*b))
     }
 }
 

@@ -38,7 +38,7 @@ struct Station {
 
 /// How the fractions along a piece are mapped.
 #[derive(Clone, Copy)]
-enum Rule {
+enum Map {
     Uniform,
     /// Dense at both ends.
     Cosine,
@@ -46,12 +46,57 @@ enum Rule {
     Sine,
 }
 
+/// A node distribution and where, within a strip, its station lies.
+#[derive(Clone, Copy)]
+struct Rule {
+    map: Map,
+    /// Station at the middle of the strip in the mapped coordinate (true)
+    /// or in the angle of the map (false: AVL's rule).
+    midspan: bool,
+}
+
 impl Rule {
+    fn new(spacing: Spacing, half_of_full_span: bool) -> Self {
+        let curved = if half_of_full_span {
+            Map::Sine
+        } else {
+            Map::Cosine
+        };
+        match spacing {
+            Spacing::Uniform => Rule {
+                map: Map::Uniform,
+                midspan: true,
+            },
+            Spacing::Cosine => Rule {
+                map: curved,
+                midspan: false,
+            },
+            Spacing::CosineMidspan => Rule {
+                map: curved,
+                midspan: true,
+            },
+        }
+    }
+
     fn map(self, u: f64) -> f64 {
-        match self {
-            Rule::Uniform => u,
-            Rule::Cosine => 0.5 * (1.0 - (PI * u).cos()),
-            Rule::Sine => (FRAC_PI_2 * u).sin(),
+        match self.map {
+            Map::Uniform => u,
+            Map::Cosine => 0.5 * (1.0 - (PI * u).cos()),
+            Map::Sine => (FRAC_PI_2 * u).sin(),
+        }
+    }
+
+    /// Fraction of node `k` of `n`.
+    fn node(self, k: usize, n: usize) -> f64 {
+        self.map(k as f64 / n as f64)
+    }
+
+    /// Fraction of the station of strip `k` of `n`.
+    fn station(self, k: usize, n: usize) -> f64 {
+        if self.midspan {
+            0.5 * (self.node(k, n) + self.node(k + 1, n))
+        } else {
+            self.map((k as f64 + 0.5) / n as f64)
         }
     }
 }
@@ -103,14 +148,15 @@ impl BodyStrips {
                     }
                 }),
                 panels: spec.panels,
-                rule: match spec.spacing {
-                    Spacing::Uniform => Rule::Uniform,
-                    Spacing::Cosine => Rule::Cosine,
-                },
+                rule: Rule::new(spec.spacing, false),
             });
         } else {
             let dir = direction(spec.sweep_deg, spec.dihedral_deg);
-            let per_side = if spec.symmetric { spec.panels / 2 } else { spec.panels };
+            let per_side = if spec.symmetric {
+                spec.panels / 2
+            } else {
+                spec.panels
+            };
             pieces.push(Piece {
                 at: Box::new(move |t| Station {
                     point: add([0.0; 3], dir, t * half),
@@ -118,17 +164,21 @@ impl BodyStrips {
                     twist: tw * t,
                 }),
                 panels: per_side,
-                rule: match spec.spacing {
-                    Spacing::Uniform => Rule::Uniform,
-                    Spacing::Cosine => Rule::Sine,
-                },
+                rule: Rule::new(spec.spacing, true),
             });
             let mut start = add([0.0; 3], dir, half);
             let mut chord = main_chord(spec, 1.0);
             let mut twist = tw;
             for s in &spec.sections {
                 let d = direction(s.sweep_deg, s.dihedral_deg);
-                let (p0, c0, c1, t0, t1, len) = (start, chord, chord * s.taper, twist, s.twist_deg.to_radians(), s.length);
+                let (p0, c0, c1, t0, t1, len) = (
+                    start,
+                    chord,
+                    chord * s.taper,
+                    twist,
+                    s.twist_deg.to_radians(),
+                    s.length,
+                );
                 area += len * (c0 + c1) / 2.0;
                 pieces.push(Piece {
                     at: Box::new(move |t| Station {
@@ -137,10 +187,7 @@ impl BodyStrips {
                         twist: t0 + t * (t1 - t0),
                     }),
                     panels: s.panels,
-                    rule: match s.spacing {
-                        Spacing::Uniform => Rule::Uniform,
-                        Spacing::Cosine => Rule::Cosine,
-                    },
+                    rule: Rule::new(s.spacing, false),
                 });
                 start = add(p0, d, len);
                 chord = c1;
@@ -157,10 +204,10 @@ impl BodyStrips {
         for p in &pieces {
             let first = if nodes.is_empty() { 0 } else { 1 };
             for k in first..=p.panels {
-                nodes.push((p.at)(p.rule.map(k as f64 / p.panels as f64)));
+                nodes.push((p.at)(p.rule.node(k, p.panels)));
             }
             for k in 0..p.panels {
-                stations.push((p.at)(p.rule.map((k as f64 + 0.5) / p.panels as f64)));
+                stations.push((p.at)(p.rule.station(k, p.panels)));
             }
         }
         if !full_span && spec.symmetric {

@@ -30,7 +30,12 @@ impl VortexSystem {
         for s in &sheets {
             offsets.push(offsets.last().unwrap() + s.len());
         }
-        VortexSystem { sheets, images, core, offsets }
+        VortexSystem {
+            sheets,
+            images,
+            core,
+            offsets,
+        }
     }
 
     /// Total number of horseshoes.
@@ -50,7 +55,14 @@ impl VortexSystem {
 
     /// Writes into `row` the normal velocity at `p` (component along
     /// `normal`) induced by every unit horseshoe, images included.
-    fn normal_row(&self, p: [f64; 3], normal: [f64; 3], s: &mut Scratch, tmp: &mut Vec<f64>, row: &mut [f64]) {
+    fn normal_row(
+        &self,
+        p: [f64; 3],
+        normal: [f64; 3],
+        s: &mut Scratch,
+        tmp: &mut Vec<f64>,
+        row: &mut [f64],
+    ) {
         for (k, sheet) in self.sheets.iter().enumerate() {
             let out = &mut row[self.offsets[k]..self.offsets[k + 1]];
             sheet.normal_row(p, normal, self.core, s, out);
@@ -66,7 +78,11 @@ impl VortexSystem {
     /// at control point `i` induced by unit circulation on horseshoe `j`.
     pub fn influence_matrix(&self, lattices: &[Lattice]) -> Vec<f64> {
         let n = self.unknowns();
-        let rows: Vec<(usize, usize)> = lattices.iter().enumerate().flat_map(|(t, l)| (0..l.len()).map(move |i| (t, i))).collect();
+        let rows: Vec<(usize, usize)> = lattices
+            .iter()
+            .enumerate()
+            .flat_map(|(t, l)| (0..l.len()).map(move |i| (t, i)))
+            .collect();
         let mut a = vec![0.0; n * n];
         let fill = |(s, tmp): &mut (Scratch, Vec<f64>), (r, row): (usize, &mut [f64])| {
             let (t, i) = rows[r];
@@ -74,7 +90,9 @@ impl VortexSystem {
             self.normal_row(l.control.get(i), l.normals[i], s, tmp, row);
         };
         if self.parallel(n) {
-            a.par_chunks_mut(n).enumerate().for_each_init(|| (Scratch::default(), Vec::new()), fill);
+            a.par_chunks_mut(n)
+                .enumerate()
+                .for_each_init(|| (Scratch::default(), Vec::new()), fill);
         } else {
             let mut st = (Scratch::default(), Vec::new());
             a.chunks_mut(n).enumerate().for_each(|x| fill(&mut st, x));
@@ -101,10 +119,16 @@ impl VortexSystem {
     pub fn velocities(&self, points: &Points, gamma: &[f64]) -> Vec<[f64; 3]> {
         let idx: Vec<usize> = (0..points.len()).collect();
         if self.parallel(points.len()) {
-            idx.par_iter().map_init(Scratch::default, |s, &i| self.velocity(points.get(i), gamma, s)).collect()
+            idx.par_iter()
+                .map_init(Scratch::default, |s, &i| {
+                    self.velocity(points.get(i), gamma, s)
+                })
+                .collect()
         } else {
             let mut s = Scratch::default();
-            idx.iter().map(|&i| self.velocity(points.get(i), gamma, &mut s)).collect()
+            idx.iter()
+                .map(|&i| self.velocity(points.get(i), gamma, &mut s))
+                .collect()
         }
     }
 }

@@ -23,11 +23,20 @@ pub struct SurfaceLoads {
 }
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// The loads of every surface, moments about `moment_points[t]`.
-pub fn loads(system: &VortexSystem, lattices: &[Lattice], gamma: &[f64], moment_points: &[[f64; 3]]) -> Vec<SurfaceLoads> {
+pub fn loads(
+    system: &VortexSystem,
+    lattices: &[Lattice],
+    gamma: &[f64],
+    moment_points: &[[f64; 3]],
+) -> Vec<SurfaceLoads> {
     let mut all = Points::with_capacity(system.unknowns());
     for l in lattices {
         for i in 0..l.len() {
@@ -56,7 +65,11 @@ pub fn loads(system: &VortexSystem, lattices: &[Lattice], gamma: &[f64], moment_
                     f
                 })
                 .collect();
-            SurfaceLoads { strips, force, moment }
+            SurfaceLoads {
+                strips,
+                force,
+                moment,
+            }
         })
         .collect()
 }

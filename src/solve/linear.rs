@@ -1,18 +1,19 @@
 //! The linear system `A Γ = b` of the boundary conditions.
 //!
-//! `A` has one diagonal block per surface (its own horseshoes and their
-//! ground image) and off-diagonal blocks for the interactions. Wakes run
-//! downstream, so upstream surfaces feel downstream ones only weakly: block
-//! Gauss–Seidel in streamwise order, with each diagonal block factored once,
+//! `A` has one diagonal block per group of surfaces side by side (their own
+//! horseshoes and ground images) and off-diagonal blocks for the
+//! interactions. Wakes run downstream, so upstream surfaces feel downstream
+//! ones only weakly: block Gauss–Seidel in streamwise order, with each
+//! diagonal block factored once,
 //! usually converges in a few sweeps and costs `O(J·N³ + sweeps·(JN)²)`
 //! instead of the `O((JN)³)` of one dense factorisation. When it does not
 //! converge (strongly coupled surfaces) the solver falls back to a dense LU
 //! of the whole matrix, so the answer is always the exact solution.
 
-use std::ops::Range;
-
-use faer::Mat;
-use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::perm::PermRef;
+use faer::{Conj, Mat, MatMut, Par};
 
 /// Relative change of Γ between sweeps at which Gauss–Seidel stops.
 const SWEEP_TOLERANCE: f64 = 1e-14;
@@ -45,24 +46,81 @@ pub struct BlockSolver {
     n: usize,
     /// Row-major `n × n`.
     a: Vec<f64>,
-    blocks: Vec<Range<usize>>,
-    /// Order of the blocks in a sweep (upstream first).
-    order: Vec<usize>,
-    diag: Vec<PartialPivLu<f64>>,
-    dense: Option<PartialPivLu<f64>>,
+    /// The unknowns of each block, in sweep order (upstream first).
+    blocks: Vec<Vec<usize>>,
+    diag: Vec<Lu>,
+    dense: Option<Lu>,
     method: Method,
 }
 
-fn lu_of(a: &[f64], n: usize, r: &Range<usize>) -> PartialPivLu<f64> {
-    let m = r.len();
-    let block = Mat::from_fn(m, m, |i, j| a[(r.start + i) * n + r.start + j]);
-    block.partial_piv_lu()
+/// A dense LU factorisation with partial pivoting, run sequentially: at
+/// these sizes faer's own threading costs more than it gains, and the
+/// kernels already use both cores.
+struct Lu {
+    lu: Mat<f64>,
+    fwd: Vec<usize>,
+    bwd: Vec<usize>,
 }
 
-fn solve_with(lu: &PartialPivLu<f64>, x: &mut [f64]) {
-    let m = x.len();
-    let mut col = faer::MatMut::from_column_major_slice_mut(x, m, 1);
-    lu.solve_in_place(col.as_mut());
+impl Lu {
+    fn new(mut lu: Mat<f64>) -> Self {
+        let m = lu.nrows();
+        let (mut fwd, mut bwd) = (vec![0usize; m], vec![0usize; m]);
+        let req = factor::lu_in_place_scratch::<usize, f64>(m, m, Par::Seq, Default::default());
+        let mut buf = MemBuffer::new(req);
+        factor::lu_in_place(
+            lu.as_mut(),
+            &mut fwd,
+            &mut bwd,
+            Par::Seq,
+            MemStack::new(&mut buf),
+            Default::default(),
+        );
+        Lu { lu, fwd, bwd }
+    }
+
+    fn solve(&self, x: &mut [f64]) {
+        let m = x.len();
+        let perm = PermRef::new_checked(&self.fwd, &self.bwd, m);
+        let mut buf = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(m, 1, Par::Seq));
+        let rhs = MatMut::from_column_major_slice_mut(x, m, 1);
+        // L (unit lower) and U share the factored matrix.
+        solve::solve_in_place_with_conj(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            perm,
+            Conj::No,
+            rhs,
+            Par::Seq,
+            MemStack::new(&mut buf),
+        );
+    }
+}
+
+fn lu_of(a: &[f64], n: usize, idx: &[usize]) -> Lu {
+    let m = idx.len();
+    Lu::new(Mat::from_fn(m, m, |i, j| a[idx[i] * n + idx[j]]))
+}
+
+fn solve_with(lu: &Lu, x: &mut [f64]) {
+    lu.solve(x)
+}
+
+/// `a · b` with eight independent partial sums, so that it vectorises.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    acc.iter().sum::<f64>() + tail
 }
 
 fn inf_norm(v: &[f64]) -> f64 {
@@ -71,17 +129,25 @@ fn inf_norm(v: &[f64]) -> f64 {
 
 impl BlockSolver {
     /// Factors the diagonal blocks of the row-major `n × n` matrix `a`.
-    /// `blocks` partition `0..n`; `order` lists them upstream first.
-    pub fn new(a: Vec<f64>, blocks: Vec<Range<usize>>, order: Vec<usize>) -> Self {
-        let n = blocks.last().map(|r| r.end).unwrap_or(0);
+    /// `blocks` partition `0..n` and are listed in sweep order.
+    pub fn new(a: Vec<f64>, blocks: Vec<Vec<usize>>) -> Self {
+        let n = blocks.iter().map(Vec::len).sum();
         assert_eq!(a.len(), n * n, "BlockSolver: matrix size");
         let (diag, dense, method) = if blocks.len() == 1 {
-            (Vec::new(), Some(lu_of(&a, n, &(0..n))), Method::Single)
+            (Vec::new(), Some(lu_of(&a, n, &blocks[0])), Method::Single)
         } else {
-            let diag = blocks.iter().map(|r| lu_of(&a, n, r)).collect();
+            use rayon::prelude::*;
+            let diag = blocks.par_iter().map(|idx| lu_of(&a, n, idx)).collect();
             (diag, None, Method::BlockGaussSeidel { sweeps: 0 })
         };
-        BlockSolver { n, a, blocks, order, diag, dense, method }
+        BlockSolver {
+            n,
+            a,
+            blocks,
+            diag,
+            dense,
+            method,
+        }
     }
 
     /// How the last right-hand side was solved.
@@ -96,19 +162,37 @@ impl BlockSolver {
 
     /// `‖A x − b‖∞ / max(‖b‖∞, tiny)`.
     fn residual(&self, x: &[f64], b: &[f64]) -> f64 {
+        if x.iter().any(|v| !v.is_finite()) {
+            return f64::INFINITY;
+        }
         let r = (0..self.n)
             .map(|i| {
                 let row = &self.a[i * self.n..(i + 1) * self.n];
-                (row.iter().zip(x).map(|(a, x)| a * x).sum::<f64>() - b[i]).abs()
+                (dot(row, x) - b[i]).abs()
             })
             .fold(0.0, f64::max);
-        if r.is_finite() { r / inf_norm(b).max(f64::MIN_POSITIVE) } else { f64::INFINITY }
+        if r.is_finite() {
+            r / inf_norm(b).max(f64::MIN_POSITIVE)
+        } else {
+            f64::INFINITY
+        }
     }
 
     fn solve_dense(&mut self, b: &[f64]) -> Vec<f64> {
         let n = self.n;
         let a = &self.a;
-        let lu = self.dense.get_or_insert_with(|| lu_of(a, n, &(0..n)));
+        if self.method == Method::Single {
+            // The one block may list the unknowns in any order.
+            let idx = &self.blocks[0];
+            let lu = self.dense.get_or_insert_with(|| lu_of(a, n, idx));
+            let mut y: Vec<f64> = idx.iter().map(|&i| b[i]).collect();
+            solve_with(lu, &mut y);
+            let mut x = vec![0.0; n];
+            idx.iter().zip(y).for_each(|(&i, v)| x[i] = v);
+            return x;
+        }
+        let all: Vec<usize> = (0..n).collect();
+        let lu = self.dense.get_or_insert_with(|| lu_of(a, n, &all));
         let mut x = b.to_vec();
         solve_with(lu, &mut x);
         x
@@ -121,21 +205,19 @@ impl BlockSolver {
         let mut last_change = f64::INFINITY;
         for sweep in 1..=MAX_SWEEPS {
             let mut change: f64 = 0.0;
-            for &s in &self.order {
-                let r = self.blocks[s].clone();
-                let mut rhs: Vec<f64> = b[r.clone()].to_vec();
-                for (k, i) in r.clone().enumerate() {
-                    let row = &self.a[i * n..(i + 1) * n];
-                    let mut acc = 0.0;
-                    for (t, rt) in self.blocks.iter().enumerate() {
-                        if t != s {
-                            acc += row[rt.clone()].iter().zip(&x[rt.clone()]).map(|(a, x)| a * x).sum::<f64>();
-                        }
-                    }
-                    rhs[k] -= acc;
-                }
-                solve_with(&self.diag[s], &mut rhs);
-                for (k, i) in r.enumerate() {
+            for (idx, lu) in self.blocks.iter().zip(&self.diag) {
+                // rhs = b − (A x − A_bb x_b) over the block's rows.
+                let mut rhs: Vec<f64> = idx
+                    .iter()
+                    .map(|&i| {
+                        let row = &self.a[i * n..(i + 1) * n];
+                        let full = dot(row, &x);
+                        let own: f64 = idx.iter().map(|&j| row[j] * x[j]).sum();
+                        b[i] - (full - own)
+                    })
+                    .collect();
+                solve_with(lu, &mut rhs);
+                for (k, &i) in idx.iter().enumerate() {
                     change = change.max((rhs[k] - x[i]).abs());
                     x[i] = rhs[k];
                 }
@@ -158,7 +240,11 @@ impl BlockSolver {
 
     /// Solves `A x = b`.
     pub fn solve(&mut self, b: &[f64]) -> Result<Vec<f64>, LinearError> {
-        assert_eq!(b.len(), self.n, "BlockSolver::solve: right-hand side length");
+        assert_eq!(
+            b.len(),
+            self.n,
+            "BlockSolver::solve: right-hand side length"
+        );
         if self.method == Method::Dense || self.method == Method::Single {
             let x = self.solve_dense(b);
             return self.checked(x, b);
@@ -211,27 +297,38 @@ mod tests {
     fn gauss_seidel_and_dense_agree() {
         for coupling in [0.1, 3.0] {
             let (a, b) = system(coupling);
-            let blocks = vec![0..3, 3..6, 6..9];
-            let mut s = BlockSolver::new(a.clone(), blocks, vec![2, 0, 1]);
+            let blocks = vec![vec![6, 7, 8], vec![0, 1, 2], vec![3, 4, 5]];
+            let mut s = BlockSolver::new(a.clone(), blocks);
             let x = s.solve(&b).unwrap();
             let dense = {
+                use faer::linalg::solvers::Solve;
                 let m = Mat::from_fn(9, 9, |i, j| a[i * 9 + j]);
-                let mut x = b.clone();
-                solve_with(&m.partial_piv_lu(), &mut x);
-                x
+                m.partial_piv_lu()
+                    .solve(faer::Col::from_fn(9, |i| b[i]))
+                    .iter()
+                    .copied()
+                    .collect::<Vec<f64>>()
             };
             for (p, q) in x.iter().zip(&dense) {
                 assert!((p - q).abs() < 1e-12, "coupling {coupling}");
             }
             let expect_gs = coupling < 1.0;
-            assert_eq!(matches!(s.method(), Method::BlockGaussSeidel { .. }), expect_gs, "{:?}", s.method());
+            assert_eq!(
+                matches!(s.method(), Method::BlockGaussSeidel { .. }),
+                expect_gs,
+                "{:?}",
+                s.method()
+            );
         }
     }
 
     #[test]
     fn singular_system_is_an_error() {
         let a = vec![1.0, 2.0, 2.0, 4.0];
-        let mut s = BlockSolver::new(a, vec![0..2], vec![0]);
-        assert!(matches!(s.solve(&[1.0, 1.0]), Err(LinearError::Singular { .. })));
+        let mut s = BlockSolver::new(a, vec![vec![1, 0]]);
+        assert!(matches!(
+            s.solve(&[1.0, 1.0]),
+            Err(LinearError::Singular { .. })
+        ));
     }
 }

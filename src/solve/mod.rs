@@ -35,9 +35,13 @@ pub enum SolveError {
     BelowGround { surface: String, depth: f64 },
     #[error("the trim Jacobian is singular: some aircraft's lift does not depend on its incidence")]
     TrimSingular,
-    #[error("aircraft `{aircraft}` would need an incidence of {alpha_deg:.1}° to reach its lift coefficient")]
+    #[error(
+        "aircraft `{aircraft}` would need an incidence of {alpha_deg:.1}° to reach its lift coefficient"
+    )]
     TrimOutOfRange { aircraft: String, alpha_deg: f64 },
-    #[error("trim did not converge in {iterations} evaluations (lift-coefficient error {residual:.2e})")]
+    #[error(
+        "trim did not converge in {iterations} evaluations (lift-coefficient error {residual:.2e})"
+    )]
     TrimNotConverged { iterations: usize, residual: f64 },
 }
 
@@ -112,19 +116,30 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
     let mut solo = SoloCache::default();
     let solo_of: Vec<Option<SoloFlight>> = {
         let cl = f.aircraft_cl(&t.eval);
-        (0..f.aircraft_count()).map(|a| solo.get(scene, &f, a, cl[a])).collect::<Result<_, _>>()?
+        (0..f.aircraft_count())
+            .map(|a| solo.get(scene, &f, a, cl[a]))
+            .collect::<Result<_, _>>()?
     };
-    Ok(assemble_solution(scene, &f, &t.eval, &t.delta, t.iterations, &solo_of))
+    Ok(assemble_solution(
+        scene,
+        &f,
+        &t.eval,
+        &t.delta,
+        t.iterations,
+        &solo_of,
+    ))
 }
 
 fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
     (0..f.aircraft_count())
-        .map(|a| match (scene.trim, f.specs[f.aircraft_main[a]].cl_target) {
-            (Trim::None, _) => Target::Free,
-            (Trim::ConstantLift, Some(cl)) => Target::Fixed(cl),
-            (Trim::ConstantLift, None) if a == f.leader => Target::Free,
-            (Trim::ConstantLift, None) => Target::Leader,
-        })
+        .map(
+            |a| match (scene.trim, f.specs[f.aircraft_main[a]].cl_target) {
+                (Trim::None, _) => Target::Free,
+                (Trim::ConstantLift, Some(cl)) => Target::Fixed(cl),
+                (Trim::ConstantLift, None) if a == f.leader => Target::Free,
+                (Trim::ConstantLift, None) => Target::Leader,
+            },
+        )
         .collect()
 }
 
@@ -140,7 +155,13 @@ struct SoloFlight {
 struct SoloCache(HashMap<String, Option<SoloFlight>>);
 
 impl SoloCache {
-    fn get(&mut self, scene: &Scene, f: &Formation, a: usize, cl: f64) -> Result<Option<SoloFlight>, SolveError> {
+    fn get(
+        &mut self,
+        scene: &Scene,
+        f: &Formation,
+        a: usize,
+        cl: f64,
+    ) -> Result<Option<SoloFlight>, SolveError> {
         if cl.abs() < 1e-9 {
             return Ok(None);
         }
@@ -154,7 +175,10 @@ impl SoloCache {
                 spec
             })
             .collect();
-        let key = format!("{:?}|{:?}|{}|{:?}|{:.12e}", surfaces, scene.wake, scene.core_radius, scene.core_model, cl);
+        let key = format!(
+            "{:?}|{:?}|{}|{:?}|{:.12e}",
+            surfaces, scene.wake, scene.core_radius, scene.core_model, cl
+        );
         if let Some(hit) = self.0.get(&key) {
             return Ok(hit.clone());
         }
@@ -181,7 +205,14 @@ fn ratio(d: f64, ds: f64) -> Option<f64> {
     (ds.abs() > 0.0).then(|| d / ds)
 }
 
-fn assemble_solution(scene: &Scene, f: &Formation, e: &Evaluation, delta: &[f64], iterations: usize, solo: &[Option<SoloFlight>]) -> Solution {
+fn assemble_solution(
+    scene: &Scene,
+    f: &Formation,
+    e: &Evaluation,
+    delta: &[f64],
+    iterations: usize,
+    solo: &[Option<SoloFlight>],
+) -> Solution {
     let mut surfaces = Vec::new();
     for (s, spec) in f.specs.iter().enumerate() {
         let a = f.aircraft_of[s];
@@ -193,7 +224,9 @@ fn assemble_solution(scene: &Scene, f: &Formation, e: &Evaluation, delta: &[f64]
         let widths: Vec<f64> = lat.bound.iter().map(|b| b[1].hypot(b[2])).collect();
         let integral: f64 = gamma.iter().zip(&widths).map(|(g, w)| g * w).sum();
         let rank = f.surfaces_of(a).position(|x| x == s).unwrap_or(0);
-        let cd_solo = solo[a].as_ref().map(|fl| 2.0 * fl.surface_drag[rank] / area);
+        let cd_solo = solo[a]
+            .as_ref()
+            .map(|fl| 2.0 * fl.surface_drag[rank] / area);
         let cdi = 2.0 * l.force[0] / area;
         surfaces.push(SurfaceResult {
             id: spec.id.clone(),
@@ -217,7 +250,9 @@ fn assemble_solution(scene: &Scene, f: &Formation, e: &Evaluation, delta: &[f64]
             let main = f.aircraft_main[a];
             let (area, span) = (f.area(main), f.span(main));
             let roll: f64 = f.surfaces_of(a).map(|s| e.loads[s].moment[0]).sum();
-            let ds = solo[a].as_ref().map(|fl| fl.surface_drag.iter().sum::<f64>());
+            let ds = solo[a]
+                .as_ref()
+                .map(|fl| fl.surface_drag.iter().sum::<f64>());
             AircraftResult {
                 id: f.aircraft_ids[a].clone(),
                 cl: cl[a],
@@ -228,10 +263,19 @@ fn assemble_solution(scene: &Scene, f: &Formation, e: &Evaluation, delta: &[f64]
             }
         })
         .collect();
-    let solo_total: Option<f64> = solo.iter().map(|s| s.as_ref().map(|fl| fl.surface_drag.iter().sum::<f64>())).sum();
+    let solo_total: Option<f64> = solo
+        .iter()
+        .map(|s| s.as_ref().map(|fl| fl.surface_drag.iter().sum::<f64>()))
+        .sum();
     let total_drag: f64 = drag.iter().sum();
     let lead_area = f.area(f.aircraft_main[f.leader]);
-    let trefftz = trefftz::trefftz_drag(&e.system.sheets, &e.system.images, &e.system.offsets, &e.gamma, f.core);
+    let trefftz = trefftz::trefftz_drag(
+        &e.system.sheets,
+        &e.system.images,
+        &e.system.offsets,
+        &e.gamma,
+        f.core,
+    );
     Solution {
         surfaces,
         aircraft,

@@ -41,6 +41,92 @@ pub struct Evaluation {
     pub method: Method,
 }
 
+/// Surfaces grouped for the block solver, upstream group first. Two
+/// surfaces share a group when they come within one chord of each other
+/// (wings side by side with touching tips, a winglet and its wing): such
+/// pairs interact strongly both ways, which would slow Gauss–Seidel down,
+/// while surfaces further apart couple weakly, or only downstream.
+fn proximity_groups(lattices: &[Lattice]) -> Vec<Vec<usize>> {
+    let n = lattices.len();
+    let reach: Vec<f64> = lattices
+        .iter()
+        .map(|l| l.chords.iter().fold(0.0f64, |a, &b| a.max(b)))
+        .collect();
+    let bounds = |l: &Lattice| {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for k in 0..l.nodes.len() {
+            for p in [l.nodes.get(k), l.te.get(k)] {
+                for d in 0..3 {
+                    lo[d] = lo[d].min(p[d]);
+                    hi[d] = hi[d].max(p[d]);
+                }
+            }
+        }
+        (lo, hi)
+    };
+    let boxes: Vec<_> = lattices.iter().map(bounds).collect();
+    let near = |p: usize, q: usize, gap: f64| {
+        let ((lp, hp), (lq, hq)) = (boxes[p], boxes[q]);
+        let box_gap2: f64 = (0..3)
+            .map(|d| (lq[d] - hp[d]).max(lp[d] - hq[d]).max(0.0).powi(2))
+            .sum();
+        if box_gap2 >= gap * gap {
+            return false;
+        }
+        let (p, q) = (&lattices[p], &lattices[q]);
+        let pts = |l: &Lattice| {
+            (0..l.nodes.len())
+                .flat_map(|k| [l.nodes.get(k), l.te.get(k)])
+                .collect::<Vec<_>>()
+        };
+        let (a, b) = (pts(p), pts(q));
+        a.iter().any(|u| {
+            b.iter()
+                .any(|v| (0..3).map(|d| (u[d] - v[d]).powi(2)).sum::<f64>() < gap * gap)
+        })
+    };
+    // Union–find over near pairs.
+    let mut root: Vec<usize> = (0..n).collect();
+    fn find(root: &mut [usize], i: usize) -> usize {
+        let mut i = i;
+        while root[i] != i {
+            root[i] = root[root[i]];
+            i = root[i];
+        }
+        i
+    }
+    for p in 0..n {
+        for q in p + 1..n {
+            if near(p, q, reach[p].max(reach[q])) {
+                let (a, b) = (find(&mut root, p), find(&mut root, q));
+                root[a] = b;
+            }
+        }
+    }
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for s in 0..n {
+        let r = find(&mut root, s);
+        match groups.iter_mut().find(|g| find(&mut root, g[0]) == r) {
+            Some(g) => g.push(s),
+            None => groups.push(vec![s]),
+        }
+    }
+    let front = |g: &Vec<usize>| {
+        g.iter()
+            .map(|&s| {
+                lattices[s]
+                    .nodes
+                    .x
+                    .iter()
+                    .fold(f64::INFINITY, |a, &b| a.min(b))
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    groups.sort_by(|a, b| front(a).total_cmp(&front(b)));
+    groups
+}
+
 impl Formation {
     /// Builds a validated scene's formation.
     pub fn new(scene: &Scene) -> Self {
@@ -50,16 +136,21 @@ impl Formation {
             .surfaces
             .iter()
             .enumerate()
-            .map(|(i, s)| match aircraft_ids.iter().position(|a| a == s.aircraft_id()) {
-                Some(a) => a,
-                None => {
-                    aircraft_ids.push(s.aircraft_id().to_owned());
-                    aircraft_main.push(i);
-                    aircraft_ids.len() - 1
-                }
-            })
+            .map(
+                |(i, s)| match aircraft_ids.iter().position(|a| a == s.aircraft_id()) {
+                    Some(a) => a,
+                    None => {
+                        aircraft_ids.push(s.aircraft_id().to_owned());
+                        aircraft_main.push(i);
+                        aircraft_ids.len() - 1
+                    }
+                },
+            )
             .collect();
-        let leader = aircraft_ids.iter().position(|a| a == scene.leader_id()).unwrap_or(0);
+        let leader = aircraft_ids
+            .iter()
+            .position(|a| a == scene.leader_id())
+            .unwrap_or(0);
         Formation {
             bodies: scene.surfaces.iter().map(BodyStrips::new).collect(),
             specs: scene.surfaces.clone(),
@@ -90,7 +181,9 @@ impl Formation {
 
     /// Reference span of a surface.
     pub fn span(&self, s: usize) -> f64 {
-        self.specs[s].reference_span.unwrap_or(self.bodies[s].y_extent)
+        self.specs[s]
+            .reference_span
+            .unwrap_or(self.bodies[s].y_extent)
     }
 
     /// Trim pivot of aircraft `a`: its main surface's root quarter chord.
@@ -117,7 +210,12 @@ impl Formation {
 
     /// Solves the boundary conditions and the loads at trim rotations `delta`.
     pub fn evaluate(&self, delta: &[f64]) -> Result<Evaluation, SolveError> {
-        let lattices: Vec<Lattice> = self.bodies.iter().zip(self.poses(delta)).map(|(b, p)| Lattice::new(b, &p)).collect();
+        let lattices: Vec<Lattice> = self
+            .bodies
+            .iter()
+            .zip(self.poses(delta))
+            .map(|(b, p)| Lattice::new(b, &p))
+            .collect();
         if let Some(zg) = self.ground_z {
             for (s, l) in lattices.iter().enumerate() {
                 let low = l.lowest_z();
@@ -129,15 +227,29 @@ impl Formation {
                 }
             }
         }
-        let system = VortexSystem::new(lattices.iter().map(|l| l.sheet(self.wake)).collect(), self.ground_z, self.core);
+        let system = VortexSystem::new(
+            lattices.iter().map(|l| l.sheet(self.wake)).collect(),
+            self.ground_z,
+            self.core,
+        );
         let a = system.influence_matrix(&lattices);
-        let blocks = (0..lattices.len()).map(|t| system.offsets[t]..system.offsets[t + 1]).collect();
-        let mut order: Vec<usize> = (0..lattices.len()).collect();
-        order.sort_by(|&p, &q| self.specs[p].position[0].total_cmp(&self.specs[q].position[0]));
-        let mut solver = BlockSolver::new(a, blocks, order);
-        let rhs: Vec<f64> = lattices.iter().flat_map(|l| l.normals.iter().map(|n| -n[0])).collect();
+        let blocks = proximity_groups(&lattices)
+            .into_iter()
+            .map(|g| {
+                g.into_iter()
+                    .flat_map(|s| system.offsets[s]..system.offsets[s + 1])
+                    .collect()
+            })
+            .collect();
+        let mut solver = BlockSolver::new(a, blocks);
+        let rhs: Vec<f64> = lattices
+            .iter()
+            .flat_map(|l| l.normals.iter().map(|n| -n[0]))
+            .collect();
         let gamma = solver.solve(&rhs)?;
-        let moment_points: Vec<[f64; 3]> = (0..lattices.len()).map(|s| self.pivot(self.aircraft_of[s])).collect();
+        let moment_points: Vec<[f64; 3]> = (0..lattices.len())
+            .map(|s| self.pivot(self.aircraft_of[s]))
+            .collect();
         let loads = loads(&system, &lattices, &gamma, &moment_points);
         let method = solver.method();
         Ok(Evaluation {
@@ -163,6 +275,8 @@ impl Formation {
 
     /// Induced drag `D/(ρV∞²)` of each aircraft.
     pub fn aircraft_drag(&self, e: &Evaluation) -> Vec<f64> {
-        (0..self.aircraft_count()).map(|a| self.surfaces_of(a).map(|s| e.loads[s].force[0]).sum()).collect()
+        (0..self.aircraft_count())
+            .map(|a| self.surfaces_of(a).map(|s| e.loads[s].force[0]).sum())
+            .collect()
     }
 }

@@ -14,15 +14,21 @@ use crate::vortex::core::Core;
 use crate::vortex::sheet::{Legs, Sheet};
 
 fn traces(sheet: &Sheet) -> (&[f64], &[f64]) {
-    match &sheet.legs {
-        Legs::Straight { .. } => (&sheet.nodes.y, &sheet.nodes.z),
+    match sheet.legs() {
+        Legs::Straight { .. } => (&sheet.nodes().y, &sheet.nodes().z),
         Legs::Kinked { te, .. } => (&te.y, &te.z),
     }
 }
 
 /// Total induced drag `D/(ρV∞²)` of all sheets (images included) carrying
 /// `gamma` (concatenated per sheet, `offsets` as in the vortex system).
-pub fn trefftz_drag(sheets: &[Sheet], images: &[Sheet], offsets: &[usize], gamma: &[f64], core: Core) -> f64 {
+pub fn trefftz_drag(
+    sheets: &[Sheet],
+    images: &[Sheet],
+    offsets: &[usize],
+    gamma: &[f64],
+    core: Core,
+) -> f64 {
     // All 2-D vortices: (y, z, strength).
     let mut vortices: Vec<(f64, f64, f64)> = Vec::new();
     for (k, sheet) in sheets.iter().chain(images.iter()).enumerate() {
@@ -32,7 +38,7 @@ pub fn trefftz_drag(sheets: &[Sheet], images: &[Sheet], offsets: &[usize], gamma
         for j in 0..y.len() {
             let before = if j > 0 { g[j - 1] } else { 0.0 };
             let after = if j < g.len() { g[j] } else { 0.0 };
-            vortices.push((y[j], z[j], sheet.sign * (before - after)));
+            vortices.push((y[j], z[j], sheet.sign() * (before - after)));
         }
     }
     let mut drag = 0.0;

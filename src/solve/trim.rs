@@ -43,7 +43,12 @@ pub struct Trimmed {
     pub residual: f64,
 }
 
-fn residuals(f: &Formation, e: &Evaluation, targets: &[Target], unknowns: &[usize]) -> DVector<f64> {
+fn residuals(
+    f: &Formation,
+    e: &Evaluation,
+    targets: &[Target],
+    unknowns: &[usize],
+) -> DVector<f64> {
     let cl = f.aircraft_cl(e);
     DVector::from_iterator(
         unknowns.len(),
@@ -56,7 +61,12 @@ fn residuals(f: &Formation, e: &Evaluation, targets: &[Target], unknowns: &[usiz
 }
 
 /// `∂ residual / ∂ delta` with the geometry and induced lift frozen.
-fn frozen_jacobian(f: &Formation, e: &mut Evaluation, targets: &[Target], unknowns: &[usize]) -> Result<DMatrix<f64>, SolveError> {
+fn frozen_jacobian(
+    f: &Formation,
+    e: &mut Evaluation,
+    targets: &[Target],
+    unknowns: &[usize],
+) -> Result<DMatrix<f64>, SolveError> {
     let n = e.system.unknowns();
     let na = f.aircraft_count();
     // dCL[a] / d delta[b] for all aircraft a, trimmed b.
@@ -73,7 +83,12 @@ fn frozen_jacobian(f: &Formation, e: &mut Evaluation, targets: &[Target], unknow
         let dg = e.solver.solve(&rhs)?;
         for (s, l) in e.lattices.iter().enumerate() {
             let off = e.system.offsets[s];
-            let dlift: f64 = l.bound.iter().enumerate().map(|(i, b)| dg[off + i] * b[1]).sum();
+            let dlift: f64 = l
+                .bound
+                .iter()
+                .enumerate()
+                .map(|(i, b)| dg[off + i] * b[1])
+                .sum();
             let a = f.aircraft_of[s];
             dcl[(a, col)] += 2.0 * dlift / f.area(f.aircraft_main[a]);
         }
@@ -81,7 +96,12 @@ fn frozen_jacobian(f: &Formation, e: &mut Evaluation, targets: &[Target], unknow
     let mut j = DMatrix::zeros(unknowns.len(), unknowns.len());
     for (row, &a) in unknowns.iter().enumerate() {
         for col in 0..unknowns.len() {
-            j[(row, col)] = dcl[(a, col)] - if targets[a] == Target::Leader { dcl[(f.leader, col)] } else { 0.0 };
+            j[(row, col)] = dcl[(a, col)]
+                - if targets[a] == Target::Leader {
+                    dcl[(f.leader, col)]
+                } else {
+                    0.0
+                };
         }
     }
     Ok(j)
@@ -89,17 +109,28 @@ fn frozen_jacobian(f: &Formation, e: &mut Evaluation, targets: &[Target], unknow
 
 /// Trims the formation to the targets (one per aircraft).
 pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
-    let unknowns: Vec<usize> = (0..f.aircraft_count()).filter(|&a| targets[a] != Target::Free).collect();
+    let unknowns: Vec<usize> = (0..f.aircraft_count())
+        .filter(|&a| targets[a] != Target::Free)
+        .collect();
     let mut delta = vec![0.0; f.aircraft_count()];
     let mut eval = f.evaluate(&delta)?;
     let mut r = residuals(f, &eval, targets, &unknowns);
     let mut iterations = 1;
     if unknowns.is_empty() || r.amax() <= TRIM_TOLERANCE {
-        return Ok(Trimmed { delta, eval, iterations, residual: r.amax() });
+        return Ok(Trimmed {
+            delta,
+            eval,
+            iterations,
+            residual: r.amax(),
+        });
     }
     let mut j = frozen_jacobian(f, &mut eval, targets, &unknowns)?;
     while iterations < MAX_ITERATIONS {
-        let step = j.clone().lu().solve(&(-&r)).ok_or(SolveError::TrimSingular)?;
+        let step = j
+            .clone()
+            .lu()
+            .solve(&(-&r))
+            .ok_or(SolveError::TrimSingular)?;
         let scale = (MAX_STEP / step.amax().max(f64::MIN_POSITIVE)).min(1.0);
         let step = step * scale;
         for (k, &a) in unknowns.iter().enumerate() {
@@ -116,7 +147,12 @@ pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
         iterations += 1;
         let r_new = residuals(f, &eval, targets, &unknowns);
         if r_new.amax() <= TRIM_TOLERANCE {
-            return Ok(Trimmed { delta, eval, iterations, residual: r_new.amax() });
+            return Ok(Trimmed {
+                delta,
+                eval,
+                iterations,
+                residual: r_new.amax(),
+            });
         }
         // Broyden's good update.
         let dr = &r_new - &r;

@@ -9,8 +9,9 @@
 //! bound segments and the leg of a node, is what makes assembly cheap.
 
 use super::core::Core;
-use super::kernel::{CoreFn, inv_norm, seg, semi};
+use super::kernel::{CoreFn, SegLen, inv_norm, seg, semi};
 use crate::dispatch_core;
+use crate::solve::linear::dot;
 
 /// Points in structure-of-arrays form.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -66,9 +67,13 @@ pub enum Legs {
 /// image, whose circulations are multiplied by `sign` (−1 for an image).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sheet {
-    pub nodes: Points,
-    pub legs: Legs,
-    pub sign: f64,
+    nodes: Points,
+    legs: Legs,
+    sign: f64,
+    /// Lengths of the bound segments, `N`.
+    bound_len: Vec<SegLen>,
+    /// Lengths of the finite legs of a kinked wake, `N + 1` (else empty).
+    leg_len: Vec<SegLen>,
 }
 
 /// Scratch space reused between evaluations, to keep the hot loop free of
@@ -83,9 +88,12 @@ pub struct Scratch {
     lx: Vec<f64>,
     ly: Vec<f64>,
     lz: Vec<f64>,
+    /// Per-horseshoe velocity components, for weighted sums.
+    rows: [Vec<f64>; 3],
 }
 
 impl Scratch {
+    #[inline(always)]
     fn prepare(&mut self, n_nodes: usize) {
         for v in [
             &mut self.rx,
@@ -104,7 +112,14 @@ impl Scratch {
 
 /// Fills `rx, ry, rz, ir` with `p − q_k` and `1/|p − q_k|` for the points `q`.
 #[inline(always)]
-fn relative(p: [f64; 3], q: &Points, rx: &mut [f64], ry: &mut [f64], rz: &mut [f64], ir: &mut [f64]) {
+fn relative(
+    p: [f64; 3],
+    q: &Points,
+    rx: &mut [f64],
+    ry: &mut [f64],
+    rz: &mut [f64],
+    ir: &mut [f64],
+) {
     let n = rx.len();
     let (qx, qy, qz) = (&q.x[..n], &q.y[..n], &q.z[..n]);
     for k in 0..n {
@@ -118,7 +133,44 @@ fn relative(p: [f64; 3], q: &Points, rx: &mut [f64], ry: &mut [f64], rz: &mut [f
     }
 }
 
+fn lengths(a: &Points, b: &Points, from: usize) -> Vec<SegLen> {
+    (0..a.len() - from)
+        .map(|k| {
+            let (p, q) = (a.get(k + from), b.get(k));
+            SegLen::new((0..3).map(|d| (p[d] - q[d]).powi(2)).sum())
+        })
+        .collect()
+}
+
 impl Sheet {
+    /// A sheet of horseshoes on `nodes` (at least two) with legs `legs`,
+    /// circulations multiplied by `sign`.
+    pub fn new(nodes: Points, legs: Legs, sign: f64) -> Self {
+        assert!(nodes.len() >= 2, "a sheet needs two nodes");
+        let bound_len = lengths(&nodes, &nodes, 1);
+        let leg_len = match &legs {
+            Legs::Straight { .. } => Vec::new(),
+            Legs::Kinked { te, .. } => lengths(&nodes, te, 0),
+        };
+        Sheet {
+            nodes,
+            legs,
+            sign,
+            bound_len,
+            leg_len,
+        }
+    }
+
+    pub fn nodes(&self) -> &Points {
+        &self.nodes
+    }
+    pub fn legs(&self) -> &Legs {
+        &self.legs
+    }
+    pub fn sign(&self) -> f64 {
+        self.sign
+    }
+
     /// Number of horseshoes (strips).
     pub fn len(&self) -> usize {
         self.nodes.len().saturating_sub(1)
@@ -141,31 +193,38 @@ impl Sheet {
                 },
             },
             sign: -self.sign,
+            bound_len: self.bound_len.clone(),
+            leg_len: self.leg_len.clone(),
         }
     }
 
     /// Leg velocities (unit circulation along the leg, downstream) into
     /// `s.lx/ly/lz`, after `s.rx..s.ir` hold `p − node`.
+    #[inline(always)]
     fn legs_into<C: CoreFn>(&self, c: C, p: [f64; 3], s: &mut Scratch) {
         let m = self.nodes.len();
+        let (rx, ry, rz, ir) = (&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.ir[..m]);
+        let (lx, ly, lz) = (&mut s.lx[..m], &mut s.ly[..m], &mut s.lz[..m]);
         match &self.legs {
             Legs::Straight { dir } => {
                 for k in 0..m {
-                    let v = semi(c, s.rx[k], s.ry[k], s.rz[k], s.ir[k], *dir);
-                    s.lx[k] = v[0];
-                    s.ly[k] = v[1];
-                    s.lz[k] = v[2];
+                    let v = semi(c, rx[k], ry[k], rz[k], ir[k], *dir);
+                    lx[k] = v[0];
+                    ly[k] = v[1];
+                    lz[k] = v[2];
                 }
             }
             Legs::Kinked { te, dir } => {
+                let (ex, ey, ez) = (&te.x[..m], &te.y[..m], &te.z[..m]);
+                let len = &self.leg_len[..m];
                 for k in 0..m {
-                    let (tx, ty, tz) = (p[0] - te.x[k], p[1] - te.y[k], p[2] - te.z[k]);
+                    let (tx, ty, tz) = (p[0] - ex[k], p[1] - ey[k], p[2] - ez[k]);
                     let it = inv_norm(tx * tx + ty * ty + tz * tz);
-                    let a = seg(c, s.rx[k], s.ry[k], s.rz[k], s.ir[k], tx, ty, tz, it);
+                    let a = seg(c, rx[k], ry[k], rz[k], ir[k], tx, ty, tz, it, len[k]);
                     let b = semi(c, tx, ty, tz, it, *dir);
-                    s.lx[k] = a[0] + b[0];
-                    s.ly[k] = a[1] + b[1];
-                    s.lz[k] = a[2] + b[2];
+                    lx[k] = a[0] + b[0];
+                    ly[k] = a[1] + b[1];
+                    lz[k] = a[2] + b[2];
                 }
             }
         }
@@ -174,7 +233,14 @@ impl Sheet {
     /// Writes into `out[i]` the velocity component along the unit vector
     /// `normal` that horseshoe `i` of unit circulation (times `sign`)
     /// induces at `p`. `out.len()` must be [`Sheet::len`].
-    pub fn normal_row(&self, p: [f64; 3], normal: [f64; 3], core: Core, s: &mut Scratch, out: &mut [f64]) {
+    pub fn normal_row(
+        &self,
+        p: [f64; 3],
+        normal: [f64; 3],
+        core: Core,
+        s: &mut Scratch,
+        out: &mut [f64],
+    ) {
         dispatch_core!(core, normal_row_impl, self, p, normal, s, out)
     }
 
@@ -191,62 +257,100 @@ impl Sheet {
     }
 }
 
+#[inline(always)]
 fn prepare_at(sheet: &Sheet, p: [f64; 3], s: &mut Scratch) {
     s.prepare(sheet.nodes.len());
     relative(p, &sheet.nodes, &mut s.rx, &mut s.ry, &mut s.rz, &mut s.ir);
 }
 
-fn normal_row_impl<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], n: [f64; 3], s: &mut Scratch, out: &mut [f64]) {
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn normal_row_impl<C: CoreFn>(
+    c: C,
+    sh: &Sheet,
+    p: [f64; 3],
+    n: [f64; 3],
+    s: &mut Scratch,
+    out: &mut [f64],
+) {
     let strips = sh.len();
     assert_eq!(out.len(), strips, "normal_row: output length");
     prepare_at(sh, p, s);
     sh.legs_into(c, p, s);
     // Project the legs on the normal once.
-    for k in 0..=strips {
-        s.lx[k] = n[0] * s.lx[k] + n[1] * s.ly[k] + n[2] * s.lz[k];
+    {
+        let m = strips + 1;
+        let (lx, ly, lz) = (&mut s.lx[..m], &s.ly[..m], &s.lz[..m]);
+        for k in 0..m {
+            lx[k] = n[0] * lx[k] + n[1] * ly[k] + n[2] * lz[k];
+        }
     }
-    let (rx, ry, rz, ir, ln) = (&s.rx, &s.ry, &s.rz, &s.ir, &s.lx);
-    for i in 0..strips {
-        let b = seg(c, rx[i], ry[i], rz[i], ir[i], rx[i + 1], ry[i + 1], rz[i + 1], ir[i + 1]);
+    let m = strips;
+    let (ax, ay, az, ai, al) = (&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.ir[..m], &s.lx[..m]);
+    let (bx, by, bz, bi, bl) = (
+        &s.rx[1..=m],
+        &s.ry[1..=m],
+        &s.rz[1..=m],
+        &s.ir[1..=m],
+        &s.lx[1..=m],
+    );
+    let out = &mut out[..m];
+    let len = &sh.bound_len[..m];
+    for i in 0..m {
+        let b = seg(
+            c, ax[i], ay[i], az[i], ai[i], bx[i], by[i], bz[i], bi[i], len[i],
+        );
         let nb = n[0] * b[0] + n[1] * b[1] + n[2] * b[2];
-        out[i] = sh.sign * (nb + ln[i + 1] - ln[i]);
+        out[i] = sh.sign * (nb + bl[i] - al[i]);
     }
 }
 
-fn velocity_rows_impl<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], s: &mut Scratch, out: [&mut [f64]; 3]) {
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn velocity_rows_impl<C: CoreFn>(
+    c: C,
+    sh: &Sheet,
+    p: [f64; 3],
+    s: &mut Scratch,
+    out: [&mut [f64]; 3],
+) {
     let strips = sh.len();
     prepare_at(sh, p, s);
     sh.legs_into(c, p, s);
+    let m = strips;
     let [ox, oy, oz] = out;
-    for i in 0..strips {
-        let b = seg(c, s.rx[i], s.ry[i], s.rz[i], s.ir[i], s.rx[i + 1], s.ry[i + 1], s.rz[i + 1], s.ir[i + 1]);
-        ox[i] = sh.sign * (b[0] + s.lx[i + 1] - s.lx[i]);
-        oy[i] = sh.sign * (b[1] + s.ly[i + 1] - s.ly[i]);
-        oz[i] = sh.sign * (b[2] + s.lz[i + 1] - s.lz[i]);
+    let (ox, oy, oz) = (&mut ox[..m], &mut oy[..m], &mut oz[..m]);
+    let (ax, ay, az, ai) = (&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.ir[..m]);
+    let (bx, by, bz, bi) = (&s.rx[1..=m], &s.ry[1..=m], &s.rz[1..=m], &s.ir[1..=m]);
+    let (lax, lay, laz) = (&s.lx[..m], &s.ly[..m], &s.lz[..m]);
+    let (lbx, lby, lbz) = (&s.lx[1..=m], &s.ly[1..=m], &s.lz[1..=m]);
+    let len = &sh.bound_len[..m];
+    for i in 0..m {
+        let b = seg(
+            c, ax[i], ay[i], az[i], ai[i], bx[i], by[i], bz[i], bi[i], len[i],
+        );
+        ox[i] = sh.sign * (b[0] + lbx[i] - lax[i]);
+        oy[i] = sh.sign * (b[1] + lby[i] - lay[i]);
+        oz[i] = sh.sign * (b[2] + lbz[i] - laz[i]);
     }
 }
 
-fn velocity_impl<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], gamma: &[f64], s: &mut Scratch) -> [f64; 3] {
+fn velocity_impl<C: CoreFn>(
+    c: C,
+    sh: &Sheet,
+    p: [f64; 3],
+    gamma: &[f64],
+    s: &mut Scratch,
+) -> [f64; 3] {
     let strips = sh.len();
     assert_eq!(gamma.len(), strips, "velocity: circulation length");
-    prepare_at(sh, p, s);
-    sh.legs_into(c, p, s);
-    let mut v = [0.0; 3];
-    for i in 0..strips {
-        let b = seg(c, s.rx[i], s.ry[i], s.rz[i], s.ir[i], s.rx[i + 1], s.ry[i + 1], s.rz[i + 1], s.ir[i + 1]);
-        v[0] += gamma[i] * b[0];
-        v[1] += gamma[i] * b[1];
-        v[2] += gamma[i] * b[2];
-    }
-    for k in 0..=strips {
-        let before = if k > 0 { gamma[k - 1] } else { 0.0 };
-        let after = if k < strips { gamma[k] } else { 0.0 };
-        let g = before - after;
-        v[0] += g * s.lx[k];
-        v[1] += g * s.ly[k];
-        v[2] += g * s.lz[k];
-    }
-    [sh.sign * v[0], sh.sign * v[1], sh.sign * v[2]]
+    // Σ Γᵢ vᵢ from the per-horseshoe rows, with vectorisable dot products
+    // (a running sum in one loop would not vectorise).
+    let mut rows = std::mem::take(&mut s.rows);
+    rows.iter_mut().for_each(|r| r.resize(strips, 0.0));
+    let [x, y, z] = &mut rows;
+    velocity_rows_impl(c, sh, p, s, [x, y, z]);
+    let v = [dot(x, gamma), dot(y, gamma), dot(z, gamma)];
+    s.rows = rows;
+    v
 }
 
 #[cfg(test)]
@@ -265,11 +369,14 @@ mod tests {
         }
         let dir = [0.996_194_698_091_745_5, 0.0, -0.087_155_742_747_658_17];
         let legs = if kinked {
-            Legs::Kinked { te, dir: [1.0, 0.0, 0.0] }
+            Legs::Kinked {
+                te,
+                dir: [1.0, 0.0, 0.0],
+            }
         } else {
             Legs::Straight { dir }
         };
-        Sheet { nodes, legs, sign: 1.0 }
+        Sheet::new(nodes, legs, 1.0)
     }
 
     /// The batched evaluation equals the sum of the scalar vector kernels
@@ -288,15 +395,21 @@ mod tests {
                 let n0 = Vector3::from(sh.nodes.get(i));
                 let n1 = Vector3::from(sh.nodes.get(i + 1));
                 let leg = |n: Vector3<f64>, k: usize| match &sh.legs {
-                    Legs::Straight { dir } => semi_infinite(&pv, &n, &Vector3::from(*dir), Core::Singular),
+                    Legs::Straight { dir } => {
+                        semi_infinite(&pv, &n, &Vector3::from(*dir), Core::Singular)
+                    }
                     Legs::Kinked { te, dir } => {
                         let t = Vector3::from(te.get(k));
-                        segment(&pv, &n, &t, Core::Singular) + semi_infinite(&pv, &t, &Vector3::from(*dir), Core::Singular)
+                        segment(&pv, &n, &t, Core::Singular)
+                            + semi_infinite(&pv, &t, &Vector3::from(*dir), Core::Singular)
                     }
                 };
                 let v = segment(&pv, &n0, &n1, Core::Singular) + leg(n1, i + 1) - leg(n0, i);
                 for d in 0..3 {
-                    assert!((rows[d][i] - v[d]).abs() < 1e-15, "kinked={kinked} i={i} d={d}");
+                    assert!(
+                        (rows[d][i] - v[d]).abs() < 1e-15,
+                        "kinked={kinked} i={i} d={d}"
+                    );
                 }
             }
         }
@@ -321,7 +434,8 @@ mod tests {
         let zg = -0.8;
         let img = sh.mirrored(zg);
         for q in [[0.0, 0.1, zg], [3.0, -2.0, zg], [0.5, 0.9, zg]] {
-            let w = sh.velocity(q, &gamma, Core::Singular, &mut s)[2] + img.velocity(q, &gamma, Core::Singular, &mut s)[2];
+            let w = sh.velocity(q, &gamma, Core::Singular, &mut s)[2]
+                + img.velocity(q, &gamma, Core::Singular, &mut s)[2];
             assert!(w.abs() < 1e-15, "w on ground = {w}");
         }
     }

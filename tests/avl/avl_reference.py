@@ -306,6 +306,21 @@ def overflow_check(surfs, ydup=False, tag=""):
     return dict(returncode=p.returncode, relevant_output=keep[-8:])
 
 
+# --------------------------------------------------------------------------- case f
+def flat_ground(n, sspace, h):
+    """Incidence by ANGLE (normals only) at alpha = 0: the lattice, its legs and
+    the free stream are all parallel to the ground, the model formation_drag
+    builds for a wing with zero-lift angle -5 deg at alpha 0."""
+    out = {}
+    for key, izsym in (("oge", 0), ("ige", 1)):
+        s = load([wing("Wing", n=n, sspace=sspace, angle=5.0)], izsym=izsym, zsym=-h)
+        out[key] = fl(run_alpha(s, 0.0))
+        del s
+    out["ratio_CDi_over_CL2"] = (out["ige"]["CDi"] / out["ige"]["CL"] ** 2) / (
+        out["oge"]["CDi"] / out["oge"]["CL"] ** 2)
+    return out
+
+
 # --------------------------------------------------------------------------- main
 def main():
     ap = argparse.ArgumentParser()
@@ -329,6 +344,7 @@ def main():
     R["b_rect_cosine_120"], _ = single_wing(120, 1.0)
     R["c_ground_h1_uniform_120"] = ground_effect(120, 0.0, 1.0)
     R["c_ground_h1_cosine_120"] = ground_effect(120, 1.0, 1.0)
+    R["f_flat_ground_h1_uniform_120"] = flat_ground(120, 0.0, 1.0)
 
     R["d_pair_dx31_dy7.85"] = []
     for same, ns in ((False, (30, 60, 120, 240)), (True, (60, 120))):

@@ -6,7 +6,14 @@ use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
 use formation_drag::scene::{Scene, Trim};
 
 /// A flat rectangular wing at an incidence.
-pub fn wing(id: &str, span: f64, chord: f64, panels: usize, spacing: Spacing, alpha_deg: f64) -> SurfaceSpec {
+pub fn wing(
+    id: &str,
+    span: f64,
+    chord: f64,
+    panels: usize,
+    spacing: Spacing,
+    alpha_deg: f64,
+) -> SurfaceSpec {
     let mut s = SurfaceSpec::rectangular(id, span, chord, panels);
     s.spacing = spacing;
     s.alpha_deg = alpha_deg;
@@ -14,7 +21,12 @@ pub fn wing(id: &str, span: f64, chord: f64, panels: usize, spacing: Spacing, al
 }
 
 /// A scene of the given surfaces.
-pub fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, trim: Trim, ground_height: Option<f64>) -> Scene {
+pub fn scene(
+    surfaces: Vec<SurfaceSpec>,
+    wake: Wake,
+    trim: Trim,
+    ground_height: Option<f64>,
+) -> Scene {
     Scene {
         wake,
         core_radius: 0.0,
