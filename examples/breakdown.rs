@@ -23,10 +23,7 @@ fn t<R, F: FnMut() -> R>(label: &str, mut f: F) -> R {
         std::hint::black_box(f());
     }
     let r = f();
-    println!(
-        "  {label}: {:.3} ms",
-        t0.elapsed().as_secs_f64() * 1e3 / n as f64
-    );
+    println!("  {label}: {:.3} ms", t0.elapsed().as_secs_f64() * 1e3 / n as f64);
     r
 }
 fn main() {
@@ -62,23 +59,12 @@ fn main() {
                     })
                     .collect()
             });
-            let sys = VortexSystem::new(
-                lats.iter().map(|l| l.sheet(wake)).collect(),
-                g,
-                Core::Singular,
-            );
-            let a = t(&format!("{wake:?} influence"), || {
-                sys.influence_matrix(&lats)
-            });
+            let sys = VortexSystem::new(lats.iter().map(|l| l.sheet(wake)).collect(), g, Core::Singular);
+            let a = t(&format!("{wake:?} influence"), || sys.influence_matrix(&lats));
             let n = sys.unknowns();
-            let blocks: Vec<Vec<usize>> = (0..lats.len())
-                .map(|k| (k * 120..(k + 1) * 120).collect())
-                .collect();
+            let blocks: Vec<Vec<usize>> = (0..lats.len()).map(|k| (k * 120..(k + 1) * 120).collect()).collect();
             let _ = n;
-            let rhs: Vec<f64> = lats
-                .iter()
-                .flat_map(|l| l.normals.iter().map(|n| -n[0]))
-                .collect();
+            let rhs: Vec<f64> = lats.iter().flat_map(|l| l.normals.iter().map(|n| -n[0])).collect();
             let ac = t("clone", || a.clone());
             let mut solver = t("factor", || BlockSolver::new(ac.clone(), blocks.clone()));
             let gamma = t("solve", || solver.solve(&rhs).unwrap());

@@ -35,7 +35,6 @@ fn main() {
         r0.surfaces[0].cdi,
         r.surfaces[0].cdi / r.surfaces[0].cl.powi(2),
         r0.surfaces[0].cdi / r0.surfaces[0].cl.powi(2),
-        (r.surfaces[0].cdi / r.surfaces[0].cl.powi(2))
-            / (r0.surfaces[0].cdi / r0.surfaces[0].cl.powi(2))
+        (r.surfaces[0].cdi / r.surfaces[0].cl.powi(2)) / (r0.surfaces[0].cdi / r0.surfaces[0].cl.powi(2))
     );
 }

@@ -20,10 +20,7 @@ fn main() {
             for _ in 0..k {
                 std::hint::black_box(m.partial_piv_lu());
             }
-            println!(
-                "par={par} n={n}: {:.3} ms",
-                t.elapsed().as_secs_f64() * 1e3 / k as f64
-            );
+            println!("par={par} n={n}: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / k as f64);
         }
     }
 }

@@ -30,10 +30,7 @@ fn time<F: FnMut()>(label: &str, mut f: F) {
     for _ in 0..n {
         f();
     }
-    println!(
-        "{label}: {:.3} ms",
-        t.elapsed().as_secs_f64() * 1e3 / n as f64
-    );
+    println!("{label}: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / n as f64);
 }
 fn main() {
     for wake in [Wake::Chord, Wake::Freestream] {

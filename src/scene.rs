@@ -61,8 +61,7 @@ pub enum SceneError {
 impl Scene {
     /// Parses and validates a YAML scene.
     pub fn from_yaml(text: &str) -> Result<Self, SceneError> {
-        let scene: Scene =
-            serde_norway::from_str(text).map_err(|e| SceneError::Parse(e.to_string()))?;
+        let scene: Scene = serde_norway::from_str(text).map_err(|e| SceneError::Parse(e.to_string()))?;
         scene.validate()?;
         Ok(scene)
     }
@@ -100,29 +99,20 @@ impl Scene {
         if let Some(h) = self.ground_height
             && !(h.is_finite() && h > 0.0)
         {
-            return bad(
-                "ground_height",
-                format!("must be a positive finite number, got {h}"),
-            );
+            return bad("ground_height", format!("must be a positive finite number, got {h}"));
         }
         let mut seen = std::collections::HashSet::new();
         let mut first_of_aircraft = std::collections::HashSet::new();
         for (i, s) in self.surfaces.iter().enumerate() {
             s.validate()?;
             if !seen.insert(s.id.as_str()) {
-                return bad(
-                    &format!("surfaces[{i}].id"),
-                    format!("`{}` is used twice", s.id),
-                );
+                return bad(&format!("surfaces[{i}].id"), format!("`{}` is used twice", s.id));
             }
             let first = first_of_aircraft.insert(s.aircraft_id().to_owned());
             if !first && s.cl_target.is_some() {
                 return bad(
                     &format!("surfaces[{i}].cl_target"),
-                    format!(
-                        "only the first surface of aircraft `{}` may set it",
-                        s.aircraft_id()
-                    ),
+                    format!("only the first surface of aircraft `{}` may set it", s.aircraft_id()),
                 );
             }
         }
@@ -154,18 +144,9 @@ mod tests {
     #[test]
     fn errors_name_the_key() {
         let cases = [
-            (
-                "surfaces:\n  - {id: w, span: -10, root_chord: 1, panels: 20}\n",
-                "span",
-            ),
-            (
-                "surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 0}\n",
-                "panels",
-            ),
-            (
-                "surfaces:\n  - {id: w, span: .nan, root_chord: 1, panels: 2}\n",
-                "span",
-            ),
+            ("surfaces:\n  - {id: w, span: -10, root_chord: 1, panels: 20}\n", "span"),
+            ("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 0}\n", "panels"),
+            ("surfaces:\n  - {id: w, span: .nan, root_chord: 1, panels: 2}\n", "span"),
             (
                 "surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2, colour: red}\n",
                 "colour",

@@ -51,11 +51,7 @@ impl Pose {
             self.position[2] + r[2] - self.pivot[2],
         ];
         let q = pitch(p, self.delta);
-        [
-            self.pivot[0] + q[0],
-            self.pivot[1] + q[1],
-            self.pivot[2] + q[2],
-        ]
+        [self.pivot[0] + q[0], self.pivot[1] + q[1], self.pivot[2] + q[2]]
     }
     /// The formation-frame direction of a body-frame vector.
     pub fn vector(&self, body: [f64; 3]) -> [f64; 3] {
@@ -153,9 +149,7 @@ impl Lattice {
     /// The horseshoe sheet of this lattice for a wake convention.
     pub fn sheet(&self, wake: Wake) -> Sheet {
         let legs = match wake {
-            Wake::Chord => Legs::Straight {
-                dir: self.chord_dir,
-            },
+            Wake::Chord => Legs::Straight { dir: self.chord_dir },
             Wake::Freestream => Legs::Kinked {
                 te: self.te.clone(),
                 dir: [1.0, 0.0, 0.0],

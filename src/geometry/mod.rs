@@ -9,9 +9,5 @@ pub mod spec;
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum GeometryError {
     #[error("surface `{surface}`: `{key}` {why}")]
-    Invalid {
-        surface: String,
-        key: String,
-        why: String,
-    },
+    Invalid { surface: String, key: String, why: String },
 }

@@ -57,11 +57,7 @@ struct Rule {
 
 impl Rule {
     fn new(spacing: Spacing, half_of_full_span: bool) -> Self {
-        let curved = if half_of_full_span {
-            Map::Sine
-        } else {
-            Map::Cosine
-        };
+        let curved = if half_of_full_span { Map::Sine } else { Map::Cosine };
         match spacing {
             Spacing::Uniform => Rule {
                 map: Map::Uniform,
@@ -152,11 +148,7 @@ impl BodyStrips {
             });
         } else {
             let dir = direction(spec.sweep_deg, spec.dihedral_deg);
-            let per_side = if spec.symmetric {
-                spec.panels / 2
-            } else {
-                spec.panels
-            };
+            let per_side = if spec.symmetric { spec.panels / 2 } else { spec.panels };
             pieces.push(Piece {
                 at: Box::new(move |t| Station {
                     point: add([0.0; 3], dir, t * half),
@@ -171,14 +163,8 @@ impl BodyStrips {
             let mut twist = tw;
             for s in &spec.sections {
                 let d = direction(s.sweep_deg, s.dihedral_deg);
-                let (p0, c0, c1, t0, t1, len) = (
-                    start,
-                    chord,
-                    chord * s.taper,
-                    twist,
-                    s.twist_deg.to_radians(),
-                    s.length,
-                );
+                let (p0, c0, c1, t0, t1, len) =
+                    (start, chord, chord * s.taper, twist, s.twist_deg.to_radians(), s.length);
                 area += len * (c0 + c1) / 2.0;
                 pieces.push(Piece {
                     at: Box::new(move |t| Station {

@@ -191,10 +191,7 @@ impl SurfaceSpec {
             }
         }
         if !(self.taper.is_finite() && self.taper >= 0.0) {
-            return bad(
-                "taper",
-                &format!("must be finite and ≥ 0, got {}", self.taper),
-            );
+            return bad("taper", &format!("must be finite and ≥ 0, got {}", self.taper));
         }
         let angles = [
             ("sweep_deg", self.sweep_deg, 80.0),
@@ -205,20 +202,14 @@ impl SurfaceSpec {
         ];
         for (key, v, limit) in angles {
             if !(v.is_finite() && v.abs() <= limit) {
-                return bad(
-                    key,
-                    &format!("must be finite with |value| ≤ {limit}°, got {v}"),
-                );
+                return bad(key, &format!("must be finite with |value| ≤ {limit}°, got {v}"));
             }
         }
         if self.panels == 0 {
             return bad("panels", "must be at least 1");
         }
         if self.panels > 4000 {
-            return bad(
-                "panels",
-                &format!("{} is more than the 4000 allowed", self.panels),
-            );
+            return bad("panels", &format!("{} is more than the 4000 allowed", self.panels));
         }
         if self.symmetric && self.root_is_kink() && self.panels % 2 == 1 {
             return bad(
@@ -229,8 +220,7 @@ impl SurfaceSpec {
         if self.planform == Planform::Elliptic && (self.taper != 1.0 || !self.sections.is_empty()) {
             return bad("planform", "elliptic takes neither taper nor sections");
         }
-        if self.planform == Planform::Trapezoidal && self.taper == 0.0 && !self.sections.is_empty()
-        {
+        if self.planform == Planform::Trapezoidal && self.taper == 0.0 && !self.sections.is_empty() {
             return bad("taper", "0 leaves no chord for the outboard sections");
         }
         if self.position.iter().any(|v| !v.is_finite()) {
@@ -260,10 +250,7 @@ impl SurfaceSpec {
                 );
             }
             if !(s.taper.is_finite() && s.taper >= 0.0) {
-                return bad(
-                    &key("taper"),
-                    &format!("must be finite and ≥ 0, got {}", s.taper),
-                );
+                return bad(&key("taper"), &format!("must be finite and ≥ 0, got {}", s.taper));
             }
             if s.taper == 0.0 && i + 1 < self.sections.len() {
                 return bad(&key("taper"), "0 leaves no chord for the next section");
@@ -274,17 +261,11 @@ impl SurfaceSpec {
                 ("twist_deg", s.twist_deg, 45.0),
             ] {
                 if !(v.is_finite() && v.abs() <= limit) {
-                    return bad(
-                        &key(k),
-                        &format!("must be finite with |value| ≤ {limit}°, got {v}"),
-                    );
+                    return bad(&key(k), &format!("must be finite with |value| ≤ {limit}°, got {v}"));
                 }
             }
             if s.panels == 0 || s.panels > 2000 {
-                return bad(
-                    &key("panels"),
-                    &format!("must be from 1 to 2000, got {}", s.panels),
-                );
+                return bad(&key("panels"), &format!("must be from 1 to 2000, got {}", s.panels));
             }
         }
         Ok(())

@@ -55,14 +55,7 @@ impl VortexSystem {
 
     /// Writes into `row` the normal velocity at `p` (component along
     /// `normal`) induced by every unit horseshoe, images included.
-    fn normal_row(
-        &self,
-        p: [f64; 3],
-        normal: [f64; 3],
-        s: &mut Scratch,
-        tmp: &mut Vec<f64>,
-        row: &mut [f64],
-    ) {
+    fn normal_row(&self, p: [f64; 3], normal: [f64; 3], s: &mut Scratch, tmp: &mut Vec<f64>, row: &mut [f64]) {
         for (k, sheet) in self.sheets.iter().enumerate() {
             let out = &mut row[self.offsets[k]..self.offsets[k + 1]];
             sheet.normal_row(p, normal, self.core, s, out);
@@ -120,9 +113,7 @@ impl VortexSystem {
         let idx: Vec<usize> = (0..points.len()).collect();
         if self.parallel(points.len()) {
             idx.par_iter()
-                .map_init(Scratch::default, |s, &i| {
-                    self.velocity(points.get(i), gamma, s)
-                })
+                .map_init(Scratch::default, |s, &i| self.velocity(points.get(i), gamma, s))
                 .collect()
         } else {
             let mut s = Scratch::default();

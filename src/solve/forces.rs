@@ -65,11 +65,7 @@ pub fn loads(
                     f
                 })
                 .collect();
-            SurfaceLoads {
-                strips,
-                force,
-                moment,
-            }
+            SurfaceLoads { strips, force, moment }
         })
         .collect()
 }

@@ -240,11 +240,7 @@ impl BlockSolver {
 
     /// Solves `A x = b`.
     pub fn solve(&mut self, b: &[f64]) -> Result<Vec<f64>, LinearError> {
-        assert_eq!(
-            b.len(),
-            self.n,
-            "BlockSolver::solve: right-hand side length"
-        );
+        assert_eq!(b.len(), self.n, "BlockSolver::solve: right-hand side length");
         if self.method == Method::Dense || self.method == Method::Single {
             let x = self.solve_dense(b);
             return self.checked(x, b);
@@ -326,9 +322,6 @@ mod tests {
     fn singular_system_is_an_error() {
         let a = vec![1.0, 2.0, 2.0, 4.0];
         let mut s = BlockSolver::new(a, vec![vec![1, 0]]);
-        assert!(matches!(
-            s.solve(&[1.0, 1.0]),
-            Err(LinearError::Singular { .. })
-        ));
+        assert!(matches!(s.solve(&[1.0, 1.0]), Err(LinearError::Singular { .. })));
     }
 }

@@ -8,6 +8,7 @@
 //! flight. The formation total is `Σ D / Σ D_s` over the aircraft.
 
 pub mod assembly;
+pub mod field;
 pub mod forces;
 pub mod linear;
 pub mod model;
@@ -22,7 +23,7 @@ use crate::geometry::lattice::Wake;
 use crate::scene::{Scene, SceneError, Trim};
 use linear::{LinearError, Method};
 use model::{Evaluation, Formation};
-use trim::{Target, trim};
+use trim::{Target, Trimmed, trim};
 
 /// A scene that could not be solved.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -35,13 +36,9 @@ pub enum SolveError {
     BelowGround { surface: String, depth: f64 },
     #[error("the trim Jacobian is singular: some aircraft's lift does not depend on its incidence")]
     TrimSingular,
-    #[error(
-        "aircraft `{aircraft}` would need an incidence of {alpha_deg:.1}° to reach its lift coefficient"
-    )]
+    #[error("aircraft `{aircraft}` would need an incidence of {alpha_deg:.1}° to reach its lift coefficient")]
     TrimOutOfRange { aircraft: String, alpha_deg: f64 },
-    #[error(
-        "trim did not converge in {iterations} evaluations (lift-coefficient error {residual:.2e})"
-    )]
+    #[error("trim did not converge in {iterations} evaluations (lift-coefficient error {residual:.2e})")]
     TrimNotConverged { iterations: usize, residual: f64 },
 }
 
@@ -107,12 +104,20 @@ pub struct Solution {
     pub warnings: Vec<String>,
 }
 
-/// Solves a scene (validated here again).
-pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
+/// Builds a scene (validated here again) and trims it: the formation and
+/// its trimmed evaluation, for callers that want more than [`solve`] reports
+/// (the flow field, the circulations).
+pub fn trimmed(scene: &Scene) -> Result<(Formation, Trimmed), SolveError> {
     scene.validate()?;
     let f = Formation::new(scene);
     let targets = targets(scene, &f);
     let t = trim(&f, &targets)?;
+    Ok((f, t))
+}
+
+/// Solves a scene.
+pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
+    let (f, t) = trimmed(scene)?;
     let mut solo = SoloCache::default();
     let solo_of: Vec<Option<SoloFlight>> = {
         let cl = f.aircraft_cl(&t.eval);
@@ -120,26 +125,17 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
             .map(|a| solo.get(scene, &f, a, cl[a]))
             .collect::<Result<_, _>>()?
     };
-    Ok(assemble_solution(
-        scene,
-        &f,
-        &t.eval,
-        &t.delta,
-        t.iterations,
-        &solo_of,
-    ))
+    Ok(assemble_solution(scene, &f, &t.eval, &t.delta, t.iterations, &solo_of))
 }
 
 fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
     (0..f.aircraft_count())
-        .map(
-            |a| match (scene.trim, f.specs[f.aircraft_main[a]].cl_target) {
-                (Trim::None, _) => Target::Free,
-                (Trim::ConstantLift, Some(cl)) => Target::Fixed(cl),
-                (Trim::ConstantLift, None) if a == f.leader => Target::Free,
-                (Trim::ConstantLift, None) => Target::Leader,
-            },
-        )
+        .map(|a| match (scene.trim, f.specs[f.aircraft_main[a]].cl_target) {
+            (Trim::None, _) => Target::Free,
+            (Trim::ConstantLift, Some(cl)) => Target::Fixed(cl),
+            (Trim::ConstantLift, None) if a == f.leader => Target::Free,
+            (Trim::ConstantLift, None) => Target::Leader,
+        })
         .collect()
 }
 
@@ -155,13 +151,7 @@ struct SoloFlight {
 struct SoloCache(HashMap<String, Option<SoloFlight>>);
 
 impl SoloCache {
-    fn get(
-        &mut self,
-        scene: &Scene,
-        f: &Formation,
-        a: usize,
-        cl: f64,
-    ) -> Result<Option<SoloFlight>, SolveError> {
+    fn get(&mut self, scene: &Scene, f: &Formation, a: usize, cl: f64) -> Result<Option<SoloFlight>, SolveError> {
         if cl.abs() < 1e-9 {
             return Ok(None);
         }
@@ -224,9 +214,7 @@ fn assemble_solution(
         let widths: Vec<f64> = lat.bound.iter().map(|b| b[1].hypot(b[2])).collect();
         let integral: f64 = gamma.iter().zip(&widths).map(|(g, w)| g * w).sum();
         let rank = f.surfaces_of(a).position(|x| x == s).unwrap_or(0);
-        let cd_solo = solo[a]
-            .as_ref()
-            .map(|fl| 2.0 * fl.surface_drag[rank] / area);
+        let cd_solo = solo[a].as_ref().map(|fl| 2.0 * fl.surface_drag[rank] / area);
         let cdi = 2.0 * l.force[0] / area;
         surfaces.push(SurfaceResult {
             id: spec.id.clone(),
@@ -250,9 +238,7 @@ fn assemble_solution(
             let main = f.aircraft_main[a];
             let (area, span) = (f.area(main), f.span(main));
             let roll: f64 = f.surfaces_of(a).map(|s| e.loads[s].moment[0]).sum();
-            let ds = solo[a]
-                .as_ref()
-                .map(|fl| fl.surface_drag.iter().sum::<f64>());
+            let ds = solo[a].as_ref().map(|fl| fl.surface_drag.iter().sum::<f64>());
             AircraftResult {
                 id: f.aircraft_ids[a].clone(),
                 cl: cl[a],
@@ -269,13 +255,7 @@ fn assemble_solution(
         .sum();
     let total_drag: f64 = drag.iter().sum();
     let lead_area = f.area(f.aircraft_main[f.leader]);
-    let trefftz = trefftz::trefftz_drag(
-        &e.system.sheets,
-        &e.system.images,
-        &e.system.offsets,
-        &e.gamma,
-        f.core,
-    );
+    let trefftz = trefftz::trefftz_drag(&e.system.sheets, &e.system.images, &e.system.offsets, &e.gamma, f.core);
     Solution {
         surfaces,
         aircraft,

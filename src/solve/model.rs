@@ -114,13 +114,7 @@ fn proximity_groups(lattices: &[Lattice]) -> Vec<Vec<usize>> {
     }
     let front = |g: &Vec<usize>| {
         g.iter()
-            .map(|&s| {
-                lattices[s]
-                    .nodes
-                    .x
-                    .iter()
-                    .fold(f64::INFINITY, |a, &b| a.min(b))
-            })
+            .map(|&s| lattices[s].nodes.x.iter().fold(f64::INFINITY, |a, &b| a.min(b)))
             .fold(f64::INFINITY, f64::min)
     };
     groups.sort_by(|a, b| front(a).total_cmp(&front(b)));
@@ -136,21 +130,16 @@ impl Formation {
             .surfaces
             .iter()
             .enumerate()
-            .map(
-                |(i, s)| match aircraft_ids.iter().position(|a| a == s.aircraft_id()) {
-                    Some(a) => a,
-                    None => {
-                        aircraft_ids.push(s.aircraft_id().to_owned());
-                        aircraft_main.push(i);
-                        aircraft_ids.len() - 1
-                    }
-                },
-            )
+            .map(|(i, s)| match aircraft_ids.iter().position(|a| a == s.aircraft_id()) {
+                Some(a) => a,
+                None => {
+                    aircraft_ids.push(s.aircraft_id().to_owned());
+                    aircraft_main.push(i);
+                    aircraft_ids.len() - 1
+                }
+            })
             .collect();
-        let leader = aircraft_ids
-            .iter()
-            .position(|a| a == scene.leader_id())
-            .unwrap_or(0);
+        let leader = aircraft_ids.iter().position(|a| a == scene.leader_id()).unwrap_or(0);
         Formation {
             bodies: scene.surfaces.iter().map(BodyStrips::new).collect(),
             specs: scene.surfaces.clone(),
@@ -181,9 +170,7 @@ impl Formation {
 
     /// Reference span of a surface.
     pub fn span(&self, s: usize) -> f64 {
-        self.specs[s]
-            .reference_span
-            .unwrap_or(self.bodies[s].y_extent)
+        self.specs[s].reference_span.unwrap_or(self.bodies[s].y_extent)
     }
 
     /// Trim pivot of aircraft `a`: its main surface's root quarter chord.
@@ -208,8 +195,9 @@ impl Formation {
             .collect()
     }
 
-    /// Solves the boundary conditions and the loads at trim rotations `delta`.
-    pub fn evaluate(&self, delta: &[f64]) -> Result<Evaluation, SolveError> {
+    /// The lattices and vortex system at trim rotations `delta`, checked
+    /// against the ground.
+    pub fn geometry(&self, delta: &[f64]) -> Result<(Vec<Lattice>, VortexSystem), SolveError> {
         let lattices: Vec<Lattice> = self
             .bodies
             .iter()
@@ -227,11 +215,25 @@ impl Formation {
                 }
             }
         }
-        let system = VortexSystem::new(
-            lattices.iter().map(|l| l.sheet(self.wake)).collect(),
-            self.ground_z,
-            self.core,
-        );
+        let sheets = lattices.iter().map(|l| l.sheet(self.wake)).collect();
+        Ok((lattices, VortexSystem::new(sheets, self.ground_z, self.core)))
+    }
+
+    /// Moment reference of each surface: its aircraft's pivot.
+    fn moment_points(&self) -> Vec<[f64; 3]> {
+        (0..self.specs.len()).map(|s| self.pivot(self.aircraft_of[s])).collect()
+    }
+
+    /// Loads for given circulations (not solved for) at trim rotations
+    /// `delta`: what Munk's stagger theorem speaks of.
+    pub fn loads_with(&self, delta: &[f64], gamma: &[f64]) -> Result<Vec<SurfaceLoads>, SolveError> {
+        let (lattices, system) = self.geometry(delta)?;
+        Ok(loads(&system, &lattices, gamma, &self.moment_points()))
+    }
+
+    /// Solves the boundary conditions and the loads at trim rotations `delta`.
+    pub fn evaluate(&self, delta: &[f64]) -> Result<Evaluation, SolveError> {
+        let (lattices, system) = self.geometry(delta)?;
         let a = system.influence_matrix(&lattices);
         let blocks = proximity_groups(&lattices)
             .into_iter()
@@ -242,15 +244,9 @@ impl Formation {
             })
             .collect();
         let mut solver = BlockSolver::new(a, blocks);
-        let rhs: Vec<f64> = lattices
-            .iter()
-            .flat_map(|l| l.normals.iter().map(|n| -n[0]))
-            .collect();
+        let rhs: Vec<f64> = lattices.iter().flat_map(|l| l.normals.iter().map(|n| -n[0])).collect();
         let gamma = solver.solve(&rhs)?;
-        let moment_points: Vec<[f64; 3]> = (0..lattices.len())
-            .map(|s| self.pivot(self.aircraft_of[s]))
-            .collect();
-        let loads = loads(&system, &lattices, &gamma, &moment_points);
+        let loads = loads(&system, &lattices, &gamma, &self.moment_points());
         let method = solver.method();
         Ok(Evaluation {
             lattices,

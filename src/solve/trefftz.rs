@@ -22,13 +22,7 @@ fn traces(sheet: &Sheet) -> (&[f64], &[f64]) {
 
 /// Total induced drag `D/(ρV∞²)` of all sheets (images included) carrying
 /// `gamma` (concatenated per sheet, `offsets` as in the vortex system).
-pub fn trefftz_drag(
-    sheets: &[Sheet],
-    images: &[Sheet],
-    offsets: &[usize],
-    gamma: &[f64],
-    core: Core,
-) -> f64 {
+pub fn trefftz_drag(sheets: &[Sheet], images: &[Sheet], offsets: &[usize], gamma: &[f64], core: Core) -> f64 {
     // All 2-D vortices: (y, z, strength).
     let mut vortices: Vec<(f64, f64, f64)> = Vec::new();
     for (k, sheet) in sheets.iter().chain(images.iter()).enumerate() {

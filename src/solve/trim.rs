@@ -43,12 +43,7 @@ pub struct Trimmed {
     pub residual: f64,
 }
 
-fn residuals(
-    f: &Formation,
-    e: &Evaluation,
-    targets: &[Target],
-    unknowns: &[usize],
-) -> DVector<f64> {
+fn residuals(f: &Formation, e: &Evaluation, targets: &[Target], unknowns: &[usize]) -> DVector<f64> {
     let cl = f.aircraft_cl(e);
     DVector::from_iterator(
         unknowns.len(),
@@ -83,12 +78,7 @@ fn frozen_jacobian(
         let dg = e.solver.solve(&rhs)?;
         for (s, l) in e.lattices.iter().enumerate() {
             let off = e.system.offsets[s];
-            let dlift: f64 = l
-                .bound
-                .iter()
-                .enumerate()
-                .map(|(i, b)| dg[off + i] * b[1])
-                .sum();
+            let dlift: f64 = l.bound.iter().enumerate().map(|(i, b)| dg[off + i] * b[1]).sum();
             let a = f.aircraft_of[s];
             dcl[(a, col)] += 2.0 * dlift / f.area(f.aircraft_main[a]);
         }
@@ -126,11 +116,7 @@ pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
     }
     let mut j = frozen_jacobian(f, &mut eval, targets, &unknowns)?;
     while iterations < MAX_ITERATIONS {
-        let step = j
-            .clone()
-            .lu()
-            .solve(&(-&r))
-            .ok_or(SolveError::TrimSingular)?;
+        let step = j.clone().lu().solve(&(-&r)).ok_or(SolveError::TrimSingular)?;
         let scale = (MAX_STEP / step.amax().max(f64::MIN_POSITIVE)).min(1.0);
         let step = step * scale;
         for (k, &a) in unknowns.iter().enumerate() {

@@ -48,9 +48,7 @@ impl Core {
             return Core::Singular;
         }
         match kind {
-            CoreKind::Vatistas => Core::Vatistas {
-                rc4: radius.powi(4),
-            },
+            CoreKind::Vatistas => Core::Vatistas { rc4: radius.powi(4) },
             CoreKind::LambOseen => Core::LambOseen {
                 a_over_rc2: LAMB_OSEEN_ALPHA / (radius * radius),
             },

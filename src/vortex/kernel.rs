@@ -31,23 +31,10 @@ pub fn segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, core: Core)
 
 /// Velocity at `p` of the semi-infinite line that starts at `a` and runs to
 /// infinity along the unit vector `d` (unit circulation, directed along `d`).
-pub fn semi_infinite(
-    p: &Vector3<f64>,
-    a: &Vector3<f64>,
-    d: &Vector3<f64>,
-    core: Core,
-) -> Vector3<f64> {
+pub fn semi_infinite(p: &Vector3<f64>, a: &Vector3<f64>, d: &Vector3<f64>, core: Core) -> Vector3<f64> {
     let r = p - a;
     let ir = inv_norm(r.norm_squared());
-    Vector3::from(crate::dispatch_core!(
-        core,
-        semi,
-        r.x,
-        r.y,
-        r.z,
-        ir,
-        [d.x, d.y, d.z]
-    ))
+    Vector3::from(crate::dispatch_core!(core, semi, r.x, r.y, r.z, ir, [d.x, d.y, d.z]))
 }
 
 const TOL2: f64 = ON_LINE_TOLERANCE * ON_LINE_TOLERANCE;
@@ -77,11 +64,7 @@ impl CoreFn for SingularCore {
     /// `1/c2`, with no division by `l²`.
     #[inline(always)]
     fn segment_scale(self, c2: f64, len: SegLen) -> f64 {
-        if c2 > TOL2 * len.l2 * len.l2 {
-            1.0 / c2
-        } else {
-            0.0
-        }
+        if c2 > TOL2 * len.l2 * len.l2 { 1.0 / c2 } else { 0.0 }
     }
 }
 impl CoreFn for VatistasCore {
@@ -177,8 +160,7 @@ mod tests {
         let p = Vector3::new(0.3, 0.0, 0.7);
         let a = Vector3::new(0.3, 2.0, 0.0);
         let d = Vector3::new(0.0, 1.0, 0.0);
-        let v = semi_infinite(&p, &a, &d, Core::Singular)
-            + semi_infinite(&p, &a, &-d, Core::Singular) * -1.0;
+        let v = semi_infinite(&p, &a, &d, Core::Singular) + semi_infinite(&p, &a, &-d, Core::Singular) * -1.0;
         assert!((v.norm() - 1.0 / (2.0 * PI * 0.7)).abs() < 1e-14);
         // Right-hand rule: circulation along +y, point above (+z): velocity along +x.
         assert!(v.x > 0.0);
@@ -201,16 +183,10 @@ mod tests {
     fn points_on_the_line_and_at_endpoints_are_finite() {
         let a = Vector3::new(0.0, 0.0, 0.0);
         let b = Vector3::new(1.0, 0.0, 0.0);
-        for core in [
-            Core::Singular,
-            Core::new(super::super::core::CoreKind::Vatistas, 0.1),
-        ] {
+        for core in [Core::Singular, Core::new(super::super::core::CoreKind::Vatistas, 0.1)] {
             for p in [a, b, (a + b) * 0.5, Vector3::new(2.0, 0.0, 0.0)] {
                 let v = segment(&p, &a, &b, core);
-                assert!(
-                    v.iter().all(|c| c.is_finite()) && v.norm() == 0.0,
-                    "{p:?} {v:?}"
-                );
+                assert!(v.iter().all(|c| c.is_finite()) && v.norm() == 0.0, "{p:?} {v:?}");
                 let v = semi_infinite(&p, &a, &b, core);
                 assert!(v.iter().all(|c| c.is_finite()) && v.norm() == 0.0);
             }

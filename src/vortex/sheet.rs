@@ -112,14 +112,7 @@ impl Scratch {
 
 /// Fills `rx, ry, rz, ir` with `p − q_k` and `1/|p − q_k|` for the points `q`.
 #[inline(always)]
-fn relative(
-    p: [f64; 3],
-    q: &Points,
-    rx: &mut [f64],
-    ry: &mut [f64],
-    rz: &mut [f64],
-    ir: &mut [f64],
-) {
+fn relative(p: [f64; 3], q: &Points, rx: &mut [f64], ry: &mut [f64], rz: &mut [f64], ir: &mut [f64]) {
     let n = rx.len();
     let (qx, qy, qz) = (&q.x[..n], &q.y[..n], &q.z[..n]);
     for k in 0..n {
@@ -233,14 +226,7 @@ impl Sheet {
     /// Writes into `out[i]` the velocity component along the unit vector
     /// `normal` that horseshoe `i` of unit circulation (times `sign`)
     /// induces at `p`. `out.len()` must be [`Sheet::len`].
-    pub fn normal_row(
-        &self,
-        p: [f64; 3],
-        normal: [f64; 3],
-        core: Core,
-        s: &mut Scratch,
-        out: &mut [f64],
-    ) {
+    pub fn normal_row(&self, p: [f64; 3], normal: [f64; 3], core: Core, s: &mut Scratch, out: &mut [f64]) {
         dispatch_core!(core, normal_row_impl, self, p, normal, s, out)
     }
 
@@ -264,14 +250,7 @@ fn prepare_at(sheet: &Sheet, p: [f64; 3], s: &mut Scratch) {
 }
 
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn normal_row_impl<C: CoreFn>(
-    c: C,
-    sh: &Sheet,
-    p: [f64; 3],
-    n: [f64; 3],
-    s: &mut Scratch,
-    out: &mut [f64],
-) {
+fn normal_row_impl<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], n: [f64; 3], s: &mut Scratch, out: &mut [f64]) {
     let strips = sh.len();
     assert_eq!(out.len(), strips, "normal_row: output length");
     prepare_at(sh, p, s);
@@ -286,32 +265,18 @@ fn normal_row_impl<C: CoreFn>(
     }
     let m = strips;
     let (ax, ay, az, ai, al) = (&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.ir[..m], &s.lx[..m]);
-    let (bx, by, bz, bi, bl) = (
-        &s.rx[1..=m],
-        &s.ry[1..=m],
-        &s.rz[1..=m],
-        &s.ir[1..=m],
-        &s.lx[1..=m],
-    );
+    let (bx, by, bz, bi, bl) = (&s.rx[1..=m], &s.ry[1..=m], &s.rz[1..=m], &s.ir[1..=m], &s.lx[1..=m]);
     let out = &mut out[..m];
     let len = &sh.bound_len[..m];
     for i in 0..m {
-        let b = seg(
-            c, ax[i], ay[i], az[i], ai[i], bx[i], by[i], bz[i], bi[i], len[i],
-        );
+        let b = seg(c, ax[i], ay[i], az[i], ai[i], bx[i], by[i], bz[i], bi[i], len[i]);
         let nb = n[0] * b[0] + n[1] * b[1] + n[2] * b[2];
         out[i] = sh.sign * (nb + bl[i] - al[i]);
     }
 }
 
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn velocity_rows_impl<C: CoreFn>(
-    c: C,
-    sh: &Sheet,
-    p: [f64; 3],
-    s: &mut Scratch,
-    out: [&mut [f64]; 3],
-) {
+fn velocity_rows_impl<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], s: &mut Scratch, out: [&mut [f64]; 3]) {
     let strips = sh.len();
     prepare_at(sh, p, s);
     sh.legs_into(c, p, s);
@@ -324,22 +289,14 @@ fn velocity_rows_impl<C: CoreFn>(
     let (lbx, lby, lbz) = (&s.lx[1..=m], &s.ly[1..=m], &s.lz[1..=m]);
     let len = &sh.bound_len[..m];
     for i in 0..m {
-        let b = seg(
-            c, ax[i], ay[i], az[i], ai[i], bx[i], by[i], bz[i], bi[i], len[i],
-        );
+        let b = seg(c, ax[i], ay[i], az[i], ai[i], bx[i], by[i], bz[i], bi[i], len[i]);
         ox[i] = sh.sign * (b[0] + lbx[i] - lax[i]);
         oy[i] = sh.sign * (b[1] + lby[i] - lay[i]);
         oz[i] = sh.sign * (b[2] + lbz[i] - laz[i]);
     }
 }
 
-fn velocity_impl<C: CoreFn>(
-    c: C,
-    sh: &Sheet,
-    p: [f64; 3],
-    gamma: &[f64],
-    s: &mut Scratch,
-) -> [f64; 3] {
+fn velocity_impl<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], gamma: &[f64], s: &mut Scratch) -> [f64; 3] {
     let strips = sh.len();
     assert_eq!(gamma.len(), strips, "velocity: circulation length");
     // Σ Γᵢ vᵢ from the per-horseshoe rows, with vectorisable dot products
@@ -395,9 +352,7 @@ mod tests {
                 let n0 = Vector3::from(sh.nodes.get(i));
                 let n1 = Vector3::from(sh.nodes.get(i + 1));
                 let leg = |n: Vector3<f64>, k: usize| match &sh.legs {
-                    Legs::Straight { dir } => {
-                        semi_infinite(&pv, &n, &Vector3::from(*dir), Core::Singular)
-                    }
+                    Legs::Straight { dir } => semi_infinite(&pv, &n, &Vector3::from(*dir), Core::Singular),
                     Legs::Kinked { te, dir } => {
                         let t = Vector3::from(te.get(k));
                         segment(&pv, &n, &t, Core::Singular)
@@ -406,10 +361,7 @@ mod tests {
                 };
                 let v = segment(&pv, &n0, &n1, Core::Singular) + leg(n1, i + 1) - leg(n0, i);
                 for d in 0..3 {
-                    assert!(
-                        (rows[d][i] - v[d]).abs() < 1e-15,
-                        "kinked={kinked} i={i} d={d}"
-                    );
+                    assert!((rows[d][i] - v[d]).abs() < 1e-15, "kinked={kinked} i={i} d={d}");
                 }
             }
         }
@@ -434,8 +386,8 @@ mod tests {
         let zg = -0.8;
         let img = sh.mirrored(zg);
         for q in [[0.0, 0.1, zg], [3.0, -2.0, zg], [0.5, 0.9, zg]] {
-            let w = sh.velocity(q, &gamma, Core::Singular, &mut s)[2]
-                + img.velocity(q, &gamma, Core::Singular, &mut s)[2];
+            let w =
+                sh.velocity(q, &gamma, Core::Singular, &mut s)[2] + img.velocity(q, &gamma, Core::Singular, &mut s)[2];
             assert!(w.abs() < 1e-15, "w on ground = {w}");
         }
     }

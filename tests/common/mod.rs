@@ -6,14 +6,7 @@ use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
 use formation_drag::scene::{Scene, Trim};
 
 /// A flat rectangular wing at an incidence.
-pub fn wing(
-    id: &str,
-    span: f64,
-    chord: f64,
-    panels: usize,
-    spacing: Spacing,
-    alpha_deg: f64,
-) -> SurfaceSpec {
+pub fn wing(id: &str, span: f64, chord: f64, panels: usize, spacing: Spacing, alpha_deg: f64) -> SurfaceSpec {
     let mut s = SurfaceSpec::rectangular(id, span, chord, panels);
     s.spacing = spacing;
     s.alpha_deg = alpha_deg;
@@ -21,12 +14,7 @@ pub fn wing(
 }
 
 /// A scene of the given surfaces.
-pub fn scene(
-    surfaces: Vec<SurfaceSpec>,
-    wake: Wake,
-    trim: Trim,
-    ground_height: Option<f64>,
-) -> Scene {
+pub fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, trim: Trim, ground_height: Option<f64>) -> Scene {
     Scene {
         wake,
         core_radius: 0.0,

@@ -1,0 +1,101 @@
+//! Bad and singular input gives a clear error or a documented finite value,
+//! never a panic or NaN.
+
+mod common;
+use common::*;
+use formation_drag::geometry::lattice::Wake;
+use formation_drag::geometry::spec::Spacing;
+use formation_drag::scene::{Scene, Trim};
+use formation_drag::solve::{SolveError, solve};
+
+#[test]
+fn coincident_surfaces_are_a_singular_system() {
+    let a = wing("a", 10.0, 1.0, 20, Spacing::Cosine, 5.0);
+    let mut b = a.clone();
+    b.id = "b".into();
+    let e = solve(&scene(vec![a, b], Wake::Freestream, Trim::None, None)).unwrap_err();
+    assert!(matches!(e, SolveError::Linear(_)), "{e}");
+    assert!(e.to_string().contains("singular"), "{e}");
+}
+
+/// A control point exactly on a singular trailing leg of another wing gets
+/// that leg's principal value (zero); the answer is finite.
+#[test]
+fn control_point_on_a_singular_leg_is_finite() {
+    let lead = wing("lead", 10.0, 1.0, 20, Spacing::Uniform, 0.0);
+    let mut trail = lead.clone();
+    trail.id = "trail".into();
+    // Leader nodes at y = −5 + k/2; the trailer's control points at its
+    // strip middles, 0.25 off its nodes: put one on the leader's tip leg.
+    trail.position = [5.0, 9.75 - 5.0 + 0.25 - 0.25 + 0.25, 0.0];
+    let mut s = scene(vec![lead, trail], Wake::Chord, Trim::None, None);
+    s.surfaces[0].zero_lift_alpha_deg = -4.0;
+    s.surfaces[1].zero_lift_alpha_deg = -4.0;
+    let r = solve(&s).unwrap();
+    for x in &r.surfaces {
+        assert!(x.cl.is_finite() && x.cdi.is_finite() && x.cl_roll.is_finite(), "{x:?}");
+        assert!(x.gamma.iter().all(|g| g.is_finite()));
+    }
+}
+
+#[test]
+fn surface_below_the_ground_is_an_error() {
+    let w = wing("w", 10.0, 1.0, 20, Spacing::Cosine, 5.0);
+    let mut low = w.clone();
+    low.id = "low".into();
+    low.position = [20.0, 0.0, -1.5];
+    let e = solve(&scene(vec![w, low], Wake::Freestream, Trim::None, Some(1.0))).unwrap_err();
+    assert!(
+        matches!(&e, SolveError::BelowGround { surface, .. } if surface == "low"),
+        "{e}"
+    );
+}
+
+#[test]
+fn unreachable_lift_is_a_trim_error() {
+    let lead = wing("lead", 10.0, 1.0, 20, Spacing::Cosine, 5.0);
+    let mut t = lead.clone();
+    t.id = "t".into();
+    t.position = [20.0, 12.0, 0.0];
+    t.cl_target = Some(8.0);
+    let e = solve(&scene(vec![lead, t], Wake::Freestream, Trim::ConstantLift, None)).unwrap_err();
+    assert!(matches!(e, SolveError::TrimOutOfRange { .. }), "{e}");
+}
+
+/// A wing at zero lift has no drag ratio (0/0), reported as absent.
+#[test]
+fn zero_lift_has_no_ratio() {
+    let r = solve(&scene(
+        vec![wing("w", 10.0, 1.0, 20, Spacing::Cosine, 0.0)],
+        Wake::Chord,
+        Trim::None,
+        None,
+    ))
+    .unwrap();
+    assert_eq!(r.surfaces[0].cd_ratio, None);
+    assert_eq!(r.total_cd_ratio, None);
+    assert!(r.surfaces[0].cdi.abs() < 1e-15);
+}
+
+#[test]
+fn yaml_errors_name_the_key() {
+    let cases = [
+        (
+            "surfaces: [{id: w, span: 10, root_chord: 1, panels: 10, position: [0, 0, .nan]}]",
+            "position",
+        ),
+        ("wake: sideways\nsurfaces: []", "wake"),
+        (
+            "surfaces: [{id: w, span: 10, root_chord: 1, panels: 10, taper: -1}]",
+            "taper",
+        ),
+        (
+            "surfaces: [{id: w, span: 10, root_chord: 1, panels: 10, spacing: random}]",
+            "spacing",
+        ),
+    ];
+    for (yaml, key) in cases {
+        let e = Scene::from_yaml(yaml).unwrap_err().to_string();
+        assert!(e.contains(key), "`{key}` not in `{e}`");
+    }
+}
