@@ -45,7 +45,12 @@ pub fn trefftz_drag(sheets: &[Sheet], images: &[Sheet], offsets: &[usize], gamma
             let (mut v, mut w) = (0.0, 0.0);
             for &(yv, zv, s) in &vortices {
                 let (ry, rz) = (ym - yv, zm - zv);
-                let f = s * core.inv_h2(ry * ry + rz * rz, 0.0) / (2.0 * std::f64::consts::PI);
+                let r2 = ry * ry + rz * rz;
+                let f = if r2 > 0.0 {
+                    s * core.ratio(r2) / (r2 * 2.0 * std::f64::consts::PI)
+                } else {
+                    0.0
+                };
                 v -= f * rz;
                 w += f * ry;
             }

@@ -14,7 +14,9 @@ use super::SolveError;
 use super::model::{Evaluation, Formation};
 
 /// Lift-coefficient error at which trim stops.
-pub const TRIM_TOLERANCE: f64 = 1e-12;
+pub const TRIM_TOLERANCE: f64 = 1e-11;
+/// Pitch step (rad) below which Broyden updates stop.
+const BROYDEN_MIN_STEP: f64 = 1e-7;
 const MAX_ITERATIONS: usize = 40;
 /// Largest pitch change of one Newton step, radians.
 const MAX_STEP: f64 = 0.1;
@@ -140,10 +142,11 @@ pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
                 residual: r_new.amax(),
             });
         }
-        // Broyden's good update.
+        // Broyden's good update, skipped once the steps are so small that
+        // the change of the residuals is mostly round-off.
         let dr = &r_new - &r;
         let denom = step.dot(&step);
-        if denom > 0.0 {
+        if step.amax() > BROYDEN_MIN_STEP {
             j += (dr - &j * &step) * step.transpose() / denom;
         }
         r = r_new;

@@ -55,32 +55,18 @@ impl Core {
         }
     }
 
-    /// The regularised `1/h²` for a point at squared perpendicular distance
-    /// `h2` from a line; `cut2` is the squared distance under which a point
-    /// is on a singular line (see [`ON_LINE_TOLERANCE`]).
+    /// The factor `K(h²) ∈ [0, 1]` by which the core scales the potential
+    /// vortex's velocity at squared perpendicular distance `h2` from the
+    /// line (1 for the singular vortex).
     #[inline(always)]
-    pub fn inv_h2(self, h2: f64, cut2: f64) -> f64 {
+    pub fn ratio(self, h2: f64) -> f64 {
         match self {
-            Core::Singular => {
-                if h2 > cut2 {
-                    1.0 / h2
-                } else {
-                    0.0
-                }
-            }
+            Core::Singular => 1.0,
             Core::Vatistas { rc4 } => {
                 let d = (h2 * h2 + rc4).sqrt();
-                if d > 0.0 { 1.0 / d } else { 0.0 }
+                if d > 0.0 { h2 / d } else { 0.0 }
             }
-            Core::LambOseen { a_over_rc2 } => {
-                let x = a_over_rc2 * h2;
-                if x > 1e-12 {
-                    -(-x).exp_m1() / h2
-                } else {
-                    // Series of (1 − e^{−x})/h² = a/r_c² (1 − x/2 + …).
-                    a_over_rc2 * (1.0 - 0.5 * x)
-                }
-            }
+            Core::LambOseen { a_over_rc2 } => -(-a_over_rc2 * h2).exp_m1(),
         }
     }
 }
@@ -94,18 +80,17 @@ mod tests {
     fn far_field_is_potential() {
         for kind in [CoreKind::Vatistas, CoreKind::LambOseen] {
             let c = Core::new(kind, 0.01);
-            let h2 = 1.0;
-            assert!((c.inv_h2(h2, 0.0) - 1.0).abs() < 1e-7, "{kind:?}");
+            assert!((c.ratio(1.0) - 1.0).abs() < 1e-7, "{kind:?}");
         }
     }
 
-    /// The tangential velocity `h · inv_h2` peaks at `h = r_c`.
+    /// The tangential velocity `K(h²)/h` peaks at `h = r_c`.
     #[test]
     fn peak_at_core_radius() {
         for kind in [CoreKind::Vatistas, CoreKind::LambOseen] {
             let rc = 0.2;
             let c = Core::new(kind, rc);
-            let v = |h: f64| h * c.inv_h2(h * h, 0.0);
+            let v = |h: f64| c.ratio(h * h) / h;
             let peak = (1..4000)
                 .map(|i| i as f64 * 1e-4)
                 .max_by(|a, b| v(*a).total_cmp(&v(*b)))
@@ -115,8 +100,10 @@ mod tests {
     }
 
     #[test]
-    fn singular_on_line_is_zero() {
-        assert_eq!(Core::Singular.inv_h2(1e-30, 1e-20), 0.0);
+    fn zero_radius_is_singular_and_the_core_vanishes_on_the_line() {
         assert_eq!(Core::new(CoreKind::Vatistas, 0.0), Core::Singular);
+        for kind in [CoreKind::Vatistas, CoreKind::LambOseen] {
+            assert_eq!(Core::new(kind, 0.1).ratio(0.0), 0.0);
+        }
     }
 }

@@ -6,6 +6,17 @@
 //! first point to its second (right-hand rule). Points on a singular line get
 //! zero (see [`super::core::ON_LINE_TOLERANCE`]); no kernel returns NaN for
 //! finite input.
+//!
+//! Each kernel picks, point by point, the one of two exact forms that has no
+//! cancellation there. For a segment, with `n = |r|` and `c = r₁ × r₂`:
+//! `v = c (1/n₁ + 1/n₂)(n₁n₂ − r₁·r₂)/|c|²` beside the segment
+//! (`r₁·r₂ < 0`), and `v = c (1/n₁ + 1/n₂)/(n₁n₂ + r₁·r₂)` (AVL's form)
+//! beyond its ends. For a semi-infinite line, `v = (d × r)(1 + d·r/n)/h²`
+//! downstream of its start and `v = (d × r)/(n(n − d·r))` upstream. The
+//! textbook `(cos θ₁ − cos θ₂)/h` alone loses all its digits near a
+//! segment's extension, where every station of a swept wing lies for its
+//! neighbours' bound vortices, and AVL's form alone loses them near the
+//! segment. A core multiplies the result by `K(h²)`, see [`Core::ratio`].
 
 use super::core::{Core, ON_LINE_TOLERANCE};
 use nalgebra::Vector3;
@@ -42,13 +53,10 @@ const TOL2: f64 = ON_LINE_TOLERANCE * ON_LINE_TOLERANCE;
 /// The core models as types, so that the hot loops are compiled once per
 /// model with no branch on the model inside.
 pub(crate) trait CoreFn: Copy {
-    fn inv_h2(self, h2: f64, cut2: f64) -> f64;
-    /// `inv_h2(h²)/l²` for a finite segment with `|r1 × r2|² = c2`, where
-    /// `h² = c2/l²`.
-    #[inline(always)]
-    fn segment_scale(self, c2: f64, len: SegLen) -> f64 {
-        len.inv_l2 * self.inv_h2(c2 * len.inv_l2, TOL2 * len.l2)
-    }
+    /// [`Core::ratio`].
+    fn ratio(self, h2: f64) -> f64;
+    /// Whether the ratio needs `h²` at all (not for the singular vortex).
+    const CORED: bool;
 }
 #[derive(Clone, Copy)]
 pub(crate) struct SingularCore;
@@ -57,26 +65,24 @@ pub(crate) struct VatistasCore(pub f64);
 #[derive(Clone, Copy)]
 pub(crate) struct LambOseenCore(pub f64);
 impl CoreFn for SingularCore {
+    const CORED: bool = false;
     #[inline(always)]
-    fn inv_h2(self, h2: f64, cut2: f64) -> f64 {
-        Core::Singular.inv_h2(h2, cut2)
-    }
-    /// `1/c2`, with no division by `l²`.
-    #[inline(always)]
-    fn segment_scale(self, c2: f64, len: SegLen) -> f64 {
-        if c2 > TOL2 * len.l2 * len.l2 { 1.0 / c2 } else { 0.0 }
+    fn ratio(self, _: f64) -> f64 {
+        1.0
     }
 }
 impl CoreFn for VatistasCore {
+    const CORED: bool = true;
     #[inline(always)]
-    fn inv_h2(self, h2: f64, cut2: f64) -> f64 {
-        Core::Vatistas { rc4: self.0 }.inv_h2(h2, cut2)
+    fn ratio(self, h2: f64) -> f64 {
+        Core::Vatistas { rc4: self.0 }.ratio(h2)
     }
 }
 impl CoreFn for LambOseenCore {
+    const CORED: bool = true;
     #[inline(always)]
-    fn inv_h2(self, h2: f64, cut2: f64) -> f64 {
-        Core::LambOseen { a_over_rc2: self.0 }.inv_h2(h2, cut2)
+    fn ratio(self, h2: f64) -> f64 {
+        Core::LambOseen { a_over_rc2: self.0 }.ratio(h2)
     }
 }
 
@@ -93,7 +99,8 @@ macro_rules! dispatch_core {
 }
 
 /// Velocity of a finite segment between two points seen from `p` at
-/// `r1 = p − a` and `r2 = p − b` (unit circulation a → b).
+/// `r1 = p − a` and `r2 = p − b` (unit circulation a → b), with
+/// `i1 = 1/|r1|`, `i2 = 1/|r2|` and the segment's precomputed length.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn seg<C: CoreFn>(
@@ -108,13 +115,21 @@ pub(crate) fn seg<C: CoreFn>(
     i2: f64,
     len: SegLen,
 ) -> [f64; 3] {
-    let (x0, y0, z0) = (x1 - x2, y1 - y2, z1 - z2);
     let cx = y1 * z2 - z1 * y2;
     let cy = z1 * x2 - x1 * z2;
     let cz = x1 * y2 - y1 * x2;
     let c2 = cx * cx + cy * cy + cz * cz;
-    let g = (x0 * x1 + y0 * y1 + z0 * z1) * i1 - (x0 * x2 + y0 * y2 + z0 * z2) * i2;
-    let f = INV_4PI * g * c.segment_scale(c2, len);
+    // |r| = |r|²/|r|.
+    let n12 = (x1 * x1 + y1 * y1 + z1 * z1) * i1 * (x2 * x2 + y2 * y2 + z2 * z2) * i2;
+    let dot = x1 * x2 + y1 * y2 + z1 * z2;
+    let beside = dot < 0.0;
+    let num = if beside { n12 - dot } else { 1.0 };
+    let den = if beside { c2 } else { n12 + dot };
+    // Beside the segment, |c|² → 0 only on it; beyond, den > 0 but at an end.
+    let ok = if beside { c2 > TOL2 * len.l2 * len.l2 } else { den > 0.0 };
+    let s = if ok { (i1 + i2) * num / den } else { 0.0 };
+    let k = if C::CORED { c.ratio(c2 * len.inv_l2) } else { 1.0 };
+    let f = INV_4PI * s * k;
     [cx * f, cy * f, cz * f]
 }
 
@@ -137,7 +152,7 @@ impl SegLen {
 }
 
 /// Velocity of a semi-infinite line from a point seen at `r = p − a`, along
-/// the unit vector `d` (unit circulation along `d`).
+/// the unit vector `d` (unit circulation along `d`), with `ir = 1/|r|`.
 #[inline(always)]
 pub(crate) fn semi<C: CoreFn>(c: C, x: f64, y: f64, z: f64, ir: f64, d: [f64; 3]) -> [f64; 3] {
     let cx = d[1] * z - d[2] * y;
@@ -145,7 +160,15 @@ pub(crate) fn semi<C: CoreFn>(c: C, x: f64, y: f64, z: f64, ir: f64, d: [f64; 3]
     let cz = d[0] * y - d[1] * x;
     let h2 = cx * cx + cy * cy + cz * cz;
     let r2 = x * x + y * y + z * z;
-    let f = INV_4PI * (1.0 + (d[0] * x + d[1] * y + d[2] * z) * ir) * c.inv_h2(h2, TOL2 * r2);
+    let along = d[0] * x + d[1] * y + d[2] * z;
+    let downstream = along >= 0.0;
+    let num = if downstream { 1.0 + along * ir } else { ir };
+    let den = if downstream { h2 } else { r2 * ir - along };
+    // Downstream, h² → 0 only on the line; upstream, den ≥ |r| > 0.
+    let ok = if downstream { h2 > TOL2 * r2 } else { den > 0.0 };
+    let s = if ok { num / den } else { 0.0 };
+    let k = if C::CORED { c.ratio(h2) } else { 1.0 };
+    let f = INV_4PI * s * k;
     [cx * f, cy * f, cz * f]
 }
 
@@ -177,6 +200,26 @@ mod tests {
             Core::Singular,
         );
         assert!((v.x - 1.0 / (2.0 * PI)).abs() < 1e-9);
+    }
+
+    /// Near a segment's extension the velocity is `∝ h`: the kernel keeps
+    /// its digits down to `h = 1e-9` (the textbook form has none left).
+    #[test]
+    fn near_the_extension_the_velocity_is_linear_in_the_offset() {
+        let (a, b) = (Vector3::new(0.0, 0.0, 0.0), Vector3::new(0.0, 0.1, 0.0));
+        let slope = |h: f64| segment(&Vector3::new(0.0, 3.0, h), &a, &b, Core::Singular).x / h;
+        let reference = slope(1e-3);
+        for h in [1e-5, 1e-7, 1e-9] {
+            assert!(
+                (slope(h) / reference - 1.0).abs() < 1e-6,
+                "h = {h}: {} vs {reference}",
+                slope(h)
+            );
+        }
+        // And beside a semi-infinite line far downstream: Γ/(2πh).
+        let d = Vector3::new(1.0, 0.0, 0.0);
+        let v = semi_infinite(&Vector3::new(1e4, 0.0, 0.01), &a, &d, Core::Singular);
+        assert!((v.norm() * 2.0 * PI * 0.01 - 1.0).abs() < 1e-8, "{v:?}");
     }
 
     #[test]

@@ -1,0 +1,10 @@
+# Table 1 of the paper: alpha_1 = 1 deg, Delta x = 3 (quarter chords 4
+# apart), Delta y = 5, at the paper's optimum Delta z = 0, where it gives
+# a minimum CD/CDs of 0.40 for each trailer. Three AR 10 rectangular wings,
+# 120 uniform strips (the paper's N), chord wake, constant lift.
+wake: chord
+trim: constant_lift
+surfaces:
+  - {id: lead, span: 10, root_chord: 1, panels: 120, spacing: uniform, alpha_deg: 1}
+  - {id: left, span: 10, root_chord: 1, panels: 120, spacing: uniform, alpha_deg: 1, position: [4, -5, 0]}
+  - {id: right, span: 10, root_chord: 1, panels: 120, spacing: uniform, alpha_deg: 1, position: [4, 5, 0]}

@@ -1,0 +1,33 @@
+//! The `formation-drag` command line: argument parsing and report printing.
+//! Each subcommand lives in a module of its own.
+pub mod solve;
+
+use std::path::Path;
+
+use crate::scene::{Scene, SceneError};
+
+/// A command-line failure, printed as one line naming the file.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error("cannot read `{path}`: {source}")]
+    Read { path: String, source: std::io::Error },
+    #[error("`{path}`: {source}")]
+    Scene { path: String, source: SceneError },
+    #[error("`{path}`: {source}")]
+    Solve {
+        path: String,
+        source: crate::solve::SolveError,
+    },
+    #[error("cannot write JSON: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
+/// Reads and validates a scene file.
+pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+        path: name.clone(),
+        source,
+    })?;
+    Scene::from_yaml(&text).map_err(|source| CliError::Scene { path: name, source })
+}

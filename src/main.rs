@@ -1,0 +1,48 @@
+//! `formation-drag`: the command-line front end of the formation_drag model.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use formation_drag::cli;
+
+#[derive(Parser)]
+#[command(
+    name = "formation-drag",
+    version,
+    about = "Induced drag of wing formations in and out of ground effect"
+)]
+struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Solve a scene: per surface the trimmed α, C_L, C_Di, C_D/C_D,s and
+    /// rolling moment, and the formation total.
+    Solve {
+        /// Scene YAML file.
+        scene: PathBuf,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let result = match args.command {
+        Command::Solve { scene, json } => cli::solve::run(&scene, json),
+    };
+    match result {
+        Ok(text) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! The `formation-drag` command line on the shipped scenes.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_formation-drag"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn solve_json_has_the_documented_keys_and_values() {
+    let (ok, out, err) = run(&["solve", "config/scenes/fig11_three_wings.yaml", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let surfaces = v["surfaces"].as_array().unwrap();
+    assert_eq!(surfaces.len(), 3);
+    for s in surfaces {
+        for key in ["id", "alpha_deg", "cl", "cdi", "cd_ratio", "cl_roll"] {
+            assert!(!s[key].is_null(), "missing {key} in {s}");
+        }
+    }
+    assert_eq!(surfaces[1]["id"], "left");
+    let total = v["total_cd_ratio"].as_f64().unwrap();
+    assert!((total - 0.8774).abs() < 1e-3, "total {total}");
+    assert!((surfaces[0]["cl"].as_f64().unwrap() - surfaces[2]["cl"].as_f64().unwrap()).abs() < 1e-10);
+}
+
+#[test]
+fn solve_table_lists_every_surface_and_the_total() {
+    let (ok, out, _) = run(&["solve", "config/scenes/rectangular_ar10.yaml"]);
+    assert!(ok);
+    assert!(out.contains("wing") && out.contains("0.42140"), "{out}");
+    assert!(out.contains("formation CD/CDs: 1.0000"), "{out}");
+}
+
+#[test]
+fn bad_scenes_fail_with_the_key_named() {
+    let dir = std::env::temp_dir().join(format!("fd-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.yaml");
+    std::fs::write(&bad, "surfaces:\n  - {id: w, span: -1, root_chord: 1, panels: 4}\n").unwrap();
+    let (ok, _, err) = run(&["solve", bad.to_str().unwrap()]);
+    assert!(!ok && err.contains("span") && err.contains("bad.yaml"), "{err}");
+    let (ok, _, err) = run(&["solve", dir.join("missing.yaml").to_str().unwrap()]);
+    assert!(!ok && err.contains("cannot read"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Every shipped scene parses and solves, with trim converged and the
+/// trimmed aircraft at their targets.
+#[test]
+fn every_shipped_scene_solves() {
+    for entry in std::fs::read_dir("config/scenes").unwrap() {
+        let path = entry.unwrap().path();
+        let (ok, out, err) = run(&["solve", path.to_str().unwrap(), "--json"]);
+        assert!(ok, "{}: {err}", path.display());
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        for s in v["surfaces"].as_array().unwrap() {
+            assert!(s["cdi"].as_f64().unwrap().is_finite(), "{}: {s}", path.display());
+        }
+    }
+}
