@@ -52,14 +52,14 @@ fn midspan_control_points_reproduce_the_independent_implementation() {
 
 #[test]
 fn avl_control_points_converge_at_once_towards_e_of_one() {
-    let mut previous = None;
+    let mut previous: Option<f64> = None;
     for n in [60, 120, 240] {
         let r = elliptic(n, Spacing::Cosine);
         let (e, cla) = (e(&r), cla(&r));
         assert!((e - 0.99922).abs() < 2e-5, "N = {n}: e = {e}");
         assert!((cla - 5.0469).abs() < 1e-3, "N = {n}: CLα = {cla}");
         if let Some(p) = previous {
-            assert!((e - p as f64).abs() < 1e-5, "N = {n}: e moved from {p} to {e}");
+            assert!((e - p).abs() < 1e-5, "N = {n}: e moved from {p} to {e}");
         }
         previous = Some(e);
     }

@@ -1,27 +1,33 @@
 //! Assembly of the influence matrix and evaluation of induced velocities,
 //! over all surfaces and their ground images, on both cores.
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 
+use super::self_block::SelfBlock;
 use crate::geometry::lattice::Lattice;
+use crate::solve::linear::dot;
 use crate::vortex::core::Core;
 use crate::vortex::sheet::{Points, Scratch, Sheet};
 
 /// Below this many kernel evaluations a job runs on one thread.
 const PARALLEL_THRESHOLD: usize = 40_000;
 
-/// The vortex system of a formation: one sheet per surface, and its ground
-/// image when there is a ground.
+/// The vortex system of a formation: one sheet per surface, its ground
+/// image when there is a ground, and each surface's influence on itself.
 pub struct VortexSystem {
     pub sheets: Vec<Sheet>,
     pub images: Vec<Sheet>,
+    /// Each surface's own sheet on itself (see [`SelfBlock`]).
+    pub self_blocks: Vec<Arc<SelfBlock>>,
     pub core: Core,
     /// First unknown of each surface, and the total at the end.
     pub offsets: Vec<usize>,
 }
 
 impl VortexSystem {
-    pub fn new(sheets: Vec<Sheet>, ground_z: Option<f64>, core: Core) -> Self {
+    pub fn new(sheets: Vec<Sheet>, self_blocks: Vec<Arc<SelfBlock>>, ground_z: Option<f64>, core: Core) -> Self {
         let images = match ground_z {
             Some(z) => sheets.iter().map(|s| s.mirrored(z)).collect(),
             None => Vec::new(),
@@ -33,6 +39,7 @@ impl VortexSystem {
         VortexSystem {
             sheets,
             images,
+            self_blocks,
             core,
             offsets,
         }
@@ -53,17 +60,19 @@ impl VortexSystem {
         points * self.cost_per_point() >= PARALLEL_THRESHOLD
     }
 
-    /// Writes into `row` the normal velocity at `p` (component along
-    /// `normal`) induced by every unit horseshoe, images included.
-    fn normal_row(&self, p: [f64; 3], normal: [f64; 3], s: &mut Scratch, tmp: &mut Vec<f64>, row: &mut [f64]) {
-        for (k, sheet) in self.sheets.iter().enumerate() {
-            let out = &mut row[self.offsets[k]..self.offsets[k + 1]];
-            sheet.normal_row(p, normal, self.core, s, out);
-            if let Some(img) = self.images.get(k) {
-                tmp.resize(out.len(), 0.0);
-                img.normal_row(p, normal, self.core, s, tmp);
-                out.iter_mut().zip(tmp.iter()).for_each(|(o, t)| *o += t);
-            }
+    /// Runs `f(scratch, k, item)` over `items`, on both cores when the job
+    /// is large enough.
+    fn for_each<T: Send, F>(&self, points: usize, items: Vec<(usize, T)>, f: F)
+    where
+        F: Fn(&mut Scratch, usize, T) + Sync + Send,
+    {
+        if self.parallel(points) {
+            items
+                .into_par_iter()
+                .for_each_init(Scratch::default, |s, (k, t)| f(s, k, t));
+        } else {
+            let mut s = Scratch::default();
+            items.into_iter().for_each(|(k, t)| f(&mut s, k, t));
         }
     }
 
@@ -77,30 +86,41 @@ impl VortexSystem {
             .flat_map(|(t, l)| (0..l.len()).map(move |i| (t, i)))
             .collect();
         let mut a = vec![0.0; n * n];
-        let fill = |(s, tmp): &mut (Scratch, Vec<f64>), (r, row): (usize, &mut [f64])| {
+        let items: Vec<(usize, &mut [f64])> = a.chunks_mut(n).enumerate().collect();
+        self.for_each(n, items, |s, r, row| {
             let (t, i) = rows[r];
             let l = &lattices[t];
-            self.normal_row(l.control.get(i), l.normals[i], s, tmp, row);
-        };
-        if self.parallel(n) {
-            a.par_chunks_mut(n)
-                .enumerate()
-                .for_each_init(|| (Scratch::default(), Vec::new()), fill);
-        } else {
-            let mut st = (Scratch::default(), Vec::new());
-            a.chunks_mut(n).enumerate().for_each(|x| fill(&mut st, x));
-        }
+            let (p, normal) = (l.control.get(i), l.normals[i]);
+            let mut tmp = Vec::new();
+            for (k, sheet) in self.sheets.iter().enumerate() {
+                let out = &mut row[self.offsets[k]..self.offsets[k + 1]];
+                if k == t {
+                    let b = &self.self_blocks[t];
+                    out.copy_from_slice(&b.normal[i * b.n..(i + 1) * b.n]);
+                } else {
+                    sheet.normal_row(p, normal, self.core, s, out);
+                }
+                if let Some(img) = self.images.get(k) {
+                    tmp.resize(out.len(), 0.0);
+                    img.normal_row(p, normal, self.core, s, &mut tmp);
+                    out.iter_mut().zip(tmp.iter()).for_each(|(o, t)| *o += t);
+                }
+            }
+        });
         a
     }
 
     /// Induced velocity at `p` for the circulations `gamma` (all surfaces,
-    /// concatenated), images included.
-    pub fn velocity(&self, p: [f64; 3], gamma: &[f64], s: &mut Scratch) -> [f64; 3] {
+    /// concatenated), images included; `skip` leaves one surface's own sheet
+    /// out.
+    fn velocity_except(&self, p: [f64; 3], gamma: &[f64], skip: Option<usize>, s: &mut Scratch) -> [f64; 3] {
         let mut v = [0.0; 3];
+        let mut add = |w: [f64; 3]| (0..3).for_each(|d| v[d] += w[d]);
         for (k, sheet) in self.sheets.iter().enumerate() {
             let g = &gamma[self.offsets[k]..self.offsets[k + 1]];
-            let mut add = |w: [f64; 3]| (0..3).for_each(|d| v[d] += w[d]);
-            add(sheet.velocity(p, g, self.core, s));
+            if skip != Some(k) {
+                add(sheet.velocity(p, g, self.core, s));
+            }
             if let Some(img) = self.images.get(k) {
                 add(img.velocity(p, g, self.core, s));
             }
@@ -108,18 +128,42 @@ impl VortexSystem {
         v
     }
 
+    /// Induced velocity at `p`, images included.
+    pub fn velocity(&self, p: [f64; 3], gamma: &[f64], s: &mut Scratch) -> [f64; 3] {
+        self.velocity_except(p, gamma, None, s)
+    }
+
     /// Induced velocities at many points.
     pub fn velocities(&self, points: &Points, gamma: &[f64]) -> Vec<[f64; 3]> {
-        let idx: Vec<usize> = (0..points.len()).collect();
-        if self.parallel(points.len()) {
-            idx.par_iter()
-                .map_init(Scratch::default, |s, &i| self.velocity(points.get(i), gamma, s))
-                .collect()
-        } else {
-            let mut s = Scratch::default();
-            idx.iter()
-                .map(|&i| self.velocity(points.get(i), gamma, &mut s))
-                .collect()
-        }
+        let mut out = vec![[0.0; 3]; points.len()];
+        let items: Vec<(usize, &mut [f64; 3])> = out.iter_mut().enumerate().collect();
+        self.for_each(points.len(), items, |s, i, v| {
+            *v = self.velocity(points.get(i), gamma, s)
+        });
+        out
+    }
+
+    /// Induced velocity at every station (force point) of every surface,
+    /// concatenated, each surface's own sheet taken from its self block.
+    pub fn station_velocities(&self, lattices: &[Lattice], gamma: &[f64]) -> Vec<[f64; 3]> {
+        let n = self.unknowns();
+        let owner: Vec<(usize, usize)> = lattices
+            .iter()
+            .enumerate()
+            .flat_map(|(t, l)| (0..l.len()).map(move |i| (t, i)))
+            .collect();
+        let mut out = vec![[0.0; 3]; n];
+        let items: Vec<(usize, &mut [f64; 3])> = out.iter_mut().enumerate().collect();
+        self.for_each(n, items, |s, r, v| {
+            let (t, i) = owner[r];
+            let mut w = self.velocity_except(lattices[t].stations.get(i), gamma, Some(t), s);
+            let b = &self.self_blocks[t];
+            let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
+            for (d, rows) in b.velocity.iter().enumerate() {
+                w[d] += dot(&rows[i * b.n..(i + 1) * b.n], g);
+            }
+            *v = w;
+        });
+        out
     }
 }

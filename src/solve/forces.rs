@@ -7,7 +7,6 @@
 //! length² and a coefficient is `2F/S`.
 
 use crate::geometry::lattice::Lattice;
-use crate::vortex::sheet::Points;
 
 use super::assembly::VortexSystem;
 
@@ -37,13 +36,7 @@ pub fn loads(
     gamma: &[f64],
     moment_points: &[[f64; 3]],
 ) -> Vec<SurfaceLoads> {
-    let mut all = Points::with_capacity(system.unknowns());
-    for l in lattices {
-        for i in 0..l.len() {
-            all.push(l.stations.get(i));
-        }
-    }
-    let v = system.velocities(&all, gamma);
+    let v = system.station_velocities(lattices, gamma);
     lattices
         .iter()
         .enumerate()

@@ -10,10 +10,13 @@
 //! converge (strongly coupled surfaces) the solver falls back to a dense LU
 //! of the whole matrix, so the answer is always the exact solution.
 
+use std::ops::Range;
+
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::PermRef;
 use faer::{Conj, Mat, MatMut, Par};
+use rayon::prelude::*;
 
 /// Relative change of Γ between sweeps at which Gauss–Seidel stops.
 const SWEEP_TOLERANCE: f64 = 1e-14;
@@ -48,6 +51,8 @@ pub struct BlockSolver {
     a: Vec<f64>,
     /// The unknowns of each block, in sweep order (upstream first).
     blocks: Vec<Vec<usize>>,
+    /// The same unknowns as runs of consecutive indices.
+    runs: Vec<Vec<Range<usize>>>,
     diag: Vec<Lu>,
     dense: Option<Lu>,
     method: Method,
@@ -106,6 +111,21 @@ fn solve_with(lu: &Lu, x: &mut [f64]) {
     lu.solve(x)
 }
 
+/// Systems at least this large spread their row products over both cores.
+const PARALLEL_ROWS: usize = 300;
+
+/// Runs of consecutive indices in a list.
+fn runs_of(idx: &[usize]) -> Vec<Range<usize>> {
+    let mut runs: Vec<Range<usize>> = Vec::new();
+    for &i in idx {
+        match runs.last_mut() {
+            Some(r) if r.end == i => r.end += 1,
+            _ => runs.push(i..i + 1),
+        }
+    }
+    runs
+}
+
 /// `a · b` with eight independent partial sums, so that it vectorises.
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -136,14 +156,15 @@ impl BlockSolver {
         let (diag, dense, method) = if blocks.len() == 1 {
             (Vec::new(), Some(lu_of(&a, n, &blocks[0])), Method::Single)
         } else {
-            use rayon::prelude::*;
             let diag = blocks.par_iter().map(|idx| lu_of(&a, n, idx)).collect();
             (diag, None, Method::BlockGaussSeidel { sweeps: 0 })
         };
+        let runs = blocks.iter().map(|b| runs_of(b)).collect();
         BlockSolver {
             n,
             a,
             blocks,
+            runs,
             diag,
             dense,
             method,
@@ -165,12 +186,12 @@ impl BlockSolver {
         if x.iter().any(|v| !v.is_finite()) {
             return f64::INFINITY;
         }
-        let r = (0..self.n)
-            .map(|i| {
-                let row = &self.a[i * self.n..(i + 1) * self.n];
-                (dot(row, x) - b[i]).abs()
-            })
-            .fold(0.0, f64::max);
+        let row_residual = |i: usize| (dot(&self.a[i * self.n..(i + 1) * self.n], x) - b[i]).abs();
+        let r = if self.n >= PARALLEL_ROWS {
+            (0..self.n).into_par_iter().map(row_residual).reduce(|| 0.0, f64::max)
+        } else {
+            (0..self.n).map(row_residual).fold(0.0, f64::max)
+        };
         if r.is_finite() {
             r / inf_norm(b).max(f64::MIN_POSITIVE)
         } else {
@@ -205,17 +226,18 @@ impl BlockSolver {
         let mut last_change = f64::INFINITY;
         for sweep in 1..=MAX_SWEEPS {
             let mut change: f64 = 0.0;
-            for (idx, lu) in self.blocks.iter().zip(&self.diag) {
+            for ((idx, lu), runs) in self.blocks.iter().zip(&self.diag).zip(&self.runs) {
                 // rhs = b − (A x − A_bb x_b) over the block's rows.
-                let mut rhs: Vec<f64> = idx
-                    .iter()
-                    .map(|&i| {
-                        let row = &self.a[i * n..(i + 1) * n];
-                        let full = dot(row, &x);
-                        let own: f64 = idx.iter().map(|&j| row[j] * x[j]).sum();
-                        b[i] - (full - own)
-                    })
-                    .collect();
+                let row_rhs = |&i: &usize| {
+                    let row = &self.a[i * n..(i + 1) * n];
+                    let own: f64 = runs.iter().map(|r| dot(&row[r.clone()], &x[r.clone()])).sum();
+                    b[i] - (dot(row, &x) - own)
+                };
+                let mut rhs: Vec<f64> = if n >= PARALLEL_ROWS {
+                    idx.par_iter().map(row_rhs).collect()
+                } else {
+                    idx.iter().map(row_rhs).collect()
+                };
                 solve_with(lu, &mut rhs);
                 for (k, &i) in idx.iter().enumerate() {
                     change = change.max((rhs[k] - x[i]).abs());

@@ -12,6 +12,7 @@ pub mod field;
 pub mod forces;
 pub mod linear;
 pub mod model;
+pub mod self_block;
 pub mod trefftz;
 pub mod trim;
 

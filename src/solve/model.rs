@@ -7,10 +7,15 @@ use crate::geometry::spec::SurfaceSpec;
 use crate::scene::Scene;
 use crate::vortex::core::Core;
 
+use std::sync::Arc;
+
+use rayon::prelude::*;
+
 use super::SolveError;
 use super::assembly::VortexSystem;
 use super::forces::{SurfaceLoads, loads};
 use super::linear::{BlockSolver, Method};
+use super::self_block::SelfBlockCache;
 
 /// The surfaces of a scene, discretised, grouped into aircraft.
 pub struct Formation {
@@ -28,6 +33,9 @@ pub struct Formation {
     pub wake: Wake,
     pub core: Core,
     pub ground_z: Option<f64>,
+    /// Self-influence blocks, shared with formations made by
+    /// [`Formation::with_positions`].
+    self_cache: Arc<SelfBlockCache>,
 }
 
 /// One evaluation: geometry at the trim rotations, circulations, loads.
@@ -150,6 +158,28 @@ impl Formation {
             wake: scene.wake,
             core: Core::new(scene.core_model, scene.core_radius),
             ground_z: scene.ground_z(),
+            self_cache: Arc::default(),
+        }
+    }
+
+    /// The same formation with its surfaces' root quarter chords moved to
+    /// `positions` (the ground stays where it was). Self-influence blocks
+    /// already computed are reused: a surface that has only moved costs no
+    /// new self block.
+    pub fn with_positions(&self, positions: &[[f64; 3]]) -> Formation {
+        let mut specs = self.specs.clone();
+        specs.iter_mut().zip(positions).for_each(|(s, p)| s.position = *p);
+        Formation {
+            specs,
+            bodies: self.bodies.clone(),
+            aircraft_of: self.aircraft_of.clone(),
+            aircraft_ids: self.aircraft_ids.clone(),
+            aircraft_main: self.aircraft_main.clone(),
+            leader: self.leader,
+            wake: self.wake,
+            core: self.core,
+            ground_z: self.ground_z,
+            self_cache: self.self_cache.clone(),
         }
     }
 
@@ -216,7 +246,23 @@ impl Formation {
             }
         }
         let sheets = lattices.iter().map(|l| l.sheet(self.wake)).collect();
-        Ok((lattices, VortexSystem::new(sheets, self.ground_z, self.core)))
+        let poses = self.poses(delta);
+        let self_blocks = (0..poses.len())
+            .into_par_iter()
+            .map(|s| {
+                self.self_cache.get(
+                    s,
+                    &self.bodies[s],
+                    poses[s].alpha + poses[s].delta,
+                    self.wake,
+                    self.core,
+                )
+            })
+            .collect();
+        Ok((
+            lattices,
+            VortexSystem::new(sheets, self_blocks, self.ground_z, self.core),
+        ))
     }
 
     /// Moment reference of each surface: its aircraft's pivot.

@@ -24,28 +24,24 @@ use nalgebra::Vector3;
 /// `1/(4π)`.
 pub const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;
 
-/// `1/|r|`, or 0 at `r = 0` (where every kernel's numerator vanishes too).
-#[inline(always)]
-pub fn inv_norm(r2: f64) -> f64 {
-    if r2 > 0.0 { 1.0 / r2.sqrt() } else { 0.0 }
-}
-
 /// Velocity at `p` of the finite segment `a → b` (unit circulation).
 pub fn segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, core: Core) -> Vector3<f64> {
     let (r1, r2) = (p - a, p - b);
-    let (i1, i2) = (inv_norm(r1.norm_squared()), inv_norm(r2.norm_squared()));
     let len = SegLen::new((b - a).norm_squared());
-    Vector3::from(crate::dispatch_core!(
-        core, seg, r1.x, r1.y, r1.z, i1, r2.x, r2.y, r2.z, i2, len
-    ))
+    let parts = seg_parts([r1.x, r1.y, r1.z], r1.norm(), [r2.x, r2.y, r2.z], r2.norm(), len);
+    Vector3::from(crate::dispatch_core!(core, finish_alone, parts))
 }
 
 /// Velocity at `p` of the semi-infinite line that starts at `a` and runs to
 /// infinity along the unit vector `d` (unit circulation, directed along `d`).
 pub fn semi_infinite(p: &Vector3<f64>, a: &Vector3<f64>, d: &Vector3<f64>, core: Core) -> Vector3<f64> {
     let r = p - a;
-    let ir = inv_norm(r.norm_squared());
-    Vector3::from(crate::dispatch_core!(core, semi, r.x, r.y, r.z, ir, [d.x, d.y, d.z]))
+    let parts = semi_parts([r.x, r.y, r.z], r.norm(), [d.x, d.y, d.z]);
+    Vector3::from(crate::dispatch_core!(core, finish_alone, parts))
+}
+
+fn finish_alone<C: CoreFn>(c: C, parts: Parts) -> [f64; 3] {
+    finish(c, parts, 1.0 / parts.den)
 }
 
 const TOL2: f64 = ON_LINE_TOLERANCE * ON_LINE_TOLERANCE;
@@ -98,41 +94,6 @@ macro_rules! dispatch_core {
     };
 }
 
-/// Velocity of a finite segment between two points seen from `p` at
-/// `r1 = p − a` and `r2 = p − b` (unit circulation a → b), with
-/// `i1 = 1/|r1|`, `i2 = 1/|r2|` and the segment's precomputed length.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn seg<C: CoreFn>(
-    c: C,
-    x1: f64,
-    y1: f64,
-    z1: f64,
-    i1: f64,
-    x2: f64,
-    y2: f64,
-    z2: f64,
-    i2: f64,
-    len: SegLen,
-) -> [f64; 3] {
-    let cx = y1 * z2 - z1 * y2;
-    let cy = z1 * x2 - x1 * z2;
-    let cz = x1 * y2 - y1 * x2;
-    let c2 = cx * cx + cy * cy + cz * cz;
-    // |r| = |r|²/|r|.
-    let n12 = (x1 * x1 + y1 * y1 + z1 * z1) * i1 * (x2 * x2 + y2 * y2 + z2 * z2) * i2;
-    let dot = x1 * x2 + y1 * y2 + z1 * z2;
-    let beside = dot < 0.0;
-    let num = if beside { n12 - dot } else { 1.0 };
-    let den = if beside { c2 } else { n12 + dot };
-    // Beside the segment, |c|² → 0 only on it; beyond, den > 0 but at an end.
-    let ok = if beside { c2 > TOL2 * len.l2 * len.l2 } else { den > 0.0 };
-    let s = if ok { (i1 + i2) * num / den } else { 0.0 };
-    let k = if C::CORED { c.ratio(c2 * len.inv_l2) } else { 1.0 };
-    let f = INV_4PI * s * k;
-    [cx * f, cy * f, cz * f]
-}
-
 /// A segment's squared length and its reciprocal (0 for a zero-length
 /// segment), precomputed once per segment.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -151,25 +112,72 @@ impl SegLen {
     }
 }
 
-/// Velocity of a semi-infinite line from a point seen at `r = p − a`, along
-/// the unit vector `d` (unit circulation along `d`), with `ir = 1/|r|`.
+/// A kernel's velocity before its one division: `c · K(h²) · num/den / 4π`,
+/// or zero where `ok` is false (then `den` is 1). Keeping the division
+/// apart lets a batched loop share one division among several kernels
+/// (`1/(d₁d₂) · d₂ = 1/d₁`), which is where most of its time went.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Parts {
+    pub c: [f64; 3],
+    pub num: f64,
+    pub den: f64,
+    pub ok: bool,
+    /// Squared distance from the line, for the core.
+    pub h2: f64,
+}
+
+/// A finite segment seen from `p` at `r1 = p − a`, `r2 = p − b` with
+/// `n = |r|` (unit circulation a → b), with its precomputed length.
 #[inline(always)]
-pub(crate) fn semi<C: CoreFn>(c: C, x: f64, y: f64, z: f64, ir: f64, d: [f64; 3]) -> [f64; 3] {
-    let cx = d[1] * z - d[2] * y;
-    let cy = d[2] * x - d[0] * z;
-    let cz = d[0] * y - d[1] * x;
-    let h2 = cx * cx + cy * cy + cz * cz;
-    let r2 = x * x + y * y + z * z;
+pub(crate) fn seg_parts(r1: [f64; 3], n1: f64, r2: [f64; 3], n2: f64, len: SegLen) -> Parts {
+    let [x1, y1, z1] = r1;
+    let [x2, y2, z2] = r2;
+    let c = [y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2];
+    let c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    let n12 = n1 * n2;
+    let dot = x1 * x2 + y1 * y2 + z1 * z2;
+    let beside = dot < 0.0;
+    let num = (n1 + n2) * if beside { n12 - dot } else { 1.0 };
+    let den = n12 * if beside { c2 } else { n12 + dot };
+    // Beside the segment, |c|² → 0 only on it; beyond, den > 0 but at an end.
+    let ok = if beside { c2 > TOL2 * len.l2 * len.l2 } else { den > 0.0 };
+    Parts {
+        c,
+        num,
+        den: if ok { den } else { 1.0 },
+        ok,
+        h2: c2 * len.inv_l2,
+    }
+}
+
+/// A semi-infinite line from `a` along the unit vector `d`, seen from `p`
+/// at `r = p − a` with `n = |r|` (unit circulation along `d`).
+#[inline(always)]
+pub(crate) fn semi_parts(r: [f64; 3], n: f64, d: [f64; 3]) -> Parts {
+    let [x, y, z] = r;
+    let c = [d[1] * z - d[2] * y, d[2] * x - d[0] * z, d[0] * y - d[1] * x];
+    let h2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
     let along = d[0] * x + d[1] * y + d[2] * z;
     let downstream = along >= 0.0;
-    let num = if downstream { 1.0 + along * ir } else { ir };
-    let den = if downstream { h2 } else { r2 * ir - along };
-    // Downstream, h² → 0 only on the line; upstream, den ≥ |r| > 0.
-    let ok = if downstream { h2 > TOL2 * r2 } else { den > 0.0 };
-    let s = if ok { num / den } else { 0.0 };
-    let k = if C::CORED { c.ratio(h2) } else { 1.0 };
-    let f = INV_4PI * s * k;
-    [cx * f, cy * f, cz * f]
+    let num = if downstream { n + along } else { 1.0 };
+    let den = n * if downstream { h2 } else { n - along };
+    // Downstream, h² → 0 only on the line; upstream, den ≥ |r|² > 0.
+    let ok = if downstream { h2 > TOL2 * n * n } else { den > 0.0 };
+    Parts {
+        c,
+        num,
+        den: if ok { den } else { 1.0 },
+        ok,
+        h2,
+    }
+}
+
+/// The velocity of [`Parts`] given `inv_den = 1/parts.den`.
+#[inline(always)]
+pub(crate) fn finish<C: CoreFn>(core: C, p: Parts, inv_den: f64) -> [f64; 3] {
+    let k = if C::CORED { core.ratio(p.h2) } else { 1.0 };
+    let f = if p.ok { INV_4PI * p.num * inv_den * k } else { 0.0 };
+    [p.c[0] * f, p.c[1] * f, p.c[2] * f]
 }
 
 #[cfg(test)]

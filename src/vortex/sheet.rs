@@ -9,7 +9,7 @@
 //! bound segments and the leg of a node, is what makes assembly cheap.
 
 use super::core::Core;
-use super::kernel::{CoreFn, SegLen, inv_norm, seg, semi};
+use super::kernel::{CoreFn, SegLen, finish, seg_parts, semi_parts};
 use crate::dispatch_core;
 use crate::solve::linear::dot;
 
@@ -70,24 +70,29 @@ pub struct Sheet {
     nodes: Points,
     legs: Legs,
     sign: f64,
-    /// Lengths of the bound segments, `N`.
-    bound_len: Vec<SegLen>,
+    /// Lengths of the bound segments, `N` and one of padding.
+    bound_len: Lengths,
     /// Lengths of the finite legs of a kinked wake, `N + 1` (else empty).
-    leg_len: Vec<SegLen>,
+    leg_len: Lengths,
 }
 
 /// Scratch space reused between evaluations, to keep the hot loop free of
 /// allocation.
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
+    /// `p − node_k` and its norm, one entry of padding at the end.
     rx: Vec<f64>,
     ry: Vec<f64>,
     rz: Vec<f64>,
-    ir: Vec<f64>,
-    /// Normal component (or x, y, z components) of each leg's velocity.
+    rn: Vec<f64>,
+    /// Velocity of each leg (unit circulation, downstream).
     lx: Vec<f64>,
     ly: Vec<f64>,
     lz: Vec<f64>,
+    /// Velocity of each bound segment (unit circulation).
+    bx: Vec<f64>,
+    by: Vec<f64>,
+    bz: Vec<f64>,
     /// Per-horseshoe velocity components, for weighted sums.
     rows: [Vec<f64>; 3],
 }
@@ -95,14 +100,17 @@ pub struct Scratch {
 impl Scratch {
     #[inline(always)]
     fn prepare(&mut self, n_nodes: usize) {
+        for v in [&mut self.rx, &mut self.ry, &mut self.rz, &mut self.rn] {
+            v.clear();
+            v.resize(n_nodes + 1, 0.0);
+        }
         for v in [
-            &mut self.rx,
-            &mut self.ry,
-            &mut self.rz,
-            &mut self.ir,
             &mut self.lx,
             &mut self.ly,
             &mut self.lz,
+            &mut self.bx,
+            &mut self.by,
+            &mut self.bz,
         ] {
             v.clear();
             v.resize(n_nodes, 0.0);
@@ -110,29 +118,28 @@ impl Scratch {
     }
 }
 
-/// Fills `rx, ry, rz, ir` with `p − q_k` and `1/|p − q_k|` for the points `q`.
-#[inline(always)]
-fn relative(p: [f64; 3], q: &Points, rx: &mut [f64], ry: &mut [f64], rz: &mut [f64], ir: &mut [f64]) {
-    let n = rx.len();
-    let (qx, qy, qz) = (&q.x[..n], &q.y[..n], &q.z[..n]);
-    for k in 0..n {
-        let dx = p[0] - qx[k];
-        let dy = p[1] - qy[k];
-        let dz = p[2] - qz[k];
-        rx[k] = dx;
-        ry[k] = dy;
-        rz[k] = dz;
-        ir[k] = inv_norm(dx * dx + dy * dy + dz * dz);
+/// Squared lengths of segments and their reciprocals, as two arrays so
+/// that the kernel loops read them with unit stride.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Lengths {
+    l2: Vec<f64>,
+    inv_l2: Vec<f64>,
+}
+
+impl Lengths {
+    fn push(&mut self, l: SegLen) {
+        self.l2.push(l.l2);
+        self.inv_l2.push(l.inv_l2);
     }
 }
 
-fn lengths(a: &Points, b: &Points, from: usize) -> Vec<SegLen> {
-    (0..a.len() - from)
-        .map(|k| {
-            let (p, q) = (a.get(k + from), b.get(k));
-            SegLen::new((0..3).map(|d| (p[d] - q[d]).powi(2)).sum())
-        })
-        .collect()
+fn lengths(a: &Points, b: &Points, from: usize) -> Lengths {
+    let mut out = Lengths::default();
+    for k in 0..a.len() - from {
+        let (p, q) = (a.get(k + from), b.get(k));
+        out.push(SegLen::new((0..3).map(|d| (p[d] - q[d]).powi(2)).sum()));
+    }
+    out
 }
 
 impl Sheet {
@@ -140,9 +147,11 @@ impl Sheet {
     /// circulations multiplied by `sign`.
     pub fn new(nodes: Points, legs: Legs, sign: f64) -> Self {
         assert!(nodes.len() >= 2, "a sheet needs two nodes");
-        let bound_len = lengths(&nodes, &nodes, 1);
+        let mut bound_len = lengths(&nodes, &nodes, 1);
+        // Padding for the node past the last strip, whose bound is unused.
+        bound_len.push(SegLen::new(1.0));
         let leg_len = match &legs {
-            Legs::Straight { .. } => Vec::new(),
+            Legs::Straight { .. } => Lengths::default(),
             Legs::Kinked { te, .. } => lengths(&nodes, te, 0),
         };
         Sheet {
@@ -191,123 +200,216 @@ impl Sheet {
         }
     }
 
-    /// Leg velocities (unit circulation along the leg, downstream) into
-    /// `s.lx/ly/lz`, after `s.rx..s.ir` hold `p − node`.
-    #[inline(always)]
-    fn legs_into<C: CoreFn>(&self, c: C, p: [f64; 3], s: &mut Scratch) {
-        let m = self.nodes.len();
-        let (rx, ry, rz, ir) = (&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.ir[..m]);
-        let (lx, ly, lz) = (&mut s.lx[..m], &mut s.ly[..m], &mut s.lz[..m]);
-        match &self.legs {
-            Legs::Straight { dir } => {
-                for k in 0..m {
-                    let v = semi(c, rx[k], ry[k], rz[k], ir[k], *dir);
-                    lx[k] = v[0];
-                    ly[k] = v[1];
-                    lz[k] = v[2];
-                }
-            }
-            Legs::Kinked { te, dir } => {
-                let (ex, ey, ez) = (&te.x[..m], &te.y[..m], &te.z[..m]);
-                let len = &self.leg_len[..m];
-                for k in 0..m {
-                    let (tx, ty, tz) = (p[0] - ex[k], p[1] - ey[k], p[2] - ez[k]);
-                    let it = inv_norm(tx * tx + ty * ty + tz * tz);
-                    let a = seg(c, rx[k], ry[k], rz[k], ir[k], tx, ty, tz, it, len[k]);
-                    let b = semi(c, tx, ty, tz, it, *dir);
-                    lx[k] = a[0] + b[0];
-                    ly[k] = a[1] + b[1];
-                    lz[k] = a[2] + b[2];
-                }
-            }
-        }
-    }
-
     /// Writes into `out[i]` the velocity component along the unit vector
     /// `normal` that horseshoe `i` of unit circulation (times `sign`)
     /// induces at `p`. `out.len()` must be [`Sheet::len`].
     pub fn normal_row(&self, p: [f64; 3], normal: [f64; 3], core: Core, s: &mut Scratch, out: &mut [f64]) {
-        dispatch_core!(core, normal_row_impl, self, p, normal, s, out)
-    }
-
-    /// The velocity at `p` of the whole sheet carrying the circulations
-    /// `gamma` (one per strip, times `sign`).
-    pub fn velocity(&self, p: [f64; 3], gamma: &[f64], core: Core, s: &mut Scratch) -> [f64; 3] {
-        dispatch_core!(core, velocity_impl, self, p, gamma, s)
+        assert_eq!(out.len(), self.len(), "normal_row: output length");
+        dispatch_core!(core, elements, self, p, s);
+        let m = self.len();
+        let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
+        let (ax, ay, az) = (&s.lx[..m], &s.ly[..m], &s.lz[..m]);
+        let (cx, cy, cz) = (&s.lx[1..=m], &s.ly[1..=m], &s.lz[1..=m]);
+        let n = normal;
+        for i in 0..m {
+            let vx = bx[i] + cx[i] - ax[i];
+            let vy = by[i] + cy[i] - ay[i];
+            let vz = bz[i] + cz[i] - az[i];
+            out[i] = self.sign * (n[0] * vx + n[1] * vy + n[2] * vz);
+        }
     }
 
     /// The velocity at `p` of unit-circulation horseshoe `i` of this sheet,
     /// times `sign`, as three rows: `out[d][i]` is component `d`.
     pub fn velocity_rows(&self, p: [f64; 3], core: Core, s: &mut Scratch, out: [&mut [f64]; 3]) {
-        dispatch_core!(core, velocity_rows_impl, self, p, s, out)
-    }
-}
-
-#[inline(always)]
-fn prepare_at(sheet: &Sheet, p: [f64; 3], s: &mut Scratch) {
-    s.prepare(sheet.nodes.len());
-    relative(p, &sheet.nodes, &mut s.rx, &mut s.ry, &mut s.rz, &mut s.ir);
-}
-
-#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn normal_row_impl<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], n: [f64; 3], s: &mut Scratch, out: &mut [f64]) {
-    let strips = sh.len();
-    assert_eq!(out.len(), strips, "normal_row: output length");
-    prepare_at(sh, p, s);
-    sh.legs_into(c, p, s);
-    // Project the legs on the normal once.
-    {
-        let m = strips + 1;
-        let (lx, ly, lz) = (&mut s.lx[..m], &s.ly[..m], &s.lz[..m]);
-        for k in 0..m {
-            lx[k] = n[0] * lx[k] + n[1] * ly[k] + n[2] * lz[k];
+        dispatch_core!(core, elements, self, p, s);
+        let m = self.len();
+        let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
+        let (ax, ay, az) = (&s.lx[..m], &s.ly[..m], &s.lz[..m]);
+        let (cx, cy, cz) = (&s.lx[1..=m], &s.ly[1..=m], &s.lz[1..=m]);
+        let [ox, oy, oz] = out;
+        let (ox, oy, oz) = (&mut ox[..m], &mut oy[..m], &mut oz[..m]);
+        for i in 0..m {
+            ox[i] = self.sign * (bx[i] + cx[i] - ax[i]);
+            oy[i] = self.sign * (by[i] + cy[i] - ay[i]);
+            oz[i] = self.sign * (bz[i] + cz[i] - az[i]);
         }
     }
-    let m = strips;
-    let (ax, ay, az, ai, al) = (&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.ir[..m], &s.lx[..m]);
-    let (bx, by, bz, bi, bl) = (&s.rx[1..=m], &s.ry[1..=m], &s.rz[1..=m], &s.ir[1..=m], &s.lx[1..=m]);
-    let out = &mut out[..m];
-    let len = &sh.bound_len[..m];
-    for i in 0..m {
-        let b = seg(c, ax[i], ay[i], az[i], ai[i], bx[i], by[i], bz[i], bi[i], len[i]);
-        let nb = n[0] * b[0] + n[1] * b[1] + n[2] * b[2];
-        out[i] = sh.sign * (nb + bl[i] - al[i]);
+
+    /// The velocity at `p` of the whole sheet carrying the circulations
+    /// `gamma` (one per strip, times `sign`).
+    pub fn velocity(&self, p: [f64; 3], gamma: &[f64], core: Core, s: &mut Scratch) -> [f64; 3] {
+        let strips = self.len();
+        assert_eq!(gamma.len(), strips, "velocity: circulation length");
+        // Σ Γᵢ vᵢ from the per-horseshoe rows, with vectorisable dot products
+        // (a running sum in one loop would not vectorise).
+        let mut rows = std::mem::take(&mut s.rows);
+        rows.iter_mut().for_each(|r| r.resize(strips, 0.0));
+        let [x, y, z] = &mut rows;
+        self.velocity_rows(p, core, s, [x, y, z]);
+        let v = [dot(x, gamma), dot(y, gamma), dot(z, gamma)];
+        s.rows = rows;
+        v
     }
 }
 
+/// Fills the scratch with the velocity of every bound segment and every leg
+/// at `p` (unit circulations). One square root per point a node is seen
+/// from, and one division per node shared by its bound segment and its
+/// leg(s).
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn velocity_rows_impl<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], s: &mut Scratch, out: [&mut [f64]; 3]) {
-    let strips = sh.len();
-    prepare_at(sh, p, s);
-    sh.legs_into(c, p, s);
-    let m = strips;
-    let [ox, oy, oz] = out;
-    let (ox, oy, oz) = (&mut ox[..m], &mut oy[..m], &mut oz[..m]);
-    let (ax, ay, az, ai) = (&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.ir[..m]);
-    let (bx, by, bz, bi) = (&s.rx[1..=m], &s.ry[1..=m], &s.rz[1..=m], &s.ir[1..=m]);
-    let (lax, lay, laz) = (&s.lx[..m], &s.ly[..m], &s.lz[..m]);
-    let (lbx, lby, lbz) = (&s.lx[1..=m], &s.ly[1..=m], &s.lz[1..=m]);
-    let len = &sh.bound_len[..m];
-    for i in 0..m {
-        let b = seg(c, ax[i], ay[i], az[i], ai[i], bx[i], by[i], bz[i], bi[i], len[i]);
-        ox[i] = sh.sign * (b[0] + lbx[i] - lax[i]);
-        oy[i] = sh.sign * (b[1] + lby[i] - lay[i]);
-        oz[i] = sh.sign * (b[2] + lbz[i] - laz[i]);
+fn elements<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], s: &mut Scratch) {
+    let m = sh.nodes.len();
+    s.prepare(m);
+    {
+        let (qx, qy, qz) = (&sh.nodes.x[..m], &sh.nodes.y[..m], &sh.nodes.z[..m]);
+        let (rx, ry, rz, rn) = (&mut s.rx[..m], &mut s.ry[..m], &mut s.rz[..m], &mut s.rn[..m]);
+        for k in 0..m {
+            let (dx, dy, dz) = (p[0] - qx[k], p[1] - qy[k], p[2] - qz[k]);
+            rx[k] = dx;
+            ry[k] = dy;
+            rz[k] = dz;
+            rn[k] = (dx * dx + dy * dy + dz * dz).sqrt();
+        }
+        // Padding: the "next node" of the last one is itself (zero bound).
+        let (x, y, z, n) = (rx[m - 1], ry[m - 1], rz[m - 1], rn[m - 1]);
+        s.rx[m] = x;
+        s.ry[m] = y;
+        s.rz[m] = z;
+        s.rn[m] = n;
+    }
+    let (ax, ay, az, an) = (&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.rn[..m]);
+    let (bx, by, bz, bn) = (&s.rx[1..=m], &s.ry[1..=m], &s.rz[1..=m], &s.rn[1..=m]);
+    let (bl2, bil2) = (&sh.bound_len.l2[..m], &sh.bound_len.inv_l2[..m]);
+    let (ox, oy, oz) = (&mut s.bx[..m], &mut s.by[..m], &mut s.bz[..m]);
+    let (lx, ly, lz) = (&mut s.lx[..m], &mut s.ly[..m], &mut s.lz[..m]);
+    match &sh.legs {
+        Legs::Straight { dir } => {
+            straight(
+                c,
+                [ax, ay, az, an],
+                [bx, by, bz, bn],
+                [bl2, bil2],
+                *dir,
+                [ox, oy, oz],
+                [lx, ly, lz],
+            );
+        }
+        Legs::Kinked { te, dir } => {
+            let (ex, ey, ez) = (&te.x[..m], &te.y[..m], &te.z[..m]);
+            let (ll2, lil2) = (&sh.leg_len.l2[..m], &sh.leg_len.inv_l2[..m]);
+            kinked(
+                c,
+                p,
+                [ax, ay, az, an],
+                [bx, by, bz, bn],
+                [bl2, bil2],
+                [ex, ey, ez],
+                [ll2, lil2],
+                *dir,
+                [ox, oy, oz],
+                [lx, ly, lz],
+            );
+        }
     }
 }
 
-fn velocity_impl<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], gamma: &[f64], s: &mut Scratch) -> [f64; 3] {
-    let strips = sh.len();
-    assert_eq!(gamma.len(), strips, "velocity: circulation length");
-    // Σ Γᵢ vᵢ from the per-horseshoe rows, with vectorisable dot products
-    // (a running sum in one loop would not vectorise).
-    let mut rows = std::mem::take(&mut s.rows);
-    rows.iter_mut().for_each(|r| r.resize(strips, 0.0));
-    let [x, y, z] = &mut rows;
-    velocity_rows_impl(c, sh, p, s, [x, y, z]);
-    let v = [dot(x, gamma), dot(y, gamma), dot(z, gamma)];
-    s.rows = rows;
-    v
+/// The loop of [`elements`] for straight legs. Its slices are separate
+/// arguments so that the compiler knows they do not alias, and vectorises.
+#[inline(always)]
+fn straight<C: CoreFn>(
+    c: C,
+    [ax, ay, az, an]: [&[f64]; 4],
+    [bx, by, bz, bn]: [&[f64]; 4],
+    [bl2, bil2]: [&[f64]; 2],
+    dir: [f64; 3],
+    [ox, oy, oz]: [&mut [f64]; 3],
+    [lx, ly, lz]: [&mut [f64]; 3],
+) {
+    let m = ax.len();
+    let (ay, az, an, bx, by, bz, bn) = (&ay[..m], &az[..m], &an[..m], &bx[..m], &by[..m], &bz[..m], &bn[..m]);
+    let (bl2, bil2, ox, oy, oz) = (&bl2[..m], &bil2[..m], &mut ox[..m], &mut oy[..m], &mut oz[..m]);
+    let (lx, ly, lz) = (&mut lx[..m], &mut ly[..m], &mut lz[..m]);
+    for k in 0..m {
+        let r1 = [ax[k], ay[k], az[k]];
+        let len = SegLen {
+            l2: bl2[k],
+            inv_l2: bil2[k],
+        };
+        let b = seg_parts(r1, an[k], [bx[k], by[k], bz[k]], bn[k], len);
+        let l = semi_parts(r1, an[k], dir);
+        let inv = 1.0 / (b.den * l.den);
+        let vb = finish(c, b, l.den * inv);
+        let vl = finish(c, l, b.den * inv);
+        ox[k] = vb[0];
+        oy[k] = vb[1];
+        oz[k] = vb[2];
+        lx[k] = vl[0];
+        ly[k] = vl[1];
+        lz[k] = vl[2];
+    }
+}
+
+/// The loop of [`elements`] for kinked legs (chord, then free stream).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn kinked<C: CoreFn>(
+    c: C,
+    p: [f64; 3],
+    [ax, ay, az, an]: [&[f64]; 4],
+    [bx, by, bz, bn]: [&[f64]; 4],
+    [bl2, bil2]: [&[f64]; 2],
+    [ex, ey, ez]: [&[f64]; 3],
+    [ll2, lil2]: [&[f64]; 2],
+    dir: [f64; 3],
+    [ox, oy, oz]: [&mut [f64]; 3],
+    [lx, ly, lz]: [&mut [f64]; 3],
+) {
+    let m = ax.len();
+    let (ay, az, an, bx, by, bz, bn) = (&ay[..m], &az[..m], &an[..m], &bx[..m], &by[..m], &bz[..m], &bn[..m]);
+    let (bl2, bil2, ex, ey, ez, ll2, lil2) = (
+        &bl2[..m],
+        &bil2[..m],
+        &ex[..m],
+        &ey[..m],
+        &ez[..m],
+        &ll2[..m],
+        &lil2[..m],
+    );
+    let (ox, oy, oz, lx, ly, lz) = (
+        &mut ox[..m],
+        &mut oy[..m],
+        &mut oz[..m],
+        &mut lx[..m],
+        &mut ly[..m],
+        &mut lz[..m],
+    );
+    for k in 0..m {
+        let r1 = [ax[k], ay[k], az[k]];
+        let t = [p[0] - ex[k], p[1] - ey[k], p[2] - ez[k]];
+        let tn = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+        let blen = SegLen {
+            l2: bl2[k],
+            inv_l2: bil2[k],
+        };
+        let llen = SegLen {
+            l2: ll2[k],
+            inv_l2: lil2[k],
+        };
+        let b = seg_parts(r1, an[k], [bx[k], by[k], bz[k]], bn[k], blen);
+        let chord = seg_parts(r1, an[k], t, tn, llen);
+        let tail = semi_parts(t, tn, dir);
+        let inv = 1.0 / (b.den * chord.den * tail.den);
+        let vb = finish(c, b, chord.den * tail.den * inv);
+        let vc = finish(c, chord, b.den * tail.den * inv);
+        let vt = finish(c, tail, b.den * chord.den * inv);
+        ox[k] = vb[0];
+        oy[k] = vb[1];
+        oz[k] = vb[2];
+        lx[k] = vc[0] + vt[0];
+        ly[k] = vc[1] + vt[1];
+        lz[k] = vc[2] + vt[2];
+    }
 }
 
 #[cfg(test)]
@@ -348,6 +450,7 @@ mod tests {
             let mut rows = [vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]];
             let [a, b, c] = &mut rows;
             sh.velocity_rows(p, Core::Singular, &mut s, [a, b, c]);
+            #[allow(clippy::needless_range_loop)]
             for i in 0..4 {
                 let n0 = Vector3::from(sh.nodes.get(i));
                 let n1 = Vector3::from(sh.nodes.get(i + 1));

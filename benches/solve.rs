@@ -1,0 +1,78 @@
+//! Cold and warm solves of the benchmark cases:
+//! - one AR 10 wing, 120 cosine strips, α = 5°: assemble, factor, forces;
+//! - five such wings in a V with ground images (h = 2 chords);
+//! - the same five wings after they move, self blocks reused.
+//!
+//! Run: `cargo bench --bench solve`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use formation_drag::geometry::lattice::Wake;
+use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
+use formation_drag::scene::{Scene, Trim};
+use formation_drag::solve::model::Formation;
+
+fn wing(id: &str, x: f64, y: f64) -> SurfaceSpec {
+    let mut s = SurfaceSpec::rectangular(id, 10.0, 1.0, 120);
+    s.spacing = Spacing::Cosine;
+    s.alpha_deg = 5.0;
+    s.position = [x, y, 0.0];
+    s
+}
+
+fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, ground_height: Option<f64>) -> Scene {
+    Scene {
+        wake,
+        core_radius: 0.0,
+        core_model: Default::default(),
+        ground_height,
+        trim: Trim::None,
+        leader: None,
+        surfaces,
+    }
+}
+
+/// The V of the benchmark: rows 11 chords apart, trailers 8 spans... 8 chords out.
+fn five(wake: Wake) -> Scene {
+    let v = [(0.0, 0.0), (11.0, -8.0), (11.0, 8.0), (22.0, -16.0), (22.0, 16.0)];
+    let names = ["a", "b", "c", "d", "e"];
+    scene(
+        names.iter().zip(v).map(|(n, (x, y))| wing(n, x, y)).collect(),
+        wake,
+        Some(2.0),
+    )
+}
+
+fn benches(c: &mut Criterion) {
+    for wake in [Wake::Chord, Wake::Freestream] {
+        let one = scene(vec![wing("w", 0.0, 0.0)], wake, None);
+        c.bench_function(&format!("1x120 cold {wake:?}"), |b| {
+            b.iter(|| Formation::new(&one).evaluate(&[0.0]).unwrap().loads)
+        });
+        let v = five(wake);
+        c.bench_function(&format!("5x120 ground cold {wake:?}"), |b| {
+            b.iter(|| Formation::new(&v).evaluate(&[0.0; 5]).unwrap().loads)
+        });
+        let f = Formation::new(&v);
+        f.evaluate(&[0.0; 5]).unwrap();
+        let mut k = 0u32;
+        c.bench_function(&format!("5x120 ground moved {wake:?}"), |b| {
+            b.iter(|| {
+                k += 1;
+                let jitter = 0.01 * (k % 7) as f64;
+                let moved: Vec<[f64; 3]> = f
+                    .specs
+                    .iter()
+                    .map(|s| [s.position[0] + jitter, s.position[1] - jitter, s.position[2]])
+                    .collect();
+                f.with_positions(&moved).evaluate(&[0.0; 5]).unwrap().loads
+            })
+        });
+    }
+}
+
+criterion_group! {
+    name = solve;
+    config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(3));
+    targets = benches
+}
+criterion_main!(solve);
