@@ -1,7 +1,8 @@
 //! Cold and warm solves of the benchmark cases:
 //! - one AR 10 wing, 120 cosine strips, α = 5°: assemble, factor, forces;
 //! - five such wings in a V with ground images (h = 2 chords);
-//! - the same five wings after they move, self blocks reused.
+//! - the same five wings after they move by up to 0.06 chord, self blocks
+//!   reused and Gauss–Seidel warm-started from the previous circulations.
 //!
 //! Run: `cargo bench --bench solve`.
 
@@ -53,7 +54,7 @@ fn benches(c: &mut Criterion) {
             b.iter(|| Formation::new(&v).evaluate(&[0.0; 5]).unwrap().loads)
         });
         let f = Formation::new(&v);
-        f.evaluate(&[0.0; 5]).unwrap();
+        let previous = f.evaluate(&[0.0; 5]).unwrap().gamma;
         let mut k = 0u32;
         c.bench_function(&format!("5x120 ground moved {wake:?}"), |b| {
             b.iter(|| {
@@ -64,7 +65,10 @@ fn benches(c: &mut Criterion) {
                     .iter()
                     .map(|s| [s.position[0] + jitter, s.position[1] - jitter, s.position[2]])
                     .collect();
-                f.with_positions(&moved).evaluate(&[0.0; 5]).unwrap().loads
+                f.with_positions(&moved)
+                    .evaluate_from(&[0.0; 5], Some(&previous))
+                    .unwrap()
+                    .loads
             })
         });
     }

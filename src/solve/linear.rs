@@ -111,8 +111,9 @@ fn solve_with(lu: &Lu, x: &mut [f64]) {
     lu.solve(x)
 }
 
-/// Systems at least this large spread their row products over both cores.
-const PARALLEL_ROWS: usize = 300;
+/// Row products of at least this many multiply-adds are spread over both
+/// cores (below it, the threads' start-up costs more than it saves).
+const PARALLEL_WORK: usize = 30_000;
 
 /// Runs of consecutive indices in a list.
 fn runs_of(idx: &[usize]) -> Vec<Range<usize>> {
@@ -187,7 +188,7 @@ impl BlockSolver {
             return f64::INFINITY;
         }
         let row_residual = |i: usize| (dot(&self.a[i * self.n..(i + 1) * self.n], x) - b[i]).abs();
-        let r = if self.n >= PARALLEL_ROWS {
+        let r = if self.n * self.n >= PARALLEL_WORK {
             (0..self.n).into_par_iter().map(row_residual).reduce(|| 0.0, f64::max)
         } else {
             (0..self.n).map(row_residual).fold(0.0, f64::max)
@@ -219,9 +220,12 @@ impl BlockSolver {
         x
     }
 
-    fn gauss_seidel(&self, b: &[f64]) -> Option<(Vec<f64>, usize)> {
+    fn gauss_seidel(&self, b: &[f64], guess: Option<&[f64]>) -> Option<(Vec<f64>, usize)> {
         let n = self.n;
-        let mut x = vec![0.0; n];
+        let mut x = match guess {
+            Some(g) if g.len() == n => g.to_vec(),
+            _ => vec![0.0; n],
+        };
         let mut growth = 0;
         let mut last_change = f64::INFINITY;
         for sweep in 1..=MAX_SWEEPS {
@@ -233,7 +237,7 @@ impl BlockSolver {
                     let own: f64 = runs.iter().map(|r| dot(&row[r.clone()], &x[r.clone()])).sum();
                     b[i] - (dot(row, &x) - own)
                 };
-                let mut rhs: Vec<f64> = if n >= PARALLEL_ROWS {
+                let mut rhs: Vec<f64> = if idx.len() * n >= PARALLEL_WORK {
                     idx.par_iter().map(row_rhs).collect()
                 } else {
                     idx.iter().map(row_rhs).collect()
@@ -262,12 +266,18 @@ impl BlockSolver {
 
     /// Solves `A x = b`.
     pub fn solve(&mut self, b: &[f64]) -> Result<Vec<f64>, LinearError> {
+        self.solve_from(b, None)
+    }
+
+    /// Solves `A x = b`, Gauss–Seidel starting from `guess` (a nearby
+    /// solution, e.g. the previous cycle's) instead of zero.
+    pub fn solve_from(&mut self, b: &[f64], guess: Option<&[f64]>) -> Result<Vec<f64>, LinearError> {
         assert_eq!(b.len(), self.n, "BlockSolver::solve: right-hand side length");
         if self.method == Method::Dense || self.method == Method::Single {
             let x = self.solve_dense(b);
             return self.checked(x, b);
         }
-        if let Some((x, sweeps)) = self.gauss_seidel(b)
+        if let Some((x, sweeps)) = self.gauss_seidel(b, guess)
             && self.residual(&x, b) <= RESIDUAL_TOLERANCE
         {
             self.method = Method::BlockGaussSeidel { sweeps };

@@ -279,6 +279,12 @@ impl Formation {
 
     /// Solves the boundary conditions and the loads at trim rotations `delta`.
     pub fn evaluate(&self, delta: &[f64]) -> Result<Evaluation, SolveError> {
+        self.evaluate_from(delta, None)
+    }
+
+    /// As [`Formation::evaluate`], the iterative solver starting from the
+    /// circulations `guess` of a nearby evaluation.
+    pub fn evaluate_from(&self, delta: &[f64], guess: Option<&[f64]>) -> Result<Evaluation, SolveError> {
         let (lattices, system) = self.geometry(delta)?;
         let a = system.influence_matrix(&lattices);
         let blocks = proximity_groups(&lattices)
@@ -291,7 +297,7 @@ impl Formation {
             .collect();
         let mut solver = BlockSolver::new(a, blocks);
         let rhs: Vec<f64> = lattices.iter().flat_map(|l| l.normals.iter().map(|n| -n[0])).collect();
-        let gamma = solver.solve(&rhs)?;
+        let gamma = solver.solve_from(&rhs, guess)?;
         let loads = loads(&system, &lattices, &gamma, &self.moment_points());
         let method = solver.method();
         Ok(Evaluation {

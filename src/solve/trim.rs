@@ -131,7 +131,7 @@ pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
                 });
             }
         }
-        eval = f.evaluate(&delta)?;
+        eval = f.evaluate_from(&delta, Some(&eval.gamma))?;
         iterations += 1;
         let r_new = residuals(f, &eval, targets, &unknowns);
         if r_new.amax() <= TRIM_TOLERANCE {

@@ -93,16 +93,19 @@ pub struct Scratch {
     bx: Vec<f64>,
     by: Vec<f64>,
     bz: Vec<f64>,
-    /// Per-horseshoe velocity components, for weighted sums.
-    rows: [Vec<f64>; 3],
+    /// Leg strengths of the circulations of a weighted sum.
+    rows: [Vec<f64>; 1],
 }
 
 impl Scratch {
+    /// Sizes the arrays for a sheet of `n_nodes` nodes. Every entry is
+    /// overwritten before it is read, so nothing is cleared.
     #[inline(always)]
     fn prepare(&mut self, n_nodes: usize) {
         for v in [&mut self.rx, &mut self.ry, &mut self.rz, &mut self.rn] {
-            v.clear();
-            v.resize(n_nodes + 1, 0.0);
+            if v.len() != n_nodes + 1 {
+                v.resize(n_nodes + 1, 0.0);
+            }
         }
         for v in [
             &mut self.lx,
@@ -112,8 +115,9 @@ impl Scratch {
             &mut self.by,
             &mut self.bz,
         ] {
-            v.clear();
-            v.resize(n_nodes, 0.0);
+            if v.len() != n_nodes {
+                v.resize(n_nodes, 0.0);
+            }
         }
     }
 }
@@ -206,50 +210,66 @@ impl Sheet {
     pub fn normal_row(&self, p: [f64; 3], normal: [f64; 3], core: Core, s: &mut Scratch, out: &mut [f64]) {
         assert_eq!(out.len(), self.len(), "normal_row: output length");
         dispatch_core!(core, elements, self, p, s);
-        let m = self.len();
-        let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
-        let (ax, ay, az) = (&s.lx[..m], &s.ly[..m], &s.lz[..m]);
-        let (cx, cy, cz) = (&s.lx[1..=m], &s.ly[1..=m], &s.lz[1..=m]);
-        let n = normal;
-        for i in 0..m {
-            let vx = bx[i] + cx[i] - ax[i];
-            let vy = by[i] + cy[i] - ay[i];
-            let vz = bz[i] + cz[i] - az[i];
-            out[i] = self.sign * (n[0] * vx + n[1] * vy + n[2] * vz);
-        }
+        normal_combine(self.sign, normal, s, out);
     }
 
     /// The velocity at `p` of unit-circulation horseshoe `i` of this sheet,
     /// times `sign`, as three rows: `out[d][i]` is component `d`.
     pub fn velocity_rows(&self, p: [f64; 3], core: Core, s: &mut Scratch, out: [&mut [f64]; 3]) {
         dispatch_core!(core, elements, self, p, s);
-        let m = self.len();
-        let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
-        let (ax, ay, az) = (&s.lx[..m], &s.ly[..m], &s.lz[..m]);
-        let (cx, cy, cz) = (&s.lx[1..=m], &s.ly[1..=m], &s.lz[1..=m]);
         let [ox, oy, oz] = out;
-        let (ox, oy, oz) = (&mut ox[..m], &mut oy[..m], &mut oz[..m]);
-        for i in 0..m {
-            ox[i] = self.sign * (bx[i] + cx[i] - ax[i]);
-            oy[i] = self.sign * (by[i] + cy[i] - ay[i]);
-            oz[i] = self.sign * (bz[i] + cz[i] - az[i]);
+        let m = self.len();
+        for (d, o) in [ox, oy, oz].into_iter().enumerate() {
+            let (b, l) = match d {
+                0 => (&s.bx, &s.lx),
+                1 => (&s.by, &s.ly),
+                _ => (&s.bz, &s.lz),
+            };
+            horseshoe_combine(self.sign, &b[..m], &l[..m], &l[1..=m], &mut o[..m]);
         }
     }
 
     /// The velocity at `p` of the whole sheet carrying the circulations
-    /// `gamma` (one per strip, times `sign`).
+    /// `gamma` (one per strip, times `sign`): `Σ Γᵢ boundᵢ + Σ γₖ legₖ`
+    /// with the leg strengths `γₖ = Γₖ₋₁ − Γₖ`, as vectorisable dot products.
     pub fn velocity(&self, p: [f64; 3], gamma: &[f64], core: Core, s: &mut Scratch) -> [f64; 3] {
-        let strips = self.len();
-        assert_eq!(gamma.len(), strips, "velocity: circulation length");
-        // Σ Γᵢ vᵢ from the per-horseshoe rows, with vectorisable dot products
-        // (a running sum in one loop would not vectorise).
-        let mut rows = std::mem::take(&mut s.rows);
-        rows.iter_mut().for_each(|r| r.resize(strips, 0.0));
-        let [x, y, z] = &mut rows;
-        self.velocity_rows(p, core, s, [x, y, z]);
-        let v = [dot(x, gamma), dot(y, gamma), dot(z, gamma)];
-        s.rows = rows;
-        v
+        let m = self.len();
+        assert_eq!(gamma.len(), m, "velocity: circulation length");
+        dispatch_core!(core, elements, self, p, s);
+        let legs = &mut s.rows[0];
+        legs.clear();
+        legs.extend((0..=m).map(|k| if k > 0 { gamma[k - 1] } else { 0.0 } - if k < m { gamma[k] } else { 0.0 }));
+        let legs = &s.rows[0];
+        [
+            self.sign * (dot(&s.bx[..m], gamma) + dot(&s.lx[..=m], legs)),
+            self.sign * (dot(&s.by[..m], gamma) + dot(&s.ly[..=m], legs)),
+            self.sign * (dot(&s.bz[..m], gamma) + dot(&s.lz[..=m], legs)),
+        ]
+    }
+}
+
+/// `out[i] = sign · n·(bound_i + leg_{i+1} − leg_i)`.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn normal_combine(sign: f64, n: [f64; 3], s: &Scratch, out: &mut [f64]) {
+    let m = out.len();
+    let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
+    let (ax, ay, az) = (&s.lx[..m], &s.ly[..m], &s.lz[..m]);
+    let (cx, cy, cz) = (&s.lx[1..=m], &s.ly[1..=m], &s.lz[1..=m]);
+    for i in 0..m {
+        let vx = bx[i] + cx[i] - ax[i];
+        let vy = by[i] + cy[i] - ay[i];
+        let vz = bz[i] + cz[i] - az[i];
+        out[i] = sign * (n[0] * vx + n[1] * vy + n[2] * vz);
+    }
+}
+
+/// `out[i] = sign · (bound_i + next_i − leg_i)` for one component.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn horseshoe_combine(sign: f64, bound: &[f64], leg: &[f64], next: &[f64], out: &mut [f64]) {
+    let m = out.len();
+    let (bound, leg, next) = (&bound[..m], &leg[..m], &next[..m]);
+    for i in 0..m {
+        out[i] = sign * (bound[i] + next[i] - leg[i]);
     }
 }
 
