@@ -43,7 +43,27 @@ fn five(wake: Wake) -> Scene {
     )
 }
 
+/// AVL's timing case (`tests/avl/avl_reference.py`, `v_surfs(100)`): five
+/// wings of 100 uniform strips, quarter chords 10 and 20 behind at ±8 and
+/// ±16, no ground, α = 5°, chord wake.
+fn avl_v() -> Scene {
+    let v = [(0.0, 0.0), (10.0, -8.0), (10.0, 8.0), (20.0, -16.0), (20.0, 16.0)];
+    let surfaces = ["a", "b", "c", "d", "e"]
+        .iter()
+        .zip(v)
+        .map(|(n, (x, y))| {
+            let mut w = wing(n, x, y);
+            w.panels = 100;
+            w.spacing = Spacing::Uniform;
+            w
+        })
+        .collect();
+    scene(surfaces, Wake::Chord, None)
+}
+
 fn benches(c: &mut Criterion) {
+    let avl = avl_v();
+    c.bench_function("5x100 AVL case cold", |b| b.iter(|| Formation::new(&avl).evaluate(&[0.0; 5]).unwrap().loads));
     for wake in [Wake::Chord, Wake::Freestream] {
         let one = scene(vec![wing("w", 0.0, 0.0)], wake, None);
         c.bench_function(&format!("1x120 cold {wake:?}"), |b| {
