@@ -63,7 +63,9 @@ fn avl_v() -> Scene {
 
 fn benches(c: &mut Criterion) {
     let avl = avl_v();
-    c.bench_function("5x100 AVL case cold", |b| b.iter(|| Formation::new(&avl).evaluate(&[0.0; 5]).unwrap().loads));
+    c.bench_function("5x100 AVL case cold", |b| {
+        b.iter(|| Formation::new(&avl).evaluate(&[0.0; 5]).unwrap().loads)
+    });
     for wake in [Wake::Chord, Wake::Freestream] {
         let one = scene(vec![wing("w", 0.0, 0.0)], wake, None);
         c.bench_function(&format!("1x120 cold {wake:?}"), |b| {

@@ -12,7 +12,13 @@ use crate::vortex::sheet::{Legs, Points, Sheet};
 pub enum Wake {
     /// Straight along each surface's own (root) chord line to infinity: the
     /// paper's and AVL's convention. Behind a surface at incidence α the
-    /// legs descend at α, and may cross the ground plane downstream.
+    /// legs descend at α, so that a trailer's optimum lies near
+    /// Δz = −(Δx + 1)·tan α₁. Over a ground plane they reach the ground
+    /// `h/tan α` downstream and go on *through* it, while their images rise
+    /// through it from below: the image system stays mirror-antisymmetric,
+    /// so the ground is still a stream surface, but past the crossing the
+    /// real vortices are below the ground, which is unphysical. A solution
+    /// warns when that happens upstream of another surface.
     Chord,
     /// Along the chord to the trailing edge, then along the free stream to
     /// infinity: the physical wake of a planar lifting line.
