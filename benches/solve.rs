@@ -29,6 +29,7 @@ fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, ground_height: Option<f64>) -> 
         trim: Trim::None,
         leader: None,
         surfaces,
+        advice: Default::default(),
     }
 }
 

@@ -8,6 +8,7 @@
 //! free-stream speed is 1, so circulations are in length units and every
 //! coefficient is dimensionless. Angles are in degrees at the API surface
 //! and radians inside.
+pub mod advice;
 pub mod cli;
 pub mod geometry;
 pub mod scene;

@@ -28,12 +28,23 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Recommend each trailer's (Δy, Δz) to the leader that minimises the
+    /// scene's `advice.objective`, within its bounds, trust radius,
+    /// separation and roll limits.
+    Optimize {
+        /// Scene YAML file (its `advice:` section holds the settings).
+        scene: PathBuf,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn main() -> ExitCode {
     let args = Args::parse();
     let result = match args.command {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),
+        Command::Optimize { scene, json } => cli::optimize::run(&scene, json),
     };
     match result {
         Ok(text) => {

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::advice::settings::AdviceSettings;
 use crate::geometry::GeometryError;
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::SurfaceSpec;
@@ -45,6 +46,9 @@ pub struct Scene {
     #[serde(default)]
     pub leader: Option<String>,
     pub surfaces: Vec<SurfaceSpec>,
+    /// What the optimiser of the recommended offsets may do.
+    #[serde(default)]
+    pub advice: AdviceSettings,
 }
 
 /// A scene that cannot be solved as written.
@@ -87,6 +91,9 @@ impl Scene {
                 why,
             })
         };
+        if let Err((key, why)) = self.advice.validate() {
+            return Err(SceneError::Invalid { key, why });
+        }
         if self.surfaces.is_empty() {
             return bad("surfaces", "must list at least one surface".into());
         }

@@ -1,5 +1,6 @@
 //! The `formation-drag` command line: argument parsing and report printing.
 //! Each subcommand lives in a module of its own.
+pub mod optimize;
 pub mod solve;
 
 use std::path::Path;
@@ -17,6 +18,11 @@ pub enum CliError {
     Solve {
         path: String,
         source: crate::solve::SolveError,
+    },
+    #[error("`{path}`: {source}")]
+    Advice {
+        path: String,
+        source: crate::advice::AdviceError,
     },
     #[error("cannot write JSON: {0}")]
     Json(#[from] serde_json::Error),

@@ -129,7 +129,7 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
     Ok(assemble_solution(scene, &f, &t.eval, &t.delta, t.iterations, &solo_of))
 }
 
-fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
+pub(crate) fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
     (0..f.aircraft_count())
         .map(|a| match (scene.trim, f.specs[f.aircraft_main[a]].cl_target) {
             (Trim::None, _) => Target::Free,

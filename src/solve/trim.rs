@@ -101,11 +101,28 @@ fn frozen_jacobian(
 
 /// Trims the formation to the targets (one per aircraft).
 pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
+    trim_from(f, targets, None)
+}
+
+/// A previous trim of a nearby formation to start from: its trim rotations
+/// and circulations.
+#[derive(Clone, Copy, Debug)]
+pub struct Start<'a> {
+    pub delta: &'a [f64],
+    pub gamma: &'a [f64],
+}
+
+/// As [`trim`], starting from a nearby formation's trim (a warm start: the
+/// optimiser's finite differences and the node's next cycle).
+pub fn trim_from(f: &Formation, targets: &[Target], start: Option<Start>) -> Result<Trimmed, SolveError> {
     let unknowns: Vec<usize> = (0..f.aircraft_count())
         .filter(|&a| targets[a] != Target::Free)
         .collect();
-    let mut delta = vec![0.0; f.aircraft_count()];
-    let mut eval = f.evaluate(&delta)?;
+    let (mut delta, guess) = match start {
+        Some(s) if s.delta.len() == f.aircraft_count() => (s.delta.to_vec(), Some(s.gamma)),
+        _ => (vec![0.0; f.aircraft_count()], None),
+    };
+    let mut eval = f.evaluate_from(&delta, guess)?;
     let mut r = residuals(f, &eval, targets, &unknowns);
     let mut iterations = 1;
     if unknowns.is_empty() || r.amax() <= TRIM_TOLERANCE {

@@ -23,6 +23,7 @@ pub fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, trim: Trim, ground_height: 
         trim,
         leader: None,
         surfaces,
+        advice: Default::default(),
     }
 }
 

@@ -1,0 +1,98 @@
+//! What the optimiser of the recommended offsets may do. Lengths are in
+//! spans or chords of the leader's main surface, so that one setting serves
+//! scenes in any unit.
+
+use serde::{Deserialize, Serialize};
+
+/// What the recommended offsets minimise.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// The formation's total induced drag, `Σ D / Σ D_s`.
+    #[default]
+    Formation,
+    /// Each trailer its own drag, the others held: rounds of best responses
+    /// until no trailer moves (a Nash equilibrium of the trailers).
+    Own,
+}
+
+/// Settings of [`super::advise`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AdviceSettings {
+    pub objective: Objective,
+    /// Allowed Δy of a trailer relative to the leader, leader spans.
+    pub dy_range: [f64; 2],
+    /// Allowed Δz of a trailer relative to the leader, leader spans.
+    pub dz_range: [f64; 2],
+    /// Hold every trailer's Δy and optimise Δz alone (the paper's Table 1
+    /// holds Δy = 5).
+    pub hold_dy: bool,
+    /// Largest move of a trailer per advice in Δy and in Δz, leader spans.
+    pub trust_radius: f64,
+    /// Smallest distance between the root quarter chords of two aircraft,
+    /// leader spans.
+    pub min_separation: f64,
+    /// Largest |rolling-moment coefficient| a trailer may be advised into
+    /// (its roll-trim authority); absent: no limit.
+    pub max_roll: Option<f64>,
+    /// Vortex core radius of the model the optimiser uses, leader root
+    /// chords. A singular vortex makes the drag of a trailer cut by the
+    /// leader's wake mesh-dependent; a core makes it converge.
+    pub core_radius: f64,
+    /// SQP iterations per optimisation.
+    pub max_iterations: usize,
+    /// Converged when no offset changes by more than this, leader spans.
+    pub tolerance: f64,
+}
+
+impl Default for AdviceSettings {
+    fn default() -> Self {
+        AdviceSettings {
+            objective: Objective::Formation,
+            dy_range: [-2.0, 2.0],
+            dz_range: [-0.5, 0.5],
+            hold_dy: false,
+            trust_radius: 0.25,
+            min_separation: 0.1,
+            max_roll: None,
+            core_radius: 0.1,
+            max_iterations: 40,
+            tolerance: 1e-5,
+        }
+    }
+}
+
+impl AdviceSettings {
+    /// Checks every value; the error names the key.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let bad = |k: &str, why: String| Err((format!("advice.{k}"), why));
+        for (k, r) in [("dy_range", self.dy_range), ("dz_range", self.dz_range)] {
+            if !(r[0].is_finite() && r[1].is_finite() && r[0] < r[1]) {
+                return bad(k, format!("must be [min, max] with min < max, got {r:?}"));
+            }
+        }
+        for (k, v) in [("trust_radius", self.trust_radius), ("tolerance", self.tolerance)] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(k, format!("must be a positive finite number, got {v}"));
+            }
+        }
+        for (k, v) in [
+            ("min_separation", self.min_separation),
+            ("core_radius", self.core_radius),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(k, format!("must be finite and ≥ 0, got {v}"));
+            }
+        }
+        if let Some(m) = self.max_roll
+            && !(m.is_finite() && m > 0.0)
+        {
+            return bad("max_roll", format!("must be a positive finite number, got {m}"));
+        }
+        if self.max_iterations == 0 {
+            return bad("max_iterations", "must be at least 1".into());
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,155 @@
+//! The recommended offsets: a real optimum of the model, within every
+//! constraint, symmetric where the formation is, mesh-converged, and
+//! deterministic.
+
+mod common;
+use common::*;
+use formation_drag::advice::settings::{AdviceSettings, Objective};
+use formation_drag::advice::{AdviceStatus, advise};
+use formation_drag::geometry::lattice::Wake;
+use formation_drag::geometry::spec::Spacing;
+use formation_drag::scene::{Scene, Trim};
+use formation_drag::solve::solve;
+
+/// A leader and trailers at quarter-chord offsets `(dx, dy, dz)`.
+fn formation(panels: usize, trailers: &[[f64; 3]], wake: Wake) -> Scene {
+    let mut surfaces = vec![wing("lead", 10.0, 1.0, panels, Spacing::Cosine, 5.0)];
+    for (k, p) in trailers.iter().enumerate() {
+        let mut w = wing(&format!("t{k}"), 10.0, 1.0, panels, Spacing::Cosine, 5.0);
+        w.position = *p;
+        surfaces.push(w);
+    }
+    scene(surfaces, wake, Trim::ConstantLift, None)
+}
+
+/// The SQP optimum of one trailer's Δz (Δy held) is the minimum of a brute
+/// scan of the same model through `solve`, refined by a parabola.
+#[test]
+fn optimum_matches_a_brute_force_scan() {
+    let settings = AdviceSettings {
+        hold_dy: true,
+        objective: Objective::Own,
+        trust_radius: 0.2,
+        ..Default::default()
+    };
+    let s = formation(40, &[[11.0, 8.0, -0.2]], Wake::Freestream);
+    let a = advise(&s, &settings).unwrap();
+    let t = &a.trailers[0];
+    assert_eq!(t.status, AdviceStatus::Converged, "{t:?}");
+    let ratio_at = |dz: f64| {
+        let mut c = s.clone();
+        c.core_radius = settings.core_radius;
+        c.surfaces[1].position[2] = dz;
+        solve(&c).unwrap().aircraft[1].cd_ratio.unwrap()
+    };
+    let (mut best, mut best_r) = (0.0, f64::INFINITY);
+    for k in 0..=80 {
+        let dz = -1.0 + 0.025 * k as f64;
+        let r = ratio_at(dz);
+        if r < best_r {
+            (best, best_r) = (dz, r);
+        }
+    }
+    let (h, r0, rm, rp) = (0.025, best_r, ratio_at(best - 0.025), ratio_at(best + 0.025));
+    let vertex = best + 0.5 * h * (rm - rp) / (rm - 2.0 * r0 + rp);
+    println!(
+        "SQP Δz {:.5} ratio {:.6}; scan {vertex:.5} {:.6}",
+        t.recommended[1],
+        t.cd_ratio_recommended,
+        ratio_at(vertex)
+    );
+    assert!(
+        (t.recommended[1] - vertex).abs() < 5e-3,
+        "SQP {} vs scan {vertex}",
+        t.recommended[1]
+    );
+    assert!(t.cd_ratio_recommended <= ratio_at(vertex) + 1e-6);
+    assert!(t.cd_ratio_recommended < t.cd_ratio - 0.01, "no gain: {t:?}");
+}
+
+/// A symmetric V gets mirror-symmetric advice.
+#[test]
+fn symmetric_v_gets_mirror_advice() {
+    let s = formation(30, &[[11.0, -8.0, -0.3], [11.0, 8.0, -0.3]], Wake::Freestream);
+    let a = advise(&s, &AdviceSettings::default()).unwrap();
+    let (l, r) = (&a.trailers[0], &a.trailers[1]);
+    // To the optimiser's tolerance (1e-5 spans = 1e-4 here, on the step).
+    assert!(
+        (l.recommended[0] + r.recommended[0]).abs() < 1e-3,
+        "{:?} {:?}",
+        l.recommended,
+        r.recommended
+    );
+    assert!((l.recommended[1] - r.recommended[1]).abs() < 1e-3);
+    assert!((l.cd_ratio_recommended - r.cd_ratio_recommended).abs() < 1e-5);
+    assert!(a.total_cd_ratio_recommended < a.total_cd_ratio);
+}
+
+/// The recommendation stays inside the trust region; an optimum beyond it
+/// is reported as such.
+#[test]
+fn trust_region_bounds_the_move() {
+    let settings = AdviceSettings {
+        trust_radius: 0.002,
+        ..Default::default()
+    };
+    let s = formation(30, &[[11.0, 9.5, 0.0]], Wake::Freestream);
+    let a = advise(&s, &settings).unwrap();
+    let t = &a.trailers[0];
+    let limit = 0.002 * 10.0 + 1e-9;
+    assert!(
+        t.correction[0].abs() <= limit && t.correction[1].abs() <= limit,
+        "{t:?}"
+    );
+    assert_eq!(t.status, AdviceStatus::TrustRegion, "{t:?}");
+}
+
+/// Separation and roll limits hold at the recommendation.
+#[test]
+fn separation_and_roll_limits_hold() {
+    // Side by side, the trailer would like to close in on the leader's tip.
+    let settings = AdviceSettings {
+        min_separation: 1.02,
+        max_roll: Some(0.004),
+        trust_radius: 0.3,
+        ..Default::default()
+    };
+    let s = formation(30, &[[1.5, 10.5, 0.0]], Wake::Freestream);
+    let a = advise(&s, &settings).unwrap();
+    let t = &a.trailers[0];
+    let d = (t.offset[0].powi(2) + t.recommended[0].powi(2) + t.recommended[1].powi(2)).sqrt();
+    println!("{t:?} separation {d}");
+    assert!(d >= 10.2 - 1e-4, "separation {d}");
+    assert!(
+        t.cl_roll_recommended.abs() <= 0.004 + 1e-5,
+        "roll {}",
+        t.cl_roll_recommended
+    );
+}
+
+/// With the vortex core the recommended Δz is converged in the mesh: it
+/// moves by less than 1 % of span between N = 60 and N = 120, in the
+/// leader's wake plane where the singular model is mesh-dependent.
+#[test]
+fn recommendation_is_mesh_converged_in_the_wake_plane() {
+    let settings = AdviceSettings {
+        hold_dy: true,
+        objective: Objective::Own,
+        trust_radius: 0.3,
+        ..Default::default()
+    };
+    let dz = |n: usize| {
+        let s = formation(n, &[[31.0, 7.85, 0.0]], Wake::Freestream);
+        advise(&s, &settings).unwrap().trailers[0].recommended[1]
+    };
+    let (a, b) = (dz(60), dz(120));
+    println!("Δz_opt: N=60 {a:.4}, N=120 {b:.4}");
+    assert!((a - b).abs() < 0.1, "Δz moved by {} (span 10)", (a - b).abs());
+}
+
+#[test]
+fn same_input_same_output_bit_for_bit() {
+    let s = formation(30, &[[11.0, 8.0, -0.3], [22.0, 16.0, -0.5]], Wake::Chord);
+    let (a, b) = (advise(&s, &s.advice).unwrap(), advise(&s, &s.advice).unwrap());
+    assert_eq!(a, b);
+}
