@@ -28,6 +28,15 @@ pub enum CliError {
     Json(#[from] serde_json::Error),
 }
 
+/// The report of a subcommand: pretty JSON, or the human-readable table.
+pub fn render<T: serde::Serialize>(value: &T, json: bool, table: fn(&T) -> String) -> Result<String, CliError> {
+    Ok(if json {
+        serde_json::to_string_pretty(value)? + "\n"
+    } else {
+        table(value)
+    })
+}
+
 /// Reads and validates a scene file.
 pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
     let name = path.display().to_string();

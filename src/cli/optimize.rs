@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::{CliError, read_scene};
+use super::{CliError, read_scene, render};
 use crate::advice::{Advice, advise};
 
 /// Optimises a scene file's trailers and renders the advice.
@@ -13,11 +13,7 @@ pub fn run(path: &Path, json: bool) -> Result<String, CliError> {
         path: path.display().to_string(),
         source,
     })?;
-    Ok(if json {
-        serde_json::to_string_pretty(&advice)? + "\n"
-    } else {
-        table(&advice)
-    })
+    render(&advice, json, table)
 }
 
 /// One row per trailer: where it is, where to go, and what it gains.

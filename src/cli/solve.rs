@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::{CliError, read_scene};
+use super::{CliError, read_scene, render};
 use crate::solve::{Solution, solve};
 
 /// Solves a scene file and renders the report.
@@ -13,11 +13,7 @@ pub fn run(path: &Path, json: bool) -> Result<String, CliError> {
         path: path.display().to_string(),
         source,
     })?;
-    Ok(if json {
-        serde_json::to_string_pretty(&solution)? + "\n"
-    } else {
-        table(&solution)
-    })
+    render(&solution, json, table)
 }
 
 fn opt(v: Option<f64>, width: usize, digits: usize) -> String {

@@ -14,6 +14,15 @@ use crate::vortex::sheet::{Points, Scratch, Sheet};
 /// Below this many kernel evaluations a job runs on one thread.
 const PARALLEL_THRESHOLD: usize = 40_000;
 
+/// `(surface, strip)` of every unknown, in order.
+fn owners(lattices: &[Lattice]) -> Vec<(usize, usize)> {
+    lattices
+        .iter()
+        .enumerate()
+        .flat_map(|(t, l)| (0..l.len()).map(move |i| (t, i)))
+        .collect()
+}
+
 /// The vortex system of a formation: one sheet per surface, its ground
 /// image when there is a ground, and each surface's influence on itself.
 pub struct VortexSystem {
@@ -80,11 +89,7 @@ impl VortexSystem {
     /// at control point `i` induced by unit circulation on horseshoe `j`.
     pub fn influence_matrix(&self, lattices: &[Lattice]) -> Vec<f64> {
         let n = self.unknowns();
-        let rows: Vec<(usize, usize)> = lattices
-            .iter()
-            .enumerate()
-            .flat_map(|(t, l)| (0..l.len()).map(move |i| (t, i)))
-            .collect();
+        let rows = owners(lattices);
         let mut a = vec![0.0; n * n];
         let items: Vec<(usize, &mut [f64])> = a.chunks_mut(n).enumerate().collect();
         self.for_each(n, items, |s, r, row| {
@@ -147,11 +152,7 @@ impl VortexSystem {
     /// concatenated, each surface's own sheet taken from its self block.
     pub fn station_velocities(&self, lattices: &[Lattice], gamma: &[f64]) -> Vec<[f64; 3]> {
         let n = self.unknowns();
-        let owner: Vec<(usize, usize)> = lattices
-            .iter()
-            .enumerate()
-            .flat_map(|(t, l)| (0..l.len()).map(move |i| (t, i)))
-            .collect();
+        let owner = owners(lattices);
         let mut out = vec![[0.0; 3]; n];
         let items: Vec<(usize, &mut [f64; 3])> = out.iter_mut().enumerate().collect();
         self.for_each(n, items, |s, r, v| {
