@@ -29,7 +29,11 @@ pub struct Scene {
     #[serde(default)]
     pub wake: Wake,
     /// Vortex core radius, in the scene's length unit (0: singular vortex,
-    /// as in the paper).
+    /// as in the paper). The core regularises what one surface's vortices
+    /// (and every ground image) induce on another surface; a surface's own
+    /// lattice stays singular, as in AVL, because a core wider than its
+    /// strips would smear neighbouring horseshoes into one and leave the
+    /// system singular.
     #[serde(default)]
     pub core_radius: f64,
     /// Velocity profile of the core.

@@ -247,16 +247,13 @@ impl Formation {
         }
         let sheets = lattices.iter().map(|l| l.sheet(self.wake)).collect();
         let poses = self.poses(delta);
+        // A surface's own lattice stays singular (see `Scene::core_radius`).
         let self_blocks = (0..poses.len())
             .into_par_iter()
             .map(|s| {
-                self.self_cache.get(
-                    s,
-                    &self.bodies[s],
-                    poses[s].alpha + poses[s].delta,
-                    self.wake,
-                    self.core,
-                )
+                let alpha = poses[s].alpha + poses[s].delta;
+                self.self_cache
+                    .get(s, &self.bodies[s], alpha, self.wake, Core::Singular)
             })
             .collect();
         Ok((
