@@ -38,6 +38,15 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Recompute the paper's Table 1 and figures into DIR/report.md.
+    Paper {
+        /// Output directory.
+        #[arg(long, default_value = "out/paper")]
+        out: PathBuf,
+        /// Δz scan step of Table 1, root chords.
+        #[arg(long, default_value_t = 0.02)]
+        step: f64,
+    },
 }
 
 fn main() -> ExitCode {
@@ -45,6 +54,7 @@ fn main() -> ExitCode {
     let result = match args.command {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),
         Command::Optimize { scene, json } => cli::optimize::run(&scene, json),
+        Command::Paper { out, step } => cli::paper::run(&out, step),
     };
     match result {
         Ok(text) => {

@@ -1,6 +1,7 @@
 //! The `formation-drag` command line: argument parsing and report printing.
 //! Each subcommand lives in a module of its own.
 pub mod optimize;
+pub mod paper;
 pub mod solve;
 
 use std::path::Path;

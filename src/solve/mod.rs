@@ -120,13 +120,30 @@ pub fn trimmed(scene: &Scene) -> Result<(Formation, Trimmed), SolveError> {
 pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
     let (f, t) = trimmed(scene)?;
     let mut solo = SoloCache::default();
-    let solo_of: Vec<Option<SoloFlight>> = {
-        let cl = f.aircraft_cl(&t.eval);
-        (0..f.aircraft_count())
-            .map(|a| solo.get(scene, &f, a, cl[a]))
-            .collect::<Result<_, _>>()?
-    };
-    Ok(assemble_solution(scene, &f, &t.eval, &t.delta, t.iterations, &solo_of))
+    let cl = f.aircraft_cl(&t.eval);
+    let mut notes = Vec::new();
+    let mut solo_of: Vec<Option<SoloFlight>> = Vec::new();
+    for a in 0..f.aircraft_count() {
+        // A lift the aircraft cannot reach alone (deep in ground effect, say)
+        // leaves it without a drag ratio, and says why.
+        solo_of.push(match solo.get(scene, &f, a, cl[a]) {
+            Ok(flight) => flight,
+            Err(
+                e
+                @ (SolveError::TrimOutOfRange { .. } | SolveError::TrimNotConverged { .. } | SolveError::TrimSingular),
+            ) => {
+                notes.push(format!(
+                    "no drag ratio for `{}`: alone out of ground effect at C_L = {:.4}, {e}",
+                    f.aircraft_ids[a], cl[a]
+                ));
+                None
+            }
+            Err(e) => return Err(e),
+        });
+    }
+    let mut solution = assemble_solution(scene, &f, &t.eval, &t.delta, t.iterations, &solo_of);
+    solution.warnings.extend(notes);
+    Ok(solution)
 }
 
 pub(crate) fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
