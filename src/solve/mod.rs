@@ -123,10 +123,10 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
     let cl = f.aircraft_cl(&t.eval);
     let mut notes = Vec::new();
     let mut solo_of: Vec<Option<SoloFlight>> = Vec::new();
-    for a in 0..f.aircraft_count() {
+    for (a, &cl) in cl.iter().enumerate() {
         // A lift the aircraft cannot reach alone (deep in ground effect, say)
         // leaves it without a drag ratio, and says why.
-        solo_of.push(match solo.get(scene, &f, a, cl[a]) {
+        solo_of.push(match solo.get(scene, &f, a, cl) {
             Ok(flight) => flight,
             Err(
                 e
