@@ -132,9 +132,9 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
                 e
                 @ (SolveError::TrimOutOfRange { .. } | SolveError::TrimNotConverged { .. } | SolveError::TrimSingular),
             ) => {
+                let id = &f.aircraft_ids[a];
                 notes.push(format!(
-                    "no drag ratio for `{}`: alone out of ground effect at C_L = {:.4}, {e}",
-                    f.aircraft_ids[a], cl[a]
+                    "no drag ratio for `{id}`: alone out of ground effect at C_L = {cl:.4}, {e}"
                 ));
                 None
             }
