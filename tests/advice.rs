@@ -23,10 +23,9 @@ fn formation(panels: usize, trailers: &[[f64; 3]], wake: Wake) -> Scene {
 }
 
 /// The SQP optimum of one trailer's Δz (Δy held) is the minimum of a brute
-/// scan of the same model through `solve`, refined by a parabola. The
-/// trailer starts above the leader's wake plane; the scan covers that side
-/// (there is a second, shallower basin below the plane, which a local
-/// method started here rightly does not reach).
+/// scan of the same model through `solve`, refined by a parabola. With the
+/// default core (a quarter chord) the trailer's ratio has one basin, at the
+/// leader's wake plane.
 #[test]
 fn optimum_matches_a_brute_force_scan() {
     let settings = AdviceSettings {
@@ -47,7 +46,7 @@ fn optimum_matches_a_brute_force_scan() {
     };
     let (mut best, mut best_r) = (0.0, f64::INFINITY);
     for k in 0..=40 {
-        let dz = -0.05 + 0.025 * k as f64;
+        let dz = -0.5 + 0.025 * k as f64;
         let r = ratio_at(dz);
         if r < best_r {
             (best, best_r) = (dz, r);
@@ -155,4 +154,63 @@ fn same_input_same_output_bit_for_bit() {
     let s = formation(30, &[[11.0, 8.0, -0.3], [22.0, 16.0, -0.5]], Wake::Chord);
     let (a, b) = (advise(&s, &s.advice).unwrap(), advise(&s, &s.advice).unwrap());
     assert_eq!(a, b);
+}
+
+/// The robust optimum (expected drag over Gaussian position errors) and the
+/// nominal one each win on their own objective, evaluated independently
+/// through `solve` with the same cubature. From the paper's Δy = 5 case
+/// (α₁ = 5°, Δx = 30, in the wake plane) both move out to a tip overlap;
+/// the robust one stays further from the knife edge (printed for the
+/// closing note).
+#[test]
+fn robust_and_nominal_optima_each_win_their_objective() {
+    let sigma = 0.05;
+    let base = AdviceSettings {
+        objective: Objective::Own,
+        trust_radius: 0.8,
+        dz_range: [-0.6, 0.3],
+        ..Default::default()
+    };
+    let robust = AdviceSettings {
+        robust_sigma: Some(sigma),
+        ..base.clone()
+    };
+    let s = formation(40, &[[31.0, -5.0, -2.7], [31.0, 5.0, -2.7]], Wake::Chord);
+    let at = |settings: &AdviceSettings| {
+        let t = &advise(&s, settings).unwrap().trailers[1];
+        assert_eq!(t.status, AdviceStatus::Converged, "{t:?}");
+        t.recommended
+    };
+    let (nominal, robust_at) = (at(&base), at(&robust));
+    // The right trailer's ratio with the pair at (∓dy, dz), plus errors.
+    let ratio = |p: [f64; 2], err: [f64; 4]| {
+        let mut c = s.clone();
+        c.core_radius = base.core_radius;
+        c.surfaces[1].position = [31.0, -p[0] + err[0], p[1] + err[1]];
+        c.surfaces[2].position = [31.0, p[0] + err[2], p[1] + err[3]];
+        solve(&c).unwrap().aircraft[2].cd_ratio.unwrap()
+    };
+    let expected = |p: [f64; 2]| {
+        let r = sigma * 10.0 * 2.0; // σ √n with n = 4 coordinates, span 10
+        let mut sum = 0.0;
+        for i in 0..4 {
+            for sign in [-1.0, 1.0] {
+                let mut e = [0.0; 4];
+                e[i] = sign * r;
+                sum += ratio(p, e);
+            }
+        }
+        sum / 8.0
+    };
+    let (en, er) = (expected(nominal), expected(robust_at));
+    let (nn, nr) = (ratio(nominal, [0.0; 4]), ratio(robust_at, [0.0; 4]));
+    println!(
+        "nominal {nominal:?}: ratio {nn:.4}, expected {en:.4}; robust {robust_at:?}: ratio {nr:.4}, expected {er:.4}"
+    );
+    assert!(er < en, "robust optimum does not lower the expected drag: {er} vs {en}");
+    assert!(nn < nr, "nominal optimum is not nominally better: {nn} vs {nr}");
+    assert!(
+        (robust_at[0] - nominal[0]).abs() > 0.05,
+        "the optima do not differ: {nominal:?} {robust_at:?}"
+    );
 }

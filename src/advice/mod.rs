@@ -150,6 +150,25 @@ impl Model<'_> {
         }
     }
 
+    /// The ratio expected when every trailer's (Δy, Δz) errs by independent
+    /// Gaussians of deviation `sigma` spans: the cubature
+    /// `E f ≈ (1/2n) Σᵢ f(x ± σ√n eᵢ)` over the `n` coordinates, exact for
+    /// polynomials of degree 3.
+    fn expected_ratio(&mut self, x: &[f64], sigma: f64, who: Option<usize>) -> Result<f64, SolveError> {
+        let n = x.len();
+        let r = sigma * self.span * (n as f64).sqrt();
+        let mut sum = 0.0;
+        for i in 0..n {
+            for sign in [-1.0, 1.0] {
+                let mut p = x.to_vec();
+                p[i] += sign * r;
+                let st = self.state(&p)?;
+                sum += self.ratio(&st, who);
+            }
+        }
+        Ok(sum / (2 * n) as f64)
+    }
+
     /// Constraints `g ≤ 0`: separation of every pair, then roll limits.
     fn constraints(&self, x: &[f64], st: &State, movers: &[usize]) -> Vec<f64> {
         let p = self.pivots_at(x);
@@ -215,10 +234,12 @@ impl Problem for Sub<'_, '_> {
         let x = self.full(v);
         let st = self.model.state(&x)?;
         let aircraft: Vec<usize> = self.movers.iter().map(|&t| self.model.trailers[t]).collect();
-        Ok((
-            self.model.ratio(&st, self.who),
-            self.model.constraints(&x, &st, &aircraft),
-        ))
+        let g = self.model.constraints(&x, &st, &aircraft);
+        let f = match self.model.settings.robust_sigma {
+            None => self.model.ratio(&st, self.who),
+            Some(sigma) => self.model.expected_ratio(&x, sigma, self.who)?,
+        };
+        Ok((f, g))
     }
 }
 

@@ -36,9 +36,20 @@ pub struct AdviceSettings {
     /// Largest |rolling-moment coefficient| a trailer may be advised into
     /// (its roll-trim authority); absent: no limit.
     pub max_roll: Option<f64>,
+    /// Standard deviation of each trailer's position error in Δy and Δz,
+    /// leader spans. When set, the objective is the drag expected over
+    /// Gaussian errors of every trailer (a degree-3 cubature, exact for
+    /// cubic drag landscapes), so the advice is not a knife-edge minimum.
+    pub robust_sigma: Option<f64>,
     /// Vortex core radius of the model the optimiser uses, leader root
     /// chords. A singular vortex makes the drag of a trailer cut by the
-    /// leader's wake mesh-dependent; a core makes it converge.
+    /// leader's wake mesh-dependent; a core makes it converge once the
+    /// strips where the vortex crosses are narrower than the core. The
+    /// default, a quarter chord (2.5 % of an AR 10 span, a tip-vortex core
+    /// of the size measured behind wings), converges from 40 cosine strips:
+    /// at the Table 1 position (α₁ = 5°, Δx = 30, Δy = 5, in the wake plane)
+    /// the trailer's ratio is 0.7901, 0.7911, 0.7936, 0.7938 at N = 40, 60,
+    /// 120, 240, where a core of 0.1 chord gives 0.84, 0.78, 0.74, 0.74.
     pub core_radius: f64,
     /// SQP iterations per optimisation.
     pub max_iterations: usize,
@@ -56,7 +67,8 @@ impl Default for AdviceSettings {
             trust_radius: 0.25,
             min_separation: 0.1,
             max_roll: None,
-            core_radius: 0.1,
+            robust_sigma: None,
+            core_radius: 0.25,
             max_iterations: 40,
             tolerance: 1e-5,
         }
@@ -85,10 +97,12 @@ impl AdviceSettings {
                 return bad(k, format!("must be finite and ≥ 0, got {v}"));
             }
         }
-        if let Some(m) = self.max_roll
-            && !(m.is_finite() && m > 0.0)
-        {
-            return bad("max_roll", format!("must be a positive finite number, got {m}"));
+        for (k, v) in [("max_roll", self.max_roll), ("robust_sigma", self.robust_sigma)] {
+            if let Some(m) = v
+                && !(m.is_finite() && m > 0.0)
+            {
+                return bad(k, format!("must be a positive finite number, got {m}"));
+            }
         }
         if self.max_iterations == 0 {
             return bad("max_iterations", "must be at least 1".into());
