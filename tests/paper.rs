@@ -46,3 +46,12 @@ fn table1_optimum_sits_on_the_leaders_legs() {
     assert!((dz - legs).abs() < 0.03, "Δz_opt {dz} vs {legs}");
     assert!((0.6..0.66).contains(&ratio), "minimum {ratio}");
 }
+
+/// With Δy free as well, the trailer's optimum in the α₁ = 5°, Δx = 30 case
+/// is a small tip overlap whose ratio is the paper's Table 1 minimum.
+#[test]
+fn table1_minimum_is_the_optimum_over_dy_too() {
+    let r = &formation_drag::paper::table1_free(40).unwrap()[0];
+    assert!((r.ratio - 0.27).abs() < 0.015, "{r:?}");
+    assert!(r.dy > 9.0 && r.dy < 9.7, "{r:?}");
+}

@@ -69,9 +69,37 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
          from the leader's legs gets a drag set by that fraction (`tests/wake_plane_trap.rs`: Δy = 7.85 gives 0.58, \
          0.76 and 1.37 at N = 60, 120 and 240, as AVL does with one component, and negative values with cosine \
          spacing). At the Table 1 positions the trailers' nodes, not their control points, lie on the legs, and the \
-         artefact is small. So the mesh artefact can make numbers like the paper's only at special positions; the \
-         paper's Table 1 is not reproduced by its own model on this lattice, and the cause of its low minima is not \
-         established here.\n"
+         artefact is small. So the mesh artefact makes numbers like the paper's only at special positions, and the \
+         paper's Table 1 is not reproduced at Δy = 5 by its own model on this lattice. What does reproduce its \
+         minima is the optimum over Δy as well (next table).\n"
+    );
+    let _ = writeln!(md, "### Table 1 with Δy free\n");
+    let _ = writeln!(
+        md,
+        "Each trailer optimises its own drag over Δy and Δz (advice SQP, core 0.25 c, N = 60 cosine), from Δy = 5 in the \
+         wake plane:\n"
+    );
+    let _ = writeln!(
+        md,
+        "| α₁ | Δx | Δy_opt | Δz_opt | trailer min | paper min (at Δy = 5) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    let free = crate::paper::table1_free(60).map_err(|source| CliError::Advice {
+        path: "paper".into(),
+        source,
+    })?;
+    for r in &free {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:.3} | {:.3} | {:.4} | {:.2} |",
+            r.alpha_deg, r.dx, r.dy, r.dz, r.ratio, r.paper_ratio
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nWith Δy free the trailers move out to a small tip overlap, and there the model's minima come close to the \
+         paper's Table 1 values. Whether the paper's Δy is measured otherwise than between the planes of symmetry (its \
+         text says it is), or its optimiser moved Δy too, cannot be told from the text.\n"
     );
     let heights = [Some(0.5), Some(1.0), Some(2.0), Some(5.0), Some(10.0), Some(20.0), None];
     let _ = writeln!(

@@ -168,6 +168,53 @@ pub fn table1(models: &[Model], step: f64) -> Result<Vec<Table1Row>, SolveError>
     Ok(rows)
 }
 
+/// A Table 1 case optimised with Δy free as well: each trailer its own
+/// drag, by the advice's SQP on its cored model, from the paper's Δy = 5 in
+/// the wake plane.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FreeOptimum {
+    pub alpha_deg: f64,
+    pub dx: f64,
+    pub dy: f64,
+    pub dz: f64,
+    pub ratio: f64,
+    pub paper_ratio: f64,
+}
+
+/// [`FreeOptimum`] for every Table 1 case, `panels` cosine strips a wing.
+pub fn table1_free(panels: usize) -> Result<Vec<FreeOptimum>, crate::advice::AdviceError> {
+    use crate::advice::advise;
+    use crate::advice::settings::{AdviceSettings, Objective};
+    let settings = AdviceSettings {
+        objective: Objective::Own,
+        trust_radius: 0.8,
+        dz_range: [-0.6, 0.3],
+        ..Default::default()
+    };
+    let m = Model {
+        panels,
+        spacing: Spacing::Cosine,
+        core: 0.0,
+        wake: Wake::Chord,
+    };
+    TABLE1
+        .iter()
+        .map(|&(alpha, dx, _, paper_ratio)| {
+            let wake_dz = -(dx + 1.0) * alpha.to_radians().tan();
+            let a = advise(&three_wings(m, alpha, dx, 5.0, wake_dz, None), &settings)?;
+            let t = &a.trailers[1];
+            Ok(FreeOptimum {
+                alpha_deg: alpha,
+                dx,
+                dy: t.recommended[0],
+                dz: t.recommended[1],
+                ratio: t.cd_ratio_recommended,
+                paper_ratio,
+            })
+        })
+        .collect()
+}
+
 /// Fig. 11: the formation total of the three-wing V (Δx = 30, Δy = 5,
 /// Δz = 0, α₁ = 5°) against the height `h₁` (root chords; `None` = ∞).
 pub fn fig11(m: Model, heights: &[Option<f64>]) -> Result<Vec<(Option<f64>, f64)>, SolveError> {
