@@ -14,4 +14,5 @@ pub mod geometry;
 pub mod paper;
 pub mod scene;
 pub mod solve;
+pub mod sweep;
 pub mod vortex;

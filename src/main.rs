@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use formation_drag::cli;
+use formation_drag::sweep::{Axis, Param};
 
 #[derive(Parser)]
 #[command(
@@ -47,6 +48,35 @@ enum Command {
         #[arg(long, default_value_t = 0.02)]
         step: f64,
     },
+    /// Sweep a scene over one or two of Δx, Δy, Δz, h, α; write CSV and an
+    /// SVG line or contour plot of every aircraft's C_D/C_D,s.
+    Sweep {
+        /// Scene YAML file.
+        scene: PathBuf,
+        #[arg(long, value_enum)]
+        param: Param,
+        #[arg(long, allow_hyphen_values = true)]
+        from: f64,
+        #[arg(long, allow_hyphen_values = true)]
+        to: f64,
+        #[arg(long, default_value_t = 41)]
+        steps: usize,
+        /// A second axis, for a contour plot.
+        #[arg(long, value_enum)]
+        param2: Option<Param>,
+        #[arg(long, allow_hyphen_values = true)]
+        from2: Option<f64>,
+        #[arg(long, allow_hyphen_values = true)]
+        to2: Option<f64>,
+        #[arg(long, default_value_t = 21)]
+        steps2: usize,
+        /// Aircraft moved by Δx/Δy/Δz (repeatable; default: every trailer).
+        #[arg(long)]
+        aircraft: Vec<String>,
+        /// Output directory.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -55,6 +85,35 @@ fn main() -> ExitCode {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),
         Command::Optimize { scene, json } => cli::optimize::run(&scene, json),
         Command::Paper { out, step } => cli::paper::run(&out, step),
+        Command::Sweep {
+            scene,
+            param,
+            from,
+            to,
+            steps,
+            param2,
+            from2,
+            to2,
+            steps2,
+            aircraft,
+            out,
+        } => {
+            let mut axes = vec![Axis { param, from, to, steps }];
+            match (param2, from2, to2) {
+                (Some(param), Some(from), Some(to)) => axes.push(Axis {
+                    param,
+                    from,
+                    to,
+                    steps: steps2,
+                }),
+                (None, None, None) => {}
+                _ => {
+                    eprintln!("error: --param2 needs --from2 and --to2");
+                    return ExitCode::FAILURE;
+                }
+            }
+            cli::sweep::run(&scene, &axes, &aircraft, &out)
+        }
     };
     match result {
         Ok(text) => {

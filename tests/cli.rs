@@ -67,3 +67,30 @@ fn every_shipped_scene_solves() {
         }
     }
 }
+
+#[test]
+fn sweep_writes_csv_and_svg() {
+    let dir = std::env::temp_dir().join(format!("fd-sweep-{}", std::process::id()));
+    let (ok, out, err) = run(&[
+        "sweep",
+        "config/scenes/five_wing_v.yaml",
+        "--param",
+        "dz",
+        "--from",
+        "-1",
+        "--to",
+        "0.5",
+        "--steps",
+        "4",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("4 points"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5);
+    assert!(csv.starts_with("dz,lead_cd_ratio,"));
+    let svg = std::fs::read_to_string(dir.join("sweep.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("total_cd_ratio"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -3,6 +3,7 @@
 pub mod optimize;
 pub mod paper;
 pub mod solve;
+pub mod sweep;
 
 use std::path::Path;
 
@@ -25,6 +26,8 @@ pub enum CliError {
         path: String,
         source: crate::advice::AdviceError,
     },
+    #[error("sweep: {0}")]
+    Sweep(String),
     #[error("cannot write JSON: {0}")]
     Json(#[from] serde_json::Error),
 }

@@ -1,0 +1,209 @@
+//! One- and two-dimensional sweeps of a scene over Δx, Δy, Δz, h or α,
+//! solved on both cores: the data behind the paper's Figs 2–6 and 9–15.
+
+pub mod plot;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::scene::Scene;
+use crate::solve::solve;
+
+/// What an axis varies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Param {
+    /// Streamwise offset of the moved aircraft's root quarter chord from
+    /// the leader's.
+    Dx,
+    /// Spanwise offset, |Δy| with each aircraft's side kept (a symmetric V
+    /// stays symmetric).
+    Dy,
+    /// Vertical offset.
+    Dz,
+    /// The ground height `h₁` of the first surface.
+    H,
+    /// The leader's incidence α₁, degrees.
+    Alpha,
+}
+
+/// One axis of a sweep: `steps` values from `from` to `to` inclusive.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Axis {
+    pub param: Param,
+    pub from: f64,
+    pub to: f64,
+    pub steps: usize,
+}
+
+impl Axis {
+    pub fn values(&self) -> Vec<f64> {
+        if self.steps <= 1 {
+            return vec![self.from];
+        }
+        (0..self.steps)
+            .map(|k| self.from + (self.to - self.from) * k as f64 / (self.steps - 1) as f64)
+            .collect()
+    }
+}
+
+/// A sweep's results: one row per grid point, the axis values first, then
+/// each aircraft's drag ratio, then the formation total.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+    /// Points that could not be solved (their ratios are NaN), with why.
+    pub failures: Vec<String>,
+}
+
+impl Table {
+    /// Comma-separated values with a header line.
+    pub fn csv(&self) -> String {
+        let mut out = self.columns.join(",") + "\n";
+        for r in &self.rows {
+            out += &r.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(",");
+            out += "\n";
+        }
+        out
+    }
+}
+
+/// A sweep that cannot run as asked.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum SweepError {
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// The scene with `param = value` applied to the aircraft `movers` (all
+/// but the leader when empty).
+fn apply(scene: &Scene, movers: &[String], param: Param, value: f64) -> Scene {
+    let mut s = scene.clone();
+    match param {
+        Param::H => s.ground_height = Some(value),
+        Param::Alpha => {
+            let leader = scene.leader_id().to_owned();
+            s.surfaces
+                .iter_mut()
+                .filter(|x| x.aircraft_id() == leader)
+                .for_each(|x| x.alpha_deg = value);
+        }
+        Param::Dx | Param::Dy | Param::Dz => {
+            let lead = scene
+                .surfaces
+                .iter()
+                .find(|x| x.aircraft_id() == scene.leader_id())
+                .map(|x| x.position)
+                .unwrap_or([0.0; 3]);
+            let ids: Vec<String> = s.surfaces.iter().map(|x| x.aircraft_id().to_owned()).collect();
+            let mut pivots: Vec<(String, [f64; 3])> = Vec::new();
+            for x in &scene.surfaces {
+                if !pivots.iter().any(|(id, _)| id == x.aircraft_id()) {
+                    pivots.push((x.aircraft_id().to_owned(), x.position));
+                }
+            }
+            for (spec, id) in s.surfaces.iter_mut().zip(ids) {
+                let moved = if movers.is_empty() {
+                    id != scene.leader_id()
+                } else {
+                    movers.contains(&id)
+                };
+                if !moved {
+                    continue;
+                }
+                let pivot = pivots
+                    .iter()
+                    .find(|(a, _)| *a == id)
+                    .map(|(_, p)| *p)
+                    .unwrap_or(spec.position);
+                let d = match param {
+                    Param::Dx => 0,
+                    Param::Dy => 1,
+                    _ => 2,
+                };
+                let side = if d == 1 && pivot[1] < lead[1] { -1.0 } else { 1.0 };
+                let target = lead[d] + side * value;
+                spec.position[d] += target - pivot[d];
+            }
+        }
+    }
+    s
+}
+
+/// Runs a sweep over one or two axes. `tick` is called after each point.
+pub fn sweep(scene: &Scene, axes: &[Axis], movers: &[String], tick: &(dyn Fn() + Sync)) -> Result<Table, SweepError> {
+    if axes.is_empty() || axes.len() > 2 {
+        return Err(SweepError::Invalid(format!(
+            "a sweep takes one or two axes, got {}",
+            axes.len()
+        )));
+    }
+    for a in axes {
+        if a.steps == 0 || !a.from.is_finite() || !a.to.is_finite() {
+            return Err(SweepError::Invalid(format!(
+                "axis {:?}: need finite bounds and at least one step",
+                a.param
+            )));
+        }
+    }
+    for m in movers {
+        if !scene.surfaces.iter().any(|s| s.aircraft_id() == m) {
+            return Err(SweepError::Invalid(format!("no aircraft `{m}` in the scene")));
+        }
+    }
+    let grid: Vec<Vec<f64>> = match axes {
+        [a] => a.values().into_iter().map(|v| vec![v]).collect(),
+        [a, b] => a
+            .values()
+            .into_iter()
+            .flat_map(|u| b.values().into_iter().map(move |v| vec![u, v]))
+            .collect(),
+        _ => unreachable!("checked above"),
+    };
+    let rows = grid
+        .par_iter()
+        .map(|point| {
+            let mut s = scene.clone();
+            for (a, v) in axes.iter().zip(point) {
+                s = apply(&s, movers, a.param, *v);
+            }
+            let r = solve(&s);
+            tick();
+            let mut row = point.clone();
+            match r {
+                Ok(r) => {
+                    row.extend(r.aircraft.iter().map(|a| a.cd_ratio.unwrap_or(f64::NAN)));
+                    row.push(r.total_cd_ratio.unwrap_or(f64::NAN));
+                    (row, None)
+                }
+                // One impossible point (wings overlapping, say) leaves a hole,
+                // not a failed sweep.
+                Err(e) => (row, Some(format!("at {point:?}: {e}"))),
+            }
+        })
+        .collect::<Vec<_>>();
+    let failures: Vec<String> = rows.iter().filter_map(|(_, f)| f.clone()).collect();
+    let mut columns: Vec<String> = axes.iter().map(|a| format!("{:?}", a.param).to_lowercase()).collect();
+    let mut ids: Vec<String> = Vec::new();
+    for s in &scene.surfaces {
+        if !ids.iter().any(|i| i == s.aircraft_id()) {
+            ids.push(s.aircraft_id().to_owned());
+        }
+    }
+    columns.extend(ids.into_iter().map(|i| format!("{i}_cd_ratio")));
+    columns.push("total_cd_ratio".into());
+    let width = columns.len();
+    let rows = rows
+        .into_iter()
+        .map(|(mut r, _)| {
+            r.resize(width, f64::NAN);
+            r
+        })
+        .collect();
+    Ok(Table {
+        columns,
+        rows,
+        failures,
+    })
+}

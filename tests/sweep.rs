@@ -1,0 +1,79 @@
+//! Sweeps: each point is the scene solved with the swept value, a
+//! symmetric V stays symmetric, and impossible points leave holes.
+
+use formation_drag::scene::Scene;
+use formation_drag::solve::solve;
+use formation_drag::sweep::{Axis, Param, sweep};
+
+fn v() -> Scene {
+    let yaml = "wake: freestream\nsurfaces:\n  - {id: lead, span: 10, root_chord: 1, panels: 20, alpha_deg: 5}\n  - {id: left, span: 10, root_chord: 1, panels: 20, alpha_deg: 5, position: [11, -8, 0]}\n  - {id: right, span: 10, root_chord: 1, panels: 20, alpha_deg: 5, position: [11, 8, 0]}\n";
+    Scene::from_yaml(yaml).unwrap()
+}
+
+#[test]
+fn points_equal_direct_solves_and_the_v_stays_symmetric() {
+    let axis = Axis {
+        param: Param::Dy,
+        from: 6.0,
+        to: 10.0,
+        steps: 5,
+    };
+    let t = sweep(&v(), &[axis], &[], &|| {}).unwrap();
+    assert_eq!(
+        t.columns,
+        [
+            "dy",
+            "lead_cd_ratio",
+            "left_cd_ratio",
+            "right_cd_ratio",
+            "total_cd_ratio"
+        ]
+    );
+    assert_eq!(t.rows.len(), 5);
+    for r in &t.rows {
+        let mut s = v();
+        s.surfaces[1].position[1] = -r[0];
+        s.surfaces[2].position[1] = r[0];
+        let direct = solve(&s).unwrap();
+        assert_eq!(r[2], direct.aircraft[1].cd_ratio.unwrap());
+        assert_eq!(r[4], direct.total_cd_ratio.unwrap());
+        assert!((r[2] - r[3]).abs() < 1e-12, "asymmetric at Δy = {}", r[0]);
+    }
+    assert!(t.failures.is_empty());
+}
+
+#[test]
+fn overlapping_wings_leave_a_hole_not_a_failure() {
+    // At Δy = 0 the two trailers coincide.
+    let axis = Axis {
+        param: Param::Dy,
+        from: 0.0,
+        to: 8.0,
+        steps: 3,
+    };
+    let t = sweep(&v(), &[axis], &[], &|| {}).unwrap();
+    assert!(t.rows[0][1..].iter().all(|x| x.is_nan()), "{:?}", t.rows[0]);
+    assert!(t.rows[2][1..].iter().all(|x| x.is_finite()));
+    assert_eq!(t.failures.len(), 1);
+    assert!(t.csv().lines().nth(1).unwrap().contains("NaN"));
+}
+
+#[test]
+fn two_axes_make_a_grid_and_unknown_aircraft_are_errors() {
+    let a = Axis {
+        param: Param::Dz,
+        from: -1.0,
+        to: 1.0,
+        steps: 3,
+    };
+    let b = Axis {
+        param: Param::H,
+        from: 2.0,
+        to: 4.0,
+        steps: 2,
+    };
+    let t = sweep(&v(), &[a, b], &["right".into()], &|| {}).unwrap();
+    assert_eq!(t.rows.len(), 6);
+    assert_eq!((t.rows[1][0], t.rows[1][1]), (-1.0, 4.0));
+    assert!(sweep(&v(), &[a], &["nobody".into()], &|| {}).is_err());
+}
