@@ -70,9 +70,12 @@ enum Command {
         to2: Option<f64>,
         #[arg(long, default_value_t = 21)]
         steps2: usize,
-        /// Aircraft moved by Δx/Δy/Δz (repeatable; default: every trailer).
+        /// Aircraft the first axis moves (repeatable; default: every trailer).
         #[arg(long)]
         aircraft: Vec<String>,
+        /// Aircraft the second axis moves (repeatable; default: every trailer).
+        #[arg(long)]
+        aircraft2: Vec<String>,
         /// Output directory.
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
@@ -96,15 +99,23 @@ fn main() -> ExitCode {
             to2,
             steps2,
             aircraft,
+            aircraft2,
             out,
         } => {
-            let mut axes = vec![Axis { param, from, to, steps }];
+            let mut axes = vec![Axis {
+                param,
+                from,
+                to,
+                steps,
+                aircraft,
+            }];
             match (param2, from2, to2) {
                 (Some(param), Some(from), Some(to)) => axes.push(Axis {
                     param,
                     from,
                     to,
                     steps: steps2,
+                    aircraft: aircraft2,
                 }),
                 (None, None, None) => {}
                 _ => {
@@ -112,7 +123,7 @@ fn main() -> ExitCode {
                     return ExitCode::FAILURE;
                 }
             }
-            cli::sweep::run(&scene, &axes, &aircraft, &out)
+            cli::sweep::run(&scene, &axes, &out)
         }
     };
     match result {

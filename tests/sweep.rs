@@ -10,15 +10,19 @@ fn v() -> Scene {
     Scene::from_yaml(yaml).unwrap()
 }
 
+fn axis(param: Param, from: f64, to: f64, steps: usize, aircraft: &[&str]) -> Axis {
+    Axis {
+        param,
+        from,
+        to,
+        steps,
+        aircraft: aircraft.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
 #[test]
 fn points_equal_direct_solves_and_the_v_stays_symmetric() {
-    let axis = Axis {
-        param: Param::Dy,
-        from: 6.0,
-        to: 10.0,
-        steps: 5,
-    };
-    let t = sweep(&v(), &[axis], &[], &|| {}).unwrap();
+    let t = sweep(&v(), &[axis(Param::Dy, 6.0, 10.0, 5, &[])], &|| {}).unwrap();
     assert_eq!(
         t.columns,
         [
@@ -45,13 +49,7 @@ fn points_equal_direct_solves_and_the_v_stays_symmetric() {
 #[test]
 fn overlapping_wings_leave_a_hole_not_a_failure() {
     // At Δy = 0 the two trailers coincide.
-    let axis = Axis {
-        param: Param::Dy,
-        from: 0.0,
-        to: 8.0,
-        steps: 3,
-    };
-    let t = sweep(&v(), &[axis], &[], &|| {}).unwrap();
+    let t = sweep(&v(), &[axis(Param::Dy, 0.0, 8.0, 3, &[])], &|| {}).unwrap();
     assert!(t.rows[0][1..].iter().all(|x| x.is_nan()), "{:?}", t.rows[0]);
     assert!(t.rows[2][1..].iter().all(|x| x.is_finite()));
     assert_eq!(t.failures.len(), 1);
@@ -59,21 +57,16 @@ fn overlapping_wings_leave_a_hole_not_a_failure() {
 }
 
 #[test]
-fn two_axes_make_a_grid_and_unknown_aircraft_are_errors() {
-    let a = Axis {
-        param: Param::Dz,
-        from: -1.0,
-        to: 1.0,
-        steps: 3,
-    };
-    let b = Axis {
-        param: Param::H,
-        from: 2.0,
-        to: 4.0,
-        steps: 2,
-    };
-    let t = sweep(&v(), &[a, b], &["right".into()], &|| {}).unwrap();
+fn each_axis_moves_its_own_aircraft_and_unknown_aircraft_are_errors() {
+    let a = axis(Param::Dz, -1.0, 1.0, 3, &["right"]);
+    let b = axis(Param::Dy, 7.0, 9.0, 2, &["left"]);
+    let t = sweep(&v(), &[a, b], &|| {}).unwrap();
     assert_eq!(t.rows.len(), 6);
-    assert_eq!((t.rows[1][0], t.rows[1][1]), (-1.0, 4.0));
-    assert!(sweep(&v(), &[a], &["nobody".into()], &|| {}).is_err());
+    assert_eq!((t.rows[1][0], t.rows[1][1]), (-1.0, 9.0));
+    let mut s = v();
+    s.surfaces[2].position[2] = -1.0;
+    s.surfaces[1].position[1] = -9.0;
+    // Two axis columns, then lead, left, right, total.
+    assert_eq!(t.rows[1][5], solve(&s).unwrap().total_cd_ratio.unwrap());
+    assert!(sweep(&v(), &[axis(Param::Dz, 0.0, 1.0, 2, &["nobody"])], &|| {}).is_err());
 }

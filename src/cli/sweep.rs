@@ -1,5 +1,6 @@
 //! `formation-drag sweep SCENE.yaml --param P --from A --to B --steps N
-//! [--param2 …] [--aircraft ID]… --out DIR`: CSV and an SVG plot.
+//! [--aircraft ID]… [--param2 … --aircraft2 ID…] --out DIR`: CSV and an
+//! SVG plot.
 
 use std::path::Path;
 
@@ -9,7 +10,7 @@ use super::{CliError, read_scene};
 use crate::sweep::{Axis, plot, sweep};
 
 /// Runs the sweep, writes `DIR/sweep.csv` and `DIR/sweep.svg`.
-pub fn run(path: &Path, axes: &[Axis], aircraft: &[String], out: &Path) -> Result<String, CliError> {
+pub fn run(path: &Path, axes: &[Axis], out: &Path) -> Result<String, CliError> {
     let scene = read_scene(path)?;
     let points: usize = axes.iter().map(|a| a.steps.max(1)).product();
     let bar = ProgressBar::new(points as u64);
@@ -17,7 +18,7 @@ pub fn run(path: &Path, axes: &[Axis], aircraft: &[String], out: &Path) -> Resul
         ProgressStyle::with_template("{bar:40} {pos}/{len} points, {eta} left")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let table = sweep(&scene, axes, aircraft, &|| bar.inc(1)).map_err(|e| CliError::Sweep(e.to_string()))?;
+    let table = sweep(&scene, axes, &|| bar.inc(1)).map_err(|e| CliError::Sweep(e.to_string()))?;
     bar.finish_and_clear();
     let io = |p: &Path, source| CliError::Read {
         path: p.display().to_string(),

@@ -27,13 +27,16 @@ pub enum Param {
     Alpha,
 }
 
-/// One axis of a sweep: `steps` values from `from` to `to` inclusive.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// One axis of a sweep: `steps` values from `from` to `to` inclusive,
+/// applied to the aircraft `aircraft` (every trailer when empty; unused
+/// for `h` and `alpha`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Axis {
     pub param: Param,
     pub from: f64,
     pub to: f64,
     pub steps: usize,
+    pub aircraft: Vec<String>,
 }
 
 impl Axis {
@@ -132,7 +135,7 @@ fn apply(scene: &Scene, movers: &[String], param: Param, value: f64) -> Scene {
 }
 
 /// Runs a sweep over one or two axes. `tick` is called after each point.
-pub fn sweep(scene: &Scene, axes: &[Axis], movers: &[String], tick: &(dyn Fn() + Sync)) -> Result<Table, SweepError> {
+pub fn sweep(scene: &Scene, axes: &[Axis], tick: &(dyn Fn() + Sync)) -> Result<Table, SweepError> {
     if axes.is_empty() || axes.len() > 2 {
         return Err(SweepError::Invalid(format!(
             "a sweep takes one or two axes, got {}",
@@ -147,7 +150,7 @@ pub fn sweep(scene: &Scene, axes: &[Axis], movers: &[String], tick: &(dyn Fn() +
             )));
         }
     }
-    for m in movers {
+    for m in axes.iter().flat_map(|a| &a.aircraft) {
         if !scene.surfaces.iter().any(|s| s.aircraft_id() == m) {
             return Err(SweepError::Invalid(format!("no aircraft `{m}` in the scene")));
         }
@@ -166,7 +169,7 @@ pub fn sweep(scene: &Scene, axes: &[Axis], movers: &[String], tick: &(dyn Fn() +
         .map(|point| {
             let mut s = scene.clone();
             for (a, v) in axes.iter().zip(point) {
-                s = apply(&s, movers, a.param, *v);
+                s = apply(&s, &a.aircraft, a.param, *v);
             }
             let r = solve(&s);
             tick();

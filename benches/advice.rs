@@ -1,0 +1,47 @@
+//! The advice's benchmark case: five AR 10 wings of 60 cosine strips in a
+//! V with ground effect (h = 2 chords), trim plus the optimum of all four
+//! trailers' (Δy, Δz), formation objective. Cold: from the V's start;
+//! warm: from the converged answer (the next cycle of a formation that
+//! flew the advice).
+//!
+//! Run: `cargo bench --bench advice`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use formation_drag::advice::advise;
+use formation_drag::scene::Scene;
+
+fn scene() -> Scene {
+    let mut yaml = String::from("wake: freestream\nground_height: 2\nsurfaces:\n");
+    for (id, x, y) in [("a", 0, 0), ("b", 11, -8), ("c", 11, 8), ("d", 22, -16), ("e", 22, 16)] {
+        yaml +=
+            &format!("  - {{id: {id}, span: 10, root_chord: 1, panels: 60, alpha_deg: 5, position: [{x}, {y}, 0]}}\n");
+    }
+    Scene::from_yaml(&yaml).unwrap()
+}
+
+fn benches(c: &mut Criterion) {
+    let cold = scene();
+    let first = advise(&cold, &cold.advice).unwrap();
+    let mut warm = cold.clone();
+    for (k, t) in first.trailers.iter().enumerate() {
+        warm.surfaces[k + 1].position[1] = t.recommended[0];
+        warm.surfaces[k + 1].position[2] = t.recommended[1];
+    }
+    println!(
+        "cold: {} trimmed solves; total {:.4} → {:.4}",
+        first.evaluations, first.total_cd_ratio, first.total_cd_ratio_recommended
+    );
+    c.bench_function("advice 5x60 ground cold", |b| {
+        b.iter(|| advise(&cold, &cold.advice).unwrap())
+    });
+    c.bench_function("advice 5x60 ground warm", |b| {
+        b.iter(|| advise(&warm, &warm.advice).unwrap())
+    });
+}
+
+criterion_group! {
+    name = advice;
+    config = Criterion::default().sample_size(10).measurement_time(std::time::Duration::from_secs(10));
+    targets = benches
+}
+criterion_main!(advice);
