@@ -5,7 +5,129 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::CliError;
-use crate::paper::{FIG16_ZERO_LIFT_DEG, Model, fig7, fig11, fig16, table1};
+use crate::paper::{FIG16_ZERO_LIFT_DEG, Model, TABLE1, fig7, fig11, fig16, table1, three_wings};
+use crate::scene::Scene;
+use crate::sweep::{Axis, Param, plot, sweep};
+
+/// Writes `name.svg` (and `name.csv`) of a sweep into `out`, linked from
+/// the report.
+fn figure(
+    out: &Path,
+    md: &mut String,
+    name: &str,
+    caption: &str,
+    scene: &Scene,
+    axes: &[Axis],
+) -> Result<(), CliError> {
+    let t = sweep(scene, axes, &|| {}).map_err(|e| CliError::Sweep(e.to_string()))?;
+    let svg = if axes.len() == 1 {
+        plot::lines(&t, caption)
+    } else {
+        plot::contours(&t, t.columns.len() - 1, caption)
+    }
+    .map_err(CliError::Sweep)?;
+    for (ext, text) in [("svg", svg), ("csv", t.csv())] {
+        let path = out.join(format!("{name}.{ext}"));
+        std::fs::write(&path, text).map_err(|source| CliError::Read {
+            path: path.display().to_string(),
+            source,
+        })?;
+    }
+    let _ = writeln!(md, "![{caption}]({name}.svg)\n");
+    Ok(())
+}
+
+fn axis(param: Param, from: f64, to: f64, steps: usize, aircraft: &[&str]) -> Axis {
+    Axis {
+        param,
+        from,
+        to,
+        steps,
+        aircraft: aircraft.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
+/// The paper's figures as sweeps of its own model (chord wake, singular).
+fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
+    let _ = writeln!(
+        md,
+        "\n## Figures (the paper's model: chord wake, singular vortex, uniform strips)\n"
+    );
+    for &(alpha, dx, _, _) in &TABLE1 {
+        let wake = -(dx + 1.0) * alpha.to_radians().tan();
+        let s = three_wings(Model::paper(120), alpha, dx, 5.0, 0.0, None);
+        let caption = format!("Figs 3–4: vs Δz, Δy = 5, Δx = {dx}, α₁ = {alpha}°");
+        figure(
+            out,
+            md,
+            &format!("fig3_a{alpha}_dx{dx}"),
+            &caption,
+            &s,
+            &[axis(Param::Dz, wake - 1.5, wake + 1.5, 61, &[])],
+        )?;
+        let caption = format!("Fig. 2: vs Δy, Δz = 0, Δx = {dx}, α₁ = {alpha}°");
+        figure(
+            out,
+            md,
+            &format!("fig2_a{alpha}_dx{dx}"),
+            &caption,
+            &s,
+            &[axis(Param::Dy, 5.0, 12.0, 36, &[])],
+        )?;
+    }
+    for (alpha, name) in [(1.0, "fig5"), (5.0, "fig6")] {
+        let wake = -4.0 * f64::to_radians(alpha).tan();
+        let s = three_wings(Model::paper(60), alpha, 3.0, 5.0, 0.0, None);
+        let caption = format!("Figs 5–6: total over Δy, Δz, Δx = 3, α₁ = {alpha}°");
+        let axes = [
+            axis(Param::Dy, 5.0, 12.0, 29, &[]),
+            axis(Param::Dz, wake - 1.5, wake + 1.5, 25, &[]),
+        ];
+        figure(out, md, name, &caption, &s, &axes)?;
+    }
+    let five = crate::scene::Scene::from_yaml(FIVE).map_err(|source| CliError::Scene {
+        path: "five-wing V".into(),
+        source,
+    })?;
+    let axes = [
+        axis(Param::Dy, 5.0, 15.0, 21, &["left1", "right1"]),
+        axis(Param::Dy, 10.0, 25.0, 16, &["left2", "right2"]),
+    ];
+    figure(
+        out,
+        md,
+        "fig9",
+        "Figs 9–10: five-wing V, total over Δy₁ (x) and Δy₂ (y)",
+        &five,
+        &axes,
+    )?;
+    let s = three_wings(Model::paper(120), 5.0, 30.0, 5.0, 0.0, Some(1.0));
+    figure(
+        out,
+        md,
+        "fig11",
+        "Fig. 11: vs h₁, Δx = 30, Δy = 5, Δz = 0, α₁ = 5°",
+        &s,
+        &[axis(Param::H, 0.5, 20.0, 40, &[])],
+    )?;
+    for (dx, name) in [(30.0, "fig14"), (3.0, "fig15")] {
+        let wake = -(dx + 1.0) * 5f64.to_radians().tan();
+        let caption = format!("Figs 14–15: vs Δz at h₁ = 5, Δx = {dx}, α₁ = 5°");
+        let s = three_wings(Model::paper(120), 5.0, dx, 5.0, 0.0, Some(5.0));
+        figure(
+            out,
+            md,
+            name,
+            &caption,
+            &s,
+            &[axis(Param::Dz, wake - 1.5, (wake + 1.5).min(3.0), 41, &[])],
+        )?;
+    }
+    Ok(())
+}
+
+/// The five-wing V of Figs 9–10 (Δx₁ = Δx₂ = 10, Δz = 0, α₁ = 5°), 40 strips.
+const FIVE: &str = "wake: chord\nsurfaces:\n  - {id: lead, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5}\n  - {id: left1, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [11, -5, 0]}\n  - {id: right1, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [11, 5, 0]}\n  - {id: left2, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [22, -10, 0]}\n  - {id: right2, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [22, 10, 0]}\n";
 
 /// Writes the report and returns a one-line summary.
 pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
@@ -154,6 +276,7 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
         path: out.display().to_string(),
         source,
     })?;
+    figures(out, &mut md)?;
     let path = out.join("report.md");
     std::fs::write(&path, &md).map_err(|source| CliError::Read {
         path: path.display().to_string(),

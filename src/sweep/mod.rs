@@ -187,7 +187,17 @@ pub fn sweep(scene: &Scene, axes: &[Axis], tick: &(dyn Fn() + Sync)) -> Result<T
         })
         .collect::<Vec<_>>();
     let failures: Vec<String> = rows.iter().filter_map(|(_, f)| f.clone()).collect();
-    let mut columns: Vec<String> = axes.iter().map(|a| format!("{:?}", a.param).to_lowercase()).collect();
+    let mut columns: Vec<String> = axes
+        .iter()
+        .map(|a| {
+            let name = format!("{:?}", a.param).to_lowercase();
+            if a.aircraft.is_empty() {
+                name
+            } else {
+                format!("{name}_{}", a.aircraft.join("+"))
+            }
+        })
+        .collect();
     let mut ids: Vec<String> = Vec::new();
     for s in &scene.surfaces {
         if !ids.iter().any(|i| i == s.aircraft_id()) {

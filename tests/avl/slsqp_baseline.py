@@ -24,6 +24,10 @@ Geometry update per evaluation, two ways (both timed, same optimiser settings):
               -- what a user of plain AVL has to do.
   'inplace' : one OVLSolver; move each trailer with set_surface_param(name, 'translate',
               [0, dy-dy0, dz-dz0]) (AVL's TRANSLATE, XYZTRAN) + update_surfaces().
+Extra runs (default on): trim tolerance 1e-13 (so that FD points are really re-trimmed:
+with 1e-8 and warm-started angles a 1.5e-8 step leaves |dCL| below tolerance and the FD
+gradient is the fixed-ANGLE partial derivative), and 'reload' with every trim restarted from
+ANGLE = 0 (no warm start).  fd_gradient_check_at_start quantifies the FD gradient error.
 NB: avl_reference.avl_text writes coordinates with %.6f; with FD steps of 1.5e-8 that
 would round every perturbation away, so this script writes them with %.17g.
 
@@ -86,8 +90,8 @@ def avl_text_hp(surfs, izsym=IZSYM, zsym=ZSYM):
 
 
 class Formation:
-    def __init__(self, mode, trim_tol):
-        self.mode, self.trim_tol = mode, trim_tol
+    def __init__(self, mode, trim_tol, warm_trim=True):
+        self.mode, self.trim_tol, self.warm_trim = mode, trim_tol, warm_trim
         self.theta = np.zeros(len(TRAILERS))
         self.J = np.eye(len(TRAILERS)) * CLA_GUESS
         self.solver = None
@@ -125,6 +129,9 @@ class Formation:
         return cl - sf["L"]["CL"], sf
 
     def trim(self):
+        if not self.warm_trim:     # naive user: every evaluation trims from ANGLE = 0
+            self.theta = np.zeros(len(TRAILERS))
+            self.J = np.eye(len(TRAILERS)) * CLA_GUESS
         th = self.theta.copy()
         r, sf = self._resid(th, True)
         k = 1
@@ -182,15 +189,16 @@ def optimise(form, x0, maxiter, ftol, eps=None):
     ), res
 
 
-def run_case(mode, trim_tol, maxiter, ftol, eps=None, cold_t0=None):
+def run_case(mode, trim_tol, maxiter, ftol, eps=None, cold_t0=None, warm_trim=True):
     t_form0 = time.perf_counter()
-    form = Formation(mode, trim_tol)     # 'inplace' loads here; 'reload' loads per eval
+    form = Formation(mode, trim_tol, warm_trim)     # 'inplace' loads here; 'reload' loads per eval
     cold, res = optimise(form, X0.copy(), maxiter, ftol, eps)
     cold["wall_incl_setup_s"] = time.perf_counter() - t_form0
     if cold_t0 is not None:
         cold["wall_since_process_start_s"] = time.perf_counter() - cold_t0
     warm, _ = optimise(form, res.x.copy(), maxiter, ftol, eps)
-    return dict(mode=mode, trim_tol=trim_tol, fd_eps=eps if eps is not None else "scipy default",
+    return dict(mode=mode, trim_tol=trim_tol, warm_started_trim=warm_trim,
+                fd_eps=eps if eps is not None else "scipy default",
                 cold=cold, warm_restart_from_converged=warm)
 
 
@@ -199,6 +207,8 @@ def fd_gradient_check(trim_tol):
     vs central FD (h=1e-4) with a tight trim (1e-13).  Measures the FD noise."""
     out = {}
     for tag, tol, h, central in (("forward_h1.49e-8", trim_tol, 1.4901161193847656e-08, False),
+                                 ("forward_h1.49e-8_tighttrim", 1e-13, 1.4901161193847656e-08,
+                                  False),
                                  ("central_h1e-4_tighttrim", 1e-13, 1e-4, True)):
         form = Formation("inplace", tol)
         f0 = form.objective(X0)
@@ -216,8 +226,10 @@ def fd_gradient_check(trim_tol):
                 g[j] = (fp - f0) / h
         out[tag] = [float(v) for v in g]
         del form
-    ref, fw = np.array(out["central_h1e-4_tighttrim"]), np.array(out["forward_h1.49e-8"])
-    out["rel_err_forward_vs_central"] = float(np.linalg.norm(fw - ref) / np.linalg.norm(ref))
+    ref = np.array(out["central_h1e-4_tighttrim"])
+    for tag in ("forward_h1.49e-8", "forward_h1.49e-8_tighttrim"):
+        fw = np.array(out[tag])
+        out["rel_err_" + tag + "_vs_central"] = float(np.linalg.norm(fw - ref) / np.linalg.norm(ref))
     return out
 
 
@@ -228,8 +240,9 @@ def main():
     ap.add_argument("--ftol", type=float, default=1e-9)
     ap.add_argument("--trim-tol", type=float, default=1e-8)
     ap.add_argument("--modes", default="reload,inplace")
-    ap.add_argument("--extra", action="store_true",
-                    help="also run with a tight trim (1e-13) to show the FD-noise effect")
+    ap.add_argument("--no-extra", dest="extra", action="store_false",
+                    help="skip the extra runs: tight trim (1e-13) per mode, and 'reload' with "
+                         "every trim restarted from ANGLE=0 (naive user)")
     args = ap.parse_args()
 
     R = dict(versions=dict(optvl=optvl.__version__, scipy=scipy.__version__,
@@ -248,6 +261,7 @@ def main():
     if args.extra:
         for mode in args.modes.split(","):
             runs.append(run_case(mode, 1e-13, args.maxiter, args.ftol))
+        runs.append(run_case("reload", args.trim_tol, args.maxiter, args.ftol, warm_trim=False))
     R["runs"] = runs
     R["fd_gradient_check_at_start"] = fd_gradient_check(args.trim_tol)
     s = OVLSolver(geo_file=os.path.join(ar.TMPDIR, "slsqp_case.avl")) if os.path.exists(
