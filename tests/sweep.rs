@@ -10,19 +10,9 @@ fn v() -> Scene {
     Scene::from_yaml(yaml).unwrap()
 }
 
-fn axis(param: Param, from: f64, to: f64, steps: usize, aircraft: &[&str]) -> Axis {
-    Axis {
-        param,
-        from,
-        to,
-        steps,
-        aircraft: aircraft.iter().map(|s| s.to_string()).collect(),
-    }
-}
-
 #[test]
 fn points_equal_direct_solves_and_the_v_stays_symmetric() {
-    let t = sweep(&v(), &[axis(Param::Dy, 6.0, 10.0, 5, &[])], &|| {}).unwrap();
+    let t = sweep(&v(), &[Axis::new(Param::Dy, 6.0, 10.0, 5, &[])], &|| {}).unwrap();
     assert_eq!(
         t.columns,
         [
@@ -49,7 +39,7 @@ fn points_equal_direct_solves_and_the_v_stays_symmetric() {
 #[test]
 fn overlapping_wings_leave_a_hole_not_a_failure() {
     // At Δy = 0 the two trailers coincide.
-    let t = sweep(&v(), &[axis(Param::Dy, 0.0, 8.0, 3, &[])], &|| {}).unwrap();
+    let t = sweep(&v(), &[Axis::new(Param::Dy, 0.0, 8.0, 3, &[])], &|| {}).unwrap();
     assert!(t.rows[0][1..].iter().all(|x| x.is_nan()), "{:?}", t.rows[0]);
     assert!(t.rows[2][1..].iter().all(|x| x.is_finite()));
     assert_eq!(t.failures.len(), 1);
@@ -58,8 +48,8 @@ fn overlapping_wings_leave_a_hole_not_a_failure() {
 
 #[test]
 fn each_axis_moves_its_own_aircraft_and_unknown_aircraft_are_errors() {
-    let a = axis(Param::Dz, -1.0, 1.0, 3, &["right"]);
-    let b = axis(Param::Dy, 7.0, 9.0, 2, &["left"]);
+    let a = Axis::new(Param::Dz, -1.0, 1.0, 3, &["right"]);
+    let b = Axis::new(Param::Dy, 7.0, 9.0, 2, &["left"]);
     let t = sweep(&v(), &[a, b], &|| {}).unwrap();
     assert_eq!(t.rows.len(), 6);
     assert_eq!((t.rows[1][0], t.rows[1][1]), (-1.0, 9.0));
@@ -68,5 +58,5 @@ fn each_axis_moves_its_own_aircraft_and_unknown_aircraft_are_errors() {
     s.surfaces[1].position[1] = -9.0;
     // Two axis columns, then lead, left, right, total.
     assert_eq!(t.rows[1][5], solve(&s).unwrap().total_cd_ratio.unwrap());
-    assert!(sweep(&v(), &[axis(Param::Dz, 0.0, 1.0, 2, &["nobody"])], &|| {}).is_err());
+    assert!(sweep(&v(), &[Axis::new(Param::Dz, 0.0, 1.0, 2, &["nobody"])], &|| {}).is_err());
 }

@@ -37,16 +37,6 @@ fn figure(
     Ok(())
 }
 
-fn axis(param: Param, from: f64, to: f64, steps: usize, aircraft: &[&str]) -> Axis {
-    Axis {
-        param,
-        from,
-        to,
-        steps,
-        aircraft: aircraft.iter().map(|s| s.to_string()).collect(),
-    }
-}
-
 /// The paper's figures as sweeps of its own model (chord wake, singular).
 fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
     let _ = writeln!(
@@ -63,7 +53,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
             &format!("fig3_a{alpha}_dx{dx}"),
             &caption,
             &s,
-            &[axis(Param::Dz, wake - 1.5, wake + 1.5, 61, &[])],
+            &[Axis::new(Param::Dz, wake - 1.5, wake + 1.5, 61, &[])],
         )?;
         let caption = format!("Fig. 2: vs Δy, Δz = 0, Δx = {dx}, α₁ = {alpha}°");
         figure(
@@ -72,7 +62,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
             &format!("fig2_a{alpha}_dx{dx}"),
             &caption,
             &s,
-            &[axis(Param::Dy, 5.0, 12.0, 36, &[])],
+            &[Axis::new(Param::Dy, 5.0, 12.0, 36, &[])],
         )?;
     }
     for (alpha, name) in [(1.0, "fig5"), (5.0, "fig6")] {
@@ -80,8 +70,8 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
         let s = three_wings(Model::paper(60), alpha, 3.0, 5.0, 0.0, None);
         let caption = format!("Figs 5–6: total over Δy, Δz, Δx = 3, α₁ = {alpha}°");
         let axes = [
-            axis(Param::Dy, 5.0, 12.0, 29, &[]),
-            axis(Param::Dz, wake - 1.5, wake + 1.5, 25, &[]),
+            Axis::new(Param::Dy, 5.0, 12.0, 29, &[]),
+            Axis::new(Param::Dz, wake - 1.5, wake + 1.5, 25, &[]),
         ];
         figure(out, md, name, &caption, &s, &axes)?;
     }
@@ -90,8 +80,8 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
         source,
     })?;
     let axes = [
-        axis(Param::Dy, 5.0, 15.0, 21, &["left1", "right1"]),
-        axis(Param::Dy, 10.0, 25.0, 16, &["left2", "right2"]),
+        Axis::new(Param::Dy, 5.0, 15.0, 21, &["left1", "right1"]),
+        Axis::new(Param::Dy, 10.0, 25.0, 16, &["left2", "right2"]),
     ];
     figure(
         out,
@@ -108,7 +98,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
         "fig11",
         "Fig. 11: vs h₁, Δx = 30, Δy = 5, Δz = 0, α₁ = 5°",
         &s,
-        &[axis(Param::H, 0.5, 20.0, 40, &[])],
+        &[Axis::new(Param::H, 0.5, 20.0, 40, &[])],
     )?;
     for (dx, name) in [(30.0, "fig14"), (3.0, "fig15")] {
         let wake = -(dx + 1.0) * 5f64.to_radians().tan();
@@ -120,7 +110,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
             name,
             &caption,
             &s,
-            &[axis(Param::Dz, wake - 1.5, (wake + 1.5).min(3.0), 41, &[])],
+            &[Axis::new(Param::Dz, wake - 1.5, (wake + 1.5).min(3.0), 41, &[])],
         )?;
     }
     Ok(())

@@ -240,23 +240,27 @@ pub fn fig16(heights: &[f64]) -> Result<Vec<(f64, f64, f64)>, SolveError> {
         let mut w = SurfaceSpec::rectangular("wing", 10.0, 1.0, 120);
         w.alpha_deg = alpha;
         w.zero_lift_alpha_deg = FIG16_ZERO_LIFT_DEG;
-        let s = Scene {
-            wake: Wake::Chord,
-            core_radius: 0.0,
-            core_model: Default::default(),
-            ground_height: h,
-            trim: Trim::None,
-            leader: None,
-            surfaces: vec![w],
-            advice: Default::default(),
-        };
-        Ok(solve(&s)?.surfaces[0].cl)
+        Ok(solve(&alone(w, h))?.surfaces[0].cl)
     };
     let (o1, o5) = (at(-1.0, None)?, at(-5.0, None)?);
     heights
         .par_iter()
         .map(|&h| Ok((h, at(-1.0, Some(h))? / o1, at(-5.0, Some(h))? / o5)))
         .collect()
+}
+
+/// One surface flying at its own incidence, chord wake, singular vortex.
+fn alone(w: SurfaceSpec, ground_height: Option<f64>) -> Scene {
+    Scene {
+        wake: Wake::Chord,
+        core_radius: 0.0,
+        core_model: Default::default(),
+        ground_height,
+        trim: Trim::None,
+        leader: None,
+        surfaces: vec![w],
+        advice: Default::default(),
+    }
 }
 
 /// Zero-lift angle of the Fig. 16 wing, degrees (see [`fig16`]).
@@ -278,18 +282,12 @@ pub fn fig7(alphas: &[f64]) -> Result<Vec<(f64, f64, f64)>, SolveError> {
             w.taper = 0.0;
             w.sweep_deg = 1.5f64.atan().to_degrees();
             w.alpha_deg = alpha;
-            let s = Scene {
-                wake: Wake::Chord,
-                core_radius: 0.0,
-                core_model: Default::default(),
-                ground_height: None,
-                trim: Trim::None,
-                leader: None,
-                surfaces: vec![w],
-                advice: Default::default(),
-            };
             let a = alpha.to_radians();
-            Ok((alpha, solve(&s)?.surfaces[0].cl, kp * a.sin() * a.cos().powi(2)))
+            Ok((
+                alpha,
+                solve(&alone(w, None))?.surfaces[0].cl,
+                kp * a.sin() * a.cos().powi(2),
+            ))
         })
         .collect()
 }

@@ -40,6 +40,17 @@ pub struct Axis {
 }
 
 impl Axis {
+    /// `steps` values of `param` from `from` to `to`, moving `aircraft`.
+    pub fn new(param: Param, from: f64, to: f64, steps: usize, aircraft: &[&str]) -> Self {
+        Axis {
+            param,
+            from,
+            to,
+            steps,
+            aircraft: aircraft.iter().map(|s| s.to_string()).collect(),
+        }
+    }
+
     pub fn values(&self) -> Vec<f64> {
         if self.steps <= 1 {
             return vec![self.from];
