@@ -22,6 +22,12 @@ use crate::solve::{SolveError, solve, targets};
 use settings::{AdviceSettings, Objective};
 use sqp::{Problem, SqpResult, SqpSettings, SqpStatus, minimize};
 
+/// Lift-coefficient error of the optimiser's trims: it moves the drag by
+/// ~3e-11, far below what a 1e-6-span finite difference resolves (~1e-7),
+/// and saves a full evaluation per trim. Reported numbers come from
+/// [`solve`], trimmed to [`crate::solve::trim::TRIM_TOLERANCE`].
+const INNER_TRIM_TOLERANCE: f64 = 1e-9;
+
 /// Advice could not be given.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum AdviceError {
@@ -93,7 +99,9 @@ struct Model<'a> {
     /// Span of the leader, for the separation constraint.
     span: f64,
     settings: &'a AdviceSettings,
-    last: Option<(Vec<f64>, Vec<f64>)>,
+    /// The last trim (rotations, circulations, Jacobian), to start the
+    /// next one from.
+    last: Option<(Vec<f64>, Vec<f64>, Option<nalgebra::DMatrix<f64>>)>,
 }
 
 /// An aircraft's drag and rolling moment in one trimmed state.
@@ -129,8 +137,12 @@ impl Model<'_> {
 
     fn state(&mut self, x: &[f64]) -> Result<State, SolveError> {
         let moved = self.base.with_positions(&self.positions_at(x));
-        let start = self.last.as_ref().map(|(d, g)| Start { delta: d, gamma: g });
-        let t: Trimmed = trim_from(&moved, &targets(self.scene, &moved), start)?;
+        let start = self.last.as_ref().map(|(d, g, j)| Start {
+            delta: d,
+            gamma: g,
+            jacobian: j.as_ref(),
+        });
+        let t: Trimmed = trim_from(&moved, &targets(self.scene, &moved), start, INNER_TRIM_TOLERANCE)?;
         let roll = (0..moved.aircraft_count())
             .map(|a| {
                 let main = moved.aircraft_main[a];
@@ -139,7 +151,7 @@ impl Model<'_> {
             })
             .collect();
         let drag = moved.aircraft_drag(&t.eval);
-        self.last = Some((t.delta, t.eval.gamma));
+        self.last = Some((t.delta, t.eval.gamma, t.jacobian));
         Ok(State { drag, roll })
     }
 
@@ -303,6 +315,10 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
     let sqp = SqpSettings {
         max_iterations: settings.max_iterations,
         step_tolerance: settings.tolerance * span,
+        // One-sided differences halve the cost of a gradient; the trim's
+        // 1e-11 leaves them 1e-5-accurate at this step.
+        forward_differences: true,
+        fd_step: 1e-6 * span,
         ..SqpSettings::default()
     };
     let mut evaluations = 0;

@@ -43,6 +43,8 @@ pub struct SqpSettings {
     pub feasibility_tolerance: f64,
     /// Finite-difference step.
     pub fd_step: f64,
+    /// One-sided differences (n evaluations a gradient instead of 2n).
+    pub forward_differences: bool,
 }
 
 impl Default for SqpSettings {
@@ -52,6 +54,7 @@ impl Default for SqpSettings {
             step_tolerance: 1e-6,
             feasibility_tolerance: 1e-8,
             fd_step: 1e-5,
+            forward_differences: false,
         }
     }
 }
@@ -83,20 +86,40 @@ impl<P: Problem> Counted<'_, P> {
     }
 
     /// `∇f` and the Jacobian of `g` (row `i` = `∇gᵢ`) by differences.
-    fn derivatives(&mut self, x: &[f64], lower: &[f64], upper: &[f64], h: f64) -> Result<Derivatives, P::Error> {
-        let (n, m) = (x.len(), self.p.constraints());
+    /// `∇f` and the Jacobian of `g` at `x`, where `f0, g0` are the values,
+    /// by central differences or, with `forward`, one-sided ones (half the
+    /// evaluations; inward at a bound either way).
+    fn derivatives(
+        &mut self,
+        x: &[f64],
+        (f0, g0): (f64, &[f64]),
+        bounds: (&[f64], &[f64]),
+        s: &SqpSettings,
+    ) -> Result<Derivatives, P::Error> {
+        let (lower, upper) = bounds;
+        let (n, m, h) = (x.len(), self.p.constraints(), s.fd_step);
         let mut grad = vec![0.0; n];
         let mut jac = vec![vec![0.0; n]; m];
         for i in 0..n {
             let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
             xp[i] = (x[i] + h).min(upper[i]);
             xm[i] = (x[i] - h).max(lower[i]);
-            let width = xp[i] - xm[i];
-            if width <= 0.0 {
+            if xp[i] - xm[i] <= 0.0 {
                 continue;
             }
-            let (fp, gp) = self.eval(&xp)?;
-            let (fm, gm) = self.eval(&xm)?;
+            let ((fp, gp), (fm, gm), width) = if s.forward_differences {
+                let (xs, sign) = if xp[i] > x[i] { (xp, 1.0) } else { (xm, -1.0) };
+                let width = sign * (xs[i] - x[i]);
+                let (fs, gs) = self.eval(&xs)?;
+                if sign > 0.0 {
+                    ((fs, gs), (f0, g0.to_vec()), width)
+                } else {
+                    ((f0, g0.to_vec()), (fs, gs), width)
+                }
+            } else {
+                let width = xp[i] - xm[i];
+                (self.eval(&xp)?, self.eval(&xm)?, width)
+            };
             grad[i] = (fp - fm) / width;
             for k in 0..m {
                 jac[k][i] = (gp[k] - gm[k]) / width;
@@ -184,7 +207,7 @@ pub fn minimize<P: Problem>(
     let mut c = Counted { p, count: 0 };
     let mut x: Vec<f64> = (0..n).map(|i| x0[i].clamp(lower[i], upper[i])).collect();
     let (mut f, mut g) = c.eval(&x)?;
-    let (mut grad, mut jac) = c.derivatives(&x, lower, upper, s.fd_step)?;
+    let (mut grad, mut jac) = c.derivatives(&x, (f, &g), (lower, upper), s)?;
     let mut b: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
         .collect();
@@ -249,7 +272,7 @@ pub fn minimize<P: Problem>(
                 status,
             });
         };
-        let (grad_n, jac_n) = c.derivatives(&xn, lower, upper, s.fd_step)?;
+        let (grad_n, jac_n) = c.derivatives(&xn, (fn_, &gn), (lower, upper), s)?;
         // Damped BFGS on the Lagrangian gradient.
         let lag = |gr: &[f64], jc: &[Vec<f64>]| -> Vec<f64> {
             (0..n)

@@ -43,6 +43,9 @@ pub struct Trimmed {
     pub iterations: usize,
     /// Largest lift-coefficient error left.
     pub residual: f64,
+    /// The (Broyden-updated) Jacobian of the residuals in the trim
+    /// rotations, for a warm start of a nearby trim.
+    pub jacobian: Option<DMatrix<f64>>,
 }
 
 fn residuals(f: &Formation, e: &Evaluation, targets: &[Target], unknowns: &[usize]) -> DVector<f64> {
@@ -101,7 +104,7 @@ fn frozen_jacobian(
 
 /// Trims the formation to the targets (one per aircraft).
 pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
-    trim_from(f, targets, None)
+    trim_from(f, targets, None, TRIM_TOLERANCE)
 }
 
 /// A previous trim of a nearby formation to start from: its trim rotations
@@ -110,30 +113,43 @@ pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
 pub struct Start<'a> {
     pub delta: &'a [f64],
     pub gamma: &'a [f64],
+    /// The previous trim's Jacobian, if any.
+    pub jacobian: Option<&'a DMatrix<f64>>,
 }
 
 /// As [`trim`], starting from a nearby formation's trim (a warm start: the
 /// optimiser's finite differences and the node's next cycle).
-pub fn trim_from(f: &Formation, targets: &[Target], start: Option<Start>) -> Result<Trimmed, SolveError> {
+/// `tolerance` is the lift-coefficient error to stop at ([`TRIM_TOLERANCE`]
+/// for results; an optimiser's finite differences need less).
+pub fn trim_from(
+    f: &Formation,
+    targets: &[Target],
+    start: Option<Start>,
+    tolerance: f64,
+) -> Result<Trimmed, SolveError> {
     let unknowns: Vec<usize> = (0..f.aircraft_count())
         .filter(|&a| targets[a] != Target::Free)
         .collect();
-    let (mut delta, guess) = match start {
-        Some(s) if s.delta.len() == f.aircraft_count() => (s.delta.to_vec(), Some(s.gamma)),
-        _ => (vec![0.0; f.aircraft_count()], None),
+    let (mut delta, guess, warm_j) = match start {
+        Some(s) if s.delta.len() == f.aircraft_count() => (s.delta.to_vec(), Some(s.gamma), s.jacobian),
+        _ => (vec![0.0; f.aircraft_count()], None, None),
     };
     let mut eval = f.evaluate_from(&delta, guess)?;
     let mut r = residuals(f, &eval, targets, &unknowns);
     let mut iterations = 1;
-    if unknowns.is_empty() || r.amax() <= TRIM_TOLERANCE {
+    if unknowns.is_empty() || r.amax() <= tolerance {
         return Ok(Trimmed {
             delta,
             eval,
             iterations,
             residual: r.amax(),
+            jacobian: warm_j.cloned(),
         });
     }
-    let mut j = frozen_jacobian(f, &mut eval, targets, &unknowns)?;
+    let mut j = match warm_j {
+        Some(j) if j.nrows() == unknowns.len() => j.clone(),
+        _ => frozen_jacobian(f, &mut eval, targets, &unknowns)?,
+    };
     while iterations < MAX_ITERATIONS {
         let step = j.clone().lu().solve(&(-&r)).ok_or(SolveError::TrimSingular)?;
         let scale = (MAX_STEP / step.amax().max(f64::MIN_POSITIVE)).min(1.0);
@@ -151,12 +167,13 @@ pub fn trim_from(f: &Formation, targets: &[Target], start: Option<Start>) -> Res
         eval = f.evaluate_from(&delta, Some(&eval.gamma))?;
         iterations += 1;
         let r_new = residuals(f, &eval, targets, &unknowns);
-        if r_new.amax() <= TRIM_TOLERANCE {
+        if r_new.amax() <= tolerance {
             return Ok(Trimmed {
                 delta,
                 eval,
                 iterations,
                 residual: r_new.amax(),
+                jacobian: Some(j),
             });
         }
         // Broyden's good update, skipped once the steps are so small that
