@@ -99,9 +99,15 @@ struct Model<'a> {
     /// Span of the leader, for the separation constraint.
     span: f64,
     settings: &'a AdviceSettings,
-    /// The last trim (rotations, circulations, Jacobian), to start the
-    /// next one from.
-    last: Option<(Vec<f64>, Vec<f64>, Option<nalgebra::DMatrix<f64>>)>,
+    /// The last trim, to start the next one from.
+    last: Option<LastTrim>,
+}
+
+/// What a trim leaves for the next: rotations, circulations, Jacobian.
+struct LastTrim {
+    delta: Vec<f64>,
+    gamma: Vec<f64>,
+    jacobian: Option<nalgebra::DMatrix<f64>>,
 }
 
 /// An aircraft's drag and rolling moment in one trimmed state.
@@ -137,10 +143,10 @@ impl Model<'_> {
 
     fn state(&mut self, x: &[f64]) -> Result<State, SolveError> {
         let moved = self.base.with_positions(&self.positions_at(x));
-        let start = self.last.as_ref().map(|(d, g, j)| Start {
-            delta: d,
-            gamma: g,
-            jacobian: j.as_ref(),
+        let start = self.last.as_ref().map(|l| Start {
+            delta: &l.delta,
+            gamma: &l.gamma,
+            jacobian: l.jacobian.as_ref(),
         });
         let t: Trimmed = trim_from(&moved, &targets(self.scene, &moved), start, INNER_TRIM_TOLERANCE)?;
         let roll = (0..moved.aircraft_count())
@@ -151,7 +157,11 @@ impl Model<'_> {
             })
             .collect();
         let drag = moved.aircraft_drag(&t.eval);
-        self.last = Some((t.delta, t.eval.gamma, t.jacobian));
+        self.last = Some(LastTrim {
+            delta: t.delta,
+            gamma: t.eval.gamma,
+            jacobian: t.jacobian,
+        });
         Ok(State { drag, roll })
     }
 
