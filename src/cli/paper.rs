@@ -91,6 +91,23 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
         &five,
         &axes,
     )?;
+    let fa18 = Scene::from_yaml(FA18).map_err(|source| CliError::Scene {
+        path: "F/A-18 pair".into(),
+        source,
+    })?;
+    let axes = [
+        Axis::new(Param::Dy, 6.0, 14.0, 33, &[]),
+        Axis::new(Param::Dz, -9.0, 1.0, 41, &[]),
+    ];
+    let caption = "Fig. 8: two F/A-18s, Δx = 3b, C_L = 0.58: total over y, z of the trailer (m)";
+    figure(out, md, "fig8", caption, &fa18, &axes)?;
+    let _ = writeln!(
+        md,
+        "The leader flies at about 10° for C_L = 0.58, so its chord wake is 5.5–6 m below it at the trailer. Along that \
+         row the singular model speckles: isolated points far below and above their neighbours, and one singular \
+         system (a hole). That is the wake-plane artefact in the paper's own model. The smooth minimum around it is \
+         about 0.6, near Δy ≈ 10–11 m (a small tip overlap). The paper's curve A, total 0.4, is from flight data.\n"
+    );
     let s = three_wings(Model::paper(120), 5.0, 30.0, 5.0, 0.0, Some(1.0));
     figure(
         out,
@@ -115,6 +132,11 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
     }
     Ok(())
 }
+
+/// The F/A-18 pair of Fig. 8: trapezoidal wings (b = 11.34 m, c_r = 4.04 m,
+/// c_t = 1.68 m, Λ_c/4 = 20°) on their own area (32.43 m²), C_L = 0.58,
+/// quarter chords 3b apart, chord wake, 40 strips.
+const FA18: &str = "wake: chord\nsurfaces:\n  - {id: lead, span: 11.34, root_chord: 4.04, taper: 0.415842, sweep_deg: 20, panels: 40, alpha_deg: 5, cl_target: 0.58}\n  - {id: wing, span: 11.34, root_chord: 4.04, taper: 0.415842, sweep_deg: 20, panels: 40, alpha_deg: 5, position: [34.02, 10, 0]}\n";
 
 /// The five-wing V of Figs 9–10 (Δx₁ = Δx₂ = 10, Δz = 0, α₁ = 5°), 40 strips.
 const FIVE: &str = "wake: chord\nsurfaces:\n  - {id: lead, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5}\n  - {id: left1, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [11, -5, 0]}\n  - {id: right1, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [11, 5, 0]}\n  - {id: left2, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [22, -10, 0]}\n  - {id: right2, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [22, 10, 0]}\n";
