@@ -1,11 +1,11 @@
 //! Vortex-core regularisation of the Biot–Savart kernel.
 //!
-//! Every kernel in [`super::kernel`] computes the singular (potential) velocity
-//! as `(e × r) · g / h²`, where `h` is the perpendicular distance from the
-//! vortex line and `g` its geometric factor. A [`CoreModel`] replaces the
-//! singular `1/h²` by a finite function of `h²`, which turns the line vortex
-//! into one with a viscous-like core of radius `r_c` (same length unit as the
-//! scene). The far field (`h ≫ r_c`) is unchanged.
+//! Every kernel in [`super::kernel`] computes the singular (potential)
+//! velocity of a straight vortex, which grows as `1/h` at a perpendicular
+//! distance `h` from the line. A [`Core`] multiplies it by a factor
+//! `K(h²) ∈ [0, 1]` ([`Core::ratio`]) that vanishes on the line, turning the
+//! line vortex into one with a viscous-like core of radius `r_c` (same length
+//! unit as the scene). The far field (`h ≫ r_c`) is unchanged.
 
 use serde::{Deserialize, Serialize};
 
