@@ -15,14 +15,20 @@ use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::Trim;
 use formation_drag::solve::solve;
+use formation_drag::vortex::core::CoreKind;
 
 fn trailer_ratio(n: usize, spacing: Spacing, core: f64) -> f64 {
+    trailer_ratio_with(n, spacing, core, CoreKind::Vatistas)
+}
+
+fn trailer_ratio_with(n: usize, spacing: Spacing, core: f64, kind: CoreKind) -> f64 {
     let a = 5f64.to_radians();
     let lead = wing("lead", 10.0, 1.0, n, spacing, 5.0);
     let mut t = wing("trail", 10.0, 1.0, n, spacing, 5.0);
     t.position = [31.0 * a.cos(), 7.85, -31.0 * a.sin()];
     let mut s = scene(vec![lead, t], Wake::Chord, Trim::ConstantLift, None);
     s.core_radius = core;
+    s.core_model = kind;
     solve(&s).unwrap().surfaces[1].cd_ratio.unwrap()
 }
 
@@ -48,4 +54,18 @@ fn vortex_core_makes_it_converge() {
         assert!((r[1] - r[0]).abs() < 0.02, "{spacing:?}: {r:?}");
         assert!((0.40..0.44).contains(&r[2]), "{spacing:?}: {r:?}");
     }
+}
+
+/// The Lamb–Oseen core converges as well, to nearly the Vatistas value
+/// (the two profiles differ only inside the core).
+#[test]
+fn lamb_oseen_core_converges_too() {
+    let r: Vec<f64> = [120, 240]
+        .iter()
+        .map(|&n| trailer_ratio_with(n, Spacing::Uniform, 0.1, CoreKind::LambOseen))
+        .collect();
+    println!("Lamb-Oseen: {r:?}");
+    assert!((r[1] - r[0]).abs() < 0.005, "{r:?}");
+    let vatistas = trailer_ratio(240, Spacing::Uniform, 0.1);
+    assert!((r[1] - vatistas).abs() < 0.03, "{} vs Vatistas {vatistas}", r[1]);
 }
