@@ -14,6 +14,8 @@ use crate::scene::{Scene, SceneError};
 pub enum CliError {
     #[error("cannot read `{path}`: {source}")]
     Read { path: String, source: std::io::Error },
+    #[error("cannot write `{path}`: {source}")]
+    Write { path: String, source: std::io::Error },
     #[error("`{path}`: {source}")]
     Scene { path: String, source: SceneError },
     #[error("`{path}`: {source}")]
@@ -39,6 +41,18 @@ pub fn render<T: serde::Serialize>(value: &T, json: bool, table: fn(&T) -> Strin
     } else {
         table(value)
     })
+}
+
+/// Creates `dir` and writes `text` to `dir/name`.
+pub fn write_file(dir: &std::path::Path, name: &str, text: &str) -> Result<std::path::PathBuf, CliError> {
+    let write = |path: &std::path::Path, source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| write(dir, e))?;
+    let path = dir.join(name);
+    std::fs::write(&path, text).map_err(|e| write(&path, e))?;
+    Ok(path)
 }
 
 /// Reads and validates a scene file.

@@ -7,7 +7,7 @@ use std::path::Path;
 use super::CliError;
 use crate::paper::{FIG16_ZERO_LIFT_DEG, Model, TABLE1, fig7, fig11, fig16, table1, three_wings};
 use crate::scene::Scene;
-use crate::sweep::{Axis, Param, plot, sweep};
+use crate::sweep::{Axis, Param, sweep};
 
 /// Writes `name.svg` (and `name.csv`) of a sweep into `out`, linked from
 /// the report.
@@ -20,19 +20,7 @@ fn figure(
     axes: &[Axis],
 ) -> Result<(), CliError> {
     let t = sweep(scene, axes, &|| {}).map_err(|e| CliError::Sweep(e.to_string()))?;
-    let svg = if axes.len() == 1 {
-        plot::lines(&t, caption)
-    } else {
-        plot::contours(&t, t.columns.len() - 1, caption)
-    }
-    .map_err(CliError::Sweep)?;
-    for (ext, text) in [("svg", svg), ("csv", t.csv())] {
-        let path = out.join(format!("{name}.{ext}"));
-        std::fs::write(&path, text).map_err(|source| CliError::Read {
-            path: path.display().to_string(),
-            source,
-        })?;
-    }
+    super::sweep::write_outputs(&t, axes.len(), caption, out, name)?;
     let _ = writeln!(md, "![{caption}]({name}.svg)\n");
     Ok(())
 }
@@ -284,15 +272,7 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
     for (a, cl, p) in fig7(&[2.0, 5.0, 10.0, 15.0, 20.0]).map_err(fail)? {
         let _ = writeln!(md, "| {a} | {cl:.4} | {p:.4} |");
     }
-    std::fs::create_dir_all(out).map_err(|source| CliError::Read {
-        path: out.display().to_string(),
-        source,
-    })?;
     figures(out, &mut md)?;
-    let path = out.join("report.md");
-    std::fs::write(&path, &md).map_err(|source| CliError::Read {
-        path: path.display().to_string(),
-        source,
-    })?;
+    let path = super::write_file(out, "report.md", &md)?;
     Ok(format!("wrote {}\n", path.display()))
 }

@@ -2,12 +2,32 @@
 //! [--aircraft ID]… [--param2 … --aircraft2 ID…] --out DIR`: CSV and an
 //! SVG plot.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::{CliError, read_scene};
-use crate::sweep::{Axis, plot, sweep};
+use super::{CliError, read_scene, write_file};
+use crate::sweep::{Axis, Table, plot, sweep};
+
+/// Writes `dir/name.csv` and `dir/name.svg`: lines for one axis, filled
+/// contours of the formation total for two.
+pub fn write_outputs(
+    table: &Table,
+    axes: usize,
+    title: &str,
+    dir: &Path,
+    name: &str,
+) -> Result<(PathBuf, PathBuf), CliError> {
+    let svg = if axes == 1 {
+        plot::lines(table, title)
+    } else {
+        plot::contours(table, table.columns.len() - 1, title)
+    }
+    .map_err(CliError::Sweep)?;
+    let csv = write_file(dir, &format!("{name}.csv"), &table.csv())?;
+    let svg = write_file(dir, &format!("{name}.svg"), &svg)?;
+    Ok((csv, svg))
+}
 
 /// Runs the sweep, writes `DIR/sweep.csv` and `DIR/sweep.svg`.
 pub fn run(path: &Path, axes: &[Axis], out: &Path) -> Result<String, CliError> {
@@ -20,22 +40,8 @@ pub fn run(path: &Path, axes: &[Axis], out: &Path) -> Result<String, CliError> {
     );
     let table = sweep(&scene, axes, &|| bar.inc(1)).map_err(|e| CliError::Sweep(e.to_string()))?;
     bar.finish_and_clear();
-    let io = |p: &Path, source| CliError::Read {
-        path: p.display().to_string(),
-        source,
-    };
-    std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
-    let csv = out.join("sweep.csv");
-    std::fs::write(&csv, table.csv()).map_err(|e| io(&csv, e))?;
     let title = format!("{} — C_D/C_D,s", path.display());
-    let svg = if axes.len() == 1 {
-        plot::lines(&table, &title)
-    } else {
-        plot::contours(&table, table.columns.len() - 1, &title)
-    }
-    .map_err(CliError::Sweep)?;
-    let svg_path = out.join("sweep.svg");
-    std::fs::write(&svg_path, svg).map_err(|e| io(&svg_path, e))?;
+    let (csv, svg_path) = write_outputs(&table, axes.len(), &title, out, "sweep")?;
     let mut report = format!("{points} points: wrote {} and {}\n", csv.display(), svg_path.display());
     if let Some(first) = table.failures.first() {
         report += &format!(
