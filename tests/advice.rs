@@ -214,3 +214,21 @@ fn robust_and_nominal_optima_each_win_their_objective() {
         "the optima do not differ: {nominal:?} {robust_at:?}"
     );
 }
+
+/// A scene of one aircraft has nothing to advise, and says so without
+/// failing; so does a formation whose every offset is held.
+#[test]
+fn nothing_to_advise_is_an_empty_answer() {
+    let s = formation(20, &[], Wake::Freestream);
+    let a = advise(&s, &AdviceSettings::default()).unwrap();
+    assert!(a.trailers.is_empty());
+    assert!((a.total_cd_ratio - 1.0).abs() < 1e-9 && (a.total_cd_ratio_recommended - 1.0).abs() < 1e-9);
+    let held = AdviceSettings {
+        hold_dy: true,
+        dz_range: [0.0, 1e-12],
+        ..Default::default()
+    };
+    let s = formation(20, &[[11.0, 8.0, 0.0]], Wake::Freestream);
+    let t = &advise(&s, &held).unwrap().trailers[0];
+    assert_eq!(t.correction, [0.0, 0.0]);
+}

@@ -207,12 +207,41 @@ pub fn minimize<P: Problem>(
     let mut c = Counted { p, count: 0 };
     let mut x: Vec<f64> = (0..n).map(|i| x0[i].clamp(lower[i], upper[i])).collect();
     let (mut f, mut g) = c.eval(&x)?;
+    if n == 0 || (0..n).all(|i| lower[i] >= upper[i]) {
+        // Nothing can move: the start is the answer.
+        let status = if violation(&g) <= s.feasibility_tolerance {
+            SqpStatus::Converged
+        } else {
+            SqpStatus::Infeasible
+        };
+        return Ok(SqpResult {
+            x,
+            f,
+            g,
+            iterations: 0,
+            evaluations: c.count,
+            status,
+        });
+    }
     let (mut grad, mut jac) = c.derivatives(&x, (f, &g), (lower, upper), s)?;
     let mut b: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
         .collect();
     let mut mu = 1.0;
     for iteration in 1..=s.max_iterations {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !(finite(&grad) && jac.iter().all(|r| finite(r)) && finite(&g) && f.is_finite()) {
+            // A derivative the model cannot give (a failed or singular
+            // evaluation nearby): stop at the best point so far.
+            return Ok(SqpResult {
+                x,
+                f,
+                g,
+                iterations: iteration,
+                evaluations: c.count,
+                status: SqpStatus::LineSearchFailed,
+            });
+        }
         let lo: Vec<f64> = (0..n).map(|i| lower[i] - x[i]).collect();
         let hi: Vec<f64> = (0..n).map(|i| upper[i] - x[i]).collect();
         let Some((step, lambda)) = qp_step(&b, &grad, &g, &jac, &lo, &hi) else {
@@ -354,6 +383,23 @@ mod tests {
         fn evaluate(&mut self, x: &[f64]) -> Result<(f64, Vec<f64>), ()> {
             Ok(((x[0] - 3.0).powi(2) + 2.0 * (x[1] + 1.0).powi(2), vec![]))
         }
+    }
+
+    /// No free variable (all held): the start is returned, no QP is posed.
+    #[test]
+    fn nothing_to_move_returns_the_start() {
+        let r = minimize(
+            &mut Bowl,
+            &[0.5, 0.2],
+            &[0.5, 0.2],
+            &[0.5, 0.2],
+            &SqpSettings::default(),
+        )
+        .unwrap();
+        assert_eq!(
+            (r.status, r.x.clone(), r.iterations),
+            (SqpStatus::Converged, vec![0.5, 0.2], 0)
+        );
     }
 
     #[test]
