@@ -30,6 +30,8 @@ pub enum CliError {
     },
     #[error("sweep: {0}")]
     Sweep(String),
+    #[error("{0}")]
+    Usage(String),
     #[error("cannot write JSON: {0}")]
     Json(#[from] serde_json::Error),
 }
