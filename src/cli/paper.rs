@@ -131,7 +131,7 @@ const FIVE: &str = "wake: chord\nsurfaces:\n  - {id: lead, span: 10, root_chord:
 
 /// Writes the report and returns a one-line summary.
 pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
-    if !(step.is_finite() && step >= 1e-3 && step <= 0.5) {
+    if !(1e-3..=0.5).contains(&step) {
         return Err(CliError::Usage(format!(
             "--step must be from 0.001 to 0.5 chord, got {step}"
         )));
