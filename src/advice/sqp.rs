@@ -6,7 +6,8 @@
 //! `min ½ pᵀBp + ∇fᵀp  s.t.  g + J p ≤ 0,  lower ≤ x + p ≤ upper`,
 //! searches along `p` on the ℓ₁ merit function `f + μ Σ max(0, gᵢ)`, and
 //! updates `B` by Powell's damped BFGS formula on the Lagrangian. Gradients
-//! are central differences (one-sided at a bound).
+//! are central differences, or one-sided ones with
+//! [`SqpSettings::forward_differences`] (inward at a bound either way).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
@@ -87,7 +88,7 @@ impl<P: Problem> Counted<'_, P> {
 
     /// `∇f` and the Jacobian of `g` (row `i` = `∇gᵢ`) by differences.
     /// `∇f` and the Jacobian of `g` at `x`, where `f0, g0` are the values,
-    /// by central differences or, with `forward`, one-sided ones (half the
+    /// by central differences or, with `forward_differences`, one-sided ones (half the
     /// evaluations; inward at a bound either way).
     fn derivatives(
         &mut self,
