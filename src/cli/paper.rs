@@ -105,6 +105,19 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
         &s,
         &[Axis::new(Param::H, 0.5, 20.0, 40, &[])],
     )?;
+    let wake = -31.0 * 5f64.to_radians().tan();
+    for (h, name) in [(Some(10.0), "fig12"), (None, "fig13")] {
+        let s = three_wings(Model::paper(60), 5.0, 30.0, 5.0, 0.0, h);
+        let at = h
+            .map(|v| format!("h₁ = {v}"))
+            .unwrap_or_else(|| "out of ground effect".into());
+        let caption = format!("Figs 12–13: total over Δy, Δz, Δx = 30, α₁ = 5°, {at}");
+        let axes = [
+            Axis::new(Param::Dy, 5.0, 12.0, 29, &[]),
+            Axis::new(Param::Dz, wake - 2.0, wake + 2.0, 25, &[]),
+        ];
+        figure(out, md, name, &caption, &s, &axes)?;
+    }
     for (dx, name) in [(30.0, "fig14"), (3.0, "fig15")] {
         let wake = -(dx + 1.0) * 5f64.to_radians().tan();
         let caption = format!("Figs 14–15: vs Δz at h₁ = 5, Δx = {dx}, α₁ = 5°");
