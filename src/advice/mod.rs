@@ -149,13 +149,7 @@ impl Model<'_> {
             jacobian: l.jacobian.as_ref(),
         });
         let t: Trimmed = trim_from(&moved, &targets(self.scene, &moved), start, INNER_TRIM_TOLERANCE)?;
-        let roll = (0..moved.aircraft_count())
-            .map(|a| {
-                let main = moved.aircraft_main[a];
-                let m: f64 = moved.surfaces_of(a).map(|s| t.eval.loads[s].moment[0]).sum();
-                -2.0 * m / (moved.area(main) * moved.span(main))
-            })
-            .collect();
+        let roll = moved.aircraft_roll(&t.eval);
         let drag = moved.aircraft_drag(&t.eval);
         self.last = Some(LastTrim {
             delta: t.delta,
@@ -271,12 +265,19 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
     settings
         .validate()
         .map_err(|(key, why)| AdviceError::Invalid { key, why })?;
-    let mut cored = scene.clone();
-    let f0 = Formation::new(scene);
-    let lead_main = f0.aircraft_main[f0.leader];
-    cored.core_radius = settings.core_radius * scene.surfaces[lead_main].root_chord;
+    // The scene is validated by the first solve.
+    let lead_chord = scene
+        .surfaces
+        .iter()
+        .find(|s| s.aircraft_id() == scene.leader_id())
+        .map_or(1.0, |s| s.root_chord);
+    let cored = Scene {
+        core_radius: settings.core_radius * lead_chord,
+        ..scene.clone()
+    };
     let now = solve(&cored)?;
     let base = Formation::new(&cored);
+    let lead_main = base.aircraft_main[base.leader];
     let span = base.span(lead_main);
     let trailers: Vec<usize> = (0..base.aircraft_count()).filter(|&a| a != base.leader).collect();
     let pivots: Vec<[f64; 3]> = (0..base.aircraft_count()).map(|a| base.pivot(a)).collect();

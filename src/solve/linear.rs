@@ -107,10 +107,6 @@ fn lu_of(a: &[f64], n: usize, idx: &[usize]) -> Lu {
     Lu::new(Mat::from_fn(m, m, |i, j| a[idx[i] * n + idx[j]]))
 }
 
-fn solve_with(lu: &Lu, x: &mut [f64]) {
-    lu.solve(x)
-}
-
 /// Row products of at least this many multiply-adds are spread over both
 /// cores (below it, the threads' start-up costs more than it saves).
 const PARALLEL_WORK: usize = 30_000;
@@ -177,11 +173,6 @@ impl BlockSolver {
         self.method
     }
 
-    /// The matrix, row-major.
-    pub fn matrix(&self) -> &[f64] {
-        &self.a
-    }
-
     /// `‖A x − b‖∞ / max(‖b‖∞, tiny)`.
     fn residual(&self, x: &[f64], b: &[f64]) -> f64 {
         if x.iter().any(|v| !v.is_finite()) {
@@ -208,7 +199,7 @@ impl BlockSolver {
             let idx = &self.blocks[0];
             let lu = self.dense.get_or_insert_with(|| lu_of(a, n, idx));
             let mut y: Vec<f64> = idx.iter().map(|&i| b[i]).collect();
-            solve_with(lu, &mut y);
+            lu.solve(&mut y);
             let mut x = vec![0.0; n];
             idx.iter().zip(y).for_each(|(&i, v)| x[i] = v);
             return x;
@@ -216,7 +207,7 @@ impl BlockSolver {
         let all: Vec<usize> = (0..n).collect();
         let lu = self.dense.get_or_insert_with(|| lu_of(a, n, &all));
         let mut x = b.to_vec();
-        solve_with(lu, &mut x);
+        lu.solve(&mut x);
         x
     }
 
@@ -242,7 +233,7 @@ impl BlockSolver {
                 } else {
                     idx.iter().map(row_rhs).collect()
                 };
-                solve_with(lu, &mut rhs);
+                lu.solve(&mut rhs);
                 for (k, &i) in idx.iter().enumerate() {
                     change = change.max((rhs[k] - x[i]).abs());
                     x[i] = rhs[k];

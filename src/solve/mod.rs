@@ -141,7 +141,7 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
             Err(e) => return Err(e),
         });
     }
-    let mut solution = assemble_solution(scene, &f, &t.eval, &t.delta, t.iterations, &solo_of);
+    let mut solution = assemble_solution(scene, &f, &t, &cl, &solo_of);
     solution.warnings.extend(notes);
     Ok(solution)
 }
@@ -213,14 +213,8 @@ fn ratio(d: f64, ds: f64) -> Option<f64> {
     (ds.abs() > 0.0).then(|| d / ds)
 }
 
-fn assemble_solution(
-    scene: &Scene,
-    f: &Formation,
-    e: &Evaluation,
-    delta: &[f64],
-    iterations: usize,
-    solo: &[Option<SoloFlight>],
-) -> Solution {
+fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo: &[Option<SoloFlight>]) -> Solution {
+    let (e, delta) = (&t.eval, &t.delta);
     let mut surfaces = Vec::new();
     for (s, spec) in f.specs.iter().enumerate() {
         let a = f.aircraft_of[s];
@@ -249,19 +243,17 @@ fn assemble_solution(
             gamma,
         });
     }
-    let cl = f.aircraft_cl(e);
     let drag = f.aircraft_drag(e);
+    let roll = f.aircraft_roll(e);
     let aircraft: Vec<AircraftResult> = (0..f.aircraft_count())
         .map(|a| {
-            let main = f.aircraft_main[a];
-            let (area, span) = (f.area(main), f.span(main));
-            let roll: f64 = f.surfaces_of(a).map(|s| e.loads[s].moment[0]).sum();
+            let area = f.area(f.aircraft_main[a]);
             let ds = solo[a].as_ref().map(|fl| fl.surface_drag.iter().sum::<f64>());
             AircraftResult {
                 id: f.aircraft_ids[a].clone(),
                 cl: cl[a],
                 cdi: 2.0 * drag[a] / area,
-                cl_roll: -2.0 * roll / (area * span),
+                cl_roll: roll[a],
                 cd_solo: ds.map(|d| 2.0 * d / area),
                 cd_ratio: ds.and_then(|d| ratio(drag[a], d)),
             }
@@ -273,15 +265,15 @@ fn assemble_solution(
         .sum();
     let total_drag: f64 = drag.iter().sum();
     let lead_area = f.area(f.aircraft_main[f.leader]);
-    let trefftz = trefftz::trefftz_drag(&e.system.sheets, &e.system.images, &e.system.offsets, &e.gamma, f.core);
+    let trefftz = trefftz::trefftz_drag(&e.system, &e.gamma);
     Solution {
         surfaces,
         aircraft,
         total_cd_ratio: solo_total.and_then(|d| ratio(total_drag, d)),
         total_cdi: 2.0 * total_drag / lead_area,
         total_cdi_trefftz: 2.0 * trefftz / lead_area,
-        trim_iterations: iterations,
-        solver: match e.method {
+        trim_iterations: t.iterations,
+        solver: match e.solver.method() {
             Method::Single => "single LU".into(),
             Method::BlockGaussSeidel { sweeps } => format!("block Gauss-Seidel, {sweeps} sweeps"),
             Method::Dense => "dense LU".into(),

@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use super::SolveError;
 use super::assembly::VortexSystem;
 use super::forces::{SurfaceLoads, loads};
-use super::linear::{BlockSolver, Method};
+use super::linear::BlockSolver;
 use super::self_block::SelfBlockCache;
 
 /// The surfaces of a scene, discretised, grouped into aircraft.
@@ -46,7 +46,6 @@ pub struct Evaluation {
     /// Circulation of every horseshoe, concatenated per surface.
     pub gamma: Vec<f64>,
     pub loads: Vec<SurfaceLoads>,
-    pub method: Method,
 }
 
 /// Surfaces grouped for the block solver, upstream group first. Two
@@ -228,11 +227,12 @@ impl Formation {
     /// The lattices and vortex system at trim rotations `delta`, checked
     /// against the ground.
     pub fn geometry(&self, delta: &[f64]) -> Result<(Vec<Lattice>, VortexSystem), SolveError> {
+        let poses = self.poses(delta);
         let lattices: Vec<Lattice> = self
             .bodies
             .iter()
-            .zip(self.poses(delta))
-            .map(|(b, p)| Lattice::new(b, &p))
+            .zip(&poses)
+            .map(|(b, p)| Lattice::new(b, p))
             .collect();
         if let Some(zg) = self.ground_z {
             for (s, l) in lattices.iter().enumerate() {
@@ -246,7 +246,6 @@ impl Formation {
             }
         }
         let sheets = lattices.iter().map(|l| l.sheet(self.wake)).collect();
-        let poses = self.poses(delta);
         // A surface's own lattice stays singular (see `Scene::core_radius`).
         let self_blocks = (0..poses.len())
             .into_par_iter()
@@ -296,14 +295,12 @@ impl Formation {
         let rhs: Vec<f64> = lattices.iter().flat_map(|l| l.normals.iter().map(|n| -n[0])).collect();
         let gamma = solver.solve_from(&rhs, guess)?;
         let loads = loads(&system, &lattices, &gamma, &self.moment_points());
-        let method = solver.method();
         Ok(Evaluation {
             lattices,
             system,
             solver,
             gamma,
             loads,
-            method,
         })
     }
 
@@ -314,6 +311,18 @@ impl Formation {
             .map(|a| {
                 let lift: f64 = self.surfaces_of(a).map(|s| e.loads[s].force[2]).sum();
                 2.0 * lift / self.area(self.aircraft_main[a])
+            })
+            .collect()
+    }
+
+    /// Rolling-moment coefficient of each aircraft about its pivot, on its
+    /// main surface's area and span, positive starboard wing down.
+    pub fn aircraft_roll(&self, e: &Evaluation) -> Vec<f64> {
+        (0..self.aircraft_count())
+            .map(|a| {
+                let main = self.aircraft_main[a];
+                let m: f64 = self.surfaces_of(a).map(|s| e.loads[s].moment[0]).sum();
+                -2.0 * m / (self.area(main) * self.span(main))
             })
             .collect()
     }

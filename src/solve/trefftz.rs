@@ -10,7 +10,7 @@
 //! as AVL does, the traces are then taken where the legs leave the nodes.
 //! Ground images enter as mirrored traces of opposite strength.
 
-use crate::vortex::core::Core;
+use super::assembly::VortexSystem;
 use crate::vortex::sheet::{Legs, Sheet};
 
 fn traces(sheet: &Sheet) -> (&[f64], &[f64]) {
@@ -20,9 +20,10 @@ fn traces(sheet: &Sheet) -> (&[f64], &[f64]) {
     }
 }
 
-/// Total induced drag `D/(ρV∞²)` of all sheets (images included) carrying
-/// `gamma` (concatenated per sheet, `offsets` as in the vortex system).
-pub fn trefftz_drag(sheets: &[Sheet], images: &[Sheet], offsets: &[usize], gamma: &[f64], core: Core) -> f64 {
+/// Total induced drag `D/(ρV∞²)` of a vortex system (images included)
+/// carrying `gamma` (concatenated per surface).
+pub fn trefftz_drag(system: &VortexSystem, gamma: &[f64]) -> f64 {
+    let (sheets, images, offsets, core) = (&system.sheets, &system.images, &system.offsets, system.core);
     // All 2-D vortices: (y, z, strength).
     let mut vortices: Vec<(f64, f64, f64)> = Vec::new();
     for (k, sheet) in sheets.iter().chain(images.iter()).enumerate() {
