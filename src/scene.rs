@@ -82,6 +82,13 @@ impl Scene {
         }
     }
 
+    /// The first surface of aircraft `id`: its main wing, whose root
+    /// quarter chord is the aircraft's pivot and whose chord and area are
+    /// its references.
+    pub fn main_surface(&self, id: &str) -> Option<&SurfaceSpec> {
+        self.surfaces.iter().find(|s| s.aircraft_id() == id)
+    }
+
     /// The `z` of the ground plane, if any.
     pub fn ground_z(&self) -> Option<f64> {
         self.ground_height.map(|h| self.surfaces[0].position[2] - h)

@@ -266,11 +266,7 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
         .validate()
         .map_err(|(key, why)| AdviceError::Invalid { key, why })?;
     // The scene is validated by the first solve.
-    let lead_chord = scene
-        .surfaces
-        .iter()
-        .find(|s| s.aircraft_id() == scene.leader_id())
-        .map_or(1.0, |s| s.root_chord);
+    let lead_chord = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.root_chord);
     let cored = Scene {
         core_radius: settings.core_radius * lead_chord,
         ..scene.clone()

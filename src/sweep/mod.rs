@@ -104,20 +104,10 @@ fn apply(scene: &Scene, movers: &[String], param: Param, value: f64) -> Scene {
                 .for_each(|x| x.alpha_deg = value);
         }
         Param::Dx | Param::Dy | Param::Dz => {
-            let lead = scene
-                .surfaces
-                .iter()
-                .find(|x| x.aircraft_id() == scene.leader_id())
-                .map(|x| x.position)
-                .unwrap_or([0.0; 3]);
-            let ids: Vec<String> = s.surfaces.iter().map(|x| x.aircraft_id().to_owned()).collect();
-            let mut pivots: Vec<(String, [f64; 3])> = Vec::new();
-            for x in &scene.surfaces {
-                if !pivots.iter().any(|(id, _)| id == x.aircraft_id()) {
-                    pivots.push((x.aircraft_id().to_owned(), x.position));
-                }
-            }
-            for (spec, id) in s.surfaces.iter_mut().zip(ids) {
+            let pivot_of = |id: &str| scene.main_surface(id).map_or([0.0; 3], |x| x.position);
+            let lead = pivot_of(scene.leader_id());
+            for spec in s.surfaces.iter_mut() {
+                let id = spec.aircraft_id().to_owned();
                 let moved = if movers.is_empty() {
                     id != scene.leader_id()
                 } else {
@@ -126,11 +116,7 @@ fn apply(scene: &Scene, movers: &[String], param: Param, value: f64) -> Scene {
                 if !moved {
                     continue;
                 }
-                let pivot = pivots
-                    .iter()
-                    .find(|(a, _)| *a == id)
-                    .map(|(_, p)| *p)
-                    .unwrap_or(spec.position);
+                let pivot = pivot_of(&id);
                 let d = match param {
                     Param::Dx => 0,
                     Param::Dy => 1,
