@@ -321,6 +321,15 @@ def flat_ground(n, sspace, h):
     return out
 
 
+def write_json(results, path):
+    """Writes the results to `path` and prints them (AVL's own chatter goes
+    to stdout too, so the file is the one to read)."""
+    js = json.dumps(results, indent=1, default=float)
+    with open(path, "w") as f:
+        f.write(js + "\n")
+    print(js)
+
+
 # --------------------------------------------------------------------------- main
 def main():
     ap = argparse.ArgumentParser()
@@ -358,10 +367,7 @@ def main():
         R["e_5x120_overflow"] = overflow_check(v_surfs(120))
         R["e_5x120_overflow_ydup"] = overflow_check(v_surfs(120), ydup=True)
 
-    js = json.dumps(R, indent=1, default=float)
-    with open(args.out, "w") as f:
-        f.write(js + "\n")
-    print(js)
+    write_json(R, args.out)
 
 
 if __name__ == "__main__":

@@ -268,10 +268,7 @@ def main():
         os.path.join(ar.TMPDIR, "slsqp_case.avl")) else None
     if s is not None:
         R["versions"]["avl_VERSION"] = round(float(s.get_avl_fort_arr("CASE_R", "VERSION")), 4)
-    js = json.dumps(R, indent=1, default=float)
-    with open(args.out, "w") as f:
-        f.write(js + "\n")
-    print(js)
+    ar.write_json(R, args.out)
 
 
 if __name__ == "__main__":
