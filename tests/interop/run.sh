@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Runs the interop tests: each tests/interop/test_*.py (or those named on the
+# command line, by file or by a substring of the name) in its own
+# loopback-only network namespace (launch_scripts/netns.sh), one after the
+# other, with the ROS env of setup_ros_env.sh (set up first if needed; that
+# is idempotent and quick once done).
+#
+#   bash tests/interop/run.sh                 # all
+#   bash tests/interop/run.sh roundtrip sim   # the matching ones
+#
+# A test passes with exit 0, is skipped with exit 77, fails otherwise or
+# after INTEROP_TIMEOUT seconds (default 180). Each test's output is in
+# target/interop-logs/NAME.log and is printed when it fails (or always with
+# INTEROP_VERBOSE=1). Ends with "interop: N passed, N failed[, N skipped]";
+# exits 1 if any failed.
+set -uo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(cd "$here/../.." && pwd)
+venv=${FORMATION_DRAG_ROS_VENV:-$root/target/ros-venv}
+logs=$root/target/interop-logs
+timeout_s=${INTEROP_TIMEOUT:-180}
+
+bash "$here/setup_ros_env.sh" || { echo "interop: setup_ros_env.sh failed"; exit 1; }
+# shellcheck disable=SC1091
+. "$venv/env.sh"
+mkdir -p "$logs"
+
+tests=()
+for t in "$here"/test_*.py; do
+    name=$(basename "$t" .py)
+    if [ "$#" -eq 0 ]; then
+        tests+=("$t")
+    else
+        for want in "$@"; do
+            case "$name" in *"$(basename "$want" .py)"*) tests+=("$t"); break ;; esac
+        done
+    fi
+done
+[ "${#tests[@]}" -gt 0 ] || { echo "interop: no test matches $*"; exit 1; }
+
+passed=0 failed=0 skipped=0 failures=()
+for t in "${tests[@]}"; do
+    name=$(basename "$t" .py)
+    log=$logs/$name.log
+    start=$(date +%s%N)
+    timeout --kill-after=10 "$timeout_s" \
+        "$root/launch_scripts/netns.sh" python "$t" >"$log" 2>&1 </dev/null
+    rc=$?
+    ds=$((($(date +%s%N) - start) / 100000000))
+    secs=$((ds / 10)).$((ds % 10))
+    case $rc in
+        0) passed=$((passed + 1)); status=PASS ;;
+        77) skipped=$((skipped + 1)); status=SKIP ;;
+        124|137) failed=$((failed + 1)); status="FAIL (timed out after $timeout_s s)"; failures+=("$name") ;;
+        *) failed=$((failed + 1)); status="FAIL (exit $rc)"; failures+=("$name") ;;
+    esac
+    echo "interop: $status $name (${secs} s)"
+    if [ "$status" != PASS ] && [ "$status" != SKIP ] || [ "${INTEROP_VERBOSE:-0}" = 1 ]; then
+        sed 's/^/    | /' "$log"
+    elif [ "$status" = SKIP ]; then
+        grep -m1 '^SKIP' "$log" | sed 's/^/    | /'
+    fi
+done
+
+[ "${#failures[@]}" -eq 0 ] || echo "interop: failed: ${failures[*]}"
+summary="$passed passed, $failed failed"
+[ "$skipped" -eq 0 ] || summary="$summary, $skipped skipped"
+echo "interop: $summary"
+[ "$failed" -eq 0 ]
