@@ -7,8 +7,11 @@
 #
 # The arguments reach CMD untouched (no re-splitting, no globbing); the exit
 # status is CMD's. Inside, `lo` is up with the MULTICAST flag and a route for
-# 224.0.0.0/4, so SPDP multicast discovery (Fast DDS, RustDDS) works over
-# loopback (IP_MULTICAST_LOOP is on by default).
+# 224.0.0.0/4 (source 127.0.0.1), so SPDP multicast discovery (Fast DDS,
+# RustDDS) works over loopback (IP_MULTICAST_LOOP is on by default). Without
+# that route, joining a group on INADDR_ANY, as RustDDS does, fails with
+# ENODEV in a fresh namespace (Fast DDS alone copes: it falls back to
+# unicast to localhost).
 #
 # As root this uses `unshare --net`; otherwise `unshare --map-root-user
 # --net` (needs unprivileged user namespaces).
@@ -33,6 +36,6 @@ exec unshare $userns --net -- sh -c '
     set -e
     ip link set lo up
     ip link set lo multicast on
-    ip route add 224.0.0.0/4 dev lo
+    ip route add 224.0.0.0/4 dev lo src 127.0.0.1
     exec "$@"
 ' netns "$@"
