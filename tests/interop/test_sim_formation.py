@@ -16,6 +16,8 @@ north, left1 is exactly 8 m WEST (-x) and 11 m SOUTH (-y) of the leader.
 
 Run 3 (no --sim-time): stamps are the wall clock.
 
+And, without DDS: the same --seed gives the same track, another seed another.
+
 The subscriber exists before the simulator starts; the simulator waits for
 every topic to have a subscriber (--wait-for-subscribers) before flying.
 """
@@ -24,7 +26,7 @@ import math
 import sys
 import time
 
-from interop_common import check, finish, run, start_script, wait_until
+from interop_common import LAUNCH_SCRIPTS, check, finish, run, start_script, wait_until
 
 IDS5 = ['lead', 'left1', 'right1', 'left2', 'right2']
 
@@ -97,8 +99,23 @@ def relative(lead, other, heading):
     return (-forward, starboard, other.z - lead.z)
 
 
+def check_deterministic():
+    """Same --seed, same positions (noise and drift included); other seed, others."""
+    sys.path.insert(0, LAUNCH_SCRIPTS)
+    import sim_formation
+
+    def track(seed):
+        f = sim_formation.Formation(sim_formation.parse_args(['--seed', str(seed)]))
+        return [f.step(i / 20.0) for i in range(50)]
+
+    check(track(3) == track(3), 'two runs with --seed 3 differ')
+    check(track(3) != track(4), '--seed 3 and --seed 4 give the same track')
+
+
 def test():
     import rclpy
+
+    check_deterministic()
     from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 
     rclpy.init()
