@@ -11,6 +11,7 @@
 pub mod advice;
 pub mod cli;
 pub mod geometry;
+pub mod node;
 pub mod paper;
 pub mod scene;
 pub mod solve;

@@ -18,7 +18,7 @@ use serde::Serialize;
 use crate::scene::Scene;
 use crate::solve::model::Formation;
 use crate::solve::trim::{Start, Trimmed, trim_from};
-use crate::solve::{SolveError, solve, targets};
+use crate::solve::{Solution, SolveError, solve, targets};
 use settings::{AdviceSettings, Objective};
 use sqp::{Problem, SqpResult, SqpSettings, SqpStatus, minimize};
 
@@ -84,6 +84,10 @@ pub struct Advice {
     pub total_cd_ratio_recommended: f64,
     /// Trimmed solves the optimiser used.
     pub evaluations: usize,
+    /// The cored model's trimmed solution where the aircraft are now: every
+    /// aircraft's C_L, α, rolling moment and drag ratio, the leader's too.
+    #[serde(skip)]
+    pub now: Solution,
 }
 
 /// The formation as a function of the trailers' offsets.
@@ -408,6 +412,7 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
         total_cd_ratio: now.total_cd_ratio.unwrap_or(f64::NAN),
         total_cd_ratio_recommended: rec.total_cd_ratio.unwrap_or(f64::NAN),
         evaluations,
+        now,
     })
 }
 

@@ -1,0 +1,211 @@
+//! The ROS 2 command line, which ros2-client does not parse: everything
+//! between `--ros-args` and `--` (or the end), as rcl reads it.
+//!
+//! - `--params-file F`, `-p`/`--param name:=value`
+//! - `-r`/`--remap from:=to`, with `__ns:=/ns` and `__node:=name`
+//!   (`__name` too), optionally prefixed `node:` to target one node
+//! - `--log-level`, `--enclave`/`-e` and the log switches are accepted and
+//!   ignored (this node logs with `tracing` to stderr).
+
+/// A command line that cannot be used.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ArgsError {
+    #[error("`{0}` needs a value")]
+    Missing(String),
+    #[error("unknown ROS argument `{0}`")]
+    Unknown(String),
+    #[error("cannot parse remap `{0}`: expected from:=to")]
+    Remap(String),
+    #[error("`{0}` is not a valid {1}")]
+    Name(String, &'static str),
+}
+
+/// What the ROS arguments say.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RosArgs {
+    pub params_files: Vec<String>,
+    /// `name:=value`, in order.
+    pub overrides: Vec<String>,
+    pub namespace: Option<String>,
+    pub node_name: Option<String>,
+    /// Topic remaps, `(from, to)`, in order.
+    pub remaps: Vec<(String, String)>,
+    /// The arguments that are not ROS's.
+    pub rest: Vec<String>,
+}
+
+const IGNORED_WITH_VALUE: [&str; 5] = ["--log-level", "--enclave", "-e", "--log-config-file", "--log-file-name"];
+const IGNORED_FLAGS: [&str; 6] = [
+    "--enable-rosout-logs",
+    "--disable-rosout-logs",
+    "--enable-stdout-logs",
+    "--disable-stdout-logs",
+    "--enable-external-lib-logs",
+    "--disable-external-lib-logs",
+];
+
+impl RosArgs {
+    /// Parses the arguments after the program name; `node` is the node's
+    /// default name, for `node:`-targeted remaps.
+    pub fn parse<I: IntoIterator<Item = String>>(args: I, node: &str) -> Result<Self, ArgsError> {
+        let mut out = RosArgs::default();
+        let mut it = args.into_iter();
+        let mut in_ros = false;
+        while let Some(a) = it.next() {
+            if a == "--ros-args" {
+                in_ros = true;
+                continue;
+            }
+            if !in_ros {
+                out.rest.push(a);
+                continue;
+            }
+            if a == "--" {
+                in_ros = false;
+                continue;
+            }
+            let mut value = |flag: &str| it.next().ok_or_else(|| ArgsError::Missing(flag.into()));
+            match a.as_str() {
+                "--params-file" => out.params_files.push(value(&a)?),
+                "-p" | "--param" => out.overrides.push(value(&a)?),
+                "-r" | "--remap" => {
+                    let rule = value(&a)?;
+                    out.remap(&rule, node)?;
+                }
+                f if IGNORED_WITH_VALUE.contains(&f) => {
+                    value(f)?;
+                }
+                f if IGNORED_FLAGS.contains(&f) => {}
+                _ => return Err(ArgsError::Unknown(a)),
+            }
+        }
+        if let Some(ns) = &out.namespace
+            && !valid_namespace(ns)
+        {
+            return Err(ArgsError::Name(ns.clone(), "namespace"));
+        }
+        if let Some(n) = &out.node_name
+            && !valid_token(n)
+        {
+            return Err(ArgsError::Name(n.clone(), "node name"));
+        }
+        Ok(out)
+    }
+
+    fn remap(&mut self, rule: &str, node: &str) -> Result<(), ArgsError> {
+        let (from, to) = rule.split_once(":=").ok_or_else(|| ArgsError::Remap(rule.into()))?;
+        // `node:from:=to` applies to the node of that name only.
+        let from = match from.split_once(':') {
+            Some((target, f)) if target == node || Some(target) == self.node_name.as_deref() => f,
+            Some(_) => return Ok(()),
+            None => from,
+        };
+        if from.is_empty() || to.is_empty() {
+            return Err(ArgsError::Remap(rule.into()));
+        }
+        match from {
+            "__ns" => self.namespace = Some(to.into()),
+            "__node" | "__name" => self.node_name = Some(to.into()),
+            _ => self.remaps.push((from.into(), to.into())),
+        }
+        Ok(())
+    }
+}
+
+fn valid_token(s: &str) -> bool {
+    let mut c = s.chars();
+    matches!(c.next(), Some(ch) if ch.is_ascii_alphabetic() || ch == '_')
+        && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+}
+
+fn valid_namespace(ns: &str) -> bool {
+    ns == "/" || (ns.starts_with('/') && !ns.ends_with('/') && ns[1..].split('/').all(valid_token))
+}
+
+/// The fully qualified name of topic `name` for the node `node` in
+/// namespace `ns`: absolute names stay, `~/x` is under the node, the rest
+/// under the namespace.
+pub fn expand(name: &str, ns: &str, node: &str) -> String {
+    let base = if ns == "/" { String::new() } else { ns.to_owned() };
+    if name.starts_with('/') {
+        name.to_owned()
+    } else if let Some(rest) = name.strip_prefix("~/") {
+        format!("{base}/{node}/{rest}")
+    } else if name == "~" {
+        format!("{base}/{node}")
+    } else {
+        format!("{base}/{name}")
+    }
+}
+
+/// Topic naming for one node: its namespace, name and remaps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Naming {
+    pub namespace: String,
+    pub node: String,
+    remaps: Vec<(String, String)>,
+}
+
+impl Naming {
+    pub fn new(args: &RosArgs, default_node: &str) -> Self {
+        Naming {
+            namespace: args.namespace.clone().unwrap_or_else(|| "/".into()),
+            node: args.node_name.clone().unwrap_or_else(|| default_node.into()),
+            remaps: args.remaps.clone(),
+        }
+    }
+
+    /// `/ns/node`.
+    pub fn fqn(&self) -> String {
+        expand("~", &self.namespace, &self.node)
+    }
+
+    /// The topic `name` resolves to: expanded, then the first remap whose
+    /// expanded `from` equals it, applied.
+    pub fn resolve(&self, name: &str) -> String {
+        let full = expand(name, &self.namespace, &self.node);
+        self.remaps
+            .iter()
+            .find(|(from, _)| expand(from, &self.namespace, &self.node) == full)
+            .map_or(full, |(_, to)| expand(to, &self.namespace, &self.node))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(s: &str) -> Result<RosArgs, ArgsError> {
+        RosArgs::parse(s.split_whitespace().map(String::from), "formation_drag_node")
+    }
+
+    #[test]
+    fn reads_what_rcl_reads() {
+        let a = parse(
+            "--rate 3 --ros-args --params-file f.yaml -p rate_hz:=10 -r __ns:=/sq -r __node:=fd \
+             -r lead/pose:=/mocap/lead -r other:x:=y --log-level debug -- tail",
+        )
+        .unwrap();
+        assert_eq!(a.params_files, ["f.yaml"]);
+        assert_eq!(a.overrides, ["rate_hz:=10"]);
+        assert_eq!(a.namespace.as_deref(), Some("/sq"));
+        assert_eq!(a.node_name.as_deref(), Some("fd"));
+        assert_eq!(a.remaps, [("lead/pose".to_string(), "/mocap/lead".to_string())]);
+        assert_eq!(a.rest, ["--rate", "3", "tail"]);
+        let n = Naming::new(&a, "formation_drag_node");
+        assert_eq!(n.fqn(), "/sq/fd");
+        assert_eq!(n.resolve("lead/pose"), "/mocap/lead");
+        assert_eq!(n.resolve("left1/pose"), "/sq/left1/pose");
+        assert_eq!(n.resolve("/diagnostics"), "/diagnostics");
+        assert_eq!(n.resolve("~/status"), "/sq/fd/status");
+    }
+
+    #[test]
+    fn refuses_what_it_cannot_read() {
+        assert_eq!(parse("--ros-args -p"), Err(ArgsError::Missing("-p".into())));
+        assert_eq!(parse("--ros-args --bogus"), Err(ArgsError::Unknown("--bogus".into())));
+        assert_eq!(parse("--ros-args -r nothing"), Err(ArgsError::Remap("nothing".into())));
+        assert!(matches!(parse("--ros-args -r __ns:=bad"), Err(ArgsError::Name(..))));
+        assert!(matches!(parse("--ros-args -r __node:=9x"), Err(ArgsError::Name(..))));
+    }
+}

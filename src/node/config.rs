@@ -1,0 +1,429 @@
+//! The node's configuration, typed: what the flat ROS parameters
+//! ([`super::params`]) mean once assembled. Unknown keys are rejected, every
+//! key has a default, and [`NodeConfig::validate`] checks values, naming the
+//! parameter at fault.
+//!
+//! Lengths are metres, angles degrees, times seconds.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::advice::settings::{AdviceSettings, Objective};
+use crate::geometry::lattice::Wake;
+use crate::geometry::spec::{Planform, Spacing, SurfaceSpec};
+
+/// A configuration value that cannot be used.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("parameter `{key}` {why}")]
+pub struct ConfigError {
+    pub key: String,
+    pub why: String,
+}
+
+fn bad<T>(key: impl Into<String>, why: impl Into<String>) -> Result<T, ConfigError> {
+    Err(ConfigError {
+        key: key.into(),
+        why: why.into(),
+    })
+}
+
+/// Which message carries each aircraft's pose.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PoseSource {
+    /// `geometry_msgs/msg/PoseStamped` on `<id>/<topics.pose>`.
+    #[default]
+    Pose,
+    /// `nav_msgs/msg/Odometry` on `<id>/<topics.odom>`; its twist gives the
+    /// leader's heading when it flies faster than `min_heading_speed`.
+    Odom,
+}
+
+/// Where the height above ground comes from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AltitudeSource {
+    /// The leader's `sensor_msgs/msg/Range` on `<id>/<topics.altitude>` (a
+    /// radar altimeter). `+inf` or beyond `max_range` (REP 117): out of
+    /// ground effect.
+    #[default]
+    Range,
+    /// The leader's pose `z` above `ground_elevation` (world poses only).
+    PoseZ,
+    /// No ground: the formation flies out of ground effect.
+    None,
+}
+
+/// How poses are expressed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PoseReference {
+    /// Every pose in one world frame, `world_frame` (ENU), or
+    /// `world_frame` + `_ned` (NED).
+    #[default]
+    World,
+    /// Each trailer's pose in the leader's body frame, `leader_frame`
+    /// (x forward, y left, z up) or `leader_frame` + `_ned` (x forward,
+    /// y right, z down); the leader's own pose is not needed.
+    Leader,
+}
+
+/// Reliability of the input subscriptions.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InputReliability {
+    /// Sensor-data QoS: best effort, keep last.
+    #[default]
+    BestEffort,
+    Reliable,
+}
+
+/// Topic names, relative to the node's namespace unless they start with
+/// `/`. Per-aircraft topics are `<id>/<name>`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Topics {
+    pub pose: String,
+    pub odom: String,
+    pub altitude: String,
+    pub advice: String,
+    pub drag_ratio: String,
+    pub recommended_offset: String,
+    pub markers: String,
+    pub diagnostics: String,
+}
+
+impl Default for Topics {
+    fn default() -> Self {
+        Topics {
+            pose: "pose".into(),
+            odom: "odom".into(),
+            altitude: "altitude".into(),
+            advice: "drag_advice".into(),
+            drag_ratio: "drag_ratio".into(),
+            recommended_offset: "recommended_offset".into(),
+            markers: "drag_markers".into(),
+            diagnostics: "/diagnostics".into(),
+        }
+    }
+}
+
+/// One aircraft's wing: a single straight-tapered (or elliptic) lifting
+/// surface whose root quarter chord is the point the pose gives.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Wing {
+    /// Tip-to-tip span, m.
+    pub span: f64,
+    /// Root chord, m.
+    pub root_chord: f64,
+    /// Tip chord over root chord.
+    pub taper: f64,
+    /// Quarter-chord sweep, degrees, positive aft.
+    pub sweep_deg: f64,
+    /// Dihedral, degrees, positive tip up.
+    pub dihedral_deg: f64,
+    /// Tip twist relative to the root, degrees, positive nose up.
+    pub twist_deg: f64,
+    /// Zero-lift angle of the sections (camber), degrees.
+    pub zero_lift_alpha_deg: f64,
+    pub planform: Planform,
+    /// Angle of attack the leader flies at, degrees; a trailer's is trimmed
+    /// to hold its lift coefficient, and this is the trim's start.
+    pub alpha_deg: f64,
+    /// Lift coefficient a trailer is trimmed to; 0: the leader's.
+    pub cl_target: f64,
+}
+
+impl Default for Wing {
+    fn default() -> Self {
+        Wing {
+            span: 10.0,
+            root_chord: 1.0,
+            taper: 1.0,
+            sweep_deg: 0.0,
+            dihedral_deg: 0.0,
+            twist_deg: 0.0,
+            zero_lift_alpha_deg: 0.0,
+            planform: Planform::Trapezoidal,
+            alpha_deg: 5.0,
+            cl_target: 0.0,
+        }
+    }
+}
+
+/// The lattice every wing is modelled with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Model {
+    /// Spanwise strips per wing.
+    pub panels: usize,
+    pub spacing: Spacing,
+    pub wake: Wake,
+}
+
+impl Default for Model {
+    fn default() -> Self {
+        Model {
+            panels: 40,
+            spacing: Spacing::Cosine,
+            wake: Wake::Freestream,
+        }
+    }
+}
+
+/// The optimiser's settings as ROS parameters (which have no null: 0
+/// switches the optional limits off). Lengths in leader spans, the core in
+/// leader root chords; see [`AdviceSettings`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Advice {
+    pub objective: Objective,
+    pub dy_range: Vec<f64>,
+    pub dz_range: Vec<f64>,
+    pub hold_dy: bool,
+    pub trust_radius: f64,
+    pub min_separation: f64,
+    /// Largest |rolling-moment coefficient| a trailer may be advised into;
+    /// 0: no limit.
+    pub max_roll: f64,
+    /// Position error σ of the robust objective, spans; 0: nominal.
+    pub robust_sigma: f64,
+    pub core_radius: f64,
+    pub max_iterations: usize,
+    pub tolerance: f64,
+}
+
+impl Default for Advice {
+    fn default() -> Self {
+        let d = AdviceSettings::default();
+        Advice {
+            objective: d.objective,
+            dy_range: d.dy_range.to_vec(),
+            dz_range: d.dz_range.to_vec(),
+            hold_dy: d.hold_dy,
+            trust_radius: d.trust_radius,
+            min_separation: d.min_separation,
+            max_roll: d.max_roll.unwrap_or(0.0),
+            robust_sigma: d.robust_sigma.unwrap_or(0.0),
+            core_radius: d.core_radius,
+            max_iterations: d.max_iterations,
+            tolerance: d.tolerance,
+        }
+    }
+}
+
+impl Advice {
+    /// The library's settings, checked.
+    pub fn settings(&self) -> Result<AdviceSettings, ConfigError> {
+        let pair = |k: &str, v: &[f64]| -> Result<[f64; 2], ConfigError> {
+            <[f64; 2]>::try_from(v).or_else(|_| bad(format!("advice.{k}"), format!("must be [min, max], got {v:?}")))
+        };
+        let off = |v: f64| (v != 0.0).then_some(v);
+        let s = AdviceSettings {
+            objective: self.objective,
+            dy_range: pair("dy_range", &self.dy_range)?,
+            dz_range: pair("dz_range", &self.dz_range)?,
+            hold_dy: self.hold_dy,
+            trust_radius: self.trust_radius,
+            min_separation: self.min_separation,
+            max_roll: off(self.max_roll),
+            robust_sigma: off(self.robust_sigma),
+            core_radius: self.core_radius,
+            max_iterations: self.max_iterations,
+            tolerance: self.tolerance,
+        };
+        s.validate().map_err(|(key, why)| ConfigError { key, why })?;
+        Ok(s)
+    }
+}
+
+/// Everything the node is told.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NodeConfig {
+    /// Advice cycles per second.
+    pub rate_hz: f64,
+    /// Follow `/clock` (`rosgraph_msgs/msg/Clock`) instead of the wall
+    /// clock, as with a bag played back or a simulator.
+    pub use_sim_time: bool,
+    /// An input older than this is stale: its aircraft is left out.
+    pub stale_timeout_s: f64,
+    /// Aircraft ids, each with its topics under `<id>/`.
+    pub aircraft_ids: Vec<String>,
+    /// The id of the aircraft the others fly relative to.
+    pub leader: String,
+    pub pose_source: PoseSource,
+    pub altitude_source: AltitudeSource,
+    /// Height of the ground in the world frame (`altitude_source: pose_z`), m.
+    pub ground_elevation: f64,
+    pub pose_reference: PoseReference,
+    /// The frame world poses must be in (`_ned` appended: NED).
+    pub world_frame: String,
+    /// The frame relative poses must be in (`_ned` appended: FRD).
+    pub leader_frame: String,
+    /// Below this horizontal speed, m/s, the leader's heading is its yaw,
+    /// not its velocity's direction.
+    pub min_heading_speed: f64,
+    pub input_reliability: InputReliability,
+    /// Depth of the keep-last history of the input subscriptions.
+    pub input_depth: usize,
+    /// Publish a `visualization_msgs/msg/MarkerArray` for RViz.
+    pub publish_markers: bool,
+    pub topics: Topics,
+    pub model: Model,
+    /// Every aircraft's wing, unless `aircraft.<id>` overrides it.
+    pub wing: Wing,
+    /// Per-aircraft wings, keyed by id; keys not given come from `wing`.
+    pub aircraft: BTreeMap<String, Wing>,
+    pub advice: Advice,
+}
+
+impl Default for NodeConfig {
+    fn default() -> Self {
+        NodeConfig {
+            rate_hz: 20.0,
+            use_sim_time: false,
+            stale_timeout_s: 0.5,
+            aircraft_ids: ["lead", "left1", "right1", "left2", "right2"]
+                .map(String::from)
+                .to_vec(),
+            leader: "lead".into(),
+            pose_source: PoseSource::Pose,
+            altitude_source: AltitudeSource::Range,
+            ground_elevation: 0.0,
+            pose_reference: PoseReference::World,
+            world_frame: "world".into(),
+            leader_frame: "lead/base_link".into(),
+            min_heading_speed: 1.0,
+            input_reliability: InputReliability::BestEffort,
+            input_depth: 5,
+            publish_markers: true,
+            topics: Topics::default(),
+            model: Model::default(),
+            wing: Wing::default(),
+            aircraft: BTreeMap::new(),
+            advice: Advice::default(),
+        }
+    }
+}
+
+/// ROS 2 name tokens: a letter or underscore, then letters, digits, `_`.
+fn is_name_token(s: &str) -> bool {
+    let mut c = s.chars();
+    matches!(c.next(), Some(ch) if ch.is_ascii_alphabetic() || ch == '_')
+        && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+        && !s.contains("__")
+}
+
+impl NodeConfig {
+    /// Checks every value; the error names the parameter.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let positive = |k: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                bad(k, format!("must be a positive finite number, got {v}"))
+            }
+        };
+        positive("rate_hz", self.rate_hz)?;
+        positive("stale_timeout_s", self.stale_timeout_s)?;
+        if !(self.min_heading_speed.is_finite() && self.min_heading_speed >= 0.0) {
+            return bad(
+                "min_heading_speed",
+                format!("must be finite and ≥ 0, got {}", self.min_heading_speed),
+            );
+        }
+        if !self.ground_elevation.is_finite() {
+            return bad("ground_elevation", "must be finite");
+        }
+        if self.aircraft_ids.is_empty() {
+            return bad("aircraft_ids", "must list at least the leader");
+        }
+        for (i, id) in self.aircraft_ids.iter().enumerate() {
+            if !is_name_token(id) {
+                return bad(
+                    "aircraft_ids",
+                    format!("`{id}` is not a ROS name token (letters, digits, _)"),
+                );
+            }
+            if self.aircraft_ids[..i].contains(id) {
+                return bad("aircraft_ids", format!("`{id}` is listed twice"));
+            }
+        }
+        if !self.aircraft_ids.contains(&self.leader) {
+            return bad("leader", format!("`{}` is not in aircraft_ids", self.leader));
+        }
+        if let Some(id) = self.aircraft.keys().find(|id| !self.aircraft_ids.contains(id)) {
+            return bad(format!("aircraft.{id}"), "names an aircraft not in aircraft_ids");
+        }
+        if self.pose_reference == PoseReference::Leader && self.altitude_source == AltitudeSource::PoseZ {
+            return bad("altitude_source", "pose_z needs world poses (pose_reference: world)");
+        }
+        for (k, f) in [("world_frame", &self.world_frame), ("leader_frame", &self.leader_frame)] {
+            if f.is_empty() {
+                return bad(k, "must not be empty");
+            }
+        }
+        if self.input_depth == 0 {
+            return bad("input_depth", "must be at least 1");
+        }
+        let t = &self.topics;
+        for (k, v) in [
+            ("pose", &t.pose),
+            ("odom", &t.odom),
+            ("altitude", &t.altitude),
+            ("advice", &t.advice),
+            ("drag_ratio", &t.drag_ratio),
+            ("recommended_offset", &t.recommended_offset),
+            ("markers", &t.markers),
+            ("diagnostics", &t.diagnostics),
+        ] {
+            let body = v.strip_prefix('/').unwrap_or(v);
+            if body.is_empty() || !body.split('/').all(is_name_token) {
+                return bad(format!("topics.{k}"), format!("`{v}` is not a valid topic name"));
+            }
+        }
+        if self.model.panels < 2 {
+            return bad("model.panels", format!("must be at least 2, got {}", self.model.panels));
+        }
+        for id in &self.aircraft_ids {
+            let spec = self.surface(id, [0.0; 3]);
+            spec.validate().map_err(|e| ConfigError {
+                key: format!("aircraft.{id}"),
+                why: e.to_string(),
+            })?;
+            let w = self.wing_of(id);
+            if !(w.cl_target.is_finite()) {
+                return bad(format!("aircraft.{id}.cl_target"), "must be finite");
+            }
+        }
+        self.advice.settings()?;
+        Ok(())
+    }
+
+    /// The wing of aircraft `id`.
+    pub fn wing_of(&self, id: &str) -> &Wing {
+        self.aircraft.get(id).unwrap_or(&self.wing)
+    }
+
+    /// The lifting surface of aircraft `id` with its root quarter chord at
+    /// `position` (formation frame: x aft, y starboard, z up, m).
+    pub fn surface(&self, id: &str, position: [f64; 3]) -> SurfaceSpec {
+        let w = self.wing_of(id);
+        SurfaceSpec {
+            taper: w.taper,
+            sweep_deg: w.sweep_deg,
+            dihedral_deg: w.dihedral_deg,
+            twist_deg: w.twist_deg,
+            alpha_deg: w.alpha_deg,
+            zero_lift_alpha_deg: w.zero_lift_alpha_deg,
+            spacing: self.model.spacing,
+            planform: w.planform,
+            position,
+            cl_target: (w.cl_target != 0.0).then_some(w.cl_target),
+            ..SurfaceSpec::rectangular(id, w.span, w.root_chord, self.model.panels)
+        }
+    }
+}

@@ -1,0 +1,525 @@
+//! One cycle of the node, as a pure function of the configuration, the
+//! inputs received so far and the time: the live node and the bag replay
+//! both call [`run`], so that they give the same numbers.
+//!
+//! Offsets are from the leader's root quarter chord, in metres, in the
+//! leader's flight-path frame: x aft, y starboard, z up (the model's
+//! formation frame). The heading is the leader's velocity's when it flies
+//! faster than `min_heading_speed` (odometry), else its body x axis's.
+
+use super::config::{AltitudeSource, NodeConfig, PoseReference};
+use super::inputs::{InputError, Inputs, PoseState, Track, age};
+use super::msgs::{
+    ColorRgba, DiagnosticArray, DiagnosticStatus, Float64, FormationAdvice, Header, KeyValue, Marker, MarkerArray,
+    Point, Pose, Quaternion, Time, Vector3Stamped, WingAdvice,
+};
+use crate::advice::settings::{AdviceSettings, Objective};
+use crate::advice::{Advice, AdviceStatus, advise};
+use crate::scene::{Scene, Trim};
+
+/// The messages one cycle publishes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CycleOutput {
+    pub advice: FormationAdvice,
+    /// Per aircraft, in `aircraft_ids` order: `<id>/drag_ratio`.
+    pub drag_ratios: Vec<Float64>,
+    /// Per aircraft: `<id>/recommended_offset` (the leader's is zero).
+    pub offsets: Vec<Vector3Stamped>,
+    pub diagnostics: DiagnosticArray,
+    pub markers: MarkerArray,
+}
+
+impl CycleOutput {
+    /// Records the wall time the cycle took, s. It is the one output that
+    /// is not a function of the inputs; offline replay leaves it 0.
+    pub fn set_cycle_time(&mut self, seconds: f64) {
+        self.advice.cycle_time = seconds;
+        if let Some(kv) = self
+            .diagnostics
+            .status
+            .first_mut()
+            .and_then(|s| s.values.iter_mut().find(|kv| kv.key == "cycle_time_s"))
+        {
+            kv.value = format!("{seconds:.6}");
+        }
+    }
+}
+
+/// The name the diagnostics and the flight-path frame are known by.
+pub const NODE_NAME: &str = "formation_drag_node";
+
+/// The frame id of the offsets: the leader's flight-path frame.
+pub fn flight_path_frame(config: &NodeConfig) -> String {
+    format!("{}/flight_path", config.leader)
+}
+
+/// Why an aircraft is out of this cycle's model, as (status, message).
+fn exclusion(track: &Track, now: Time, config: &NodeConfig) -> Option<(u8, String)> {
+    if let Some(r) = &track.pose_rejected
+        && !matches!(r.why, InputError::OutOfOrder { .. })
+    {
+        return Some((WingAdvice::STATUS_INVALID_INPUT, format!("pose refused: {}", r.why)));
+    }
+    let Some(p) = &track.pose else {
+        return Some((WingAdvice::STATUS_NO_DATA, "no pose received".into()));
+    };
+    let a = age(now, p.stamp);
+    if a > config.stale_timeout_s {
+        return Some((
+            WingAdvice::STATUS_STALE,
+            format!("pose {a:.3} s old, over stale_timeout_s {}", config.stale_timeout_s),
+        ));
+    }
+    if a < -config.stale_timeout_s {
+        return Some((
+            WingAdvice::STATUS_INVALID_INPUT,
+            format!("pose stamped {:.3} s in the future", -a),
+        ));
+    }
+    None
+}
+
+/// Unit vectors (aft, starboard) of the leader's flight-path frame, in
+/// the frame its pose is in, or why there is none.
+fn flight_path_axes(leader: &PoseState, config: &NodeConfig) -> Result<([f64; 2], [f64; 2]), String> {
+    let horizontal = |v: [f64; 3]| {
+        let n = v[0].hypot(v[1]);
+        (n, [v[0] / n, v[1] / n])
+    };
+    let along = match leader.velocity.map(horizontal) {
+        Some((speed, d)) if speed >= config.min_heading_speed && speed > 0.0 => d,
+        _ => {
+            let (n, d) = horizontal(leader.forward);
+            if n < 1e-6 {
+                return Err("the leader points vertically: no heading".into());
+            }
+            d
+        }
+    };
+    Ok(([-along[0], -along[1]], [along[1], -along[0]]))
+}
+
+/// The offset of `p` from the leader in its flight-path frame.
+fn offset(p: &PoseState, leader: &PoseState, axes: ([f64; 2], [f64; 2]), config: &NodeConfig) -> [f64; 3] {
+    match config.pose_reference {
+        // Leader FLU → aft, starboard, up.
+        PoseReference::Leader => [-p.position[0], -p.position[1], p.position[2]],
+        PoseReference::World => {
+            let r: [f64; 3] = std::array::from_fn(|d| p.position[d] - leader.position[d]);
+            let (aft, stbd) = axes;
+            [r[0] * aft[0] + r[1] * aft[1], r[0] * stbd[0] + r[1] * stbd[1], r[2]]
+        }
+    }
+}
+
+/// The leader's height above ground, with a note when it is unknown.
+fn leader_height(track: &Track, now: Time, config: &NodeConfig) -> Result<(Option<f64>, Option<String>), String> {
+    match config.altitude_source {
+        AltitudeSource::None => Ok((None, None)),
+        AltitudeSource::PoseZ => {
+            let z = track.pose.map_or(f64::NAN, |p| p.position[2]);
+            let h = z - config.ground_elevation;
+            if h > 0.0 {
+                Ok((Some(h), None))
+            } else {
+                Err(format!("pose refused: {}", InputError::BelowGround(-h)))
+            }
+        }
+        AltitudeSource::Range => {
+            let note = |why: String| Ok((None, Some(format!("{why}: ground effect left out"))));
+            if let Some(r) = &track.height_rejected {
+                return note(format!("altitude refused ({})", r.why));
+            }
+            match &track.height {
+                None => note("no altitude received".into()),
+                Some(h) if age(now, h.stamp) > config.stale_timeout_s => {
+                    note(format!("altitude {:.3} s old", age(now, h.stamp)))
+                }
+                Some(h) => Ok((h.height, None)),
+            }
+        }
+    }
+}
+
+fn nan_wing(id: &str, status: u8, message: String) -> WingAdvice {
+    let n = f64::NAN;
+    WingAdvice {
+        id: id.into(),
+        status,
+        message,
+        drag_ratio: n,
+        cl: n,
+        alpha_deg: n,
+        roll_moment: n,
+        height: n,
+        input_age: n,
+        dx: n,
+        dy: n,
+        dz: n,
+        recommended_dy: n,
+        recommended_dz: n,
+        correction_dy: n,
+        correction_dz: n,
+        predicted_drag_ratio: n,
+    }
+}
+
+fn status_code(s: AdviceStatus) -> u8 {
+    match s {
+        AdviceStatus::Converged => WingAdvice::STATUS_OK,
+        AdviceStatus::AtBound => WingAdvice::STATUS_AT_BOUND,
+        AdviceStatus::TrustRegion => WingAdvice::STATUS_TRUST_REGION,
+        AdviceStatus::Infeasible => WingAdvice::STATUS_INFEASIBLE,
+        AdviceStatus::NotConverged => WingAdvice::STATUS_NOT_CONVERGED,
+    }
+}
+
+/// The aircraft in this cycle's model: index into `aircraft_ids`, and its
+/// offset from the leader.
+struct Member {
+    index: usize,
+    offset: [f64; 3],
+}
+
+/// The scene of the members, leader first.
+fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>, settings: &AdviceSettings) -> Scene {
+    Scene {
+        wake: config.model.wake,
+        core_radius: 0.0,
+        core_model: Default::default(),
+        ground_height: height,
+        trim: Trim::ConstantLift,
+        leader: Some(config.leader.clone()),
+        surfaces: members
+            .iter()
+            .map(|m| config.surface(&config.aircraft_ids[m.index], m.offset))
+            .collect(),
+        advice: settings.clone(),
+    }
+}
+
+/// Runs one cycle at `now` (the node's clock: wall or simulated).
+pub fn run(config: &NodeConfig, settings: &AdviceSettings, inputs: &Inputs, now: Time) -> CycleOutput {
+    let ids = &config.aircraft_ids;
+    let lead = ids.iter().position(|id| *id == config.leader).unwrap_or(0);
+    let mut wings: Vec<WingAdvice> = ids
+        .iter()
+        .map(|id| nan_wing(id, WingAdvice::STATUS_NO_DATA, String::new()))
+        .collect();
+    let mut newest = Time::default();
+    let mut advice: Option<Advice> = None;
+    let mut members: Vec<Member> = Vec::new();
+    let mut height = None;
+    let relative = config.pose_reference == PoseReference::Leader;
+
+    // The leader: its pose (world poses), its height, its heading.
+    let leader_state = if relative {
+        Ok(PoseState {
+            stamp: now,
+            position: [0.0; 3],
+            forward: [1.0, 0.0, 0.0],
+            velocity: None,
+        })
+    } else {
+        let t = &inputs.tracks[lead];
+        match exclusion(t, now, config) {
+            Some((code, why)) => Err((code, why)),
+            None => t.pose.ok_or((WingAdvice::STATUS_NO_DATA, "no pose received".into())),
+        }
+    };
+    let leader_state = leader_state.and_then(|p| {
+        let axes = flight_path_axes(&p, config).map_err(|why| (WingAdvice::STATUS_INVALID_INPUT, why))?;
+        let h =
+            leader_height(&inputs.tracks[lead], now, config).map_err(|why| (WingAdvice::STATUS_INVALID_INPUT, why))?;
+        Ok((p, axes, h))
+    });
+    match leader_state {
+        Err((code, why)) => {
+            wings[lead] = nan_wing(&config.leader, code, why.clone());
+            for (i, w) in wings.iter_mut().enumerate() {
+                if i != lead {
+                    *w = nan_wing(
+                        &ids[i],
+                        WingAdvice::STATUS_MODEL_FAILED,
+                        format!("leader {}: {why}", config.leader),
+                    );
+                }
+            }
+        }
+        Ok((lp, axes, (h, note))) => {
+            height = h;
+            if !relative {
+                newest = newest.max(lp.stamp);
+            }
+            if let Some(hs) = inputs.tracks[lead].height.filter(|_| note.is_none() && h.is_some()) {
+                newest = newest.max(hs.stamp);
+            }
+            members.push(Member {
+                index: lead,
+                offset: [0.0; 3],
+            });
+            wings[lead].status = WingAdvice::STATUS_LEADER;
+            wings[lead].message = note.unwrap_or_default();
+            if !relative {
+                wings[lead].input_age = age(now, lp.stamp);
+            }
+            for (i, t) in inputs.tracks.iter().enumerate() {
+                if i == lead {
+                    continue;
+                }
+                if let Some((code, why)) = exclusion(t, now, config) {
+                    wings[i] = nan_wing(&ids[i], code, why);
+                    continue;
+                }
+                let Some(p) = t.pose else { continue };
+                newest = newest.max(p.stamp);
+                wings[i].input_age = age(now, p.stamp);
+                members.push(Member {
+                    index: i,
+                    offset: offset(&p, &lp, axes, config),
+                });
+            }
+            let scene = scene_of(config, &members, height, settings);
+            match advise(&scene, settings) {
+                Ok(a) => advice = Some(a),
+                Err(e) => {
+                    for m in &members {
+                        let w = &mut wings[m.index];
+                        w.status = WingAdvice::STATUS_MODEL_FAILED;
+                        w.message = format!("the model failed: {e}");
+                    }
+                }
+            }
+        }
+    }
+
+    // Fill in the members' numbers.
+    let mut total = (f64::NAN, f64::NAN, 0u32);
+    if let Some(a) = &advice {
+        total = (a.total_cd_ratio, a.total_cd_ratio_recommended, a.evaluations as u32);
+        for (k, m) in members.iter().enumerate() {
+            let w = &mut wings[m.index];
+            let (now_a, now_s) = (&a.now.aircraft[k], &a.now.surfaces[k]);
+            w.drag_ratio = now_a.cd_ratio.unwrap_or(f64::NAN);
+            w.cl = now_a.cl;
+            w.alpha_deg = now_s.alpha_deg;
+            w.roll_moment = now_a.cl_roll;
+            w.height = height.map_or(f64::NAN, |h| h + m.offset[2]);
+            [w.dx, w.dy, w.dz] = m.offset;
+            if m.index == lead {
+                [w.recommended_dy, w.recommended_dz, w.correction_dy, w.correction_dz] = [0.0; 4];
+                w.predicted_drag_ratio = w.drag_ratio;
+            } else if let Some(t) = a.trailers.iter().find(|t| t.id == w.id) {
+                [w.recommended_dy, w.recommended_dz] = t.recommended;
+                [w.correction_dy, w.correction_dz] = t.correction;
+                w.predicted_drag_ratio = t.cd_ratio_recommended;
+                w.status = status_code(t.status);
+                w.message = match t.status {
+                    AdviceStatus::Converged => "",
+                    AdviceStatus::AtBound => "the optimum lies on a dy/dz bound",
+                    AdviceStatus::TrustRegion => "the optimum is beyond one step: fly the correction, then re-advise",
+                    AdviceStatus::Infeasible => "no offset meets the separation and roll limits",
+                    AdviceStatus::NotConverged => "the optimiser stopped early: its best point",
+                }
+                .into();
+            }
+        }
+    }
+
+    let frame = flight_path_frame(config);
+    let header = Header {
+        stamp: newest,
+        frame_id: frame.clone(),
+    };
+    let drag_ratios = wings.iter().map(|w| Float64 { data: w.drag_ratio }).collect();
+    let offsets = wings
+        .iter()
+        .map(|w| Vector3Stamped {
+            header: header.clone(),
+            vector: Point {
+                x: w.dx,
+                y: w.recommended_dy,
+                z: w.recommended_dz,
+            },
+        })
+        .collect();
+    let diagnostics = diagnostics(config, inputs, &wings, &header, now, advice.as_ref());
+    let markers = markers(config, &wings, lead, &header);
+    CycleOutput {
+        advice: FormationAdvice {
+            header,
+            leader_id: config.leader.clone(),
+            objective: match settings.objective {
+                Objective::Formation => FormationAdvice::OBJECTIVE_FORMATION,
+                Objective::Own => FormationAdvice::OBJECTIVE_OWN,
+            },
+            wings,
+            formation_drag_ratio: total.0,
+            predicted_formation_drag_ratio: total.1,
+            evaluations: total.2,
+            cycle_time: 0.0,
+        },
+        drag_ratios,
+        offsets,
+        diagnostics,
+        markers,
+    }
+}
+
+fn kv(key: &str, value: impl std::fmt::Display) -> KeyValue {
+    KeyValue {
+        key: key.into(),
+        value: value.to_string(),
+    }
+}
+
+/// `/diagnostics`: the cycle, then one status per aircraft's inputs.
+fn diagnostics(
+    config: &NodeConfig,
+    inputs: &Inputs,
+    wings: &[WingAdvice],
+    header: &Header,
+    now: Time,
+    advice: Option<&Advice>,
+) -> DiagnosticArray {
+    let modelled = wings.iter().filter(|w| w.drag_ratio.is_finite()).count();
+    let failed = wings.iter().any(|w| w.status == WingAdvice::STATUS_MODEL_FAILED);
+    let level = if advice.is_none() || failed {
+        DiagnosticStatus::ERROR
+    } else if modelled < wings.len() {
+        DiagnosticStatus::WARN
+    } else {
+        DiagnosticStatus::OK
+    };
+    let mut status = vec![DiagnosticStatus {
+        level,
+        name: format!("{NODE_NAME}: cycle"),
+        message: match level {
+            DiagnosticStatus::OK => "every aircraft modelled".into(),
+            DiagnosticStatus::WARN => format!("{modelled} of {} aircraft modelled", wings.len()),
+            _ => "no advice this cycle".into(),
+        },
+        hardware_id: String::new(),
+        values: vec![
+            kv("cycle_time_s", "0"),
+            kv("aircraft_modelled", modelled),
+            kv("evaluations", advice.map_or(0, |a| a.evaluations)),
+            kv("formation_drag_ratio", advice.map_or(f64::NAN, |a| a.total_cd_ratio)),
+            kv("newest_input_stamp_s", header.stamp.to_nanos() as f64 * 1e-9),
+        ],
+    }];
+    for ((id, t), w) in config.aircraft_ids.iter().zip(&inputs.tracks).zip(wings) {
+        let level = match w.status {
+            WingAdvice::STATUS_STALE | WingAdvice::STATUS_NO_DATA => DiagnosticStatus::STALE,
+            WingAdvice::STATUS_INVALID_INPUT | WingAdvice::STATUS_MODEL_FAILED => DiagnosticStatus::ERROR,
+            _ if !w.message.is_empty() => DiagnosticStatus::WARN,
+            _ => DiagnosticStatus::OK,
+        };
+        let ages = |s: Option<Time>| s.map_or("none".to_string(), |s| format!("{:.3}", age(now, s)));
+        let mut values = vec![
+            kv("pose_age_s", ages(t.pose.map(|p| p.stamp))),
+            kv("altitude_age_s", ages(t.height.map(|h| h.stamp))),
+            kv("inputs_refused", t.rejections),
+        ];
+        if let Some(r) = t.pose_rejected.as_ref().or(t.height_rejected.as_ref()) {
+            values.push(kv("last_refusal", &r.why));
+        }
+        status.push(DiagnosticStatus {
+            level,
+            name: format!("{NODE_NAME}: {id} inputs"),
+            message: if w.message.is_empty() {
+                "ok".into()
+            } else {
+                w.message.clone()
+            },
+            hardware_id: id.clone(),
+            values,
+        });
+    }
+    DiagnosticArray {
+        header: header.clone(),
+        status,
+    }
+}
+
+/// RViz markers in the flight-path frame: each wing now (solid) and where
+/// it is advised to fly (translucent), with its drag ratio as text.
+fn markers(config: &NodeConfig, wings: &[WingAdvice], lead: usize, header: &Header) -> MarkerArray {
+    let mut out = vec![Marker {
+        header: header.clone(),
+        action: Marker::DELETEALL,
+        ..Marker::default()
+    }];
+    // The flight-path frame's x is aft and y starboard; RViz draws it as a
+    // right-handed frame, so the wings appear as they fly.
+    let wing_marker = |id: i32, w: &WingAdvice, at: [f64; 3], alpha: f32| {
+        let g = config.wing_of(&w.id);
+        Marker {
+            header: header.clone(),
+            ns: "wings".into(),
+            id,
+            r#type: Marker::CUBE,
+            action: Marker::ADD,
+            pose: Pose {
+                position: Point {
+                    x: at[0],
+                    y: at[1],
+                    z: at[2],
+                },
+                orientation: Quaternion::default(),
+            },
+            scale: Point {
+                x: g.root_chord,
+                y: g.span,
+                z: 0.05 * g.root_chord,
+            },
+            color: ColorRgba {
+                r: 0.2,
+                g: 0.5,
+                b: 1.0,
+                a: alpha,
+            },
+            ..Marker::default()
+        }
+    };
+    for (k, w) in wings.iter().enumerate() {
+        if !w.dx.is_finite() {
+            continue;
+        }
+        let k = k as i32;
+        out.push(wing_marker(3 * k, w, [w.dx, w.dy, w.dz], 1.0));
+        if k as usize != lead && w.recommended_dy.is_finite() {
+            out.push(wing_marker(
+                3 * k + 1,
+                w,
+                [w.dx, w.recommended_dy, w.recommended_dz],
+                0.35,
+            ));
+        }
+        out.push(Marker {
+            header: header.clone(),
+            ns: "labels".into(),
+            id: 3 * k + 2,
+            r#type: Marker::TEXT_VIEW_FACING,
+            action: Marker::ADD,
+            pose: Pose {
+                position: Point {
+                    x: w.dx,
+                    y: w.dy,
+                    z: w.dz + 1.0,
+                },
+                orientation: Quaternion::default(),
+            },
+            scale: Point { x: 0.0, y: 0.0, z: 0.8 },
+            color: ColorRgba {
+                r: 1.0,
+                g: 1.0,
+                b: 1.0,
+                a: 1.0,
+            },
+            text: format!("{} {:.3}", w.id, w.drag_ratio),
+            ..Marker::default()
+        });
+    }
+    MarkerArray { markers: out }
+}

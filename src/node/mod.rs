@@ -1,0 +1,12 @@
+//! The ROS 2 node: parameters and the ROS command line ([`params`],
+//! [`args`], [`config`]), the messages ([`msgs`]), the inputs and their
+//! checks ([`inputs`]), the pure cycle that turns them into advice
+//! ([`cycle`]), and its life on DDS ([`ros`]).
+
+pub mod args;
+pub mod config;
+pub mod cycle;
+pub mod inputs;
+pub mod msgs;
+pub mod params;
+pub mod ros;

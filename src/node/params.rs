@@ -1,0 +1,416 @@
+//! The node's parameters as ROS sees them: a flat map from dotted names
+//! (`advice.trust_radius`, `aircraft.left1.span`) to typed values, read from
+//! a `--params-file` in the `ros__parameters` layout, overridden by
+//! `-p name:=value`, served to `ros2 param`, and assembled into a
+//! [`NodeConfig`] by [`Parameters::config`].
+//!
+//! Every parameter is declared with the type of its default. Files and
+//! `-p` may give an integer for a double (as YAML writes `20` for `20.0`);
+//! any other type change is an error naming the parameter.
+
+use std::collections::BTreeMap;
+
+use ros2_client::ParameterValue;
+use serde_json::{Map, Number, Value as Json};
+use serde_norway::Value as Yaml;
+
+use super::config::{ConfigError, NodeConfig};
+
+/// Parameters that cannot be loaded.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ParamError {
+    #[error("cannot parse the parameters file {path}: {why}")]
+    File { path: String, why: String },
+    #[error("unknown parameter `{0}`")]
+    Unknown(String),
+    #[error("parameter `{name}` must be {expected}, got {got}")]
+    Type {
+        name: String,
+        expected: String,
+        got: String,
+    },
+    #[error("cannot parse `-p {0}`: expected name:=value")]
+    Override(String),
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error("parameter `{0}` cannot change while the node runs: restart it with the new value")]
+    ReadOnly(String),
+}
+
+/// The flat parameter map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameters {
+    values: BTreeMap<String, ParameterValue>,
+}
+
+/// Parameters that create or name DDS entities, or that only seed others
+/// at start-up (`wing.*`): fixed once the node runs.
+fn read_only(name: &str) -> bool {
+    [
+        "aircraft_ids",
+        "pose_source",
+        "altitude_source",
+        "input_reliability",
+        "input_depth",
+        "publish_markers",
+    ]
+    .contains(&name)
+        || name.starts_with("topics.")
+        || name.starts_with("wing.")
+}
+
+fn type_name(v: &ParameterValue) -> &'static str {
+    match v {
+        ParameterValue::NotSet => "not set",
+        ParameterValue::Boolean(_) => "a bool",
+        ParameterValue::Integer(_) => "an integer",
+        ParameterValue::Double(_) => "a double",
+        ParameterValue::String(_) => "a string",
+        ParameterValue::ByteArray(_) => "a byte array",
+        ParameterValue::BooleanArray(_) => "a bool array",
+        ParameterValue::IntegerArray(_) => "an integer array",
+        ParameterValue::DoubleArray(_) => "a double array",
+        ParameterValue::StringArray(_) => "a string array",
+    }
+}
+
+/// `value` as the type of `declared`, where an integer may stand for a
+/// double and an empty array for any array.
+fn coerce(name: &str, declared: &ParameterValue, value: ParameterValue) -> Result<ParameterValue, ParamError> {
+    use ParameterValue as P;
+    let v = match (declared, value) {
+        (P::Double(_), P::Integer(i)) => P::Double(i as f64),
+        (P::DoubleArray(_), P::IntegerArray(a)) => P::DoubleArray(a.into_iter().map(|i| i as f64).collect()),
+        (P::DoubleArray(_), P::StringArray(a)) if a.is_empty() => P::DoubleArray(vec![]),
+        (P::IntegerArray(_), P::StringArray(a)) if a.is_empty() => P::IntegerArray(vec![]),
+        (d, v) if std::mem::discriminant(d) == std::mem::discriminant(&v) => v,
+        (d, v) => {
+            return Err(ParamError::Type {
+                name: name.into(),
+                expected: type_name(d).into(),
+                got: format!("{} ({v:?})", type_name(&v)),
+            });
+        }
+    };
+    Ok(v)
+}
+
+/// A YAML value as a parameter value: scalars, and sequences of one
+/// scalar type (integers and doubles mixed make a double array).
+fn from_yaml(name: &str, y: &Yaml) -> Result<ParameterValue, ParamError> {
+    use ParameterValue as P;
+    let unsupported = || ParamError::Type {
+        name: name.into(),
+        expected: "a bool, number, string or an array of one of them".into(),
+        got: format!("{y:?}"),
+    };
+    Ok(match y {
+        Yaml::Bool(b) => P::Boolean(*b),
+        Yaml::Number(n) if n.is_i64() => P::Integer(n.as_i64().ok_or_else(unsupported)?),
+        Yaml::Number(n) => P::Double(n.as_f64().ok_or_else(unsupported)?),
+        Yaml::String(s) => P::String(s.clone()),
+        Yaml::Sequence(items) => {
+            let scalars: Vec<P> = items.iter().map(|i| from_yaml(name, i)).collect::<Result<_, _>>()?;
+            if scalars.iter().all(|s| matches!(s, P::Boolean(_))) && !scalars.is_empty() {
+                P::BooleanArray(scalars.iter().map(|s| matches!(s, P::Boolean(true))).collect())
+            } else if scalars.iter().all(|s| matches!(s, P::Integer(_))) && !scalars.is_empty() {
+                P::IntegerArray(
+                    scalars
+                        .iter()
+                        .filter_map(|s| if let P::Integer(i) = s { Some(*i) } else { None })
+                        .collect(),
+                )
+            } else if scalars.iter().all(|s| matches!(s, P::Integer(_) | P::Double(_))) && !scalars.is_empty() {
+                P::DoubleArray(
+                    scalars
+                        .iter()
+                        .filter_map(|s| match s {
+                            P::Integer(i) => Some(*i as f64),
+                            P::Double(d) => Some(*d),
+                            _ => None,
+                        })
+                        .collect(),
+                )
+            } else if scalars.iter().all(|s| matches!(s, P::String(_))) {
+                P::StringArray(
+                    scalars
+                        .into_iter()
+                        .filter_map(|s| if let P::String(t) = s { Some(t) } else { None })
+                        .collect(),
+                )
+            } else {
+                return Err(unsupported());
+            }
+        }
+        _ => return Err(unsupported()),
+    })
+}
+
+/// A JSON leaf (from the typed defaults) as a parameter value.
+fn from_json(v: &Json) -> Option<ParameterValue> {
+    use ParameterValue as P;
+    Some(match v {
+        Json::Bool(b) => P::Boolean(*b),
+        Json::Number(n) if n.is_f64() => P::Double(n.as_f64()?),
+        Json::Number(n) => P::Integer(n.as_i64()?),
+        Json::String(s) => P::String(s.clone()),
+        Json::Array(a) if a.iter().all(Json::is_string) => {
+            P::StringArray(a.iter().filter_map(|s| s.as_str().map(String::from)).collect())
+        }
+        Json::Array(a) => P::DoubleArray(a.iter().filter_map(Json::as_f64).collect()),
+        _ => return None,
+    })
+}
+
+fn to_json(v: &ParameterValue) -> Json {
+    use ParameterValue as P;
+    let num = |d: f64| Number::from_f64(d).map_or(Json::Null, Json::Number);
+    match v {
+        P::NotSet => Json::Null,
+        P::Boolean(b) => Json::Bool(*b),
+        P::Integer(i) => Json::Number((*i).into()),
+        P::Double(d) => num(*d),
+        P::String(s) => Json::String(s.clone()),
+        P::ByteArray(a) => Json::Array(a.iter().map(|b| Json::Number((*b).into())).collect()),
+        P::BooleanArray(a) => Json::Array(a.iter().map(|b| Json::Bool(*b)).collect()),
+        P::IntegerArray(a) => Json::Array(a.iter().map(|i| Json::Number((*i).into())).collect()),
+        P::DoubleArray(a) => Json::Array(a.iter().map(|d| num(*d)).collect()),
+        P::StringArray(a) => Json::Array(a.iter().map(|s| Json::String(s.clone())).collect()),
+    }
+}
+
+/// Appends the leaves of `v` under `prefix` to `out`.
+fn flatten(prefix: &str, v: &Json, out: &mut BTreeMap<String, ParameterValue>) {
+    match v {
+        Json::Object(m) => {
+            for (k, v) in m {
+                let name = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                flatten(&name, v, out);
+            }
+        }
+        leaf => {
+            if let Some(p) = from_json(leaf) {
+                out.insert(prefix.to_owned(), p);
+            }
+        }
+    }
+}
+
+/// Appends the leaves of a `ros__parameters` mapping under `prefix`.
+fn flatten_yaml(prefix: &str, y: &Yaml, out: &mut Vec<(String, Yaml)>) {
+    match y {
+        Yaml::Mapping(m) => {
+            for (k, v) in m {
+                let key = match k {
+                    Yaml::String(s) => s.clone(),
+                    other => format!("{other:?}"),
+                };
+                let name = if prefix.is_empty() {
+                    key
+                } else {
+                    format!("{prefix}.{key}")
+                };
+                flatten_yaml(&name, v, out);
+            }
+        }
+        leaf => out.push((prefix.to_owned(), leaf.clone())),
+    }
+}
+
+/// Whether a parameters-file key (`/**`, `node`, `/ns/node`, `/*/node`,
+/// `/**/node`) names the node `fqn` (`/ns/node`).
+pub fn node_matches(pattern: &str, fqn: &str) -> bool {
+    fn go(p: &[&str], n: &[&str]) -> bool {
+        match (p.first(), n.first()) {
+            (None, None) => true,
+            (Some(&"**"), _) => go(&p[1..], n) || (!n.is_empty() && go(p, &n[1..])),
+            (Some(&"*"), Some(_)) => go(&p[1..], &n[1..]),
+            (Some(a), Some(b)) if a == b => go(&p[1..], &n[1..]),
+            _ => false,
+        }
+    }
+    let tokens = |s: &str| {
+        s.split('/')
+            .filter(|t| !t.is_empty())
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let (p, n) = (tokens(pattern), tokens(fqn));
+    let p: Vec<&str> = p.iter().map(String::as_str).collect();
+    let n: Vec<&str> = n.iter().map(String::as_str).collect();
+    // A bare node name matches the node in any namespace.
+    if !pattern.starts_with('/') && p.len() == 1 {
+        return n.last() == p.first();
+    }
+    go(&p, &n)
+}
+
+impl Default for Parameters {
+    fn default() -> Self {
+        Parameters::from_config(&NodeConfig::default())
+    }
+}
+
+impl Parameters {
+    /// The parameters of a typed configuration, with `aircraft.<id>.*`
+    /// spelled out for every aircraft.
+    pub fn from_config(config: &NodeConfig) -> Self {
+        let json = serde_json::to_value(config).unwrap_or(Json::Null);
+        let mut values = BTreeMap::new();
+        flatten("", &json, &mut values);
+        let mut p = Parameters { values };
+        p.spell_out_aircraft();
+        p
+    }
+
+    /// Declares `aircraft.<id>.*` for every listed id from `wing.*` where
+    /// not given.
+    fn spell_out_aircraft(&mut self) {
+        let ids = match self.values.get("aircraft_ids") {
+            Some(ParameterValue::StringArray(ids)) => ids.clone(),
+            _ => vec![],
+        };
+        let template: Vec<(String, ParameterValue)> = self
+            .values
+            .iter()
+            .filter_map(|(k, v)| k.strip_prefix("wing.").map(|key| (key.to_owned(), v.clone())))
+            .collect();
+        for id in ids {
+            for (key, v) in &template {
+                self.values
+                    .entry(format!("aircraft.{id}.{key}"))
+                    .or_insert_with(|| v.clone());
+            }
+        }
+    }
+
+    /// Reads a parameters file for the node `fqn`: every top-level key
+    /// that matches it, in file order, later keys winning.
+    pub fn load_file(&mut self, path: &str, text: &str, fqn: &str) -> Result<(), ParamError> {
+        let file_err = |why: String| ParamError::File { path: path.into(), why };
+        let doc: Yaml = serde_norway::from_str(text).map_err(|e| file_err(e.to_string()))?;
+        let Yaml::Mapping(nodes) = doc else {
+            return Err(file_err(
+                "the top level must map node names to `ros__parameters`".into(),
+            ));
+        };
+        let mut leaves = Vec::new();
+        for (key, body) in &nodes {
+            let Some(pattern) = key.as_str() else {
+                return Err(file_err(format!("node key {key:?} is not a string")));
+            };
+            if !node_matches(pattern, fqn) {
+                continue;
+            }
+            let params = body
+                .as_mapping()
+                .and_then(|m| m.get("ros__parameters"))
+                .ok_or_else(|| file_err(format!("`{pattern}` has no `ros__parameters` mapping")))?;
+            flatten_yaml("", params, &mut leaves);
+        }
+        // Aircraft ids first: they declare `aircraft.<id>.*`.
+        leaves.sort_by_key(|(name, _)| name != "aircraft_ids" && !name.starts_with("wing."));
+        for (name, y) in leaves {
+            let v = from_yaml(&name, &y)?;
+            self.set_loading(&name, v)?;
+        }
+        Ok(())
+    }
+
+    /// Applies `-p name:=value` (the value parsed as YAML, as rcl does).
+    pub fn apply_override(&mut self, arg: &str) -> Result<(), ParamError> {
+        let (name, text) = arg.split_once(":=").ok_or_else(|| ParamError::Override(arg.into()))?;
+        let y: Yaml = serde_norway::from_str(text).map_err(|_| ParamError::Override(arg.into()))?;
+        let v = from_yaml(name, &y)?;
+        self.set_loading(name, v)
+    }
+
+    /// A start-up set: any declared parameter, type-coerced; setting the
+    /// aircraft list or the wing template re-declares the aircraft.
+    fn set_loading(&mut self, name: &str, v: ParameterValue) -> Result<(), ParamError> {
+        let declared = self.values.get(name).ok_or_else(|| ParamError::Unknown(name.into()))?;
+        let v = coerce(name, declared, v)?;
+        if name.starts_with("wing.") {
+            // Aircraft that still follow the template follow the new value.
+            let key = &name["wing.".len()..];
+            let old = declared.clone();
+            for (k, a) in self.values.iter_mut() {
+                if k.starts_with("aircraft.") && k.ends_with(&format!(".{key}")) && *a == old {
+                    *a = v.clone();
+                }
+            }
+        }
+        self.values.insert(name.to_owned(), v);
+        if name == "aircraft_ids" {
+            self.values.retain(|k, _| !k.starts_with("aircraft."));
+            self.spell_out_aircraft();
+        }
+        Ok(())
+    }
+
+    /// Every parameter, for declaration to ROS.
+    pub fn iter(&self) -> impl Iterator<Item = (&String, &ParameterValue)> {
+        self.values.iter()
+    }
+
+    pub fn get(&self, name: &str) -> Option<&ParameterValue> {
+        self.values.get(name)
+    }
+
+    /// The parameters with `name` set to `value` at run time, checked: the
+    /// name must be declared and changeable, the type unchanged (an integer
+    /// may stand for a double), and the whole configuration valid.
+    pub fn with_runtime_change(&self, name: &str, value: &ParameterValue) -> Result<(Self, NodeConfig), ParamError> {
+        let declared = self.values.get(name).ok_or_else(|| ParamError::Unknown(name.into()))?;
+        if read_only(name) {
+            return Err(ParamError::ReadOnly(name.into()));
+        }
+        let v = coerce(name, declared, value.clone())?;
+        let mut next = self.clone();
+        next.values.insert(name.to_owned(), v);
+        let config = next.config()?;
+        Ok((next, config))
+    }
+
+    /// The typed configuration, validated.
+    pub fn config(&self) -> Result<NodeConfig, ParamError> {
+        let mut root = Map::new();
+        for (name, v) in &self.values {
+            let mut node = &mut root;
+            let mut parts = name.split('.').peekable();
+            while let Some(part) = parts.next() {
+                if parts.peek().is_none() {
+                    node.insert(part.to_owned(), to_json(v));
+                } else {
+                    node = node
+                        .entry(part.to_owned())
+                        .or_insert_with(|| Json::Object(Map::new()))
+                        .as_object_mut()
+                        .ok_or_else(|| ParamError::Unknown(name.clone()))?;
+                }
+            }
+        }
+        if let Some((name, _)) = self.values.iter().find(|(_, v)| match v {
+            ParameterValue::Double(d) => !d.is_finite(),
+            ParameterValue::DoubleArray(a) => a.iter().any(|d| !d.is_finite()),
+            _ => false,
+        }) {
+            return Err(ParamError::Config(ConfigError {
+                key: name.clone(),
+                why: "must be finite".into(),
+            }));
+        }
+        let config: NodeConfig = serde_path_to_error::deserialize(Json::Object(root)).map_err(|e| {
+            ParamError::Config(ConfigError {
+                key: e.path().to_string(),
+                why: e.inner().to_string(),
+            })
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+}

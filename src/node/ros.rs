@@ -1,0 +1,471 @@
+//! The node on ROS 2: ros2-client (RustDDS) under tokio. It subscribes to
+//! every aircraft's inputs, runs [`cycle::run`] on a timer (wall time, or
+//! `/clock` with `use_sim_time`), publishes the outputs and serves its
+//! parameters, validating every change before it is applied.
+
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use futures::StreamExt;
+use ros2_client::{
+    Context, ContextOptions, MessageTypeName, Name, Node, NodeName, NodeOptions, ParameterValue, Publisher, QosProfile,
+    qos::{Durability, History, Reliability, WhenFull},
+};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use super::args::{ArgsError, Naming, RosArgs};
+use super::config::{InputReliability, NodeConfig, PoseSource};
+use super::cycle::{self, CycleOutput, NODE_NAME};
+use super::inputs::Inputs;
+use super::msgs::{
+    Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray, Odometry, PoseStamped, Range, Time, Vector3Stamped,
+};
+use super::params::{ParamError, Parameters};
+use crate::advice::settings::AdviceSettings;
+
+/// The node cannot start or run.
+#[derive(Debug, thiserror::Error)]
+pub enum NodeError {
+    #[error(transparent)]
+    Args(#[from] ArgsError),
+    #[error(transparent)]
+    Params(#[from] ParamError),
+    #[error("cannot read the parameters file {path}: {source}")]
+    Read { path: String, source: std::io::Error },
+    #[error("ROS_DOMAIN_ID `{0}` is not a domain id (0–232)")]
+    DomainId(String),
+    #[error("ROS 2: {0}")]
+    Ros(String),
+}
+
+fn ros<E: std::fmt::Debug>(what: &str) -> impl Fn(E) -> NodeError + '_ {
+    move |e| NodeError::Ros(format!("{what}: {e:?}"))
+}
+
+/// What the command line and the environment say, checked.
+pub struct Launch {
+    pub params: Parameters,
+    pub config: NodeConfig,
+    pub naming: Naming,
+    pub domain_id: u16,
+}
+
+/// The domain from `ROS_DOMAIN_ID` (default 0).
+pub fn domain_id() -> Result<u16, NodeError> {
+    match std::env::var("ROS_DOMAIN_ID") {
+        Ok(s) if !s.trim().is_empty() => match s.trim().parse::<u16>() {
+            Ok(d) if d <= 232 => Ok(d),
+            _ => Err(NodeError::DomainId(s)),
+        },
+        _ => Ok(0),
+    }
+}
+
+impl Launch {
+    /// Reads `--ros-args` (files first, then `-p`, as rcl does) and
+    /// `ROS_DOMAIN_ID`.
+    pub fn from_args(args: RosArgs) -> Result<Self, NodeError> {
+        let naming = Naming::new(&args, NODE_NAME);
+        let mut params = Parameters::default();
+        for path in &args.params_files {
+            let text = std::fs::read_to_string(path).map_err(|source| NodeError::Read {
+                path: path.clone(),
+                source,
+            })?;
+            params.load_file(path, &text, &naming.fqn())?;
+        }
+        for o in &args.overrides {
+            params.apply_override(o)?;
+        }
+        let config = params.config()?;
+        Ok(Launch {
+            params,
+            config,
+            naming,
+            domain_id: domain_id()?,
+        })
+    }
+}
+
+/// What the parameter callbacks and the cycle share.
+struct Shared {
+    params: Parameters,
+    config: NodeConfig,
+    settings: AdviceSettings,
+    /// Before the node runs, ros2-client replays every declared value
+    /// through the callbacks; those are accepted as loaded.
+    running: bool,
+}
+
+fn qos_inputs(c: &NodeConfig) -> QosProfile {
+    let q = QosProfile::subscription_default().history(History::KeepLast { depth: c.input_depth });
+    match c.input_reliability {
+        InputReliability::BestEffort => q.reliability(Reliability::BestEffort),
+        InputReliability::Reliable => q.reliability(Reliability::Reliable {
+            when_full: WhenFull::DEFAULT,
+        }),
+    }
+}
+
+/// Reliable, keep-last: what every output uses.
+pub fn qos_outputs() -> QosProfile {
+    QosProfile::publisher_default()
+        .history(History::KeepLast { depth: 10 })
+        .durability(Durability::Volatile)
+}
+
+/// A topic of the node, resolved (namespace, remaps) and typed.
+pub fn topic(
+    node: &mut Node,
+    fqn: &str,
+    package: &str,
+    ty: &str,
+    qos: &QosProfile,
+) -> Result<ros2_client::dds::rustdds::Topic, NodeError> {
+    let name = Name::parse(fqn).map_err(ros("topic name"))?;
+    node.create_topic(&name, MessageTypeName::new(package, ty), qos)
+        .map_err(ros("create topic"))
+}
+
+/// A publisher on `fqn`.
+pub fn publisher<M: Serialize>(
+    node: &mut Node,
+    fqn: &str,
+    (package, ty): (&str, &str),
+    qos: &QosProfile,
+) -> Result<Publisher<M>, NodeError> {
+    let t = topic(node, fqn, package, ty, qos)?;
+    node.create_publisher(&t, Some(qos.clone()))
+        .map_err(ros("create publisher"))
+}
+
+/// Spawns a task that hands every message on `fqn` to `f`.
+fn subscribe<M, F>(
+    rt: &tokio::runtime::Handle,
+    node: &mut Node,
+    fqn: &str,
+    (package, ty): (&str, &str),
+    qos: &QosProfile,
+    mut f: F,
+) -> Result<(), NodeError>
+where
+    M: DeserializeOwned + 'static + Send + Sync,
+    F: FnMut(M) + Send + 'static,
+{
+    let t = topic(node, fqn, package, ty, qos)?;
+    let sub = node
+        .create_subscription::<M>(&t, Some(qos.clone()))
+        .map_err(ros("create subscription"))?;
+    let name = fqn.to_owned();
+    rt.spawn(async move {
+        let stream = sub.async_stream();
+        futures::pin_mut!(stream);
+        while let Some(r) = stream.next().await {
+            match r {
+                Ok((m, _info)) => f(m),
+                // A sample that does not decode is reported, not fatal.
+                Err(e) => tracing::warn!("{name}: cannot read a message: {e:?}"),
+            }
+        }
+    });
+    Ok(())
+}
+
+/// The wall clock as a ROS time.
+pub fn wall_now() -> Time {
+    let d = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap_or_default();
+    Time::from_nanos(d.as_nanos() as i64)
+}
+
+/// The node's publishers.
+struct Outputs {
+    advice: Publisher<FormationAdvice>,
+    drag_ratio: Vec<Publisher<Float64>>,
+    offset: Vec<Publisher<Vector3Stamped>>,
+    diagnostics: Publisher<DiagnosticArray>,
+    markers: Option<Publisher<MarkerArray>>,
+}
+
+impl Outputs {
+    fn publish(&self, out: CycleOutput) {
+        fn send<M: Serialize + std::fmt::Debug>(p: &Publisher<M>, m: M, what: &str) {
+            if let Err(e) = p.publish(m) {
+                tracing::warn!("cannot publish {what}: {e:?}");
+            }
+        }
+        for (p, m) in self.drag_ratio.iter().zip(out.drag_ratios) {
+            send(p, m, "a drag ratio");
+        }
+        for (p, m) in self.offset.iter().zip(out.offsets) {
+            send(p, m, "an offset");
+        }
+        send(&self.diagnostics, out.diagnostics, "diagnostics");
+        if let Some(p) = &self.markers {
+            send(p, out.markers, "markers");
+        }
+        send(&self.advice, out.advice, "the advice");
+    }
+}
+
+/// Runs the node until Ctrl-C (SIGINT) or SIGTERM.
+pub fn run(launch: Launch) -> Result<(), NodeError> {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .map_err(|e| NodeError::Ros(format!("tokio: {e}")))?;
+    let Launch {
+        params,
+        config,
+        naming,
+        domain_id,
+    } = launch;
+    let settings = config.advice.settings().map_err(ParamError::from)?;
+    let shared = Arc::new(Mutex::new(Shared {
+        params: params.clone(),
+        config: config.clone(),
+        settings,
+        running: false,
+    }));
+
+    let context = Context::with_options(ContextOptions::new().domain_id(domain_id)).map_err(ros("DDS participant"))?;
+    let mut options = NodeOptions::new().enable_rosout(true);
+    for (name, value) in params.iter() {
+        options = options.declare_parameter(name, value.clone());
+    }
+    let (v, a) = (shared.clone(), shared.clone());
+    options = options
+        .parameter_validator(Box::new(move |name, value| {
+            let s = v.lock().map_err(|_| "state poisoned".to_string())?;
+            if !s.running || name == "use_sim_time" {
+                return Ok(());
+            }
+            s.params
+                .with_runtime_change(name, value)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        }))
+        .parameter_set_action(Box::new(move |name, value| {
+            let mut s = a.lock().map_err(|_| "state poisoned".to_string())?;
+            if !s.running {
+                return Ok(());
+            }
+            let (params, config) = s.params.with_runtime_change(name, value).map_err(|e| e.to_string())?;
+            s.settings = config.advice.settings().map_err(|e| e.to_string())?;
+            s.params = params;
+            s.config = config;
+            tracing::info!("parameter {name} set to {value:?}");
+            Ok(())
+        }));
+    let ns = naming.namespace.clone();
+    let mut node = context
+        .new_node(NodeName::new(&ns, &naming.node).map_err(ros("node name"))?, options)
+        .map_err(ros("node"))?;
+    if config.use_sim_time {
+        node.set_parameter("use_sim_time", ParameterValue::Boolean(true))
+            .map_err(NodeError::Ros)?;
+    }
+
+    let handle = rt.handle().clone();
+    let inputs = Arc::new(Mutex::new(Inputs::new(&config)));
+    let sim_clock: Arc<Mutex<Option<Time>>> = Arc::new(Mutex::new(None));
+    let node_time = {
+        let sim_clock = sim_clock.clone();
+        move |use_sim: bool| {
+            if use_sim {
+                *sim_clock.lock().unwrap_or_else(|e| e.into_inner())
+            } else {
+                Some(wall_now())
+            }
+        }
+    };
+
+    // Inputs.
+    let qos_in = qos_inputs(&config);
+    for (i, id) in config.aircraft_ids.iter().enumerate() {
+        let (inp, sh, now) = (inputs.clone(), shared.clone(), node_time.clone());
+        let received = move |sh: &Arc<Mutex<Shared>>| {
+            let s = sh.lock().unwrap_or_else(|e| e.into_inner());
+            (now(s.config.use_sim_time).unwrap_or_default(), s.config.clone())
+        };
+        match config.pose_source {
+            PoseSource::Pose => {
+                let received = received.clone();
+                subscribe::<PoseStamped, _>(
+                    &handle,
+                    &mut node,
+                    &naming.resolve(&format!("{id}/{}", config.topics.pose)),
+                    ("geometry_msgs", "PoseStamped"),
+                    &qos_in,
+                    move |m| {
+                        let (t, c) = received(&sh);
+                        inp.lock().unwrap_or_else(|e| e.into_inner()).tracks[i].on_pose(&m, t, &c);
+                    },
+                )?
+            }
+            PoseSource::Odom => {
+                let received = received.clone();
+                subscribe::<Odometry, _>(
+                    &handle,
+                    &mut node,
+                    &naming.resolve(&format!("{id}/{}", config.topics.odom)),
+                    ("nav_msgs", "Odometry"),
+                    &qos_in,
+                    move |m| {
+                        let (t, c) = received(&sh);
+                        inp.lock().unwrap_or_else(|e| e.into_inner()).tracks[i].on_odometry(&m, t, &c);
+                    },
+                )?
+            }
+        }
+        let (inp, sh) = (inputs.clone(), shared.clone());
+        subscribe::<Range, _>(
+            &handle,
+            &mut node,
+            &naming.resolve(&format!("{id}/{}", config.topics.altitude)),
+            ("sensor_msgs", "Range"),
+            &qos_in,
+            move |m| {
+                let (t, _) = received(&sh);
+                inp.lock().unwrap_or_else(|e| e.into_inner()).tracks[i].on_range(&m, t);
+            },
+        )?;
+    }
+    // `/clock`, as rosbag2 and simulators publish it.
+    let (clock_tx, mut clock_rx) = tokio::sync::watch::channel(None::<Time>);
+    {
+        let sim_clock = sim_clock.clone();
+        let qos = QosProfile::subscription_default()
+            .reliability(Reliability::BestEffort)
+            .history(History::KeepLast { depth: 1 });
+        subscribe::<Clock, _>(
+            &handle,
+            &mut node,
+            "/clock",
+            ("rosgraph_msgs", "Clock"),
+            &qos,
+            move |m| {
+                *sim_clock.lock().unwrap_or_else(|e| e.into_inner()) = Some(m.clock);
+                clock_tx.send_replace(Some(m.clock));
+            },
+        )?;
+    }
+
+    // Outputs.
+    let q = qos_outputs();
+    let per = |node: &mut Node, name: &str| -> Vec<String> {
+        let _ = node;
+        config
+            .aircraft_ids
+            .iter()
+            .map(|id| naming.resolve(&format!("{id}/{name}")))
+            .collect()
+    };
+    let ratio_names = per(&mut node, &config.topics.drag_ratio);
+    let offset_names = per(&mut node, &config.topics.recommended_offset);
+    let outputs = Outputs {
+        advice: publisher(
+            &mut node,
+            &naming.resolve(&config.topics.advice),
+            ("formation_drag_msgs", "FormationAdvice"),
+            &q,
+        )?,
+        drag_ratio: ratio_names
+            .iter()
+            .map(|n| publisher(&mut node, n, ("std_msgs", "Float64"), &q))
+            .collect::<Result<_, _>>()?,
+        offset: offset_names
+            .iter()
+            .map(|n| publisher(&mut node, n, ("geometry_msgs", "Vector3Stamped"), &q))
+            .collect::<Result<_, _>>()?,
+        diagnostics: publisher(
+            &mut node,
+            &naming.resolve(&config.topics.diagnostics),
+            ("diagnostic_msgs", "DiagnosticArray"),
+            &q,
+        )?,
+        markers: if config.publish_markers {
+            Some(publisher(
+                &mut node,
+                &naming.resolve(&config.topics.markers),
+                ("visualization_msgs", "MarkerArray"),
+                &q,
+            )?)
+        } else {
+            None
+        },
+    };
+
+    let spinner = node.spinner().map_err(ros("spinner"))?;
+    rt.spawn(async move {
+        if let Err(e) = spinner.spin().await {
+            tracing::error!("the ROS spinner stopped: {e:?}");
+        }
+    });
+    shared.lock().unwrap_or_else(|e| e.into_inner()).running = true;
+    tracing::info!(
+        "{} on domain {domain_id}: {} aircraft, leader {}, {} Hz{}",
+        naming.fqn(),
+        config.aircraft_ids.len(),
+        config.leader,
+        config.rate_hz,
+        if config.use_sim_time { ", sim time" } else { "" }
+    );
+
+    let node_ref = &node;
+    rt.block_on(async move {
+        let mut last_tick: Option<Time> = None;
+        let mut interval_rate = 0.0;
+        let mut interval = tokio::time::interval(std::time::Duration::from_secs(1));
+        let mut sigterm = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
+            .map_err(|e| NodeError::Ros(format!("signal: {e}")))?;
+        loop {
+            let (config, settings) = {
+                let s = shared.lock().unwrap_or_else(|e| e.into_inner());
+                (s.config.clone(), s.settings.clone())
+            };
+            let use_sim = matches!(
+                node_ref.get_parameter("use_sim_time"),
+                Some(ParameterValue::Boolean(true))
+            );
+            if config.rate_hz != interval_rate {
+                interval_rate = config.rate_hz;
+                interval = tokio::time::interval(std::time::Duration::from_secs_f64(1.0 / config.rate_hz));
+                interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+            }
+            let period = (1e9 / config.rate_hz) as i64;
+            let now = tokio::select! {
+                _ = tokio::signal::ctrl_c() => break,
+                _ = sigterm.recv() => break,
+                _ = interval.tick(), if !use_sim => wall_now(),
+                changed = clock_rx.changed(), if use_sim => {
+                    if changed.is_err() { break; }
+                    let Some(t) = *clock_rx.borrow_and_update() else { continue };
+                    // Cycles at multiples of the period of simulated time.
+                    let due = last_tick.is_none_or(|l| t.to_nanos() >= l.to_nanos() + period)
+                        || last_tick.is_some_and(|l| t < l);
+                    if !due { continue; }
+                    t
+                }
+            };
+            last_tick = Some(Time::from_nanos(now.to_nanos() - now.to_nanos().rem_euclid(period)));
+            let snapshot = inputs.lock().unwrap_or_else(|e| e.into_inner()).clone();
+            let started = Instant::now();
+            let out = tokio::task::spawn_blocking(move || cycle::run(&config, &settings, &snapshot, now)).await;
+            match out {
+                Ok(mut out) => {
+                    out.set_cycle_time(started.elapsed().as_secs_f64());
+                    outputs.publish(out);
+                }
+                Err(e) => tracing::error!("the cycle failed: {e}"),
+            }
+        }
+        tracing::info!("shutting down");
+        Ok::<(), NodeError>(())
+    })?;
+    drop(node);
+    Ok(())
+}

@@ -1,0 +1,295 @@
+//! The node's cycle against the library called directly on the same
+//! geometry: frames (ENU, NED, leader-relative), heading from yaw and from
+//! velocity, heights, and what is flagged.
+
+use formation_drag::advice::advise;
+use formation_drag::node::config::{AltitudeSource, NodeConfig, PoseReference, PoseSource};
+use formation_drag::node::cycle::run;
+use formation_drag::node::inputs::Inputs;
+use formation_drag::node::msgs::{
+    Header, Odometry, Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, Range, Time, WingAdvice,
+};
+use formation_drag::scene::{Scene, Trim};
+
+const NOW: Time = Time { sec: 100, nanosec: 0 };
+
+/// A small, quick formation: three AR 10 wings of 12 strips.
+fn config() -> NodeConfig {
+    let mut c = NodeConfig::default();
+    c.aircraft_ids = ["lead", "left1", "right1"].map(String::from).to_vec();
+    c.model.panels = 12;
+    c
+}
+
+/// The offsets (aft, starboard, up) of the trailers, m.
+const OFFSETS: [[f64; 3]; 2] = [[11.0, -8.5, -0.4], [11.5, 8.0, 0.3]];
+const HEIGHT: f64 = 6.0;
+
+fn yaw_quaternion(yaw: f64) -> Quaternion {
+    Quaternion {
+        x: 0.0,
+        y: 0.0,
+        z: (yaw / 2.0).sin(),
+        w: (yaw / 2.0).cos(),
+    }
+}
+
+fn stamped(frame: &str, p: [f64; 3], q: Quaternion, stamp: Time) -> PoseStamped {
+    PoseStamped {
+        header: Header {
+            stamp,
+            frame_id: frame.into(),
+        },
+        pose: Pose {
+            position: Point {
+                x: p[0],
+                y: p[1],
+                z: p[2],
+            },
+            orientation: q,
+        },
+    }
+}
+
+fn range(h: f64, stamp: Time) -> Range {
+    Range {
+        header: Header {
+            stamp,
+            frame_id: "lead/altimeter".into(),
+        },
+        max_range: 100.0,
+        range: h as f32,
+        ..Range::default()
+    }
+}
+
+/// World ENU poses of the V, the leader at (100, 200, 50) heading `yaw`
+/// (from east, counter-clockwise).
+fn enu_inputs(c: &NodeConfig, yaw: f64) -> Inputs {
+    let mut inputs = Inputs::new(c);
+    let lead = [100.0, 200.0, 50.0];
+    let (d, s) = ([yaw.cos(), yaw.sin()], [yaw.sin(), -yaw.cos()]);
+    let q = yaw_quaternion(yaw);
+    inputs.tracks[0].on_pose(&stamped("world", lead, q, NOW), NOW, c);
+    for (k, o) in OFFSETS.iter().enumerate() {
+        let p = [
+            lead[0] - o[0] * d[0] + o[1] * s[0],
+            lead[1] - o[0] * d[1] + o[1] * s[1],
+            lead[2] + o[2],
+        ];
+        inputs.tracks[k + 1].on_pose(&stamped("world", p, q, NOW), NOW, c);
+    }
+    inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW);
+    inputs
+}
+
+/// The library on the hand-built scene: the truth the cycle must equal.
+fn direct(c: &NodeConfig, ground: Option<f64>) -> formation_drag::advice::Advice {
+    let mut surfaces = vec![c.surface("lead", [0.0; 3])];
+    for (k, id) in ["left1", "right1"].iter().enumerate() {
+        surfaces.push(c.surface(id, OFFSETS[k]));
+    }
+    let scene = Scene {
+        ground_height: ground,
+        surfaces,
+        ..scene(c)
+    };
+    advise(&scene, &scene.advice).unwrap()
+}
+
+fn assert_matches(out: &formation_drag::node::cycle::CycleOutput, truth: &formation_drag::advice::Advice) {
+    let w = &out.advice.wings;
+    assert_eq!(w[0].status, WingAdvice::STATUS_LEADER, "{}", w[0].message);
+    assert!((w[0].drag_ratio - truth.now.aircraft[0].cd_ratio.unwrap()).abs() < 1e-12);
+    for (k, t) in truth.trailers.iter().enumerate() {
+        let got = &w[k + 1];
+        assert_eq!(got.id, t.id);
+        for (a, b) in [got.dx, got.dy, got.dz].iter().zip(OFFSETS[k]) {
+            assert!((a - b).abs() < 1e-9, "{}: offset {a} vs {b}", got.id);
+        }
+        // The offsets round-trip through the frames to ~1e-14 m, so the
+        // numbers agree to the optimiser's tolerance, not bit for bit.
+        assert!(
+            (got.drag_ratio - t.cd_ratio).abs() < 1e-9,
+            "{} {} {}",
+            got.id,
+            got.drag_ratio,
+            t.cd_ratio
+        );
+        assert!((got.recommended_dy - t.recommended[0]).abs() < 1e-4);
+        assert!((got.recommended_dz - t.recommended[1]).abs() < 1e-4);
+        assert!((got.predicted_drag_ratio - t.cd_ratio_recommended).abs() < 1e-7);
+        assert!((got.correction_dy - (got.recommended_dy - got.dy)).abs() < 1e-12);
+        assert!((got.height - (HEIGHT + OFFSETS[k][2])).abs() < 1e-9);
+    }
+    assert!((out.advice.formation_drag_ratio - truth.total_cd_ratio).abs() < 1e-9);
+}
+
+#[test]
+fn enu_world_poses_give_the_library_numbers_at_any_heading() {
+    let c = config();
+    let truth = direct(&c, Some(HEIGHT));
+    for yaw in [0.0, 1.1, -2.5] {
+        let out = run(&c, &c.advice.settings().unwrap(), &enu_inputs(&c, yaw), NOW);
+        assert_matches(&out, &truth);
+        assert_eq!(out.advice.header.stamp, NOW);
+        assert_eq!(out.advice.header.frame_id, "lead/flight_path");
+        assert_eq!(out.drag_ratios[1].data, out.advice.wings[1].drag_ratio);
+        assert_eq!(out.offsets[2].vector.z, out.advice.wings[2].recommended_dz);
+    }
+}
+
+#[test]
+fn ned_world_poses_give_the_same_advice() {
+    let c = config();
+    let enu = enu_inputs(&c, 0.7);
+    // The same poses written in NED: (x, y, z)ₙₑ𝒹 = (y, x, −z)ₑₙᵤ, yaw from north
+    // clockwise = π/2 − yaw.
+    let mut ned = Inputs::new(&c);
+    for (i, t) in enu.tracks.iter().enumerate() {
+        let p = t.pose.unwrap().position;
+        let q = yaw_quaternion(std::f64::consts::FRAC_PI_2 - 0.7);
+        ned.tracks[i].on_pose(&stamped("world_ned", [p[1], p[0], -p[2]], q, NOW), NOW, &c);
+    }
+    ned.tracks[0].on_range(&range(HEIGHT, NOW), NOW);
+    let s = c.advice.settings().unwrap();
+    assert_matches(&run(&c, &s, &ned, NOW), &direct(&c, Some(HEIGHT)));
+}
+
+#[test]
+fn leader_relative_poses_need_no_leader_pose() {
+    let mut c = config();
+    c.pose_reference = PoseReference::Leader;
+    let mut inputs = Inputs::new(&c);
+    for (k, o) in OFFSETS.iter().enumerate() {
+        // FLU: forward = −aft, left = −starboard.
+        let flu = [-o[0], -o[1], o[2]];
+        inputs.tracks[k + 1].on_pose(&stamped("lead/base_link", flu, Quaternion::default(), NOW), NOW, &c);
+    }
+    inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW);
+    let s = c.advice.settings().unwrap();
+    assert_matches(&run(&c, &s, &inputs, NOW), &direct(&c, Some(HEIGHT)));
+}
+
+#[test]
+fn odometry_heading_follows_the_velocity() {
+    let mut c = config();
+    c.pose_source = PoseSource::Odom;
+    c.altitude_source = AltitudeSource::PoseZ;
+    c.ground_elevation = 50.0 - HEIGHT;
+    let enu = enu_inputs(&c, 0.4);
+    let mut inputs = Inputs::new(&c);
+    for (i, t) in enu.tracks.iter().enumerate() {
+        let p = t.pose.unwrap().position;
+        // Crabbing: the nose 0.3 rad off the track; the body-frame velocity
+        // points along the track at 50 m/s.
+        let q = yaw_quaternion(0.4 + 0.3);
+        let v = [50.0 * (-0.3f64).cos(), 50.0 * (-0.3f64).sin(), 0.0];
+        let mut o = Odometry {
+            header: Header {
+                stamp: NOW,
+                frame_id: "world".into(),
+            },
+            child_frame_id: "base_link".into(),
+            pose: PoseWithCovariance {
+                pose: Pose {
+                    position: Point {
+                        x: p[0],
+                        y: p[1],
+                        z: p[2],
+                    },
+                    orientation: q,
+                },
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        o.twist.twist.linear = Point {
+            x: v[0],
+            y: v[1],
+            z: v[2],
+        };
+        inputs.tracks[i].on_odometry(&o, NOW, &c);
+    }
+    let s = c.advice.settings().unwrap();
+    let out = run(&c, &s, &inputs, NOW);
+    for (k, o) in OFFSETS.iter().enumerate() {
+        let w = &out.advice.wings[k + 1];
+        assert!((w.dx - o[0]).abs() < 1e-9 && (w.dy - o[1]).abs() < 1e-9, "{w:?}");
+    }
+    assert!((out.advice.wings[0].height - HEIGHT).abs() < 1e-9);
+}
+
+#[test]
+fn stale_and_invalid_inputs_are_left_out_and_flagged() {
+    let c = config();
+    let s = c.advice.settings().unwrap();
+    let mut inputs = enu_inputs(&c, 0.0);
+    // right1's pose is 0.6 s old at the cycle, over the 0.5 s timeout.
+    let later = Time {
+        sec: 100,
+        nanosec: 600_000_000,
+    };
+    let refreshed = enu_inputs(&c, 0.0);
+    inputs.tracks[0].pose = refreshed.tracks[0].pose.map(|mut p| {
+        p.stamp = later;
+        p
+    });
+    inputs.tracks[0].on_range(&range(HEIGHT, later), later);
+    inputs.tracks[1].on_pose(
+        &stamped("world", [f64::NAN, 0.0, 0.0], Quaternion::default(), later),
+        later,
+        &c,
+    );
+    let out = run(&c, &s, &inputs, later);
+    let w = &out.advice.wings;
+    assert_eq!(w[1].status, WingAdvice::STATUS_INVALID_INPUT);
+    assert!(w[1].message.contains("position is not finite"), "{}", w[1].message);
+    assert_eq!(w[2].status, WingAdvice::STATUS_STALE);
+    assert!(w[2].drag_ratio.is_nan() && w[1].drag_ratio.is_nan());
+    // The leader alone in ground effect: below 1, and what the library
+    // gives for the wing alone at that height.
+    // (The advice's model has a core of 0.25 chord on the ground images.)
+    let alone = formation_drag::solve::solve(&Scene {
+        surfaces: vec![c.surface("lead", [0.0; 3])],
+        ground_height: Some(HEIGHT),
+        core_radius: 0.25,
+        ..scene(&c)
+    })
+    .unwrap();
+    assert!((w[0].drag_ratio - alone.aircraft[0].cd_ratio.unwrap()).abs() < 1e-12);
+    assert!(w[0].drag_ratio < 1.0);
+    let d = &out.diagnostics.status;
+    assert_eq!(d[0].level, 1, "the cycle warns: {d:?}");
+    assert!(d[2].values.iter().any(|kv| kv.key == "last_refusal"));
+}
+
+fn scene(c: &NodeConfig) -> Scene {
+    Scene {
+        wake: c.model.wake,
+        core_radius: 0.0,
+        core_model: Default::default(),
+        ground_height: None,
+        trim: Trim::ConstantLift,
+        leader: Some("lead".into()),
+        surfaces: vec![],
+        advice: c.advice.settings().unwrap(),
+    }
+}
+
+#[test]
+fn no_leader_no_model() {
+    let c = config();
+    let s = c.advice.settings().unwrap();
+    let mut inputs = enu_inputs(&c, 0.0);
+    inputs.tracks[0].pose = None;
+    let out = run(&c, &s, &inputs, NOW);
+    assert_eq!(out.advice.wings[0].status, WingAdvice::STATUS_NO_DATA);
+    assert!(
+        out.advice.wings[1..]
+            .iter()
+            .all(|w| w.status == WingAdvice::STATUS_MODEL_FAILED)
+    );
+    assert!(out.advice.formation_drag_ratio.is_nan());
+    assert_eq!(out.diagnostics.status[0].level, 2);
+}

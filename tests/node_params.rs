@@ -1,0 +1,154 @@
+//! The node's parameters: the shipped file documents every parameter at its
+//! default, files and `-p` are read as rcl reads them, and bad values are
+//! refused naming the parameter.
+
+use formation_drag::node::config::{NodeConfig, PoseSource};
+use formation_drag::node::params::{ParamError, Parameters, node_matches};
+use ros2_client::ParameterValue as P;
+
+const FQN: &str = "/formation_drag_node";
+
+fn shipped() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/config/formation_drag.yaml")).unwrap()
+}
+
+#[test]
+fn the_shipped_file_lists_every_parameter_at_its_default() {
+    let text = shipped();
+    let defaults = Parameters::default();
+    let mut loaded = Parameters::default();
+    loaded.load_file("formation_drag.yaml", &text, FQN).unwrap();
+    assert_eq!(loaded, defaults);
+    let c = loaded.config().unwrap();
+    let d = NodeConfig::default();
+    assert_eq!(
+        NodeConfig {
+            aircraft: d.aircraft.clone(),
+            ..c.clone()
+        },
+        d
+    );
+    assert!(d.aircraft_ids.iter().all(|id| *c.wing_of(id) == d.wing));
+    // Every parameter but the spelled-out aircraft appears in the file.
+    for (name, _) in defaults.iter().filter(|(n, _)| !n.starts_with("aircraft.")) {
+        let leaf = name.rsplit('.').next().unwrap();
+        assert!(
+            text.contains(&format!("{leaf}:")),
+            "`{name}` is not documented in the file"
+        );
+    }
+}
+
+#[test]
+fn node_keys_match_as_rcl_matches_them() {
+    for (pattern, fqn, yes) in [
+        ("/**", "/a/b/node", true),
+        ("node", "/a/node", true),
+        ("/a/node", "/a/node", true),
+        ("/a/node", "/b/node", false),
+        ("/*/node", "/a/node", true),
+        ("/*/node", "/node", false),
+        ("/**/node", "/node", true),
+        ("/**/node", "/x/y/node", true),
+        ("other", "/node", false),
+    ] {
+        assert_eq!(node_matches(pattern, fqn), yes, "{pattern} vs {fqn}");
+    }
+}
+
+#[test]
+fn files_and_overrides_set_nested_and_per_aircraft_values() {
+    let mut p = Parameters::default();
+    let file = "
+/**:
+  ros__parameters:
+    rate_hz: 10            # an integer for a double
+    aircraft_ids: [a, b]
+    leader: a
+    wing: {span: 12.0}
+    aircraft:
+      b: {root_chord: 1.5}
+other_node:
+  ros__parameters: {rate_hz: 99.0}
+";
+    p.load_file("f.yaml", file, FQN).unwrap();
+    p.apply_override("advice.trust_radius:=0.1").unwrap();
+    p.apply_override("pose_source:=odom").unwrap();
+    p.apply_override("advice.dz_range:=[-1, 0.5]").unwrap();
+    let c = p.config().unwrap();
+    assert_eq!(c.rate_hz, 10.0);
+    assert_eq!(c.aircraft_ids, ["a", "b"]);
+    assert_eq!(c.wing_of("a").span, 12.0);
+    assert_eq!(c.wing_of("b").span, 12.0);
+    assert_eq!(c.wing_of("b").root_chord, 1.5);
+    assert_eq!(c.wing_of("a").root_chord, 1.0);
+    assert_eq!(c.advice.trust_radius, 0.1);
+    assert_eq!(c.advice.dz_range, [-1.0, 0.5]);
+    assert_eq!(c.pose_source, PoseSource::Odom);
+    assert_eq!(p.get("aircraft.b.span"), Some(&P::Double(12.0)));
+}
+
+#[test]
+fn bad_parameters_are_refused_by_name() {
+    let load = |text: &str| {
+        let mut p = Parameters::default();
+        p.load_file("f.yaml", text, FQN).and_then(|_| p.config())
+    };
+    let wrap = |body: &str| format!("/**:\n  ros__parameters:\n{body}");
+    assert_eq!(load(&wrap("    rate: 3.0\n")), Err(ParamError::Unknown("rate".into())));
+    assert!(matches!(load(&wrap("    rate_hz: fast\n")), Err(ParamError::Type { name, .. }) if name == "rate_hz"));
+    let e = load(&wrap("    rate_hz: -1.0\n")).unwrap_err().to_string();
+    assert!(e.contains("rate_hz") && e.contains("positive"), "{e}");
+    let e = load(&wrap("    pose_source: gps\n")).unwrap_err().to_string();
+    assert!(e.contains("pose_source") && e.contains("gps"), "{e}");
+    let e = load(&wrap("    leader: nobody\n")).unwrap_err().to_string();
+    assert!(e.contains("leader") && e.contains("nobody"), "{e}");
+    let e = load(&wrap("    model: {panels: 1}\n")).unwrap_err().to_string();
+    assert!(e.contains("model.panels"), "{e}");
+    let e = load(&wrap("    advice: {dy_range: [1.0, -1.0]}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("advice.dy_range"), "{e}");
+    let e = load(&wrap("    aircraft: {left1: {span: -3.0}}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("aircraft.left1"), "{e}");
+    let e = load(&wrap("    aircraft: {ghost: {span: 3.0}}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("aircraft.ghost"), "{e}");
+    assert!(matches!(load("- not a mapping\n"), Err(ParamError::File { .. })));
+    assert!(matches!(load("/**: {rate_hz: 3}\n"), Err(ParamError::File { .. })));
+    let mut p = Parameters::default();
+    assert_eq!(p.apply_override("rate_hz"), Err(ParamError::Override("rate_hz".into())));
+}
+
+#[test]
+fn runtime_changes_are_validated_before_they_apply() {
+    let p = Parameters::default();
+    let (next, c) = p.with_runtime_change("advice.trust_radius", &P::Double(0.05)).unwrap();
+    assert_eq!(c.advice.trust_radius, 0.05);
+    assert_eq!(next.get("advice.trust_radius"), Some(&P::Double(0.05)));
+    let (_, c) = p.with_runtime_change("aircraft.left2.span", &P::Double(8.0)).unwrap();
+    assert_eq!(c.wing_of("left2").span, 8.0);
+    assert_eq!(c.wing_of("left1").span, 10.0);
+    assert_eq!(
+        p.with_runtime_change("aircraft_ids", &P::StringArray(vec!["x".into()])),
+        Err(ParamError::ReadOnly("aircraft_ids".into()))
+    );
+    assert_eq!(
+        p.with_runtime_change("topics.advice", &P::String("x".into())),
+        Err(ParamError::ReadOnly("topics.advice".into()))
+    );
+    assert!(p.with_runtime_change("rate_hz", &P::Double(0.0)).is_err());
+    assert!(p.with_runtime_change("rate_hz", &P::Double(f64::NAN)).is_err());
+    assert!(p.with_runtime_change("leader", &P::String("ghost".into())).is_err());
+    assert!(matches!(
+        p.with_runtime_change("stale_timeout_s", &P::String("1".into())),
+        Err(ParamError::Type { .. })
+    ));
+    assert_eq!(
+        p.with_runtime_change("nope", &P::Boolean(true)),
+        Err(ParamError::Unknown("nope".into()))
+    );
+}
