@@ -48,6 +48,52 @@ enum Command {
         #[arg(long, default_value_t = 0.02)]
         step: f64,
     },
+    /// Fly a simulated V formation and publish every aircraft's
+    /// `<id>/pose` (PoseStamped, ENU `world`) and `<id>/altitude` (Range)
+    /// over DDS, as formation_drag_node's default config expects.
+    Sim {
+        #[arg(long, default_value_t = 5)]
+        count: usize,
+        /// Steps per second, Hz.
+        #[arg(long, default_value_t = 20.0)]
+        rate: f64,
+        /// Simulated seconds to fly (default: until killed).
+        #[arg(long)]
+        duration: Option<f64>,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Position and height noise σ, m.
+        #[arg(long, default_value_t = 0.05)]
+        noise: f64,
+        /// Drift amplitude, m.
+        #[arg(long, default_value_t = 1.0)]
+        drift: f64,
+        /// Track, degrees counter-clockwise from east.
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        heading: f64,
+        /// The leader's height above ground, m.
+        #[arg(long, default_value_t = 20.0)]
+        altitude: f64,
+        /// Publish /clock and stamp with the simulated clock.
+        #[arg(long)]
+        sim_time: bool,
+        #[arg(long, default_value = "/")]
+        namespace: String,
+    },
+    /// Print formation_drag_node's advice as it arrives: a table per cycle,
+    /// or YAML like `ros2 topic echo`.
+    Echo {
+        #[arg(long, default_value = "/drag_advice")]
+        topic: String,
+        /// Stop after this many messages.
+        #[arg(long)]
+        count: Option<usize>,
+        #[arg(long)]
+        yaml: bool,
+        /// Fail if no message arrives within this many seconds.
+        #[arg(long)]
+        timeout: Option<f64>,
+    },
     /// Sweep a scene over one or two of Δx, Δy, Δz, h, α; write CSV and an
     /// SVG line or contour plot of every aircraft's C_D/C_D,s.
     Sweep {
@@ -88,6 +134,38 @@ fn main() -> ExitCode {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),
         Command::Optimize { scene, json } => cli::optimize::run(&scene, json),
         Command::Paper { out, step } => cli::paper::run(&out, step),
+        Command::Sim {
+            count,
+            rate,
+            duration,
+            seed,
+            noise,
+            drift,
+            heading,
+            altitude,
+            sim_time,
+            namespace,
+        } => cli::live::sim(cli::live::SimRun {
+            settings: formation_drag::node::sim::SimSettings {
+                count,
+                seed,
+                noise,
+                drift,
+                heading_deg: heading,
+                altitude,
+                ..Default::default()
+            },
+            rate_hz: rate,
+            duration,
+            sim_time,
+            namespace,
+        }),
+        Command::Echo {
+            topic,
+            count,
+            yaml,
+            timeout,
+        } => cli::live::echo(&topic, count, yaml, timeout),
         Command::Sweep {
             scene,
             param,

@@ -1,5 +1,6 @@
 //! The `formation-drag` command line: argument parsing and report printing.
 //! Each subcommand lives in a module of its own.
+pub mod live;
 pub mod optimize;
 pub mod paper;
 pub mod solve;

@@ -10,3 +10,4 @@ pub mod inputs;
 pub mod msgs;
 pub mod params;
 pub mod ros;
+pub mod sim;

@@ -163,7 +163,10 @@ where
         futures::pin_mut!(stream);
         while let Some(r) = stream.next().await {
             match r {
-                Ok((m, _info)) => f(m),
+                Ok((m, _info)) => {
+                    tracing::trace!("{name}: message");
+                    f(m)
+                }
                 // A sample that does not decode is reported, not fatal.
                 Err(e) => tracing::warn!("{name}: cannot read a message: {e:?}"),
             }
@@ -458,6 +461,11 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             match out {
                 Ok(mut out) => {
                     out.set_cycle_time(started.elapsed().as_secs_f64());
+                    tracing::debug!(
+                        "cycle at {:.3} s took {:.3} s",
+                        now.to_nanos() as f64 * 1e-9,
+                        out.advice.cycle_time
+                    );
                     outputs.publish(out);
                 }
                 Err(e) => tracing::error!("the cycle failed: {e}"),

@@ -1,0 +1,213 @@
+//! `formation-drag sim` and `formation-drag echo`: a simulated formation
+//! that publishes poses and heights over DDS, and a printer of the node's
+//! advice, so that the node can be run and watched with nothing but cargo.
+
+use std::time::{Duration, Instant};
+
+use futures::StreamExt;
+use ros2_client::{Context, ContextOptions, Node, NodeName, NodeOptions, QosProfile, qos::History};
+
+use super::CliError;
+use crate::node::msgs::{Clock, FormationAdvice, PoseStamped, Range, Time, WingAdvice};
+use crate::node::ros::{domain_id, publisher, qos_outputs, topic, wall_now};
+use crate::node::sim::{Formation, SimSettings};
+
+fn ros<E: std::fmt::Display>(e: E) -> CliError {
+    CliError::Usage(format!("ROS 2: {e}"))
+}
+
+/// A plain node on `ROS_DOMAIN_ID`, its spinner running on `rt`.
+fn node(name: &str, rt: &tokio::runtime::Runtime) -> Result<(Context, Node), CliError> {
+    let ctx = Context::with_options(ContextOptions::new().domain_id(domain_id().map_err(ros)?))
+        .map_err(|e| ros(format!("{e:?}")))?;
+    let mut node = ctx
+        .new_node(
+            NodeName::new("/", name).map_err(|e| ros(format!("{e:?}")))?,
+            NodeOptions::new().enable_rosout(false).start_parameter_services(false),
+        )
+        .map_err(|e| ros(format!("{e:?}")))?;
+    let spinner = node.spinner().map_err(|e| ros(format!("{e:?}")))?;
+    rt.spawn(async move { spinner.spin().await });
+    Ok((ctx, node))
+}
+
+fn runtime() -> Result<tokio::runtime::Runtime, CliError> {
+    tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(ros)
+}
+
+/// `namespace` + `/` + `name`.
+fn under(namespace: &str, name: &str) -> String {
+    format!("{}/{name}", namespace.trim_end_matches('/'))
+}
+
+/// How long and in which time the simulator flies.
+pub struct SimRun {
+    pub settings: SimSettings,
+    pub rate_hz: f64,
+    /// Simulated seconds; `None`: until killed.
+    pub duration: Option<f64>,
+    /// Publish `/clock` and stamp with the simulated clock (starting at 1 s).
+    pub sim_time: bool,
+    pub namespace: String,
+}
+
+/// Flies the formation, publishing `<id>/pose` and `<id>/altitude` with
+/// sensor-data QoS (and `/clock`), at `rate_hz` of wall time.
+pub fn sim(run: SimRun) -> Result<String, CliError> {
+    if !(run.rate_hz.is_finite() && run.rate_hz > 0.0) {
+        return Err(CliError::Usage(format!("--rate must be positive, got {}", run.rate_hz)));
+    }
+    let rt = runtime()?;
+    let (_ctx, mut node) = node("formation_sim", &rt)?;
+    let sensor = QosProfile::subscription_default().history(History::KeepLast { depth: 5 });
+    let mut formation = Formation::new(run.settings.clone());
+    let mut poses = Vec::new();
+    let mut ranges = Vec::new();
+    for id in &formation.ids {
+        poses.push(
+            publisher::<PoseStamped>(
+                &mut node,
+                &under(&run.namespace, &format!("{id}/pose")),
+                ("geometry_msgs", "PoseStamped"),
+                &sensor,
+            )
+            .map_err(ros)?,
+        );
+        ranges.push(
+            publisher::<Range>(
+                &mut node,
+                &under(&run.namespace, &format!("{id}/altitude")),
+                ("sensor_msgs", "Range"),
+                &sensor,
+            )
+            .map_err(ros)?,
+        );
+    }
+    let clock = if run.sim_time {
+        Some(publisher::<Clock>(&mut node, "/clock", ("rosgraph_msgs", "Clock"), &qos_outputs()).map_err(ros)?)
+    } else {
+        None
+    };
+    {
+        eprintln!(
+            "formation-drag sim: {} aircraft at {} Hz on domain {}{}",
+            formation.ids.len(),
+            run.rate_hz,
+            domain_id().map_err(ros)?,
+            if run.sim_time { ", /clock" } else { "" }
+        );
+    }
+    let dt = 1.0 / run.rate_hz;
+    let start = Instant::now();
+    for k in 0u64.. {
+        let t = k as f64 * dt;
+        if run.duration.is_some_and(|d| t > d) {
+            break;
+        }
+        let stamp = if run.sim_time {
+            Time::from_nanos(((1.0 + t) * 1e9).round() as i64)
+        } else {
+            wall_now()
+        };
+        if let Some(c) = &clock {
+            c.publish(Clock { clock: stamp }).map_err(|e| ros(format!("{e:?}")))?;
+        }
+        let step = formation.step(t, stamp);
+        for ((p, r), (pm, rm)) in poses.iter().zip(&ranges).zip(step.poses.into_iter().zip(step.ranges)) {
+            p.publish(pm).map_err(|e| ros(format!("{e:?}")))?;
+            r.publish(rm).map_err(|e| ros(format!("{e:?}")))?;
+        }
+        let next = start + Duration::from_secs_f64((k + 1) as f64 * dt);
+        std::thread::sleep(next.saturating_duration_since(Instant::now()));
+    }
+    Ok(String::new())
+}
+
+const STATUS: [&str; 10] = [
+    "ok",
+    "at_bound",
+    "trust_region",
+    "infeasible",
+    "not_converged",
+    "leader",
+    "stale",
+    "invalid_input",
+    "no_data",
+    "model_failed",
+];
+
+/// One advice as a table: a line per wing.
+pub fn table(a: &FormationAdvice) -> String {
+    let mut s = format!(
+        "t = {:.2} s  formation C_D/C_D,s {:.4} → {:.4}  ({} solves, {:.0} ms)\n",
+        a.header.stamp.to_nanos() as f64 * 1e-9,
+        a.formation_drag_ratio,
+        a.predicted_formation_drag_ratio,
+        a.evaluations,
+        a.cycle_time * 1e3
+    );
+    s += "  id        status         ratio   dx      dy → rec      dz → rec     predicted\n";
+    for w in &a.wings {
+        s += &format!(
+            "  {:<9} {:<13} {:>7.4} {:>6.2} {:>7.2} → {:>6.2} {:>6.2} → {:>6.2} {:>8.4}{}\n",
+            w.id,
+            STATUS.get(usize::from(w.status)).unwrap_or(&"?"),
+            w.drag_ratio,
+            w.dx,
+            w.dy,
+            w.recommended_dy,
+            w.dz,
+            w.recommended_dz,
+            w.predicted_drag_ratio,
+            if w.message.is_empty() || w.status == WingAdvice::STATUS_OK {
+                String::new()
+            } else {
+                format!("  ({})", w.message)
+            }
+        );
+    }
+    s
+}
+
+/// Prints `count` advice messages from `topic_name` (all: `None`), as a
+/// table or as YAML like `ros2 topic echo`.
+pub fn echo(topic_name: &str, count: Option<usize>, yaml: bool, timeout: Option<f64>) -> Result<String, CliError> {
+    let rt = runtime()?;
+    let (_ctx, mut node) = node("formation_drag_echo", &rt)?;
+    let q = qos_outputs();
+    let t = topic(&mut node, topic_name, "formation_drag_msgs", "FormationAdvice", &q).map_err(ros)?;
+    let sub = node
+        .create_subscription::<FormationAdvice>(&t, Some(q))
+        .map_err(|e| ros(format!("{e:?}")))?;
+    rt.block_on(async {
+        let stream = sub.async_stream();
+        futures::pin_mut!(stream);
+        let mut seen = 0;
+        let deadline = timeout.map(|s| tokio::time::Instant::now() + Duration::from_secs_f64(s));
+        while count.is_none_or(|c| seen < c) {
+            let next = stream.next();
+            let got = match deadline {
+                Some(d) => tokio::time::timeout_at(d, next)
+                    .await
+                    .map_err(|_| CliError::Usage(format!("no advice on {topic_name} within the timeout")))?,
+                None => next.await,
+            };
+            match got {
+                Some(Ok((a, _))) => {
+                    if yaml {
+                        println!("{}---", serde_norway::to_string(&a).map_err(ros)?);
+                    } else {
+                        println!("{}", table(&a));
+                    }
+                    seen += 1;
+                }
+                Some(Err(e)) => eprintln!("cannot read an advice: {e:?}"),
+                None => break,
+            }
+        }
+        Ok(String::new())
+    })
+}
