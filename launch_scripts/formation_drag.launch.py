@@ -41,18 +41,25 @@ EXECUTABLE = 'formation_drag_node'
 
 
 def find_node(requested):
-    """The node executable: as asked, else $FORMATION_DRAG_NODE, else
-    target/release of this repository, else PATH."""
-    for candidate in (requested, os.environ.get('FORMATION_DRAG_NODE'),
-                      os.path.join(REPO, 'target', 'release', EXECUTABLE)):
-        if candidate and os.path.isfile(candidate) and os.access(candidate, os.X_OK):
-            return candidate
-    on_path = shutil.which(requested or EXECUTABLE)
-    if on_path:
-        return on_path
-    raise RuntimeError(
-        f'{requested or EXECUTABLE} not found: run `cargo build --release` in {REPO}, '
-        'put formation_drag_node on PATH, or pass node:=/path/to/formation_drag_node')
+    """The node executable: `requested` (a path, or a name on PATH) when
+    given, and nothing else; else $FORMATION_DRAG_NODE, else target/release
+    of this repository, else formation_drag_node on PATH."""
+    def runnable(path):
+        return path if path and os.path.isfile(path) and os.access(path, os.X_OK) else None
+
+    if requested:
+        found = runnable(requested) or (None if os.sep in requested else shutil.which(requested))
+        if not found:
+            raise RuntimeError(f'node:={requested} not found or not executable')
+        return found
+    found = (runnable(os.environ.get('FORMATION_DRAG_NODE'))
+             or runnable(os.path.join(REPO, 'target', 'release', EXECUTABLE))
+             or shutil.which(EXECUTABLE))
+    if not found:
+        raise RuntimeError(
+            f'{EXECUTABLE} not found: run `cargo build --release` in {REPO}, put it on '
+            'PATH, set FORMATION_DRAG_NODE, or pass node:=/path/to/formation_drag_node')
+    return found
 
 
 def node_command(node, params_file, namespace, use_sim_time, log_level):

@@ -116,39 +116,41 @@ def with_stub(tmp):
         f.write('/**:\n  ros__parameters: {}\n')
 
     def start(**overrides):
+        # Never the real node: every command this test runs must be the fake.
         context = types.SimpleNamespace(launch_configurations=dict(defaults, **overrides))
         procs = opaque[0].execute(context)
         check(len(procs) == 1 and hasattr(procs[0], 'cmd'), f'expected one process: {procs}')
         cmd = procs[0].cmd
         check(all(isinstance(c, str) for c in cmd), f'unresolved command {cmd}')
+        check(cmd[0] == fake, f'not the fake node: {cmd}')
         argv = json.loads(subprocess.run(cmd, check=True, capture_output=True,
                                          text=True).stdout)
         return cmd, argv
 
     cmd, argv = start(params_file=params, node=fake)
-    check(cmd[0] == fake, cmd)
     check(argv == ['--ros-args', '--params-file', params], f'defaults: {argv}')
     _, argv = start(params_file=params, node=fake, namespace='/flight1/', use_sim_time='true',
                     log_level='debug')
     check(argv == ['--ros-args', '--params-file', params, '-p', 'use_sim_time:=true',
                    '-r', '__ns:=/flight1', '--log-level', 'debug'], f'all arguments: {argv}')
 
-    # $FORMATION_DRAG_NODE, then PATH.
+    # Found: $FORMATION_DRAG_NODE first, then target/release, then PATH (not
+    # run: target/release may hold the real node).
     os.environ['FORMATION_DRAG_NODE'] = fake
-    cmd, _ = start(params_file=params)
-    check(cmd[0] == fake, f'FORMATION_DRAG_NODE not used: {cmd}')
+    check(mod.find_node('') == fake, 'FORMATION_DRAG_NODE not used')
     del os.environ['FORMATION_DRAG_NODE']
     release = os.path.join(ROOT, 'target', 'release', 'formation_drag_node')
-    if not os.path.exists(release):
-        os.environ['PATH'] = tmp + os.pathsep + os.environ['PATH']
-        cmd, _ = start(params_file=params)
-        check(cmd[0] == fake, f'not found on PATH: {cmd}')
+    os.environ['PATH'] = tmp + os.pathsep + os.environ['PATH']
+    expected = release if os.access(release, os.X_OK) else fake
+    check(mod.find_node('') == expected, f'found {mod.find_node("")}, expected {expected}')
+    check(mod.find_node('formation_drag_node') == fake, 'node:=NAME is not looked up on PATH')
 
     for bad, why in ((dict(params_file=params, node=fake, use_sim_time='yes'), 'use_sim_time'),
                      (dict(params_file=os.path.join(tmp, 'none.yaml'), node=fake), 'params_file'),
                      (dict(params_file=params, node=os.path.join(tmp, 'nothing')), 'not found')):
         try:
-            start(**bad)
+            context = types.SimpleNamespace(launch_configurations=dict(defaults, **bad))
+            opaque[0].execute(context)
         except RuntimeError as e:
             check(why in str(e), f'error for {bad}: {e}')
         else:
