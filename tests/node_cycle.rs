@@ -79,7 +79,7 @@ fn enu_inputs(c: &NodeConfig, yaw: f64) -> Inputs {
         ];
         inputs.tracks[k + 1].on_pose(&stamped("world", p, q, NOW), NOW, c);
     }
-    inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW);
+    inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, c);
     inputs
 }
 
@@ -151,7 +151,7 @@ fn ned_world_poses_give_the_same_advice() {
         let q = yaw_quaternion(std::f64::consts::FRAC_PI_2 - 0.7);
         ned.tracks[i].on_pose(&stamped("world_ned", [p[1], p[0], -p[2]], q, NOW), NOW, &c);
     }
-    ned.tracks[0].on_range(&range(HEIGHT, NOW), NOW);
+    ned.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
     let s = c.advice.settings().unwrap();
     assert_matches(&run(&c, &s, &ned, NOW), &direct(&c, Some(HEIGHT)));
 }
@@ -166,7 +166,7 @@ fn leader_relative_poses_need_no_leader_pose() {
         let flu = [-o[0], -o[1], o[2]];
         inputs.tracks[k + 1].on_pose(&stamped("lead/base_link", flu, Quaternion::default(), NOW), NOW, &c);
     }
-    inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW);
+    inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
     let s = c.advice.settings().unwrap();
     assert_matches(&run(&c, &s, &inputs, NOW), &direct(&c, Some(HEIGHT)));
 }
@@ -235,7 +235,7 @@ fn stale_and_invalid_inputs_are_left_out_and_flagged() {
         p.stamp = later;
         p
     });
-    inputs.tracks[0].on_range(&range(HEIGHT, later), later);
+    inputs.tracks[0].on_range(&range(HEIGHT, later), later, &c);
     inputs.tracks[1].on_pose(
         &stamped("world", [f64::NAN, 0.0, 0.0], Quaternion::default(), later),
         later,

@@ -26,6 +26,8 @@ pub enum InputError {
     TooClose,
     #[error("stamp {got:.3} s is older than the last accepted {last:.3} s")]
     OutOfOrder { got: f64, last: f64 },
+    #[error("stamped {0:.3} s ahead of the node's clock (a wall stamp under sim time, or the reverse?)")]
+    FutureStamp(f64),
     #[error("the pose is {0:.3} m below the ground")]
     BelowGround(f64),
 }
@@ -145,15 +147,27 @@ fn pose_state(
     })
 }
 
+/// Refuses a stamp from the future (beyond `tolerance` s of `received`),
+/// which would otherwise shut out every later, correctly stamped sample as
+/// out of order, and one older than the `last` accepted.
+fn in_order(stamp: Time, last: Option<Time>, received: Time, tolerance: f64) -> Result<(), InputError> {
+    let ahead = age(stamp, received);
+    if ahead < -tolerance {
+        return Err(InputError::FutureStamp(-ahead));
+    }
+    match last {
+        Some(last) if stamp < last => Err(InputError::OutOfOrder {
+            got: secs(stamp),
+            last: secs(last),
+        }),
+        _ => Ok(()),
+    }
+}
+
 impl Track {
-    fn accept_pose(&mut self, got: Result<PoseState, InputError>, stamp: Time) {
-        let got = got.and_then(|s| match self.pose {
-            Some(last) if s.stamp < last.stamp => Err(InputError::OutOfOrder {
-                got: secs(s.stamp),
-                last: secs(last.stamp),
-            }),
-            _ => Ok(s),
-        });
+    fn accept_pose(&mut self, got: Result<PoseState, InputError>, stamp: Time, received: Time, config: &NodeConfig) {
+        let last = self.pose.map(|p| p.stamp);
+        let got = got.and_then(|s| in_order(s.stamp, last, received, config.stale_timeout_s).map(|_| s));
         match got {
             Ok(s) => {
                 self.pose = Some(s);
@@ -176,7 +190,7 @@ impl Track {
     pub fn on_pose(&mut self, msg: &PoseStamped, received: Time, config: &NodeConfig) {
         let stamp = stamp_or(msg.header.stamp, received);
         let s = pose_state(stamp, &msg.header.frame_id, &msg.pose, None, config);
-        self.accept_pose(s, stamp);
+        self.accept_pose(s, stamp, received, config);
     }
 
     /// A `nav_msgs/msg/Odometry` arrived.
@@ -190,11 +204,11 @@ impl Track {
             Some([v.x, v.y, v.z]),
             config,
         );
-        self.accept_pose(s, stamp);
+        self.accept_pose(s, stamp, received, config);
     }
 
     /// A `sensor_msgs/msg/Range` arrived.
-    pub fn on_range(&mut self, msg: &Range, received: Time) {
+    pub fn on_range(&mut self, msg: &Range, received: Time, config: &NodeConfig) {
         let stamp = stamp_or(msg.header.stamp, received);
         let r = msg.range;
         let got = if r.is_nan() {
@@ -210,13 +224,8 @@ impl Track {
                 height: (!beyond).then_some(f64::from(r)),
             })
         };
-        let got = got.and_then(|h| match self.height {
-            Some(last) if h.stamp < last.stamp => Err(InputError::OutOfOrder {
-                got: secs(h.stamp),
-                last: secs(last.stamp),
-            }),
-            _ => Ok(h),
-        });
+        let last = self.height.map(|h| h.stamp);
+        let got = got.and_then(|h| in_order(h.stamp, last, received, config.stale_timeout_s).map(|_| h));
         match got {
             Ok(h) => {
                 self.height = Some(h);
@@ -327,6 +336,7 @@ mod tests {
     #[test]
     fn ranges_follow_rep_117() {
         let mut t = Track::default();
+        let (c, now) = (NodeConfig::default(), Time { sec: 3, nanosec: 0 });
         let r = |range: f32, sec: i32| Range {
             header: Header {
                 stamp: Time { sec, nanosec: 0 },
@@ -336,17 +346,25 @@ mod tests {
             range,
             ..Range::default()
         };
-        t.on_range(&r(12.5, 1), Time::default());
+        t.on_range(&r(12.5, 1), now, &c);
         assert_eq!(t.height.unwrap().height, Some(12.5));
-        t.on_range(&r(f32::INFINITY, 2), Time::default());
+        t.on_range(&r(f32::INFINITY, 2), now, &c);
         assert_eq!(t.height.unwrap().height, None);
-        t.on_range(&r(-1.0, 3), Time::default());
+        t.on_range(&r(-1.0, 3), now, &c);
         assert_eq!(t.height_rejected.as_ref().unwrap().why, InputError::NegativeRange(-1.0));
-        t.on_range(&r(5.0, 1), Time::default());
+        t.on_range(&r(5.0, 1), now, &c);
         assert!(matches!(
             t.height_rejected.as_ref().unwrap().why,
             InputError::OutOfOrder { .. }
         ));
         assert_eq!(t.height.unwrap().stamp.sec, 2);
+        // A stamp from the future is refused and shuts nothing out.
+        t.on_range(&r(5.0, 1000), now, &c);
+        assert!(matches!(
+            t.height_rejected.as_ref().unwrap().why,
+            InputError::FutureStamp(_)
+        ));
+        t.on_range(&r(6.0, 3), now, &c);
+        assert_eq!(t.height.unwrap().height, Some(6.0));
     }
 }

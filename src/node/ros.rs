@@ -332,8 +332,8 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             ("sensor_msgs", "Range"),
             &qos_in,
             move |m| {
-                let (t, _) = received(&sh);
-                inp.lock().unwrap_or_else(|e| e.into_inner()).tracks[i].on_range(&m, t);
+                let (t, c) = received(&sh);
+                inp.lock().unwrap_or_else(|e| e.into_inner()).tracks[i].on_range(&m, t, &c);
             },
         )?;
     }
@@ -426,20 +426,17 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
         let mut sigterm = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
             .map_err(|e| NodeError::Ros(format!("signal: {e}")))?;
         loop {
-            let (config, settings) = {
-                let s = shared.lock().unwrap_or_else(|e| e.into_inner());
-                (s.config.clone(), s.settings.clone())
-            };
+            let rate_hz = shared.lock().unwrap_or_else(|e| e.into_inner()).config.rate_hz;
             let use_sim = matches!(
                 node_ref.get_parameter("use_sim_time"),
                 Some(ParameterValue::Boolean(true))
             );
-            if config.rate_hz != interval_rate {
-                interval_rate = config.rate_hz;
-                interval = tokio::time::interval(std::time::Duration::from_secs_f64(1.0 / config.rate_hz));
+            if rate_hz != interval_rate {
+                interval_rate = rate_hz;
+                interval = tokio::time::interval(std::time::Duration::from_secs_f64(1.0 / rate_hz));
                 interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
             }
-            let period = (1e9 / config.rate_hz) as i64;
+            let period = (1e9 / rate_hz) as i64;
             let now = tokio::select! {
                 _ = tokio::signal::ctrl_c() => break,
                 _ = sigterm.recv() => break,
@@ -455,6 +452,11 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
                 }
             };
             last_tick = Some(Time::from_nanos(now.to_nanos() - now.to_nanos().rem_euclid(period)));
+            // The configuration as of this tick, not as of the wait's start.
+            let (config, settings) = {
+                let s = shared.lock().unwrap_or_else(|e| e.into_inner());
+                (s.config.clone(), s.settings.clone())
+            };
             let snapshot = inputs.lock().unwrap_or_else(|e| e.into_inner()).clone();
             let started = Instant::now();
             let out = tokio::task::spawn_blocking(move || cycle::run(&config, &settings, &snapshot, now)).await;

@@ -1,0 +1,139 @@
+"""Helpers for the tests that run formation_drag_node (the Rust binary,
+target/release/formation_drag_node or $FORMATION_DRAG_NODE) against rclpy
+peers: start and stop it, publish poses and heights, collect its advice."""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import tempfile
+
+from interop_common import ROOT, check, fail, wait_until
+
+NODE = os.environ.get('FORMATION_DRAG_NODE', os.path.join(ROOT, 'target', 'release', 'formation_drag_node'))
+CLI = os.environ.get('FORMATION_DRAG_CLI', os.path.join(ROOT, 'target', 'release', 'formation-drag'))
+CONFIG = os.path.join(ROOT, 'config', 'formation_drag.yaml')
+
+STATUS = ['ok', 'at_bound', 'trust_region', 'infeasible', 'not_converged', 'leader', 'stale',
+          'invalid_input', 'no_data', 'model_failed']
+GOOD = {0, 1, 2, 5}
+
+
+class Node:
+    """formation_drag_node in a subprocess; its stderr goes to a file."""
+
+    def __init__(self, *ros_args, params_file=CONFIG, env=None):
+        check(os.path.exists(NODE), f'{NODE} is not built (cargo build --release)')
+        self.log = tempfile.NamedTemporaryFile('w+', prefix='formation_drag_node.', suffix='.log', delete=False)
+        args = [NODE, '--ros-args', '--params-file', params_file, *ros_args]
+        self.proc = subprocess.Popen(args, stdout=self.log, stderr=self.log, text=True,
+                                     env={**os.environ, **(env or {})})
+
+    def output(self):
+        self.log.flush()
+        with open(self.log.name) as f:
+            return f.read()
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def stop(self):
+        if self.alive():
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        return self.proc.returncode
+
+
+def yaw_quaternion(yaw):
+    from geometry_msgs.msg import Quaternion
+    return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))
+
+
+def flight_to_world(lead, yaw, offset):
+    """The ENU position of (aft, starboard, up) from `lead` flying `yaw`."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    aft, stbd, up = offset
+    return (lead[0] - aft * c + stbd * s, lead[1] - aft * s - stbd * c, lead[2] + up)
+
+
+class Feeder:
+    """Publishes fixed poses (ENU `world`) and the leader's height, best
+    effort as the node expects, stamped with the node clock now."""
+
+    def __init__(self, node, ids, frame='world'):
+        from geometry_msgs.msg import PoseStamped
+        from sensor_msgs.msg import Range
+        from rclpy.qos import qos_profile_sensor_data
+        self.node, self.frame = node, frame
+        self.pose_pub = {i: node.create_publisher(PoseStamped, f'{i}/pose', qos_profile_sensor_data) for i in ids}
+        self.range_pub = {i: node.create_publisher(Range, f'{i}/altitude', qos_profile_sensor_data) for i in ids}
+
+    def matched(self):
+        return all(p.get_subscription_count() > 0 for p in self.pose_pub.values())
+
+    def pose(self, aircraft, position, yaw=0.0, frame=None, quaternion=None, stamp=None):
+        from geometry_msgs.msg import PoseStamped
+        m = PoseStamped()
+        m.header.stamp = stamp if stamp is not None else self.node.get_clock().now().to_msg()
+        m.header.frame_id = self.frame if frame is None else frame
+        m.pose.position.x, m.pose.position.y, m.pose.position.z = map(float, position)
+        m.pose.orientation = quaternion if quaternion is not None else yaw_quaternion(yaw)
+        self.pose_pub[aircraft].publish(m)
+        return m
+
+    def height(self, aircraft, h, max_range=1000.0, stamp=None):
+        from sensor_msgs.msg import Range
+        m = Range()
+        m.header.stamp = stamp if stamp is not None else self.node.get_clock().now().to_msg()
+        m.header.frame_id = f'{aircraft}/altimeter'
+        m.radiation_type = Range.INFRARED
+        m.max_range = float(max_range)
+        m.range = float(h)
+        self.range_pub[aircraft].publish(m)
+
+
+class Advice:
+    """Collects formation_drag_msgs/msg/FormationAdvice from drag_advice."""
+
+    def __init__(self, node, topic='drag_advice'):
+        from formation_drag_msgs.msg import FormationAdvice
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        self.msgs = []
+        self.sub = node.create_subscription(
+            FormationAdvice, topic, self.msgs.append, QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+
+    def last(self):
+        return self.msgs[-1] if self.msgs else None
+
+    def describe(self):
+        m = self.last()
+        if m is None:
+            return 'no advice yet'
+        return '; '.join(f'{w.id}: {STATUS[w.status]} {w.message}' for w in m.wings)
+
+
+def wing(msg, aircraft):
+    for w in msg.wings:
+        if w.id == aircraft:
+            return w
+    fail(f'no wing {aircraft} in the advice')
+
+
+def library(command, scene_yaml):
+    """Runs `formation-drag COMMAND scene --json` on a scene and returns
+    the parsed output: the library itself, called directly."""
+    with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as f:
+        f.write(scene_yaml)
+    out = subprocess.run([CLI, command, f.name, '--json'], capture_output=True, text=True, timeout=300)
+    os.unlink(f.name)
+    check(out.returncode == 0, f'formation-drag {command} failed: {out.stderr}')
+    return json.loads(out.stdout)
+
+
+def close(a, b, tol, what):
+    check(abs(a - b) <= tol, f'{what}: node {a!r} vs library {b!r} (tolerance {tol:g})')

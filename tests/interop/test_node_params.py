@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""`ros2 param get/set` against formation_drag_node, through the
+rcl_interfaces services rclpy calls (what ros2cli would do): values from
+the params file and -p are served, a valid change is applied (and shows in
+the advice), an invalid one is refused with the reason and leaves the value
+as it was, and parameters that name DDS entities are read-only."""
+
+import rclpy
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
+
+from interop_common import check, run, wait_until
+from node_common import GOOD, Advice, Feeder, Node, flight_to_world, wing
+
+IDS = ['lead', 'left1']
+FQN = '/formation_drag_node'
+
+
+def call(node, client, request, what):
+    wait_until(lambda: client.service_is_ready(), 30, f'the {what} service', nodes=[node])
+    future = client.call_async(request)
+    wait_until(future.done, 30, f'the {what} response', nodes=[node])
+    return future.result()
+
+
+def value(kind, v):
+    p = ParameterValue(type=kind)
+    if kind == ParameterType.PARAMETER_DOUBLE:
+        p.double_value = v
+    elif kind == ParameterType.PARAMETER_BOOL:
+        p.bool_value = v
+    elif kind == ParameterType.PARAMETER_INTEGER:
+        p.integer_value = v
+    elif kind == ParameterType.PARAMETER_STRING_ARRAY:
+        p.string_array_value = v
+    return p
+
+
+def test():
+    rclpy.init()
+    node = rclpy.create_node('param_test')
+    get = node.create_client(GetParameters, f'{FQN}/get_parameters')
+    set_ = node.create_client(SetParameters, f'{FQN}/set_parameters')
+    lst = node.create_client(ListParameters, f'{FQN}/list_parameters')
+    feeder = Feeder(node, IDS)
+    advice = Advice(node)
+    fd = Node('-p', 'aircraft_ids:=[lead, left1]', '-p', 'model.panels:=12', '-p', 'rate_hz:=5.0',
+              '-p', 'stale_timeout_s:=2.0')
+
+    def get_values(*names):
+        r = call(node, get, GetParameters.Request(names=list(names)), 'get_parameters')
+        return r.values
+
+    def set_one(name, v):
+        r = call(node, set_, SetParameters.Request(parameters=[Parameter(name=name, value=v)]), 'set_parameters')
+        return r.results[0]
+
+    try:
+        v = get_values('rate_hz', 'advice.trust_radius', 'aircraft_ids', 'aircraft.left1.span')
+        check(v[0].type == ParameterType.PARAMETER_DOUBLE and v[0].double_value == 5.0, f'rate_hz {v[0]}')
+        check(v[1].double_value == 0.25, f'advice.trust_radius {v[1]}')
+        check(list(v[2].string_array_value) == IDS, f'aircraft_ids {v[2]}')
+        check(v[3].double_value == 10.0, f'aircraft.left1.span {v[3]}')
+        names = call(node, lst, ListParameters.Request(), 'list_parameters').result.names
+        check('model.panels' in names and 'aircraft.lead.alpha_deg' in names, f'listed: {names}')
+
+        r = set_one('rate_hz', value(ParameterType.PARAMETER_DOUBLE, -1.0))
+        check(not r.successful and 'rate_hz' in r.reason and 'positive' in r.reason, f'rate_hz -1: {r}')
+        check(get_values('rate_hz')[0].double_value == 5.0, 'a refused value was applied')
+        r = set_one('aircraft_ids', value(ParameterType.PARAMETER_STRING_ARRAY, ['x']))
+        check(not r.successful and 'restart' in r.reason, f'aircraft_ids: {r}')
+        r = set_one('rate_hz', value(ParameterType.PARAMETER_INTEGER, 3))
+        check(not r.successful, f'an integer for a double was accepted: {r}')
+        r = set_one('no_such_parameter', value(ParameterType.PARAMETER_BOOL, True))
+        check(not r.successful, f'an undeclared parameter was accepted: {r}')
+
+        # A valid change applies: hold dy, so the advice moves dz only.
+        r = set_one('advice.hold_dy', value(ParameterType.PARAMETER_BOOL, True))
+        check(r.successful, f'advice.hold_dy true: {r.reason}')
+        check(get_values('advice.hold_dy')[0].bool_value, 'advice.hold_dy did not read back true')
+        world = {'lead': (0.0, 0.0, 50.0), 'left1': flight_to_world((0.0, 0.0, 50.0), 0.0, (11.0, -7.0, 0.5))}
+        advice.msgs.clear()
+
+        def held():
+            for i in IDS:
+                feeder.pose(i, world[i])
+            feeder.height('lead', 20.0)
+            m = advice.last()
+            return m is not None and all(w.status in GOOD for w in m.wings)
+        wait_until(held, 60, 'an advice after the change', nodes=[node], describe=advice.describe)
+        w = wing(advice.last(), 'left1')
+        check(abs(w.recommended_dy - w.dy) < 1e-9, f'dy held: {w.dy} → {w.recommended_dy}')
+        check(abs(w.recommended_dz - w.dz) > 1e-3, f'dz should move: {w.dz} → {w.recommended_dz}')
+        check(fd.alive(), 'the node exited')
+    finally:
+        code = fd.stop()
+        node.destroy_node()
+        rclpy.shutdown()
+    check(code == 0, f'the node exited with {code}:\n{fd.output()}')
+
+
+run(test)
