@@ -476,6 +476,11 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
         tracing::info!("shutting down");
         Ok::<(), NodeError>(())
     })?;
+    // Readers and writers first (they live in the runtime's tasks), then the
+    // node, then the participant: so that RustDDS can retire each in turn.
+    node.stop_spinner();
+    rt.shutdown_timeout(std::time::Duration::from_secs(2));
     drop(node);
+    drop(context);
     Ok(())
 }

@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""The rclpy simulator (launch_scripts/sim_formation.py) → formation_drag_node
+→ an rclpy subscriber, with the Python bindings generated from msg/.
+
+The simulator flies three aircraft in its V with no drift and no noise, on a
+heading of 25°, the leader 20 m above ground; the node's advice must equal
+the library's for the nominal V (left1 at 11 m aft, 8 m to port; right1 at
+11 m aft, 8 m to starboard), as `formation-drag solve`/`optimize` give it.
+"""
+
+import rclpy
+
+from interop_common import check, finish, run, start_script, wait_until
+from node_common import GOOD, Advice, Node, close, library, wing
+
+PANELS = 16
+OFFSETS = {'lead': (0, 0, 0), 'left1': (11, -8, 0), 'right1': (11, 8, 0)}
+
+
+def scene(core):
+    s = f'wake: freestream\nground_height: 20\ncore_radius: {core}\nsurfaces:\n'
+    for i, o in OFFSETS.items():
+        s += f'  - {{id: {i}, span: 10, root_chord: 1, panels: {PANELS}, alpha_deg: 5, position: {list(o)}}}\n'
+    return s
+
+
+def test():
+    rclpy.init()
+    node = rclpy.create_node('sim_chain_test')
+    advice = Advice(node)
+    fd = Node('-p', 'aircraft_ids:=[lead, left1, right1]', '-p', f'model.panels:={PANELS}', '-p', 'rate_hz:=5.0',
+              '-p', 'stale_timeout_s:=1.0')
+    sim = start_script('sim_formation.py', '--count', 3, '--noise', 0, '--drift', 0, '--heading', 25,
+                       '--duration', 60, '--wait-for-subscribers', 30, '--quiet')
+    try:
+        def good():
+            m = advice.last()
+            return m is not None and all(w.status in GOOD for w in m.wings)
+        wait_until(good, 60, 'advice for the simulated V', nodes=[node], describe=advice.describe)
+        msg = advice.last()
+        now = library('solve', scene(0.25))
+        opt = library('optimize', scene(0.0))
+        for k, i in enumerate(OFFSETS):
+            w = wing(msg, i)
+            for got, want, axis in zip((w.dx, w.dy, w.dz), OFFSETS[i], 'xyz'):
+                # 50 m/s × 20 Hz steps: positions ~1e3 m, so ~1e-12 m of rounding.
+                close(got, want, 1e-6, f'{i} d{axis}')
+            close(w.drag_ratio, now['aircraft'][k]['cd_ratio'], 1e-6, f'{i} drag ratio')
+        for t in opt['trailers']:
+            w = wing(msg, t['id'])
+            close(w.recommended_dy, t['recommended'][0], 1e-4, f"{t['id']} recommended dy")
+            close(w.recommended_dz, t['recommended'][1], 1e-4, f"{t['id']} recommended dz")
+            close(w.predicted_drag_ratio, t['cd_ratio_recommended'], 1e-6, f"{t['id']} predicted")
+        check(fd.alive(), 'the node exited')
+    finally:
+        sim.terminate()
+        finish(sim, 10, 'the simulator')
+        code = fd.stop()
+        node.destroy_node()
+        rclpy.shutdown()
+    check(code == 0, f'the node exited with {code}:\n{fd.output()}')
+
+
+run(test)
