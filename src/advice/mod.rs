@@ -9,24 +9,35 @@
 //! drag of a trailer whose lattice is cut by the leader's trailing legs does
 //! not converge with the mesh, and its "optimum" would be an artefact.
 //! Every number in an [`Advice`] is of that cored model.
+//!
+//! The optimiser's gradients are exact derivatives of the trimmed model
+//! ([`crate::solve::sensitivity`]), and each trim starts from the last one
+//! moved along its derivative. [`advise_from`] starts from the previous
+//! cycle's [`WarmStart`].
 
 pub mod settings;
 pub mod sqp;
 
+use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::scene::Scene;
 use crate::solve::model::Formation;
-use crate::solve::trim::{Start, Trimmed, trim_from};
-use crate::solve::{SolveError, solve, targets};
+use crate::solve::sensitivity::sensitivities;
+use crate::solve::trim::{Start, TRIM_TOLERANCE, Target, Trimmed, trim, trim_from};
+use crate::solve::{Solution, SolveError, solution, targets};
 use settings::{AdviceSettings, Objective};
-use sqp::{Problem, SqpResult, SqpSettings, SqpStatus, minimize};
+use sqp::{Derivatives, Problem, SqpResult, SqpSettings, SqpStatus, minimize};
 
 /// Lift-coefficient error of the optimiser's trims: it moves the drag by
-/// ~3e-11, far below what a 1e-6-span finite difference resolves (~1e-7),
-/// and saves a full evaluation per trim. Reported numbers come from
-/// [`solve`], trimmed to [`crate::solve::trim::TRIM_TOLERANCE`].
+/// ~3e-11, far below the optimiser's tolerance, and saves a full
+/// evaluation per trim. Reported numbers are trimmed to [`TRIM_TOLERANCE`].
 const INNER_TRIM_TOLERANCE: f64 = 1e-9;
+
+/// Step of the central differences of the geometric terms of the
+/// derivatives, leader spans: their truncation error is ~1e-8 relative
+/// with a core of a quarter chord, their round-off ~1e-11.
+const SENSITIVITY_STEP: f64 = 1e-5;
 
 /// Advice could not be given.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -86,28 +97,123 @@ pub struct Advice {
     pub evaluations: usize,
 }
 
+/// What one advice leaves for the next cycle's [`advise_from`]: the trim at
+/// the recommendation and the optimiser's curvature. It fits the same
+/// formation only (the same aircraft and strips); given another, it is
+/// ignored and the advice starts cold.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WarmStart {
+    /// Aircraft ids and the number of horseshoes it was made for.
+    aircraft: Vec<String>,
+    unknowns: usize,
+    /// Trailers' (Δy, Δz) at the recommendation.
+    offsets: Vec<f64>,
+    /// Trim rotations, circulations and trim Jacobian there.
+    delta: Vec<f64>,
+    gamma: Vec<f64>,
+    jacobian: Option<DMatrix<f64>>,
+    /// `dδ/d(offsets)` there, when known.
+    slope: Option<DMatrix<f64>>,
+    /// The quasi-Newton matrix of each optimisation (one for the formation
+    /// objective, one per trailer for their own).
+    hessians: Vec<Vec<Vec<f64>>>,
+}
+
 /// The formation as a function of the trailers' offsets.
 struct Model<'a> {
-    scene: &'a Scene,
     base: Formation,
+    targets: Vec<Target>,
     trailers: Vec<usize>,
-    /// Leader's pivot, and each aircraft's pivot now.
-    leader_at: [f64; 3],
+    /// The offsets now, and each aircraft's pivot now.
+    x0: Vec<f64>,
     pivots: Vec<[f64; 3]>,
     /// Drag `D/(ρV²)` of each aircraft alone at the start's lift.
     solo_drag: Vec<f64>,
     /// Span of the leader, for the separation constraint.
     span: f64,
     settings: &'a AdviceSettings,
-    /// The last trim, to start the next one from.
-    last: Option<LastTrim>,
+    /// The last trimmed state, to answer for it again and start the next
+    /// trim from.
+    here: Option<Here>,
+    /// Trimmed solves so far.
+    solves: usize,
 }
 
-/// What a trim leaves for the next: rotations, circulations, Jacobian.
-struct LastTrim {
-    delta: Vec<f64>,
-    gamma: Vec<f64>,
-    jacobian: Option<nalgebra::DMatrix<f64>>,
+/// A trimmed state of the model.
+struct Here {
+    x: Vec<f64>,
+    formation: Formation,
+    trimmed: Trimmed,
+    /// `dδ/dx` (aircraft × offsets) here or at an earlier state nearby.
+    slope: Option<DMatrix<f64>>,
+}
+
+/// The trim rotations predicted at offsets `x` from those at `from`, moved
+/// along their derivative `slope` when it is known.
+fn predicted(delta: &[f64], from: &[f64], slope: Option<&DMatrix<f64>>, x: &[f64]) -> Vec<f64> {
+    let mut delta = delta.to_vec();
+    if let Some(slope) = slope.filter(|s| s.nrows() == delta.len() && s.ncols() == x.len()) {
+        let dx = DVector::from_iterator(x.len(), x.iter().zip(from).map(|(a, b)| a - b));
+        delta.iter_mut().zip((slope * dx).iter()).for_each(|(d, s)| *d += s);
+    }
+    delta
+}
+
+/// A trim at offsets `from` to start a nearby one from.
+struct Near<'a> {
+    from: &'a [f64],
+    delta: &'a [f64],
+    gamma: &'a [f64],
+    jacobian: Option<&'a DMatrix<f64>>,
+    /// `dδ/dx` there, if known.
+    slope: Option<&'a DMatrix<f64>>,
+}
+
+impl Here {
+    fn near(&self) -> Near<'_> {
+        Near {
+            from: &self.x,
+            delta: &self.trimmed.delta,
+            gamma: &self.trimmed.eval.gamma,
+            jacobian: self.trimmed.jacobian.as_ref(),
+            slope: self.slope.as_ref(),
+        }
+    }
+}
+
+impl WarmStart {
+    fn near(&self) -> Near<'_> {
+        Near {
+            from: &self.offsets,
+            delta: &self.delta,
+            gamma: &self.gamma,
+            jacobian: self.jacobian.as_ref(),
+            slope: self.slope.as_ref(),
+        }
+    }
+}
+
+/// Trims `f` (the formation at offsets `x`) to `tolerance`, starting from
+/// the trim `near` when there is one.
+fn trim_near(
+    f: &Formation,
+    targets: &[Target],
+    x: &[f64],
+    near: Option<Near>,
+    tolerance: f64,
+) -> Result<Trimmed, SolveError> {
+    match near {
+        Some(n) => {
+            let delta = predicted(n.delta, n.from, n.slope, x);
+            let start = Start {
+                delta: &delta,
+                gamma: n.gamma,
+                jacobian: n.jacobian,
+            };
+            trim_from(f, targets, Some(start), tolerance)
+        }
+        None => trim_from(f, targets, None, tolerance),
+    }
 }
 
 /// An aircraft's drag and rolling moment in one trimmed state.
@@ -117,53 +223,111 @@ struct State {
 }
 
 impl Model<'_> {
-    /// Every aircraft's pivot with the trailers at offsets `x`
-    /// (`[Δy₀, Δz₀, Δy₁, …]`).
-    fn pivots_at(&self, x: &[f64]) -> Vec<[f64; 3]> {
-        let mut p = self.pivots.clone();
+    /// How far each aircraft has moved with the trailers at offsets `x`
+    /// (`[Δy₀, Δz₀, Δy₁, …]`): exactly zero at the offsets now.
+    fn shifts(&self, x: &[f64]) -> Vec<[f64; 3]> {
+        let mut shift = vec![[0.0; 3]; self.pivots.len()];
         for (k, &a) in self.trailers.iter().enumerate() {
-            p[a][1] = self.leader_at[1] + x[2 * k];
-            p[a][2] = self.leader_at[2] + x[2 * k + 1];
+            shift[a] = [0.0, x[2 * k] - self.x0[2 * k], x[2 * k + 1] - self.x0[2 * k + 1]];
         }
-        p
+        shift
+    }
+
+    /// Every aircraft's pivot with the trailers at offsets `x`.
+    fn pivots_at(&self, x: &[f64]) -> Vec<[f64; 3]> {
+        let shift = self.shifts(x);
+        (self.pivots.iter().zip(shift))
+            .map(|(p, s)| std::array::from_fn(|d| p[d] + s[d]))
+            .collect()
     }
 
     /// Every surface's root quarter chord with the trailers at offsets `x`:
     /// an aircraft's surfaces move together.
     fn positions_at(&self, x: &[f64]) -> Vec<[f64; 3]> {
-        let pivots = self.pivots_at(x);
+        let shift = self.shifts(x);
         let f = &self.base;
         (0..f.specs.len())
-            .map(|s| {
-                let a = f.aircraft_of[s];
-                std::array::from_fn(|d| f.specs[s].position[d] + pivots[a][d] - self.pivots[a][d])
+            .map(|s| std::array::from_fn(|d| f.specs[s].position[d] + shift[f.aircraft_of[s]][d]))
+            .collect()
+    }
+
+    /// The trimmed state at `x`: the last one again, or a trim started
+    /// from it.
+    fn here_at(&mut self, x: &[f64]) -> Result<&mut Here, SolveError> {
+        match self.here.take() {
+            Some(h) if h.x == x => Ok(self.here.insert(h)),
+            last => {
+                let moved = self.base.with_positions(&self.positions_at(x));
+                let near = last.as_ref().map(Here::near);
+                match trim_near(&moved, &self.targets, x, near, INNER_TRIM_TOLERANCE) {
+                    Ok(trimmed) => {
+                        self.solves += 1;
+                        let slope = last.and_then(|h| h.slope);
+                        Ok(self.here.insert(Here {
+                            x: x.to_vec(),
+                            formation: moved,
+                            trimmed,
+                            slope,
+                        }))
+                    }
+                    Err(e) => {
+                        self.here = last;
+                        Err(e)
+                    }
+                }
+            }
+        }
+    }
+
+    fn state(&mut self, x: &[f64]) -> Result<State, SolveError> {
+        let h = self.here_at(x)?;
+        Ok(State {
+            drag: h.formation.aircraft_drag(&h.trimmed.eval),
+            roll: h.formation.aircraft_roll(&h.trimmed.eval),
+        })
+    }
+
+    /// Weights of the aircraft's drags in the ratio minimised.
+    fn weights(&self, who: Option<usize>) -> Vec<f64> {
+        let total: f64 = self.solo_drag.iter().sum();
+        (0..self.solo_drag.len())
+            .map(|a| match who {
+                Some(w) if w == a => 1.0 / self.solo_drag[a],
+                Some(_) => 0.0,
+                None => 1.0 / total,
             })
             .collect()
     }
 
-    fn state(&mut self, x: &[f64]) -> Result<State, SolveError> {
-        let moved = self.base.with_positions(&self.positions_at(x));
-        let start = self.last.as_ref().map(|l| Start {
-            delta: &l.delta,
-            gamma: &l.gamma,
-            jacobian: l.jacobian.as_ref(),
-        });
-        let t: Trimmed = trim_from(&moved, &targets(self.scene, &moved), start, INNER_TRIM_TOLERANCE)?;
-        let roll = moved.aircraft_roll(&t.eval);
-        let drag = moved.aircraft_drag(&t.eval);
-        self.last = Some(LastTrim {
-            delta: t.delta,
-            gamma: t.eval.gamma,
-            jacobian: t.jacobian,
-        });
-        Ok(State { drag, roll })
+    fn ratio(&self, st: &State, who: Option<usize>) -> f64 {
+        st.drag.iter().zip(self.weights(who)).map(|(d, w)| d * w).sum()
     }
 
-    fn ratio(&self, st: &State, who: Option<usize>) -> f64 {
-        match who {
-            Some(a) => st.drag[a] / self.solo_drag[a],
-            None => st.drag.iter().sum::<f64>() / self.solo_drag.iter().sum::<f64>(),
+    /// The gradient of the ratio over the offsets of `movers` (indices
+    /// into the trailers), and the derivatives of every aircraft's roll
+    /// (aircraft × offsets of the movers), at `x`.
+    fn gradient(
+        &mut self,
+        x: &[f64],
+        movers: &[usize],
+        who: Option<usize>,
+    ) -> Result<(Vec<f64>, DMatrix<f64>), SolveError> {
+        let aircraft: Vec<usize> = movers.iter().map(|&t| self.trailers[t]).collect();
+        let weights = self.weights(who);
+        let (step, targets, n) = (SENSITIVITY_STEP * self.span, self.targets.clone(), x.len());
+        let h = self.here_at(x)?;
+        let s = sensitivities(&h.formation, &mut h.trimmed, &targets, &aircraft, step)?;
+        let slope = h.slope.get_or_insert_with(|| DMatrix::zeros(s.delta.nrows(), n));
+        for (k, &t) in movers.iter().enumerate() {
+            for d in 0..2 {
+                slope.set_column(2 * t + d, &s.delta.column(2 * k + d));
+            }
         }
+        h.trimmed.jacobian = s.trim_jacobian;
+        let grad = (0..s.drag.ncols())
+            .map(|c| s.drag.column(c).iter().zip(&weights).map(|(d, w)| d * w).sum())
+            .collect();
+        Ok((grad, s.roll))
     }
 
     /// The ratio expected when every trailer's (Δy, Δz) errs by independent
@@ -171,18 +335,28 @@ impl Model<'_> {
     /// `E f ≈ (1/2n) Σᵢ f(x ± σ√n eᵢ)` over the `n` coordinates, exact for
     /// polynomials of degree 3.
     fn expected_ratio(&mut self, x: &[f64], sigma: f64, who: Option<usize>) -> Result<f64, SolveError> {
+        let points = self.cubature(x, sigma);
+        let mut sum = 0.0;
+        for p in &points {
+            let st = self.state(p)?;
+            sum += self.ratio(&st, who);
+        }
+        Ok(sum / points.len() as f64)
+    }
+
+    /// The points `x ± σ√n eᵢ` of [`Model::expected_ratio`]'s cubature.
+    fn cubature(&self, x: &[f64], sigma: f64) -> Vec<Vec<f64>> {
         let n = x.len();
         let r = sigma * self.span * (n as f64).sqrt();
-        let mut sum = 0.0;
-        for i in 0..n {
-            for sign in [-1.0, 1.0] {
-                let mut p = x.to_vec();
-                p[i] += sign * r;
-                let st = self.state(&p)?;
-                sum += self.ratio(&st, who);
-            }
-        }
-        Ok(sum / (2 * n) as f64)
+        (0..n)
+            .flat_map(|i| {
+                [-1.0, 1.0].map(|sign| {
+                    let mut p = x.to_vec();
+                    p[i] += sign * r;
+                    p
+                })
+            })
+            .collect()
     }
 
     /// Constraints `g ≤ 0`: separation of every pair, then roll limits.
@@ -205,6 +379,38 @@ impl Model<'_> {
             }
         }
         g
+    }
+
+    /// The Jacobian of [`Model::constraints`] over the offsets of `movers`
+    /// (indices into the trailers), given the roll derivatives.
+    fn constraint_jacobian(&self, x: &[f64], roll: &DMatrix<f64>, movers: &[usize]) -> Vec<Vec<f64>> {
+        let p = self.pivots_at(x);
+        let mut jac = Vec::new();
+        let s2 = (self.settings.min_separation * self.span).powi(2);
+        if s2 > 0.0 {
+            for i in 0..p.len() {
+                for j in i + 1..p.len() {
+                    let row = movers
+                        .iter()
+                        .flat_map(|&t| {
+                            let a = self.trailers[t];
+                            let side = f64::from(u8::from(a == i)) - f64::from(u8::from(a == j));
+                            [1, 2].map(|d| -2.0 * side * (p[i][d] - p[j][d]) / s2)
+                        })
+                        .collect();
+                    jac.push(row);
+                }
+            }
+        }
+        if let Some(m) = self.settings.max_roll {
+            for &t in movers {
+                let a = self.trailers[t];
+                let row: Vec<f64> = roll.row(a).iter().map(|r| r / m).collect();
+                jac.push(row.clone());
+                jac.push(row.iter().map(|r| -r).collect());
+            }
+        }
+        jac
     }
 }
 
@@ -257,27 +463,70 @@ impl Problem for Sub<'_, '_> {
         };
         Ok((f, g))
     }
+    fn derivatives(&mut self, v: &[f64]) -> Result<Derivatives, SolveError> {
+        let x = self.full(v);
+        let (nominal, roll) = self.model.gradient(&x, &self.movers, self.who)?;
+        let grad = match self.model.settings.robust_sigma {
+            None => nominal,
+            // The cubature's gradient: the mean of its points' gradients.
+            Some(sigma) => {
+                let points = self.model.cubature(&x, sigma);
+                let mut sum = vec![0.0; v.len()];
+                for p in &points {
+                    let (g, _) = self.model.gradient(p, &self.movers, self.who)?;
+                    sum.iter_mut().zip(g).for_each(|(s, g)| *s += g);
+                }
+                sum.iter().map(|s| s / points.len() as f64).collect()
+            }
+        };
+        Ok((grad, self.model.constraint_jacobian(&x, &roll, &self.movers)))
+    }
 }
 
 /// Advice for a scene: its surfaces where they are now, and its
 /// `advice` settings.
 pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, AdviceError> {
+    advise_from(scene, settings, None).map(|(advice, _)| advice)
+}
+
+/// As [`advise`], starting from the previous cycle's [`WarmStart`] (its trim
+/// and the optimiser's curvature), and returning this cycle's. Without
+/// one, the same as [`advise`]; with one, the same advice to the
+/// optimiser's tolerance, in fewer trimmed solves. The same scene,
+/// settings and warm start give the same answer to the bit.
+pub fn advise_from(
+    scene: &Scene,
+    settings: &AdviceSettings,
+    warm: Option<&WarmStart>,
+) -> Result<(Advice, WarmStart), AdviceError> {
     settings
         .validate()
         .map_err(|(key, why)| AdviceError::Invalid { key, why })?;
-    // The scene is validated by the first solve.
     let lead_chord = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.root_chord);
     let cored = Scene {
         core_radius: settings.core_radius * lead_chord,
         ..scene.clone()
     };
-    let now = solve(&cored)?;
+    cored.validate().map_err(SolveError::from)?;
     let base = Formation::new(&cored);
+    let targets = targets(&cored, &base);
     let lead_main = base.aircraft_main[base.leader];
     let span = base.span(lead_main);
     let trailers: Vec<usize> = (0..base.aircraft_count()).filter(|&a| a != base.leader).collect();
     let pivots: Vec<[f64; 3]> = (0..base.aircraft_count()).map(|a| base.pivot(a)).collect();
     let leader_at = pivots[base.leader];
+    let x0: Vec<f64> = trailers
+        .iter()
+        .flat_map(|&a| [pivots[a][1] - leader_at[1], pivots[a][2] - leader_at[2]])
+        .collect();
+    let unknowns = base.bodies.iter().map(|b| b.len()).sum();
+    let warm =
+        warm.filter(|w| w.aircraft == base.aircraft_ids && w.unknowns == unknowns && w.offsets.len() == x0.len());
+    let now_trim = match warm {
+        Some(w) => trim_near(&base, &targets, &x0, Some(w.near()), TRIM_TOLERANCE)?,
+        None => trim(&base, &targets)?,
+    };
+    let now = solution(&cored, &base, &now_trim)?;
     let solo_drag: Vec<f64> = now
         .aircraft
         .iter()
@@ -290,20 +539,23 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
             why: "every aircraft must carry lift for a drag ratio to be minimised".into(),
         });
     }
-    let x0: Vec<f64> = trailers
-        .iter()
-        .flat_map(|&a| [pivots[a][1] - leader_at[1], pivots[a][2] - leader_at[2]])
-        .collect();
+    let here = Here {
+        x: x0.clone(),
+        formation: base.with_positions(&base.specs.iter().map(|s| s.position).collect::<Vec<_>>()),
+        trimmed: now_trim,
+        slope: warm.and_then(|w| w.slope.clone()),
+    };
     let mut model = Model {
-        scene: &cored,
         base,
+        targets,
         trailers: trailers.clone(),
-        leader_at,
+        x0: x0.clone(),
         pivots,
         solo_drag,
         span,
         settings,
-        last: None,
+        here: Some(here),
+        solves: 0,
     };
     // Bounds: the ranges, intersected with the trust region.
     let (mut lower, mut upper) = (Vec::new(), Vec::new());
@@ -322,31 +574,32 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
     let sqp = SqpSettings {
         max_iterations: settings.max_iterations,
         step_tolerance: settings.tolerance * span,
-        // One-sided differences halve the cost of a gradient; the trim's
-        // 1e-11 leaves them 1e-5-accurate at this step.
-        forward_differences: true,
-        fd_step: 1e-6 * span,
         ..SqpSettings::default()
     };
-    let mut evaluations = 0;
+    let hessian = |k: usize| warm.and_then(|w| w.hessians.get(k)).map(Vec::as_slice);
     let mut x = x0.clone();
     let mut statuses = vec![SqpStatus::Converged; trailers.len()];
+    let mut hessians = Vec::new();
     let all: Vec<usize> = (0..trailers.len()).collect();
     match settings.objective {
         Objective::Formation => {
-            let r = run(&mut model, &x, &all, None, &lower, &upper, &sqp)?;
-            evaluations += r.evaluations;
+            let r = run(&mut model, &x, (&all, None), (&lower, &upper), hessian(0), &sqp)?;
             statuses.iter_mut().for_each(|s| *s = r.status);
             x = r.x_full;
+            hessians.push(r.hessian);
         }
         Objective::Own => {
+            hessians = (0..trailers.len())
+                .map(|k| hessian(k).map_or(Vec::new(), <[_]>::to_vec))
+                .collect();
             for _round in 0..settings.max_iterations {
                 let before = x.clone();
                 for k in 0..trailers.len() {
-                    let r = run(&mut model, &x, &[k], Some(trailers[k]), &lower, &upper, &sqp)?;
-                    evaluations += r.evaluations;
+                    let who = (&[k][..], Some(trailers[k]));
+                    let r = run(&mut model, &x, who, (&lower, &upper), Some(&hessians[k]), &sqp)?;
                     statuses[k] = r.status;
                     x = r.x_full;
+                    hessians[k] = r.hessian;
                 }
                 let moved = x.iter().zip(&before).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
                 if moved <= sqp.step_tolerance {
@@ -355,15 +608,67 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
             }
         }
     }
-    // Report at the recommendation with the exact solo references.
-    let mut at = cored.clone();
-    at.surfaces
+    let (rec, rec_trim) = recommendation(&cored, &mut model, &x, (&now, &x0))?;
+    let advice = report(&model, &x, (&x0, &lower, &upper), (&now, &rec), &statuses, &sqp);
+    let slope = model.here.filter(|h| h.x == x).and_then(|h| h.slope);
+    let warm_out = WarmStart {
+        aircraft: model.base.aircraft_ids.clone(),
+        unknowns,
+        offsets: x,
+        delta: rec_trim.delta,
+        gamma: rec_trim.eval.gamma,
+        jacobian: rec_trim.jacobian,
+        slope,
+        hessians,
+    };
+    Ok((advice, warm_out))
+}
+
+/// The solution at the recommendation `x`, trimmed to [`TRIM_TOLERANCE`]
+/// from the optimiser's last state, and its trim; the solution now when the
+/// recommendation is to stay.
+fn recommendation(
+    cored: &Scene,
+    model: &mut Model,
+    x: &[f64],
+    (now, x0): (&Solution, &[f64]),
+) -> Result<(Solution, Trimmed), SolveError> {
+    let positions = model.positions_at(x);
+    let at = model.base.with_positions(&positions);
+    let t = trim_near(
+        &at,
+        &model.targets,
+        x,
+        model.here.as_ref().map(Here::near),
+        TRIM_TOLERANCE,
+    )?;
+    if x == x0 {
+        return Ok((now.clone(), t));
+    }
+    let mut scene = cored.clone();
+    scene
+        .surfaces
         .iter_mut()
-        .zip(model.positions_at(&x))
+        .zip(positions)
         .for_each(|(spec, p)| spec.position = p);
-    let rec = solve(&at)?;
+    Ok((solution(&scene, &at, &t)?, t))
+}
+
+/// The advice of every trailer at the recommendation `x`.
+fn report(
+    model: &Model,
+    x: &[f64],
+    (x0, lower, upper): (&[f64], &[f64], &[f64]),
+    (now, rec): (&Solution, &Solution),
+    statuses: &[SqpStatus],
+    sqp: &SqpSettings,
+) -> Advice {
+    let settings = model.settings;
+    let span = model.span;
+    let leader = model.base.leader;
     let ids = &model.base.aircraft_ids;
-    let out = trailers
+    let out = model
+        .trailers
         .iter()
         .enumerate()
         .map(|(k, &a)| {
@@ -390,7 +695,7 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
             };
             TrailerAdvice {
                 id: ids[a].clone(),
-                offset: [model.pivots[a][0] - leader_at[0], x0[2 * k], x0[2 * k + 1]],
+                offset: [model.pivots[a][0] - model.pivots[leader][0], x0[2 * k], x0[2 * k + 1]],
                 cd_ratio: now.aircraft[a].cd_ratio.unwrap_or(f64::NAN),
                 cl_roll: now.aircraft[a].cl_roll,
                 recommended: [dy, dz],
@@ -401,30 +706,32 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
             }
         })
         .collect();
-    Ok(Advice {
-        leader: ids[model.base.leader].clone(),
+    Advice {
+        leader: ids[leader].clone(),
         objective: settings.objective,
         trailers: out,
         total_cd_ratio: now.total_cd_ratio.unwrap_or(f64::NAN),
         total_cd_ratio_recommended: rec.total_cd_ratio.unwrap_or(f64::NAN),
-        evaluations,
-    })
+        evaluations: model.solves,
+    }
 }
 
 /// An SQP result with the full offset vector.
 struct Run {
     x_full: Vec<f64>,
     status: SqpStatus,
-    evaluations: usize,
+    hessian: Vec<Vec<f64>>,
 }
 
+/// One optimisation of the offsets of `movers` (indices into the
+/// trailers) for the ratio of `who` (the formation's if `None`), the
+/// other offsets held at `x`.
 fn run(
     model: &mut Model,
     x: &[f64],
-    movers: &[usize],
-    who: Option<usize>,
-    lower: &[f64],
-    upper: &[f64],
+    (movers, who): (&[usize], Option<usize>),
+    (lower, upper): (&[f64], &[f64]),
+    hessian: Option<&[Vec<f64>]>,
     s: &SqpSettings,
 ) -> Result<Run, SolveError> {
     let pick = |v: &[f64]| {
@@ -439,10 +746,10 @@ fn run(
         movers: movers.to_vec(),
         who,
     };
-    let r: SqpResult = minimize(&mut sub, &pick(x), &pick(lower), &pick(upper), s)?;
+    let r: SqpResult = minimize(&mut sub, &pick(x), (&pick(lower), &pick(upper)), hessian, s)?;
     Ok(Run {
         x_full: sub.full(&r.x),
         status: r.status,
-        evaluations: r.evaluations,
+        hessian: r.hessian,
     })
 }

@@ -1,13 +1,14 @@
-//! Sequential quadratic programming with finite-difference derivatives,
-//! each quadratic subproblem solved by clarabel.
+//! Sequential quadratic programming with the problem's derivatives, each
+//! quadratic subproblem solved by clarabel.
 //!
 //! Minimises `f(x)` subject to `g(x) ≤ 0` and `lower ≤ x ≤ upper`. Each
 //! iteration linearises the constraints, solves
 //! `min ½ pᵀBp + ∇fᵀp  s.t.  g + J p ≤ 0,  lower ≤ x + p ≤ upper`,
 //! searches along `p` on the ℓ₁ merit function `f + μ Σ max(0, gᵢ)`, and
-//! updates `B` by Powell's damped BFGS formula on the Lagrangian. Gradients
-//! are central differences, or one-sided ones with
-//! [`SqpSettings::forward_differences`] (inward at a bound either way).
+//! updates `B` by Powell's damped BFGS formula on the Lagrangian. `B`
+//! starts from a given matrix (a previous run's, for a warm start) or from
+//! the identity scaled at the first update by `yᵀy/sᵀy` (Shanno and Phua),
+//! so that the first steps are not at the scale of the gradient alone.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
@@ -19,6 +20,9 @@ pub trait Problem {
     fn constraints(&self) -> usize;
     /// `f(x)` and `g(x)` (`g ≤ 0` is feasible).
     fn evaluate(&mut self, x: &[f64]) -> Result<(f64, Vec<f64>), Self::Error>;
+    /// `∇f(x)` and the Jacobian of `g` (row `i` = `∇gᵢ`), at a point that
+    /// was evaluated last.
+    fn derivatives(&mut self, x: &[f64]) -> Result<Derivatives, Self::Error>;
 }
 
 /// How an optimisation ended.
@@ -42,10 +46,6 @@ pub struct SqpSettings {
     pub step_tolerance: f64,
     /// Largest constraint violation accepted at convergence.
     pub feasibility_tolerance: f64,
-    /// Finite-difference step.
-    pub fd_step: f64,
-    /// One-sided differences (n evaluations a gradient instead of 2n).
-    pub forward_differences: bool,
 }
 
 impl Default for SqpSettings {
@@ -54,8 +54,6 @@ impl Default for SqpSettings {
             max_iterations: 50,
             step_tolerance: 1e-6,
             feasibility_tolerance: 1e-8,
-            fd_step: 1e-5,
-            forward_differences: false,
         }
     }
 }
@@ -70,10 +68,12 @@ pub struct SqpResult {
     /// Calls of [`Problem::evaluate`].
     pub evaluations: usize,
     pub status: SqpStatus,
+    /// The quasi-Newton matrix at the end, to start a nearby run from.
+    pub hessian: Vec<Vec<f64>>,
 }
 
 /// `∇f` and the Jacobian of `g`, one row per constraint.
-type Derivatives = (Vec<f64>, Vec<Vec<f64>>);
+pub type Derivatives = (Vec<f64>, Vec<Vec<f64>>);
 
 struct Counted<'a, P: Problem> {
     p: &'a mut P,
@@ -84,49 +84,6 @@ impl<P: Problem> Counted<'_, P> {
     fn eval(&mut self, x: &[f64]) -> Result<(f64, Vec<f64>), P::Error> {
         self.count += 1;
         self.p.evaluate(x)
-    }
-
-    /// `∇f` and the Jacobian of `g` (row `i` = `∇gᵢ`) by differences.
-    /// `∇f` and the Jacobian of `g` at `x`, where `f0, g0` are the values,
-    /// by central differences or, with `forward_differences`, one-sided ones (half the
-    /// evaluations; inward at a bound either way).
-    fn derivatives(
-        &mut self,
-        x: &[f64],
-        (f0, g0): (f64, &[f64]),
-        bounds: (&[f64], &[f64]),
-        s: &SqpSettings,
-    ) -> Result<Derivatives, P::Error> {
-        let (lower, upper) = bounds;
-        let (n, m, h) = (x.len(), self.p.constraints(), s.fd_step);
-        let mut grad = vec![0.0; n];
-        let mut jac = vec![vec![0.0; n]; m];
-        for i in 0..n {
-            let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
-            xp[i] = (x[i] + h).min(upper[i]);
-            xm[i] = (x[i] - h).max(lower[i]);
-            if xp[i] - xm[i] <= 0.0 {
-                continue;
-            }
-            let ((fp, gp), (fm, gm), width) = if s.forward_differences {
-                let (xs, sign) = if xp[i] > x[i] { (xp, 1.0) } else { (xm, -1.0) };
-                let width = sign * (xs[i] - x[i]);
-                let (fs, gs) = self.eval(&xs)?;
-                if sign > 0.0 {
-                    ((fs, gs), (f0, g0.to_vec()), width)
-                } else {
-                    ((f0, g0.to_vec()), (fs, gs), width)
-                }
-            } else {
-                let width = xp[i] - xm[i];
-                (self.eval(&xp)?, self.eval(&xm)?, width)
-            };
-            grad[i] = (fp - fm) / width;
-            for k in 0..m {
-                jac[k][i] = (gp[k] - gm[k]) / width;
-            }
-        }
-        Ok((grad, jac))
     }
 }
 
@@ -194,20 +151,29 @@ fn violation(g: &[f64]) -> f64 {
     g.iter().map(|v| v.max(0.0)).sum()
 }
 
-/// Minimises `p` from `x0` within `[lower, upper]`. Errors of the problem's
-/// evaluation at the start are returned; during a line search a failed
-/// evaluation counts as a rejected step.
+/// Minimises `p` from `x0` within `[lower, upper]`, the quasi-Newton matrix
+/// starting from `hessian` when one of the right size is given. Errors of
+/// the problem's evaluation at the start are returned; during a line search
+/// a failed evaluation counts as a rejected step.
 pub fn minimize<P: Problem>(
     p: &mut P,
     x0: &[f64],
-    lower: &[f64],
-    upper: &[f64],
+    (lower, upper): (&[f64], &[f64]),
+    hessian: Option<&[Vec<f64>]>,
     s: &SqpSettings,
 ) -> Result<SqpResult, P::Error> {
     let n = p.dim();
     let mut c = Counted { p, count: 0 };
     let mut x: Vec<f64> = (0..n).map(|i| x0[i].clamp(lower[i], upper[i])).collect();
     let (mut f, mut g) = c.eval(&x)?;
+    let start = hessian.filter(|h| h.len() == n && h.iter().all(|r| r.len() == n));
+    let mut b: Vec<Vec<f64>> = match start {
+        Some(h) => h.to_vec(),
+        None => (0..n)
+            .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
+            .collect(),
+    };
+    let mut scaled = start.is_some();
     if n == 0 || (0..n).all(|i| lower[i] >= upper[i]) {
         // Nothing can move: the start is the answer.
         let status = if violation(&g) <= s.feasibility_tolerance {
@@ -222,12 +188,10 @@ pub fn minimize<P: Problem>(
             iterations: 0,
             evaluations: c.count,
             status,
+            hessian: b,
         });
     }
-    let (mut grad, mut jac) = c.derivatives(&x, (f, &g), (lower, upper), s)?;
-    let mut b: Vec<Vec<f64>> = (0..n)
-        .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
-        .collect();
+    let (mut grad, mut jac) = c.p.derivatives(&x)?;
     let mut mu = 1.0;
     for iteration in 1..=s.max_iterations {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
@@ -241,6 +205,7 @@ pub fn minimize<P: Problem>(
                 iterations: iteration,
                 evaluations: c.count,
                 status: SqpStatus::LineSearchFailed,
+                hessian: b,
             });
         }
         let lo: Vec<f64> = (0..n).map(|i| lower[i] - x[i]).collect();
@@ -253,6 +218,7 @@ pub fn minimize<P: Problem>(
                 iterations: iteration,
                 evaluations: c.count,
                 status: SqpStatus::Infeasible,
+                hessian: b,
             });
         };
         let small = step.iter().all(|v| v.abs() < s.step_tolerance);
@@ -264,6 +230,7 @@ pub fn minimize<P: Problem>(
                 iterations: iteration,
                 evaluations: c.count,
                 status: SqpStatus::Converged,
+                hessian: b,
             });
         }
         mu = f64::max(mu, 1.5 * lambda.iter().fold(0.0, |a: f64, l| a.max(l.abs())));
@@ -300,9 +267,10 @@ pub fn minimize<P: Problem>(
                 iterations: iteration,
                 evaluations: c.count,
                 status,
+                hessian: b,
             });
         };
-        let (grad_n, jac_n) = c.derivatives(&xn, (fn_, &gn), (lower, upper), s)?;
+        let (grad_n, jac_n) = c.p.derivatives(&xn)?;
         // Damped BFGS on the Lagrangian gradient.
         let lag = |gr: &[f64], jc: &[Vec<f64>]| -> Vec<f64> {
             (0..n)
@@ -312,9 +280,14 @@ pub fn minimize<P: Problem>(
         let (l0, l1) = (lag(&grad, &jac), lag(&grad_n, &jac_n));
         let sv: Vec<f64> = (0..n).map(|i| xn[i] - x[i]).collect();
         let yv: Vec<f64> = (0..n).map(|i| l1[i] - l0[i]).collect();
+        let sy: f64 = sv.iter().zip(&yv).map(|(a, b)| a * b).sum();
+        if !scaled && sy > 0.0 {
+            let yy: f64 = yv.iter().map(|v| v * v).sum();
+            b.iter_mut().flatten().for_each(|v| *v *= yy / sy);
+            scaled = true;
+        }
         let bs: Vec<f64> = (0..n).map(|i| (0..n).map(|j| b[i][j] * sv[j]).sum()).collect();
         let sbs: f64 = sv.iter().zip(&bs).map(|(a, b)| a * b).sum();
-        let sy: f64 = sv.iter().zip(&yv).map(|(a, b)| a * b).sum();
         if sbs > 1e-300 {
             let theta = if sy >= 0.2 * sbs { 1.0 } else { 0.8 * sbs / (sbs - sy) };
             let r: Vec<f64> = (0..n).map(|i| theta * yv[i] + (1.0 - theta) * bs[i]).collect();
@@ -336,6 +309,7 @@ pub fn minimize<P: Problem>(
         iterations: s.max_iterations,
         evaluations: c.count,
         status: SqpStatus::MaxIterations,
+        hessian: b,
     })
 }
 
@@ -358,6 +332,11 @@ mod tests {
             let f = (1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2);
             Ok((f, vec![x[0] * x[0] + x[1] * x[1] - 2.0]))
         }
+        fn derivatives(&mut self, x: &[f64]) -> Result<Derivatives, ()> {
+            let q = x[1] - x[0] * x[0];
+            let grad = vec![-2.0 * (1.0 - x[0]) - 400.0 * x[0] * q, 200.0 * q];
+            Ok((grad, vec![vec![2.0 * x[0], 2.0 * x[1]]]))
+        }
     }
 
     #[test]
@@ -366,7 +345,7 @@ mod tests {
             max_iterations: 200,
             ..Default::default()
         };
-        let r = minimize(&mut Rosen, &[-1.2, 1.0], &[-3.0, -3.0], &[3.0, 3.0], &s).unwrap();
+        let r = minimize(&mut Rosen, &[-1.2, 1.0], (&[-3.0, -3.0], &[3.0, 3.0]), None, &s).unwrap();
         assert_eq!(r.status, SqpStatus::Converged, "{r:?}");
         assert!((r.x[0] - 1.0).abs() < 1e-4 && (r.x[1] - 1.0).abs() < 1e-4, "{:?}", r.x);
     }
@@ -384,6 +363,9 @@ mod tests {
         fn evaluate(&mut self, x: &[f64]) -> Result<(f64, Vec<f64>), ()> {
             Ok(((x[0] - 3.0).powi(2) + 2.0 * (x[1] + 1.0).powi(2), vec![]))
         }
+        fn derivatives(&mut self, x: &[f64]) -> Result<Derivatives, ()> {
+            Ok((vec![2.0 * (x[0] - 3.0), 4.0 * (x[1] + 1.0)], vec![]))
+        }
     }
 
     /// No free variable (all held): the start is returned, no QP is posed.
@@ -392,8 +374,8 @@ mod tests {
         let r = minimize(
             &mut Bowl,
             &[0.5, 0.2],
-            &[0.5, 0.2],
-            &[0.5, 0.2],
+            (&[0.5, 0.2], &[0.5, 0.2]),
+            None,
             &SqpSettings::default(),
         )
         .unwrap();
@@ -405,15 +387,27 @@ mod tests {
 
     #[test]
     fn box_clips_the_optimum() {
-        let r = minimize(
-            &mut Bowl,
-            &[0.0, 0.0],
-            &[-1.0, -0.5],
-            &[1.0, 1.0],
-            &SqpSettings::default(),
-        )
-        .unwrap();
+        let bounds: (&[f64], &[f64]) = (&[-1.0, -0.5], &[1.0, 1.0]);
+        let r = minimize(&mut Bowl, &[0.0, 0.0], bounds, None, &SqpSettings::default()).unwrap();
         assert_eq!(r.status, SqpStatus::Converged);
         assert!((r.x[0] - 1.0).abs() < 1e-7 && (r.x[1] + 0.5).abs() < 1e-7, "{:?}", r.x);
+    }
+
+    /// Started from the bowl's exact Hessian, the first step is Newton's:
+    /// the minimum at once, and a second iteration that finds no step.
+    #[test]
+    fn a_warm_hessian_takes_the_newton_step() {
+        let exact = vec![vec![2.0, 0.0], vec![0.0, 4.0]];
+        let bounds: (&[f64], &[f64]) = (&[-10.0, -10.0], &[10.0, 10.0]);
+        let s = SqpSettings::default();
+        let r = minimize(&mut Bowl, &[0.0, 0.0], bounds, Some(&exact), &s).unwrap();
+        assert_eq!(
+            (r.status, r.iterations, r.evaluations),
+            (SqpStatus::Converged, 2, 2),
+            "{r:?}"
+        );
+        assert!((r.x[0] - 3.0).abs() < 1e-7 && (r.x[1] + 1.0).abs() < 1e-7, "{:?}", r.x);
+        let cold = minimize(&mut Bowl, &[0.0, 0.0], bounds, None, &s).unwrap();
+        assert!(cold.iterations > r.iterations, "{cold:?}");
     }
 }

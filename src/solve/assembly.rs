@@ -157,14 +157,98 @@ impl VortexSystem {
         let items: Vec<(usize, &mut [f64; 3])> = out.iter_mut().enumerate().collect();
         self.for_each(n, items, |s, r, v| {
             let (t, i) = owner[r];
-            let mut w = self.velocity_except(lattices[t].stations.get(i), gamma, Some(t), s);
-            let b = &self.self_blocks[t];
-            let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
-            for (d, rows) in b.velocity.iter().enumerate() {
-                w[d] += dot(&rows[i * b.n..(i + 1) * b.n], g);
-            }
-            *v = w;
+            *v = self.station_velocity(lattices, t, i, gamma, s);
         });
         out
+    }
+
+    /// Induced velocity at station `i` of surface `t`, its own sheet taken
+    /// from its self block.
+    pub fn station_velocity(
+        &self,
+        lattices: &[Lattice],
+        t: usize,
+        i: usize,
+        gamma: &[f64],
+        s: &mut Scratch,
+    ) -> [f64; 3] {
+        let mut w = self.velocity_except(lattices[t].stations.get(i), gamma, Some(t), s);
+        let b = &self.self_blocks[t];
+        let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
+        for (d, rows) in b.velocity.iter().enumerate() {
+            w[d] += dot(&rows[i * b.n..(i + 1) * b.n], g);
+        }
+        w
+    }
+
+    /// Induced normal velocity at control point `i` of surface `t`: row
+    /// `i` of the influence matrix times `gamma`.
+    pub fn control_velocity(&self, lattices: &[Lattice], t: usize, i: usize, gamma: &[f64], s: &mut Scratch) -> f64 {
+        let l = &lattices[t];
+        let (v, normal) = (self.velocity_except(l.control.get(i), gamma, Some(t), s), l.normals[i]);
+        let b = &self.self_blocks[t];
+        let own = dot(
+            &b.normal[i * b.n..(i + 1) * b.n],
+            &gamma[self.offsets[t]..self.offsets[t + 1]],
+        );
+        (0..3).map(|d| normal[d] * v[d]).sum::<f64>() + own
+    }
+
+    /// Induced velocity at `p` of the sheets of `surfaces` and their images.
+    pub fn velocity_from(&self, p: [f64; 3], gamma: &[f64], surfaces: &[usize], s: &mut Scratch) -> [f64; 3] {
+        let mut v = [0.0; 3];
+        for &k in surfaces {
+            let g = &gamma[self.offsets[k]..self.offsets[k + 1]];
+            for sheet in std::iter::once(&self.sheets[k]).chain(self.images.get(k)) {
+                let w = sheet.velocity(p, g, self.core, s);
+                (0..3).for_each(|d| v[d] += w[d]);
+            }
+        }
+        v
+    }
+
+    /// The row-major station-velocity matrices, one per component: entry
+    /// `(i, j)` of matrix `d` is component `d` of the velocity at station
+    /// `i` induced by unit circulation on horseshoe `j`, images included.
+    pub fn station_velocity_matrix(&self, lattices: &[Lattice]) -> [Vec<f64>; 3] {
+        let n = self.unknowns();
+        let rows = owners(lattices);
+        let mut w = [vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]];
+        let [wx, wy, wz] = &mut w;
+        let items: Vec<(usize, [&mut [f64]; 3])> = wx
+            .chunks_mut(n)
+            .zip(wy.chunks_mut(n))
+            .zip(wz.chunks_mut(n))
+            .map(|((x, y), z)| [x, y, z])
+            .enumerate()
+            .collect();
+        self.for_each(n, items, |s, r, mut row| {
+            let (t, i) = rows[r];
+            let p = lattices[t].stations.get(i);
+            let mut tmp = [Vec::new(), Vec::new(), Vec::new()];
+            for (k, sheet) in self.sheets.iter().enumerate() {
+                let range = self.offsets[k]..self.offsets[k + 1];
+                let [ox, oy, oz] = &mut row;
+                let mut out = [&mut ox[range.clone()], &mut oy[range.clone()], &mut oz[range]];
+                if k == t {
+                    let b = &self.self_blocks[t];
+                    out.iter_mut()
+                        .zip(&b.velocity)
+                        .for_each(|(o, v)| o.copy_from_slice(&v[i * b.n..(i + 1) * b.n]));
+                } else {
+                    let [x, y, z] = &mut out;
+                    sheet.velocity_rows(p, self.core, s, [x, y, z]);
+                }
+                if let Some(img) = self.images.get(k) {
+                    tmp.iter_mut().for_each(|t| t.resize(out[0].len(), 0.0));
+                    let [x, y, z] = &mut tmp;
+                    img.velocity_rows(p, self.core, s, [x, y, z]);
+                    out.iter_mut()
+                        .zip(&tmp)
+                        .for_each(|(o, t)| o.iter_mut().zip(t).for_each(|(o, t)| *o += t));
+                }
+            }
+        });
+        w
     }
 }

@@ -13,6 +13,7 @@ pub mod forces;
 pub mod linear;
 pub mod model;
 pub mod self_block;
+pub mod sensitivity;
 pub mod trefftz;
 pub mod trim;
 
@@ -119,6 +120,13 @@ pub fn trimmed(scene: &Scene) -> Result<(Formation, Trimmed), SolveError> {
 /// Solves a scene.
 pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
     let (f, t) = trimmed(scene)?;
+    solution(scene, &f, &t)
+}
+
+/// The solution of a scene from its formation `f` trimmed to `t` (as
+/// [`trimmed`] gives, or a trim warm-started from a nearby one): the
+/// results of [`solve`], with the solo flights for the drag ratios.
+pub fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solution, SolveError> {
     let mut solo = SoloCache::default();
     let cl = f.aircraft_cl(&t.eval);
     let mut notes = Vec::new();
@@ -126,7 +134,7 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
     for (a, &cl) in cl.iter().enumerate() {
         // A lift the aircraft cannot reach alone (deep in ground effect, say)
         // leaves it without a drag ratio, and says why.
-        solo_of.push(match solo.get(scene, &f, a, cl) {
+        solo_of.push(match solo.get(scene, f, a, cl) {
             Ok(flight) => flight,
             Err(
                 e
@@ -141,12 +149,13 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
             Err(e) => return Err(e),
         });
     }
-    let mut solution = assemble_solution(scene, &f, &t, &cl, &solo_of);
+    let mut solution = assemble_solution(scene, f, t, &cl, &solo_of);
     solution.warnings.extend(notes);
     Ok(solution)
 }
 
-pub(crate) fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
+/// What each aircraft of `f` is trimmed to under the scene's trim.
+pub fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
     (0..f.aircraft_count())
         .map(|a| match (scene.trim, f.specs[f.aircraft_main[a]].cl_target) {
             (Trim::None, _) => Target::Free,
