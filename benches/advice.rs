@@ -2,12 +2,13 @@
 //! V with ground effect (h = 2 chords), trim plus the optimum of all four
 //! trailers' (Δy, Δz), formation objective. Cold: from the V's start;
 //! warm: from the converged answer (the next cycle of a formation that
-//! flew the advice).
+//! flew the advice), without and with the previous cycle's warm start
+//! (`advise_from`).
 //!
 //! Run: `cargo bench --bench advice`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use formation_drag::advice::advise;
+use formation_drag::advice::{advise, advise_from};
 use formation_drag::scene::Scene;
 
 fn scene() -> Scene {
@@ -21,7 +22,7 @@ fn scene() -> Scene {
 
 fn benches(c: &mut Criterion) {
     let cold = scene();
-    let first = advise(&cold, &cold.advice).unwrap();
+    let (first, state) = advise_from(&cold, &cold.advice, None).unwrap();
     let mut warm = cold.clone();
     for (k, t) in first.trailers.iter().enumerate() {
         warm.surfaces[k + 1].position[1] = t.recommended[0];
@@ -34,8 +35,17 @@ fn benches(c: &mut Criterion) {
     c.bench_function("advice 5x60 ground cold", |b| {
         b.iter(|| advise(&cold, &cold.advice).unwrap())
     });
+    let again = advise_from(&warm, &warm.advice, Some(&state)).unwrap().0;
+    println!(
+        "warm: {} trimmed solves without the warm start, {} with it",
+        advise(&warm, &warm.advice).unwrap().evaluations,
+        again.evaluations
+    );
     c.bench_function("advice 5x60 ground warm", |b| {
         b.iter(|| advise(&warm, &warm.advice).unwrap())
+    });
+    c.bench_function("advice 5x60 ground warm-started", |b| {
+        b.iter(|| advise_from(&warm, &warm.advice, Some(&state)).unwrap())
     });
 }
 

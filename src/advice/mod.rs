@@ -608,9 +608,9 @@ pub fn advise_from(
             }
         }
     }
+    let slope = model.here.as_ref().filter(|h| h.x == x).and_then(|h| h.slope.clone());
     let (rec, rec_trim) = recommendation(&cored, &mut model, &x, (&now, &x0))?;
     let advice = report(&model, &x, (&x0, &lower, &upper), (&now, &rec), &statuses, &sqp);
-    let slope = model.here.filter(|h| h.x == x).and_then(|h| h.slope);
     let warm_out = WarmStart {
         aircraft: model.base.aircraft_ids.clone(),
         unknowns,
@@ -625,14 +625,20 @@ pub fn advise_from(
 }
 
 /// The solution at the recommendation `x`, trimmed to [`TRIM_TOLERANCE`]
-/// from the optimiser's last state, and its trim; the solution now when the
-/// recommendation is to stay.
+/// from the optimiser's last state, and its trim; the solution and trim now
+/// when the recommendation is to stay (the model's first state, trimmed to
+/// that tolerance).
 fn recommendation(
     cored: &Scene,
     model: &mut Model,
     x: &[f64],
     (now, x0): (&Solution, &[f64]),
 ) -> Result<(Solution, Trimmed), SolveError> {
+    if x == x0
+        && let Some(h) = model.here.take_if(|h| h.x == x0)
+    {
+        return Ok((now.clone(), h.trimmed));
+    }
     let positions = model.positions_at(x);
     let at = model.base.with_positions(&positions);
     let t = trim_near(
@@ -642,9 +648,6 @@ fn recommendation(
         model.here.as_ref().map(Here::near),
         TRIM_TOLERANCE,
     )?;
-    if x == x0 {
-        return Ok((now.clone(), t));
-    }
     let mut scene = cored.clone();
     scene
         .surfaces

@@ -1,0 +1,110 @@
+//! The warm start of the advice (`advise_from`): the next cycle's advice
+//! from the previous one's state is the cold advice of the same scene, to
+//! the optimiser's tolerance; it is deterministic; and a state that does
+//! not fit the scene is ignored.
+
+mod common;
+use common::*;
+use formation_drag::advice::settings::AdviceSettings;
+use formation_drag::advice::{Advice, advise, advise_from};
+use formation_drag::geometry::lattice::Wake;
+use formation_drag::geometry::spec::Spacing;
+use formation_drag::scene::{Scene, Trim};
+
+/// A leader and two trailers of `panels` cosine strips in ground effect.
+fn v(panels: usize) -> Scene {
+    let mut surfaces = vec![wing("lead", 10.0, 1.0, panels, Spacing::Cosine, 5.0)];
+    for (id, p) in [("left", [11.0, -8.0, 0.0]), ("right", [11.0, 8.0, 0.0])] {
+        let mut w = wing(id, 10.0, 1.0, panels, Spacing::Cosine, 5.0);
+        w.position = p;
+        surfaces.push(w);
+    }
+    scene(surfaces, Wake::Freestream, Trim::ConstantLift, Some(2.0))
+}
+
+/// The scene with the trailers flown to `advice`'s recommendation, moved
+/// further by `jitter` in y (a formation that keeps station imperfectly).
+fn flown(s: &Scene, advice: &Advice, jitter: f64) -> Scene {
+    let mut next = s.clone();
+    for (k, t) in advice.trailers.iter().enumerate() {
+        next.surfaces[k + 1].position[1] = t.recommended[0] + jitter;
+        next.surfaces[k + 1].position[2] = t.recommended[1];
+    }
+    next
+}
+
+fn assert_same_optimum(warm: &Advice, cold: &Advice, settings: &AdviceSettings) {
+    // Ten times the optimiser's step tolerance (leader spans of 10).
+    let tol = 10.0 * settings.tolerance * 10.0;
+    for (w, c) in warm.trailers.iter().zip(&cold.trailers) {
+        for d in 0..2 {
+            assert!(
+                (w.recommended[d] - c.recommended[d]).abs() < tol,
+                "{}: warm {:?} vs cold {:?}",
+                w.id,
+                w.recommended,
+                c.recommended
+            );
+        }
+        assert!((w.cd_ratio - c.cd_ratio).abs() < 1e-9, "{w:?} {c:?}");
+        // A trailer's ratio moves linearly with the offset's tolerance…
+        assert!(
+            (w.cd_ratio_recommended - c.cd_ratio_recommended).abs() < 1e-5,
+            "{w:?} {c:?}"
+        );
+        assert_eq!(w.status, c.status);
+    }
+    // …the formation's, which is minimised, only quadratically.
+    let (tw, tc) = (warm.total_cd_ratio_recommended, cold.total_cd_ratio_recommended);
+    assert!((tw - tc).abs() < 1e-8, "total {tw} vs {tc}");
+}
+
+/// From the previous cycle's state, at its recommendation or near it, the
+/// advice is the cold advice, in no more of the optimiser's trimmed solves (what
+/// it saves is the trim now, started from the previous one).
+#[test]
+fn warm_advice_is_the_cold_advice() {
+    let s = v(30);
+    let settings = AdviceSettings::default();
+    let (first, state) = advise_from(&s, &settings, None).unwrap();
+    assert!(
+        first.total_cd_ratio_recommended < first.total_cd_ratio - 0.01,
+        "{first:?}"
+    );
+    for jitter in [0.0, 0.05] {
+        let next = flown(&s, &first, jitter);
+        let cold = advise(&next, &settings).unwrap();
+        let (warm, _) = advise_from(&next, &settings, Some(&state)).unwrap();
+        println!(
+            "jitter {jitter}: {} trimmed solves cold, {} warm",
+            cold.evaluations, warm.evaluations
+        );
+        assert_same_optimum(&warm, &cold, &settings);
+        assert!(warm.evaluations <= cold.evaluations, "{warm:?} {cold:?}");
+    }
+}
+
+/// The same scene, settings and warm state give the same advice and the
+/// same next state, to the bit.
+#[test]
+fn warm_advice_is_deterministic() {
+    let s = v(20);
+    let settings = AdviceSettings::default();
+    let (first, state) = advise_from(&s, &settings, None).unwrap();
+    let next = flown(&s, &first, 0.03);
+    let a = advise_from(&next, &settings, Some(&state)).unwrap();
+    let b = advise_from(&next, &settings, Some(&state)).unwrap();
+    assert_eq!(a, b);
+}
+
+/// A state of another formation (other strips) is ignored: the advice is
+/// the cold one, to the bit.
+#[test]
+fn a_warm_start_of_another_formation_is_ignored() {
+    let settings = AdviceSettings::default();
+    let (_, other) = advise_from(&v(20), &settings, None).unwrap();
+    let s = v(24);
+    let cold = advise(&s, &settings).unwrap();
+    let (warm, _) = advise_from(&s, &settings, Some(&other)).unwrap();
+    assert_eq!(warm, cold);
+}
