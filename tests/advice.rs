@@ -232,3 +232,40 @@ fn nothing_to_advise_is_an_empty_answer() {
     let t = &advise(&s, &held).unwrap().trailers[0];
     assert_eq!(t.correction, [0.0, 0.0]);
 }
+
+/// The optimum is the one the previous optimiser (one-sided differences of
+/// re-trimmed solves) found, to within that optimiser's own scatter: the
+/// paper's Table 1 cases with Δy free (40 cosine strips, singular chord
+/// wake model of the paper), and the five-wing V of Figs 9–10 on the
+/// formation objective. References recorded from commit 8a6b7be.
+#[test]
+fn optimum_is_the_previous_optimisers() {
+    let previous = [
+        (9.338356, -2.712279, 0.27510108),
+        (9.377359, -0.351506, 0.37769713),
+        (9.338480, -0.541163, 0.27561952),
+        (9.378004, -0.070162, 0.37852155),
+    ];
+    for (o, (dy, dz, ratio)) in formation_drag::paper::table1_free(40).unwrap().iter().zip(previous) {
+        println!(
+            "α {} Δx {}: ({:.6}, {:.6}) {:.8}",
+            o.alpha_deg, o.dx, o.dy, o.dz, o.ratio
+        );
+        assert!((o.dy - dy).abs() < 1e-4 && (o.dz - dz).abs() < 1e-4, "{o:?}");
+        assert!((o.ratio - ratio).abs() < 1e-6, "{o:?}");
+    }
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/config/scenes/five_wing_v.yaml");
+    let s = Scene::from_yaml(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let a = advise(&s, &s.advice).unwrap();
+    let previous = [
+        [-4.266869, -0.961208],
+        [4.266880, -0.961215],
+        [-12.5, -1.978147],
+        [12.5, -1.978184],
+    ];
+    for (t, p) in a.trailers.iter().zip(previous) {
+        println!("{}: {:?}", t.id, t.recommended);
+        assert!((0..2).all(|d| (t.recommended[d] - p[d]).abs() < 1e-4), "{t:?}");
+    }
+    assert!((a.total_cd_ratio_recommended - 0.55409987).abs() < 1e-7, "{a:?}");
+}

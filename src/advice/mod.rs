@@ -359,19 +359,22 @@ impl Model<'_> {
             .collect()
     }
 
+    /// The pairs of aircraft whose separation is constrained (none without
+    /// a minimum separation), and the squared minimum.
+    fn pairs(&self) -> (Vec<(usize, usize)>, f64) {
+        let s2 = (self.settings.min_separation * self.span).powi(2);
+        let n = if s2 > 0.0 { self.pivots.len() } else { 0 };
+        ((0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j))).collect(), s2)
+    }
+
     /// Constraints `g ≤ 0`: separation of every pair, then roll limits.
     fn constraints(&self, x: &[f64], st: &State, movers: &[usize]) -> Vec<f64> {
         let p = self.pivots_at(x);
-        let mut g = Vec::new();
-        let s2 = (self.settings.min_separation * self.span).powi(2);
-        if s2 > 0.0 {
-            for i in 0..p.len() {
-                for j in i + 1..p.len() {
-                    let d2: f64 = (0..3).map(|d| (p[i][d] - p[j][d]).powi(2)).sum();
-                    g.push(1.0 - d2 / s2);
-                }
-            }
-        }
+        let (pairs, s2) = self.pairs();
+        let mut g: Vec<f64> = pairs
+            .iter()
+            .map(|&(i, j)| 1.0 - (0..3).map(|d| (p[i][d] - p[j][d]).powi(2)).sum::<f64>() / s2)
+            .collect();
         if let Some(m) = self.settings.max_roll {
             for &a in movers {
                 g.push((st.roll[a] - m) / m);
@@ -385,23 +388,20 @@ impl Model<'_> {
     /// (indices into the trailers), given the roll derivatives.
     fn constraint_jacobian(&self, x: &[f64], roll: &DMatrix<f64>, movers: &[usize]) -> Vec<Vec<f64>> {
         let p = self.pivots_at(x);
-        let mut jac = Vec::new();
-        let s2 = (self.settings.min_separation * self.span).powi(2);
-        if s2 > 0.0 {
-            for i in 0..p.len() {
-                for j in i + 1..p.len() {
-                    let row = movers
-                        .iter()
-                        .flat_map(|&t| {
-                            let a = self.trailers[t];
-                            let side = f64::from(u8::from(a == i)) - f64::from(u8::from(a == j));
-                            [1, 2].map(|d| -2.0 * side * (p[i][d] - p[j][d]) / s2)
-                        })
-                        .collect();
-                    jac.push(row);
-                }
-            }
-        }
+        let (pairs, s2) = self.pairs();
+        let mut jac: Vec<Vec<f64>> = pairs
+            .iter()
+            .map(|&(i, j)| {
+                movers
+                    .iter()
+                    .flat_map(|&t| {
+                        let a = self.trailers[t];
+                        let side = f64::from(u8::from(a == i)) - f64::from(u8::from(a == j));
+                        [1, 2].map(|d| -2.0 * side * (p[i][d] - p[j][d]) / s2)
+                    })
+                    .collect()
+            })
+            .collect();
         if let Some(m) = self.settings.max_roll {
             for &t in movers {
                 let a = self.trailers[t];
@@ -440,17 +440,12 @@ impl Problem for Sub<'_, '_> {
         2 * self.movers.len()
     }
     fn constraints(&self) -> usize {
-        let n = self.model.pivots.len();
-        let sep = if self.model.settings.min_separation > 0.0 {
-            n * (n - 1) / 2
-        } else {
-            0
-        };
-        sep + if self.model.settings.max_roll.is_some() {
-            2 * self.movers.len()
-        } else {
-            0
-        }
+        self.model.pairs().0.len()
+            + if self.model.settings.max_roll.is_some() {
+                2 * self.movers.len()
+            } else {
+                0
+            }
     }
     fn evaluate(&mut self, v: &[f64]) -> Result<(f64, Vec<f64>), SolveError> {
         let x = self.full(v);
