@@ -130,7 +130,7 @@ fn enu_world_poses_give_the_library_numbers_at_any_heading() {
     let c = config();
     let truth = direct(&c, Some(HEIGHT));
     for yaw in [0.0, 1.1, -2.5] {
-        let out = run(&c, &c.advice.settings().unwrap(), &enu_inputs(&c, yaw), NOW);
+        let out = run(&c, &c.advice.settings().unwrap(), &enu_inputs(&c, yaw), NOW, None);
         assert_matches(&out, &truth);
         assert_eq!(out.advice.header.stamp, NOW);
         assert_eq!(out.advice.header.frame_id, "lead/flight_path");
@@ -153,7 +153,7 @@ fn ned_world_poses_give_the_same_advice() {
     }
     ned.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
     let s = c.advice.settings().unwrap();
-    assert_matches(&run(&c, &s, &ned, NOW), &direct(&c, Some(HEIGHT)));
+    assert_matches(&run(&c, &s, &ned, NOW, None), &direct(&c, Some(HEIGHT)));
 }
 
 #[test]
@@ -168,7 +168,7 @@ fn leader_relative_poses_need_no_leader_pose() {
     }
     inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
     let s = c.advice.settings().unwrap();
-    assert_matches(&run(&c, &s, &inputs, NOW), &direct(&c, Some(HEIGHT)));
+    assert_matches(&run(&c, &s, &inputs, NOW, None), &direct(&c, Some(HEIGHT)));
 }
 
 #[test]
@@ -212,7 +212,7 @@ fn odometry_heading_follows_the_velocity() {
         inputs.tracks[i].on_odometry(&o, NOW, &c);
     }
     let s = c.advice.settings().unwrap();
-    let out = run(&c, &s, &inputs, NOW);
+    let out = run(&c, &s, &inputs, NOW, None);
     for (k, o) in OFFSETS.iter().enumerate() {
         let w = &out.advice.wings[k + 1];
         assert!((w.dx - o[0]).abs() < 1e-9 && (w.dy - o[1]).abs() < 1e-9, "{w:?}");
@@ -241,7 +241,7 @@ fn stale_and_invalid_inputs_are_left_out_and_flagged() {
         later,
         &c,
     );
-    let out = run(&c, &s, &inputs, later);
+    let out = run(&c, &s, &inputs, later, None);
     let w = &out.advice.wings;
     assert_eq!(w[1].status, WingAdvice::STATUS_INVALID_INPUT);
     assert!(w[1].message.contains("position is not finite"), "{}", w[1].message);
@@ -283,7 +283,7 @@ fn no_leader_no_model() {
     let s = c.advice.settings().unwrap();
     let mut inputs = enu_inputs(&c, 0.0);
     inputs.tracks[0].pose = None;
-    let out = run(&c, &s, &inputs, NOW);
+    let out = run(&c, &s, &inputs, NOW, None);
     assert_eq!(out.advice.wings[0].status, WingAdvice::STATUS_NO_DATA);
     assert!(
         out.advice.wings[1..]

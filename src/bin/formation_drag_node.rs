@@ -6,11 +6,18 @@ use formation_drag::node::args::RosArgs;
 use formation_drag::node::cycle::NODE_NAME;
 use formation_drag::node::ros::{Launch, run};
 
+/// Our own info, and RustDDS's errors but for its discovery database's:
+/// ros2-client's spinner reads `/clock` as `builtin_interfaces/msg/Time`
+/// while the node reads it as `rosgraph_msgs/msg/Clock` (the same bytes),
+/// and every discovery update then logs the two type names as an error.
+/// Override with `RUST_LOG`.
+const DEFAULT_LOG: &str = "info,rustdds=error,rustdds::discovery::discovery_db=off,ros2_client=warn";
+
 fn main() -> std::process::ExitCode {
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info,rustdds=warn,ros2_client=warn")),
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(DEFAULT_LOG)),
         )
         .with_writer(std::io::stderr)
         .init();

@@ -14,7 +14,7 @@ use super::msgs::{
     Point, Pose, Quaternion, Time, Vector3Stamped, WingAdvice,
 };
 use crate::advice::settings::{AdviceSettings, Objective};
-use crate::advice::{Advice, AdviceStatus, advise};
+use crate::advice::{Advice, AdviceStatus, WarmStart, advise_from};
 use crate::scene::{Scene, Trim};
 
 /// The messages one cycle publishes.
@@ -27,6 +27,8 @@ pub struct CycleOutput {
     pub offsets: Vec<Vector3Stamped>,
     pub diagnostics: DiagnosticArray,
     pub markers: MarkerArray,
+    /// What the next cycle's optimiser starts from.
+    pub warm: Option<WarmStart>,
 }
 
 impl CycleOutput {
@@ -198,8 +200,15 @@ fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>, settin
     }
 }
 
-/// Runs one cycle at `now` (the node's clock: wall or simulated).
-pub fn run(config: &NodeConfig, settings: &AdviceSettings, inputs: &Inputs, now: Time) -> CycleOutput {
+/// Runs one cycle at `now` (the node's clock: wall or simulated), the
+/// optimiser starting from the previous cycle's `warm` state.
+pub fn run(
+    config: &NodeConfig,
+    settings: &AdviceSettings,
+    inputs: &Inputs,
+    now: Time,
+    warm: Option<&WarmStart>,
+) -> CycleOutput {
     let ids = &config.aircraft_ids;
     let lead = ids.iter().position(|id| *id == config.leader).unwrap_or(0);
     let mut wings: Vec<WingAdvice> = ids
@@ -208,6 +217,7 @@ pub fn run(config: &NodeConfig, settings: &AdviceSettings, inputs: &Inputs, now:
         .collect();
     let mut newest = Time::default();
     let mut advice: Option<Advice> = None;
+    let mut next_warm = None;
     let mut members: Vec<Member> = Vec::new();
     let mut height = None;
     let relative = config.pose_reference == PoseReference::Leader;
@@ -280,8 +290,11 @@ pub fn run(config: &NodeConfig, settings: &AdviceSettings, inputs: &Inputs, now:
                 });
             }
             let scene = scene_of(config, &members, height, settings);
-            match advise(&scene, settings) {
-                Ok(a) => advice = Some(a),
+            match advise_from(&scene, settings, warm) {
+                Ok((a, w)) => {
+                    advice = Some(a);
+                    next_warm = Some(w);
+                }
                 Err(e) => {
                     for m in &members {
                         let w = &mut wings[m.index];
@@ -363,6 +376,7 @@ pub fn run(config: &NodeConfig, settings: &AdviceSettings, inputs: &Inputs, now:
         offsets,
         diagnostics,
         markers,
+        warm: next_warm,
     }
 }
 

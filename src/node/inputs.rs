@@ -152,8 +152,8 @@ fn pose_state(
 /// out of order, and one older than the `last` accepted.
 fn in_order(stamp: Time, last: Option<Time>, received: Time, tolerance: f64) -> Result<(), InputError> {
     let ahead = age(stamp, received);
-    if ahead < -tolerance {
-        return Err(InputError::FutureStamp(-ahead));
+    if ahead > tolerance {
+        return Err(InputError::FutureStamp(ahead));
     }
     match last {
         Some(last) if stamp < last => Err(InputError::OutOfOrder {
@@ -267,6 +267,9 @@ mod tests {
     use super::*;
     use crate::node::msgs::{Header, Point, Quaternion};
 
+    /// The stamp of the test poses, and when they arrive.
+    const ONE: Time = Time { sec: 1, nanosec: 0 };
+
     fn pose(frame: &str, p: [f64; 3], q: [f64; 4]) -> PoseStamped {
         PoseStamped {
             header: Header {
@@ -297,7 +300,7 @@ mod tests {
         let h = std::f64::consts::FRAC_PI_4;
         t.on_pose(
             &pose("world_ned", [10.0, 3.0, -20.0], [0.0, 0.0, h.sin(), h.cos()]),
-            Time::default(),
+            ONE,
             &c,
         );
         let s = t.pose.unwrap();
@@ -310,26 +313,18 @@ mod tests {
     fn bad_poses_are_refused_and_named() {
         let c = NodeConfig::default();
         let mut t = Track::default();
-        t.on_pose(
-            &pose("world", [f64::NAN, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]),
-            Time::default(),
-            &c,
-        );
+        t.on_pose(&pose("world", [f64::NAN, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]), ONE, &c);
         assert_eq!(t.pose_rejected.as_ref().unwrap().why, InputError::NonFinite("position"));
-        t.on_pose(&pose("world", [0.0; 3], [0.0; 4]), Time::default(), &c);
+        t.on_pose(&pose("world", [0.0; 3], [0.0; 4]), ONE, &c);
         assert_eq!(t.pose_rejected.as_ref().unwrap().why, InputError::ZeroQuaternion);
-        t.on_pose(&pose("map", [0.0; 3], [0.0, 0.0, 0.0, 1.0]), Time::default(), &c);
+        t.on_pose(&pose("map", [0.0; 3], [0.0, 0.0, 0.0, 1.0]), ONE, &c);
         assert!(matches!(
             t.pose_rejected.as_ref().unwrap().why,
             InputError::UnknownFrame { .. }
         ));
         assert!(t.pose.is_none());
         assert_eq!(t.rejections, 3);
-        t.on_pose(
-            &pose("world", [1.0, 2.0, 3.0], [0.0, 0.0, 0.0, 1.0]),
-            Time::default(),
-            &c,
-        );
+        t.on_pose(&pose("world", [1.0, 2.0, 3.0], [0.0, 0.0, 0.0, 1.0]), ONE, &c);
         assert!(t.pose_rejected.is_none() && t.pose.is_some());
     }
 

@@ -421,10 +421,13 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
     let node_ref = &node;
     rt.block_on(async move {
         let mut last_tick: Option<Time> = None;
+        let mut warm = None;
         let mut interval_rate = 0.0;
         let mut interval = tokio::time::interval(std::time::Duration::from_secs(1));
-        let mut sigterm = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
-            .map_err(|e| NodeError::Ros(format!("signal: {e}")))?;
+        // Listeners made once, so that a signal during a cycle is kept.
+        let listen = |kind| tokio::signal::unix::signal(kind).map_err(|e| NodeError::Ros(format!("signal: {e}")));
+        let mut sigterm = listen(tokio::signal::unix::SignalKind::terminate())?;
+        let mut sigint = listen(tokio::signal::unix::SignalKind::interrupt())?;
         loop {
             let rate_hz = shared.lock().unwrap_or_else(|e| e.into_inner()).config.rate_hz;
             let use_sim = matches!(
@@ -438,7 +441,7 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             }
             let period = (1e9 / rate_hz) as i64;
             let now = tokio::select! {
-                _ = tokio::signal::ctrl_c() => break,
+                _ = sigint.recv() => break,
                 _ = sigterm.recv() => break,
                 _ = interval.tick(), if !use_sim => wall_now(),
                 changed = clock_rx.changed(), if use_sim => {
@@ -459,9 +462,13 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             };
             let snapshot = inputs.lock().unwrap_or_else(|e| e.into_inner()).clone();
             let started = Instant::now();
-            let out = tokio::task::spawn_blocking(move || cycle::run(&config, &settings, &snapshot, now)).await;
+            let previous = warm.take();
+            let out =
+                tokio::task::spawn_blocking(move || cycle::run(&config, &settings, &snapshot, now, previous.as_ref()))
+                    .await;
             match out {
                 Ok(mut out) => {
+                    warm = out.warm.take();
                     out.set_cycle_time(started.elapsed().as_secs_f64());
                     tracing::debug!(
                         "cycle at {:.3} s took {:.3} s",
