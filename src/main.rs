@@ -94,6 +94,25 @@ enum Command {
         #[arg(long)]
         timeout: Option<f64>,
     },
+    /// Replay a rosbag2 bag (MCAP or sqlite3) through the node's cycle on
+    /// bag time and record its advice into a new MCAP bag: the same bag
+    /// gives the same output, bit for bit.
+    Replay {
+        /// The input bag directory (with metadata.yaml).
+        bag: PathBuf,
+        /// The output bag directory; must not exist.
+        #[arg(long)]
+        out: PathBuf,
+        /// The node's parameters file (ros__parameters layout).
+        #[arg(long)]
+        params: Option<PathBuf>,
+        /// A parameter override, name:=value (repeatable), as -p on the node.
+        #[arg(short = 'p', long = "param")]
+        param: Vec<String>,
+        /// Also write every wing of every cycle as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
     /// Sweep a scene over one or two of Δx, Δy, Δz, h, α; write CSV and an
     /// SVG line or contour plot of every aircraft's C_D/C_D,s.
     Sweep {
@@ -160,6 +179,13 @@ fn main() -> ExitCode {
             sim_time,
             namespace,
         }),
+        Command::Replay {
+            bag,
+            out,
+            params,
+            param,
+            csv,
+        } => cli::replay::run(&bag, &out, params.as_deref(), &param, csv.as_deref()),
         Command::Echo {
             topic,
             count,

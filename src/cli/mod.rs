@@ -3,6 +3,7 @@
 pub mod live;
 pub mod optimize;
 pub mod paper;
+pub mod replay;
 pub mod solve;
 pub mod sweep;
 

@@ -47,6 +47,27 @@ impl CycleOutput {
     }
 }
 
+/// When cycles run on a clock that jumps (simulated time, bag time): at a
+/// clock time `t` once `t` has reached the previous cycle's period boundary
+/// plus one period, or when the clock goes back (a bag played again).
+/// The live node under `use_sim_time` and the offline replay share it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Ticker {
+    last: Option<i64>,
+}
+
+impl Ticker {
+    /// Whether a cycle is due at `t` ns with cycles every `period` ns; if
+    /// so, it is counted as run.
+    pub fn due(&mut self, t: i64, period: i64) -> bool {
+        let due = self.last.is_none_or(|l| t >= l + period || t < l);
+        if due {
+            self.last = Some(t - t.rem_euclid(period));
+        }
+        due
+    }
+}
+
 /// The name the diagnostics and the flight-path frame are known by.
 pub const NODE_NAME: &str = "formation_drag_node";
 

@@ -28,6 +28,8 @@ pub enum InputError {
     OutOfOrder { got: f64, last: f64 },
     #[error("stamped {0:.3} s ahead of the node's clock (a wall stamp under sim time, or the reverse?)")]
     FutureStamp(f64),
+    #[error("the message does not decode: {0}")]
+    Undecodable(String),
     #[error("the pose is {0:.3} m below the ground")]
     BelowGround(f64),
 }
@@ -236,6 +238,20 @@ impl Track {
                 self.rejections += 1;
             }
         }
+    }
+}
+
+impl Track {
+    /// An input that could not even be decoded: refused like a bad one
+    /// (`pose`: a pose or odometry; else a range).
+    pub fn refuse(&mut self, pose: bool, received: Time, why: InputError) {
+        let r = Some(Rejection { stamp: received, why });
+        if pose {
+            self.pose_rejected = r;
+        } else {
+            self.height_rejected = r;
+        }
+        self.rejections += 1;
     }
 }
 

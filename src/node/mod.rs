@@ -9,5 +9,6 @@ pub mod cycle;
 pub mod inputs;
 pub mod msgs;
 pub mod params;
+pub mod replay;
 pub mod ros;
 pub mod sim;

@@ -420,7 +420,7 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
 
     let node_ref = &node;
     rt.block_on(async move {
-        let mut last_tick: Option<Time> = None;
+        let mut ticker = cycle::Ticker::default();
         let mut warm = None;
         let mut interval_rate = 0.0;
         let mut interval = tokio::time::interval(std::time::Duration::from_secs(1));
@@ -447,14 +447,10 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
                 changed = clock_rx.changed(), if use_sim => {
                     if changed.is_err() { break; }
                     let Some(t) = *clock_rx.borrow_and_update() else { continue };
-                    // Cycles at multiples of the period of simulated time.
-                    let due = last_tick.is_none_or(|l| t.to_nanos() >= l.to_nanos() + period)
-                        || last_tick.is_some_and(|l| t < l);
-                    if !due { continue; }
+                    if !ticker.due(t.to_nanos(), period) { continue; }
                     t
                 }
             };
-            last_tick = Some(Time::from_nanos(now.to_nanos() - now.to_nanos().rem_euclid(period)));
             // The configuration as of this tick, not as of the wait's start.
             let (config, settings) = {
                 let s = shared.lock().unwrap_or_else(|e| e.into_inner());

@@ -1,0 +1,150 @@
+//! `formation-drag replay IN_BAG --out OUT_BAG [--params F] [--csv FILE]`:
+//! a recorded bag through the node's cycle on bag time, the advice written
+//! to a new MCAP bag (and optionally CSV).
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use super::CliError;
+use crate::bag::writer::BagWriter;
+use crate::bag::{self, BagError};
+use crate::node::cycle::{CycleOutput, NODE_NAME};
+use crate::node::params::Parameters;
+use crate::node::replay::{OutputTopics, replay};
+
+fn bag_err(e: BagError) -> CliError {
+    CliError::Usage(e.to_string())
+}
+
+/// The CSV columns, one row per aircraft per cycle.
+const CSV_HEADER: &str = "t_s,id,status,drag_ratio,cl,alpha_deg,roll_moment,height,dx,dy,dz,recommended_dy,\
+                          recommended_dz,predicted_drag_ratio,message\n";
+
+fn csv_rows(t: u64, out: &CycleOutput, csv: &mut String) {
+    for w in &out.advice.wings {
+        let _ = writeln!(
+            csv,
+            "{:.9},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
+            t as f64 * 1e-9,
+            w.id,
+            w.status,
+            w.drag_ratio,
+            w.cl,
+            w.alpha_deg,
+            w.roll_moment,
+            w.height,
+            w.dx,
+            w.dy,
+            w.dz,
+            w.recommended_dy,
+            w.recommended_dz,
+            w.predicted_drag_ratio,
+            w.message.replace('"', "'")
+        );
+    }
+}
+
+/// Writes one cycle's messages.
+fn write_cycle(w: &mut BagWriter, topics: &OutputTopics, t: u64, out: &CycleOutput) -> Result<(), BagError> {
+    w.write(
+        &topics.advice,
+        "formation_drag_msgs/msg/FormationAdvice",
+        t,
+        &out.advice,
+    )?;
+    for (name, m) in topics.drag_ratio.iter().zip(&out.drag_ratios) {
+        w.write(name, "std_msgs/msg/Float64", t, m)?;
+    }
+    for (name, m) in topics.offset.iter().zip(&out.offsets) {
+        w.write(name, "geometry_msgs/msg/Vector3Stamped", t, m)?;
+    }
+    w.write(
+        &topics.diagnostics,
+        "diagnostic_msgs/msg/DiagnosticArray",
+        t,
+        &out.diagnostics,
+    )?;
+    if let Some(name) = &topics.markers {
+        w.write(name, "visualization_msgs/msg/MarkerArray", t, &out.markers)?;
+    }
+    Ok(())
+}
+
+/// Runs the replay; returns the summary to print.
+pub fn run(
+    input: &Path,
+    out: &Path,
+    params: Option<&Path>,
+    overrides: &[String],
+    csv: Option<&Path>,
+) -> Result<String, CliError> {
+    let mut p = Parameters::default();
+    if let Some(f) = params {
+        let text = std::fs::read_to_string(f).map_err(|source| CliError::Read {
+            path: f.display().to_string(),
+            source,
+        })?;
+        p.load_file(&f.display().to_string(), &text, &format!("/{NODE_NAME}"))
+            .map_err(|e| CliError::Usage(e.to_string()))?;
+    }
+    for o in overrides {
+        p.apply_override(o).map_err(|e| CliError::Usage(e.to_string()))?;
+    }
+    let config = p.config().map_err(|e| CliError::Usage(e.to_string()))?;
+    let settings = config.advice.settings().map_err(|e| CliError::Usage(e.to_string()))?;
+    let bag = bag::read(input).map_err(bag_err)?;
+    let topics = OutputTopics::new(&config);
+    let mut writer = BagWriter::create(out).map_err(bag_err)?;
+    let mut table = csv.map(|_| CSV_HEADER.to_string());
+    let bar = indicatif::ProgressBar::new(bag.messages.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} messages, {per_sec}, eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let started = Instant::now();
+    let result = replay(
+        &bag,
+        &config,
+        &settings,
+        |t, o| {
+            if let Some(csv) = table.as_mut() {
+                csv_rows(t, o, csv);
+            }
+            write_cycle(&mut writer, &topics, t, o)
+        },
+        |done| bar.set_position(done as u64),
+    );
+    bar.finish_and_clear();
+    let summary = match result {
+        Ok(s) => s,
+        Err(e) => {
+            writer.abandon();
+            return Err(CliError::Usage(format!("{e}; no output bag was written")));
+        }
+    };
+    let seconds = started.elapsed().as_secs_f64();
+    let written = writer
+        .finish()
+        .map_err(|e| CliError::Usage(format!("{e}; no output bag was written")))?;
+    if let (Some(path), Some(text)) = (csv, table) {
+        std::fs::write(path, text).map_err(|source| CliError::Write {
+            path: path.display().to_string(),
+            source,
+        })?;
+    }
+    let mut s = format!(
+        "replayed {} messages ({} inputs, {} undecodable) into {} cycles in {:.3} s ({:.1} cycles/s): {}\n",
+        bag.messages.len(),
+        summary.inputs,
+        summary.undecodable,
+        summary.cycles,
+        seconds,
+        summary.cycles as f64 / seconds.max(1e-9),
+        written.display()
+    );
+    for (topic, why) in &summary.ignored {
+        let _ = writeln!(s, "  ignored {topic}: {why}");
+    }
+    Ok(s)
+}
