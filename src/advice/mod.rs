@@ -576,7 +576,13 @@ pub fn advise_from(
         ..SqpSettings::default()
     };
     let hessian = |k: usize| warm.and_then(|w| w.hessians.get(k)).map(Vec::as_slice);
-    let mut x = x0.clone();
+    // Warm, the optimiser goes on from the previous recommendation (within
+    // this cycle's bounds), so that a few iterations per cycle track the
+    // optimum as the formation moves (a real-time iteration scheme).
+    let mut x = match warm {
+        Some(w) => (0..x0.len()).map(|i| w.offsets[i].clamp(lower[i], upper[i])).collect(),
+        None => x0.clone(),
+    };
     let mut statuses = vec![SqpStatus::Converged; trailers.len()];
     let mut hessians = Vec::new();
     let all: Vec<usize> = (0..trailers.len()).collect();
