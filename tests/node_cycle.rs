@@ -15,8 +15,10 @@ const NOW: Time = Time { sec: 100, nanosec: 0 };
 
 /// A small, quick formation: three AR 10 wings of 12 strips.
 fn config() -> NodeConfig {
-    let mut c = NodeConfig::default();
-    c.aircraft_ids = ["lead", "left1", "right1"].map(String::from).to_vec();
+    let mut c = NodeConfig {
+        aircraft_ids: ["lead", "left1", "right1"].map(String::from).to_vec(),
+        ..NodeConfig::default()
+    };
     c.model.panels = 12;
     c
 }

@@ -12,8 +12,7 @@ pub fn read(path: &Path, bag: &mut Bag) -> Result<(), BagError> {
         why: format!("{e} (after {at} messages)"),
     };
     let stream = mcap::MessageStream::new(&bytes).map_err(|e| bad(e, 0))?;
-    let mut read = 0;
-    for m in stream {
+    for (read, m) in stream.enumerate() {
         let m = m.map_err(|e| bad(e, read))?;
         let ty = m.channel.schema.as_ref().map_or(String::new(), |s| s.name.clone());
         let topic = topic_index(
@@ -29,7 +28,6 @@ pub fn read(path: &Path, bag: &mut Bag) -> Result<(), BagError> {
             topic,
             data: m.data.into_owned(),
         });
-        read += 1;
     }
     Ok(())
 }

@@ -334,9 +334,8 @@ impl Parameters {
     fn set_loading(&mut self, name: &str, v: ParameterValue) -> Result<(), ParamError> {
         let declared = self.values.get(name).ok_or_else(|| ParamError::Unknown(name.into()))?;
         let v = coerce(name, declared, v)?;
-        if name.starts_with("wing.") {
+        if let Some(key) = name.strip_prefix("wing.") {
             // Aircraft that still follow the template follow the new value.
-            let key = &name["wing.".len()..];
             let old = declared.clone();
             for (k, a) in self.values.iter_mut() {
                 if k.starts_with("aircraft.") && k.ends_with(&format!(".{key}")) && *a == old {

@@ -104,7 +104,7 @@ impl Formation {
                 })
             })
             .collect();
-        let noise = StdRng::seed_from_u64(settings.seed ^ 0x6e6f_6973_65);
+        let noise = StdRng::seed_from_u64(settings.seed ^ 0x006e_6f69_7365);
         Formation {
             settings,
             ids,
