@@ -7,18 +7,26 @@
 #
 #   bash tests/interop/run.sh                 # all
 #   bash tests/interop/run.sh roundtrip sim   # the matching ones
+#   FORMATION_DRAG_ROS_DISTRO=kilted bash tests/interop/run.sh   # vs. Kilted
 #
 # A test passes with exit 0, is skipped with exit 77, fails otherwise or
 # after INTEROP_TIMEOUT seconds (default 180). Each test's output is in
-# target/interop-logs/NAME.log and is printed when it fails (or always with
-# INTEROP_VERBOSE=1). Ends with "interop: N passed, N failed[, N skipped]";
+# target/interop-logs/NAME.log (target/interop-logs-kilted/ for Kilted) and is
+# printed when it fails (or always with INTEROP_VERBOSE=1). Ends with "interop: N passed, N failed[, N skipped]";
 # exits 1 if any failed.
 set -uo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
-venv=${FORMATION_DRAG_ROS_VENV:-$root/target/ros-venv}
-logs=$root/target/interop-logs
+distro=${FORMATION_DRAG_ROS_DISTRO:-jazzy}
+case $distro in
+    jazzy) suffix= ;;
+    kilted) suffix=-kilted ;;
+    *) echo "interop: FORMATION_DRAG_ROS_DISTRO=$distro: jazzy or kilted"; exit 1 ;;
+esac
+export FORMATION_DRAG_ROS_DISTRO=$distro
+venv=${FORMATION_DRAG_ROS_VENV:-$root/target/ros-venv$suffix}
+logs=$root/target/interop-logs$suffix
 timeout_s=${INTEROP_TIMEOUT:-180}
 
 bash "$here/setup_ros_env.sh" || { echo "interop: setup_ros_env.sh failed"; exit 1; }
