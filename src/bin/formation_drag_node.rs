@@ -10,8 +10,12 @@ use formation_drag::node::ros::{Launch, run};
 /// ros2-client's spinner reads `/clock` as `builtin_interfaces/msg/Time`
 /// while the node reads it as `rosgraph_msgs/msg/Clock` (the same bytes),
 /// and every discovery update then logs the two type names as an error.
+/// ros2-client also logs an error when `ROS_DISTRO` is not the distro it
+/// was built for (jazzy); the wire protocol is the same from Iron to
+/// Kilted (`tests/interop` runs against both), so that check is off too.
 /// Override with `RUST_LOG`.
-const DEFAULT_LOG: &str = "info,rustdds=error,rustdds::discovery::discovery_db=off,ros2_client=warn";
+const DEFAULT_LOG: &str =
+    "info,rustdds=error,rustdds::discovery::discovery_db=off,ros2_client=warn,ros2_client::distributions=off";
 
 fn main() -> std::process::ExitCode {
     tracing_subscriber::fmt()
