@@ -7,6 +7,7 @@
 //! line vortex into one with a viscous-like core of radius `r_c` (same length
 //! unit as the scene). The far field (`h ≫ r_c`) is unchanged.
 
+use super::kernel::CoreFn;
 use serde::{Deserialize, Serialize};
 
 /// Relative distance below which a point counts as lying *on* a singular
@@ -60,15 +61,13 @@ impl Core {
     /// line (1 for the singular vortex).
     #[inline(always)]
     pub fn ratio(self, h2: f64) -> f64 {
-        match self {
-            Core::Singular => 1.0,
-            Core::Vatistas { rc4 } => {
-                let d = (h2 * h2 + rc4).sqrt();
-                if d > 0.0 { h2 / d } else { 0.0 }
-            }
-            Core::LambOseen { a_over_rc2 } => -(-a_over_rc2 * h2).exp_m1(),
-        }
+        let (num, den) = crate::dispatch_core!(self, split, h2);
+        num / den
     }
+}
+
+fn split<C: CoreFn>(core: C, h2: f64) -> (f64, f64) {
+    core.split(h2)
 }
 
 #[cfg(test)]

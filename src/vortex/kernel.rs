@@ -17,9 +17,12 @@
 //! segment's extension, where every station of a swept wing lies for its
 //! neighbours' bound vortices, and AVL's form alone loses them near the
 //! segment. A core multiplies the result by `K(h²)`, see [`Core::ratio`].
+//! Evaluated on [`Dual`] numbers, the same kernels give the velocity's
+//! derivatives in the field point.
 
 use super::core::{Core, ON_LINE_TOLERANCE};
 use nalgebra::Vector3;
+use std::ops::{Add, Mul, Neg, Sub};
 
 /// `1/(4π)`.
 pub const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;
@@ -28,29 +31,174 @@ pub const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;
 pub fn segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, core: Core) -> Vector3<f64> {
     let (r1, r2) = (p - a, p - b);
     let len = SegLen::new((b - a).norm_squared());
-    let parts = seg_parts([r1.x, r1.y, r1.z], r1.norm(), [r2.x, r2.y, r2.z], r2.norm(), len);
-    Vector3::from(crate::dispatch_core!(core, finish_alone, parts))
+    let (r1, n1, r2, n2) = ([r1.x, r1.y, r1.z], r1.norm(), [r2.x, r2.y, r2.z], r2.norm());
+    Vector3::from(crate::dispatch_core!(core, segment_alone, r1, n1, r2, n2, len))
 }
 
 /// Velocity at `p` of the semi-infinite line that starts at `a` and runs to
 /// infinity along the unit vector `d` (unit circulation, directed along `d`).
 pub fn semi_infinite(p: &Vector3<f64>, a: &Vector3<f64>, d: &Vector3<f64>, core: Core) -> Vector3<f64> {
     let r = p - a;
-    let parts = semi_parts([r.x, r.y, r.z], r.norm(), [d.x, d.y, d.z]);
-    Vector3::from(crate::dispatch_core!(core, finish_alone, parts))
+    let (r, n, d) = ([r.x, r.y, r.z], r.norm(), [d.x, d.y, d.z]);
+    Vector3::from(crate::dispatch_core!(core, semi_alone, r, n, d))
 }
 
-fn finish_alone<C: CoreFn>(c: C, parts: Parts) -> [f64; 3] {
-    finish(c, parts, 1.0 / parts.den)
+fn segment_alone<C: CoreFn>(c: C, r1: [f64; 3], n1: f64, r2: [f64; 3], n2: f64, len: SegLen) -> [f64; 3] {
+    let parts = seg_parts(c, r1, n1, r2, n2, len);
+    finish(parts, 1.0 / parts.den)
+}
+
+fn semi_alone<C: CoreFn>(c: C, r: [f64; 3], n: f64, d: [f64; 3]) -> [f64; 3] {
+    let parts = semi_parts(c, r, n, d);
+    finish(parts, 1.0 / parts.den)
 }
 
 const TOL2: f64 = ON_LINE_TOLERANCE * ON_LINE_TOLERANCE;
 
+/// The arithmetic the kernels run on: `f64` for velocities, [`Dual`] for
+/// velocities together with their gradient in the field point.
+pub(crate) trait Real:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Mul<f64, Output = Self> + Neg<Output = Self>
+{
+    /// A constant.
+    fn cst(x: f64) -> Self;
+    /// The value (of a dual number, without its derivative).
+    fn val(self) -> f64;
+    fn sqrt(self) -> Self;
+    fn recip(self) -> Self;
+    fn exp_m1(self) -> Self;
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn cst(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn val(self) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn recip(self) -> Self {
+        1.0 / self
+    }
+    #[inline(always)]
+    fn exp_m1(self) -> Self {
+        f64::exp_m1(self)
+    }
+}
+
+/// A value with its derivatives along the `y` and `z` axes of the field
+/// point (forward-mode differentiation; the advice moves aircraft only
+/// there): the kernels evaluated on it give those columns of the velocity
+/// gradient exactly, in the same cancellation-free forms as the velocity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Dual {
+    pub v: f64,
+    pub d: [f64; 2],
+}
+
+impl Dual {
+    /// The field point's coordinate `axis` (0, 1, 2 for `x`, `y`, `z`),
+    /// offset to `v`.
+    #[inline(always)]
+    pub fn coordinate(v: f64, axis: usize) -> Self {
+        Dual {
+            v,
+            d: [(axis == 1) as u8 as f64, (axis == 2) as u8 as f64],
+        }
+    }
+    #[inline(always)]
+    fn chain(self, v: f64, slope: f64) -> Self {
+        Dual {
+            v,
+            d: self.d.map(|d| d * slope),
+        }
+    }
+}
+
+impl Add for Dual {
+    type Output = Dual;
+    #[inline(always)]
+    fn add(self, o: Dual) -> Dual {
+        Dual {
+            v: self.v + o.v,
+            d: std::array::from_fn(|k| self.d[k] + o.d[k]),
+        }
+    }
+}
+impl Sub for Dual {
+    type Output = Dual;
+    #[inline(always)]
+    fn sub(self, o: Dual) -> Dual {
+        Dual {
+            v: self.v - o.v,
+            d: std::array::from_fn(|k| self.d[k] - o.d[k]),
+        }
+    }
+}
+impl Mul for Dual {
+    type Output = Dual;
+    /// The product rule.
+    #[allow(clippy::suspicious_arithmetic_impl)]
+    #[inline(always)]
+    fn mul(self, o: Dual) -> Dual {
+        Dual {
+            v: self.v * o.v,
+            d: std::array::from_fn(|k| self.d[k] * o.v + self.v * o.d[k]),
+        }
+    }
+}
+impl Mul<f64> for Dual {
+    type Output = Dual;
+    #[inline(always)]
+    fn mul(self, o: f64) -> Dual {
+        self.chain(self.v * o, o)
+    }
+}
+impl Neg for Dual {
+    type Output = Dual;
+    #[inline(always)]
+    fn neg(self) -> Dual {
+        self.chain(-self.v, -1.0)
+    }
+}
+impl Real for Dual {
+    #[inline(always)]
+    fn cst(v: f64) -> Self {
+        Dual { v, d: [0.0; 2] }
+    }
+    #[inline(always)]
+    fn val(self) -> f64 {
+        self.v
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let s = self.v.sqrt();
+        self.chain(s, 0.5 / s)
+    }
+    #[inline(always)]
+    fn recip(self) -> Self {
+        let r = 1.0 / self.v;
+        self.chain(r, -r * r)
+    }
+    #[inline(always)]
+    fn exp_m1(self) -> Self {
+        let e = self.v.exp_m1();
+        self.chain(e, e + 1.0)
+    }
+}
+
 /// The core models as types, so that the hot loops are compiled once per
 /// model with no branch on the model inside.
 pub(crate) trait CoreFn: Copy {
-    /// [`Core::ratio`].
-    fn ratio(self, h2: f64) -> f64;
+    /// [`Core::ratio`] as a fraction `(numerator, denominator)`, so that
+    /// its division joins the kernel's shared one.
+    fn split<T: Real>(self, h2: T) -> (T, T);
     /// Whether the ratio needs `h²` at all (not for the singular vortex).
     const CORED: bool;
 }
@@ -63,22 +211,29 @@ pub(crate) struct LambOseenCore(pub f64);
 impl CoreFn for SingularCore {
     const CORED: bool = false;
     #[inline(always)]
-    fn ratio(self, _: f64) -> f64 {
-        1.0
+    fn split<T: Real>(self, _: T) -> (T, T) {
+        (T::cst(1.0), T::cst(1.0))
     }
 }
 impl CoreFn for VatistasCore {
     const CORED: bool = true;
+    /// `h² / sqrt(h⁴ + r_c⁴)`.
     #[inline(always)]
-    fn ratio(self, h2: f64) -> f64 {
-        Core::Vatistas { rc4: self.0 }.ratio(h2)
+    fn split<T: Real>(self, h2: T) -> (T, T) {
+        let d = (h2 * h2 + T::cst(self.0)).sqrt();
+        if d.val() > 0.0 {
+            (h2, d)
+        } else {
+            (T::cst(0.0), T::cst(1.0))
+        }
     }
 }
 impl CoreFn for LambOseenCore {
     const CORED: bool = true;
+    /// `1 − exp(−α h²/r_c²)`.
     #[inline(always)]
-    fn ratio(self, h2: f64) -> f64 {
-        Core::LambOseen { a_over_rc2: self.0 }.ratio(h2)
+    fn split<T: Real>(self, h2: T) -> (T, T) {
+        (-(h2 * -self.0).exp_m1(), T::cst(1.0))
     }
 }
 
@@ -112,71 +267,82 @@ impl SegLen {
     }
 }
 
-/// A kernel's velocity before its one division: `c · K(h²) · num/den / 4π`,
-/// or zero where `ok` is false (then `den` is 1). Keeping the division
-/// apart lets a batched loop share one division among several kernels
-/// (`1/(d₁d₂) · d₂ = 1/d₁`), which is where most of its time went.
+/// A kernel's velocity before its one division: `c · num/den / 4π`, the
+/// core's ratio folded into `num` and `den`, or zero where `ok` is false
+/// (then `den` is 1). Keeping the division apart lets a batched loop share
+/// one division among several kernels (`1/(d₁d₂) · d₂ = 1/d₁`), which is
+/// where most of its time went.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Parts {
-    pub c: [f64; 3],
-    pub num: f64,
-    pub den: f64,
+pub(crate) struct Parts<T> {
+    pub c: [T; 3],
+    pub num: T,
+    pub den: T,
     pub ok: bool,
-    /// Squared distance from the line, for the core.
-    pub h2: f64,
+}
+
+/// [`Parts`] with the core's ratio at squared distance `h2` folded in.
+#[inline(always)]
+fn cored<T: Real, C: CoreFn>(core: C, c: [T; 3], num: T, den: T, ok: bool, h2: T) -> Parts<T> {
+    let (num, den) = if C::CORED {
+        let (kn, kd) = core.split(h2);
+        (num * kn, den * kd)
+    } else {
+        (num, den)
+    };
+    Parts {
+        c,
+        num,
+        den: if ok { den } else { T::cst(1.0) },
+        ok,
+    }
 }
 
 /// A finite segment seen from `p` at `r1 = p − a`, `r2 = p − b` with
 /// `n = |r|` (unit circulation a → b), with its precomputed length.
 #[inline(always)]
-pub(crate) fn seg_parts(r1: [f64; 3], n1: f64, r2: [f64; 3], n2: f64, len: SegLen) -> Parts {
+pub(crate) fn seg_parts<T: Real, C: CoreFn>(core: C, r1: [T; 3], n1: T, r2: [T; 3], n2: T, len: SegLen) -> Parts<T> {
     let [x1, y1, z1] = r1;
     let [x2, y2, z2] = r2;
     let c = [y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2];
     let c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
     let n12 = n1 * n2;
     let dot = x1 * x2 + y1 * y2 + z1 * z2;
-    let beside = dot < 0.0;
-    let num = (n1 + n2) * if beside { n12 - dot } else { 1.0 };
+    let beside = dot.val() < 0.0;
+    let num = if beside { (n1 + n2) * (n12 - dot) } else { n1 + n2 };
     let den = n12 * if beside { c2 } else { n12 + dot };
     // Beside the segment, |c|² → 0 only on it; beyond, den > 0 but at an end.
-    let ok = if beside { c2 > TOL2 * len.l2 * len.l2 } else { den > 0.0 };
-    Parts {
-        c,
-        num,
-        den: if ok { den } else { 1.0 },
-        ok,
-        h2: c2 * len.inv_l2,
-    }
+    let ok = if beside {
+        c2.val() > TOL2 * len.l2 * len.l2
+    } else {
+        den.val() > 0.0
+    };
+    cored(core, c, num, den, ok, c2 * len.inv_l2)
 }
 
 /// A semi-infinite line from `a` along the unit vector `d`, seen from `p`
 /// at `r = p − a` with `n = |r|` (unit circulation along `d`).
 #[inline(always)]
-pub(crate) fn semi_parts(r: [f64; 3], n: f64, d: [f64; 3]) -> Parts {
+pub(crate) fn semi_parts<T: Real, C: CoreFn>(core: C, r: [T; 3], n: T, d: [f64; 3]) -> Parts<T> {
     let [x, y, z] = r;
-    let c = [d[1] * z - d[2] * y, d[2] * x - d[0] * z, d[0] * y - d[1] * x];
+    let c = [z * d[1] - y * d[2], x * d[2] - z * d[0], y * d[0] - x * d[1]];
     let h2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
-    let along = d[0] * x + d[1] * y + d[2] * z;
-    let downstream = along >= 0.0;
-    let num = if downstream { n + along } else { 1.0 };
+    let along = x * d[0] + y * d[1] + z * d[2];
+    let downstream = along.val() >= 0.0;
+    let num = if downstream { n + along } else { T::cst(1.0) };
     let den = n * if downstream { h2 } else { n - along };
     // Downstream, h² → 0 only on the line; upstream, den ≥ |r|² > 0.
-    let ok = if downstream { h2 > TOL2 * n * n } else { den > 0.0 };
-    Parts {
-        c,
-        num,
-        den: if ok { den } else { 1.0 },
-        ok,
-        h2,
-    }
+    let ok = if downstream {
+        h2.val() > TOL2 * n.val() * n.val()
+    } else {
+        den.val() > 0.0
+    };
+    cored(core, c, num, den, ok, h2)
 }
 
 /// The velocity of [`Parts`] given `inv_den = 1/parts.den`.
 #[inline(always)]
-pub(crate) fn finish<C: CoreFn>(core: C, p: Parts, inv_den: f64) -> [f64; 3] {
-    let k = if C::CORED { core.ratio(p.h2) } else { 1.0 };
-    let f = if p.ok { INV_4PI * p.num * inv_den * k } else { 0.0 };
+pub(crate) fn finish<T: Real>(p: Parts<T>, inv_den: T) -> [T; 3] {
+    let f = if p.ok { p.num * INV_4PI * inv_den } else { T::cst(0.0) };
     [p.c[0] * f, p.c[1] * f, p.c[2] * f]
 }
 

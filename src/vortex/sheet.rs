@@ -9,7 +9,7 @@
 //! bound segments and the leg of a node, is what makes assembly cheap.
 
 use super::core::Core;
-use super::kernel::{CoreFn, SegLen, finish, seg_parts, semi_parts};
+use super::kernel::{CoreFn, Dual, Real, SegLen, finish, seg_parts, semi_parts};
 use crate::dispatch_core;
 use crate::solve::linear::dot;
 
@@ -93,6 +93,9 @@ pub struct Scratch {
     bx: Vec<f64>,
     by: Vec<f64>,
     bz: Vec<f64>,
+    /// Derivatives of each horseshoe's weighted velocity, see
+    /// [`gradient_elements`].
+    grad: [Vec<f64>; 6],
     /// Leg strengths of the circulations of a weighted sum.
     rows: [Vec<f64>; 1],
 }
@@ -102,11 +105,6 @@ impl Scratch {
     /// overwritten before it is read, so nothing is cleared.
     #[inline(always)]
     fn prepare(&mut self, n_nodes: usize) {
-        for v in [&mut self.rx, &mut self.ry, &mut self.rz, &mut self.rn] {
-            if v.len() != n_nodes + 1 {
-                v.resize(n_nodes + 1, 0.0);
-            }
-        }
         for v in [
             &mut self.lx,
             &mut self.ly,
@@ -229,6 +227,19 @@ impl Sheet {
         }
     }
 
+    /// The derivatives of [`Sheet::velocity`] along `y` and `z` of the
+    /// field point `p`: `out[d][e] = ∂v_d/∂p_{1+e}`. A rigid translation
+    /// `t` of the sheet in the `y`–`z` plane changes the velocity at a fixed
+    /// point by `−out · (t_y, t_z)`.
+    pub fn velocity_gradient(&self, p: [f64; 3], gamma: &[f64], core: Core, s: &mut Scratch) -> [[f64; 2]; 3] {
+        assert_eq!(gamma.len(), self.len(), "velocity_gradient: circulation length");
+        let mut legs = std::mem::take(&mut s.rows[0]);
+        leg_strengths(gamma, &mut legs);
+        dispatch_core!(core, gradient_elements, self, p, gamma, &legs, s);
+        s.rows[0] = legs;
+        std::array::from_fn(|d| std::array::from_fn(|e| self.sign * s.grad[2 * d + e].iter().sum::<f64>()))
+    }
+
     /// The velocity at `p` of the whole sheet carrying the circulations
     /// `gamma` (one per strip, times `sign`): `Σ Γᵢ boundᵢ + Σ γₖ legₖ`
     /// with the leg strengths `γₖ = Γₖ₋₁ − Γₖ`, as vectorisable dot products.
@@ -236,16 +247,21 @@ impl Sheet {
         let m = self.len();
         assert_eq!(gamma.len(), m, "velocity: circulation length");
         dispatch_core!(core, elements, self, p, s);
-        let legs = &mut s.rows[0];
-        legs.clear();
-        legs.extend((0..=m).map(|k| if k > 0 { gamma[k - 1] } else { 0.0 } - if k < m { gamma[k] } else { 0.0 }));
-        let legs = &s.rows[0];
+        let legs = leg_strengths(gamma, &mut s.rows[0]);
         [
             self.sign * (dot(&s.bx[..m], gamma) + dot(&s.lx[..=m], legs)),
             self.sign * (dot(&s.by[..m], gamma) + dot(&s.ly[..=m], legs)),
             self.sign * (dot(&s.bz[..m], gamma) + dot(&s.lz[..=m], legs)),
         ]
     }
+}
+
+/// The strengths `γₖ = Γₖ₋₁ − Γₖ` of the legs, in `out`.
+fn leg_strengths<'a>(gamma: &[f64], out: &'a mut Vec<f64>) -> &'a [f64] {
+    let m = gamma.len();
+    out.clear();
+    out.extend((0..=m).map(|k| if k > 0 { gamma[k - 1] } else { 0.0 } - if k < m { gamma[k] } else { 0.0 }));
+    out
 }
 
 /// `out[i] = sign · n·(bound_i + leg_{i+1} − leg_i)`.
@@ -281,23 +297,7 @@ fn horseshoe_combine(sign: f64, bound: &[f64], leg: &[f64], next: &[f64], out: &
 fn elements<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], s: &mut Scratch) {
     let m = sh.nodes.len();
     s.prepare(m);
-    {
-        let (qx, qy, qz) = (&sh.nodes.x[..m], &sh.nodes.y[..m], &sh.nodes.z[..m]);
-        let (rx, ry, rz, rn) = (&mut s.rx[..m], &mut s.ry[..m], &mut s.rz[..m], &mut s.rn[..m]);
-        for k in 0..m {
-            let (dx, dy, dz) = (p[0] - qx[k], p[1] - qy[k], p[2] - qz[k]);
-            rx[k] = dx;
-            ry[k] = dy;
-            rz[k] = dz;
-            rn[k] = (dx * dx + dy * dy + dz * dz).sqrt();
-        }
-        // Padding: the "next node" of the last one is itself (zero bound).
-        let (x, y, z, n) = (rx[m - 1], ry[m - 1], rz[m - 1], rn[m - 1]);
-        s.rx[m] = x;
-        s.ry[m] = y;
-        s.rz[m] = z;
-        s.rn[m] = n;
-    }
+    node_offsets(sh, p, s);
     let (ax, ay, az, an) = (&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.rn[..m]);
     let (bx, by, bz, bn) = (&s.rx[1..=m], &s.ry[1..=m], &s.rz[1..=m], &s.rn[1..=m]);
     let (bl2, bil2) = (&sh.bound_len.l2[..m], &sh.bound_len.inv_l2[..m]);
@@ -334,6 +334,32 @@ fn elements<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], s: &mut Scratch) {
     }
 }
 
+/// Fills `s.r*` with `p − node_k` and its norm, and one entry of padding.
+#[inline(always)]
+fn node_offsets(sh: &Sheet, p: [f64; 3], s: &mut Scratch) {
+    let m = sh.nodes.len();
+    for v in [&mut s.rx, &mut s.ry, &mut s.rz, &mut s.rn] {
+        if v.len() != m + 1 {
+            v.resize(m + 1, 0.0);
+        }
+    }
+    let (qx, qy, qz) = (&sh.nodes.x[..m], &sh.nodes.y[..m], &sh.nodes.z[..m]);
+    let (rx, ry, rz, rn) = (&mut s.rx[..m], &mut s.ry[..m], &mut s.rz[..m], &mut s.rn[..m]);
+    for k in 0..m {
+        let (dx, dy, dz) = (p[0] - qx[k], p[1] - qy[k], p[2] - qz[k]);
+        rx[k] = dx;
+        ry[k] = dy;
+        rz[k] = dz;
+        rn[k] = (dx * dx + dy * dy + dz * dz).sqrt();
+    }
+    // Padding: the "next node" of the last one is itself (zero bound).
+    let (x, y, z, n) = (rx[m - 1], ry[m - 1], rz[m - 1], rn[m - 1]);
+    s.rx[m] = x;
+    s.ry[m] = y;
+    s.rz[m] = z;
+    s.rn[m] = n;
+}
+
 /// The loop of [`elements`] for straight legs. Its slices are separate
 /// arguments so that the compiler knows they do not alias, and vectorises.
 #[inline(always)]
@@ -356,11 +382,7 @@ fn straight<C: CoreFn>(
             l2: bl2[k],
             inv_l2: bil2[k],
         };
-        let b = seg_parts(r1, an[k], [bx[k], by[k], bz[k]], bn[k], len);
-        let l = semi_parts(r1, an[k], dir);
-        let inv = 1.0 / (b.den * l.den);
-        let vb = finish(c, b, l.den * inv);
-        let vl = finish(c, l, b.den * inv);
+        let (vb, vl) = straight_at(c, r1, an[k], [bx[k], by[k], bz[k]], bn[k], len, dir);
         ox[k] = vb[0];
         oy[k] = vb[1];
         oz[k] = vb[2];
@@ -416,19 +438,136 @@ fn kinked<C: CoreFn>(
             l2: ll2[k],
             inv_l2: lil2[k],
         };
-        let b = seg_parts(r1, an[k], [bx[k], by[k], bz[k]], bn[k], blen);
-        let chord = seg_parts(r1, an[k], t, tn, llen);
-        let tail = semi_parts(t, tn, dir);
-        let inv = 1.0 / (b.den * chord.den * tail.den);
-        let vb = finish(c, b, chord.den * tail.den * inv);
-        let vc = finish(c, chord, b.den * tail.den * inv);
-        let vt = finish(c, tail, b.den * chord.den * inv);
+        let (vb, vl) = kinked_at(c, [r1, [bx[k], by[k], bz[k]], t], [an[k], bn[k], tn], [blen, llen], dir);
         ox[k] = vb[0];
         oy[k] = vb[1];
         oz[k] = vb[2];
-        lx[k] = vc[0] + vt[0];
-        ly[k] = vc[1] + vt[1];
-        lz[k] = vc[2] + vt[2];
+        lx[k] = vl[0];
+        ly[k] = vl[1];
+        lz[k] = vl[2];
+    }
+}
+
+/// The bound segment from a node to the next and the straight leg of the
+/// node, seen at `r = p − node` with `n = |r|`: their velocities, with one
+/// division.
+#[inline(always)]
+fn straight_at<T: Real, C: CoreFn>(
+    c: C,
+    r1: [T; 3],
+    n1: T,
+    r2: [T; 3],
+    n2: T,
+    len: SegLen,
+    dir: [f64; 3],
+) -> ([T; 3], [T; 3]) {
+    let b = seg_parts(c, r1, n1, r2, n2, len);
+    let l = semi_parts(c, r1, n1, dir);
+    let inv = (b.den * l.den).recip();
+    (finish(b, l.den * inv), finish(l, b.den * inv))
+}
+
+/// The bound segment and the kinked leg (chord to the trailing-edge point
+/// seen at `r[2]`, then free stream) of a node: `r` and `n` are of the node,
+/// the next node and the trailing-edge point; `len` of the bound and the
+/// chord. One division.
+#[inline(always)]
+fn kinked_at<T: Real, C: CoreFn>(
+    c: C,
+    r: [[T; 3]; 3],
+    n: [T; 3],
+    [blen, llen]: [SegLen; 2],
+    dir: [f64; 3],
+) -> ([T; 3], [T; 3]) {
+    let b = seg_parts(c, r[0], n[0], r[1], n[1], blen);
+    let chord = seg_parts(c, r[0], n[0], r[2], n[2], llen);
+    let tail = semi_parts(c, r[2], n[2], dir);
+    let inv = (b.den * chord.den * tail.den).recip();
+    let vb = finish(b, chord.den * tail.den * inv);
+    let vc = finish(chord, b.den * tail.den * inv);
+    let vt = finish(tail, b.den * chord.den * inv);
+    (vb, std::array::from_fn(|d| vc[d] + vt[d]))
+}
+
+/// `r` as an offset of the field point, with its gradient in the point,
+/// and its norm.
+#[inline(always)]
+fn dual_offset(r: [f64; 3]) -> ([Dual; 3], Dual) {
+    let r: [Dual; 3] = std::array::from_fn(|d| Dual::coordinate(r[d], d));
+    let n = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+    (r, n)
+}
+
+/// Fills the scratch with the derivatives along `y` and `z` of the field
+/// point of every horseshoe's velocity at `p` weighted by its circulation
+/// (bound segment times `Γₖ` plus leg times `γₖ`, see
+/// [`Sheet::velocity_gradient`]), entry `2d + e` for component `d`.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn gradient_elements<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], gamma: &[f64], legs: &[f64], s: &mut Scratch) {
+    let m = sh.nodes.len();
+    for v in &mut s.grad {
+        if v.len() != m {
+            v.resize(m, 0.0);
+        }
+    }
+    node_offsets(sh, p, s);
+    let a = [&s.rx[..m], &s.ry[..m], &s.rz[..m]];
+    let b = [&s.rx[1..=m], &s.ry[1..=m], &s.rz[1..=m]];
+    let bl = [&sh.bound_len.l2[..m], &sh.bound_len.inv_l2[..m]];
+    // Γ of the padding past the last strip is zero.
+    let (gamma, legs) = (&gamma[..m - 1], &legs[..m]);
+    let [g0, g1, g2, g3, g4, g5] = &mut s.grad;
+    let out = [
+        &mut g0[..m],
+        &mut g1[..m],
+        &mut g2[..m],
+        &mut g3[..m],
+        &mut g4[..m],
+        &mut g5[..m],
+    ];
+    let weigh = [gamma, legs];
+    match &sh.legs {
+        Legs::Straight { dir } => gradient_loop(a, b, weigh, out, |k, r1, n1, r2, n2| {
+            let len = SegLen {
+                l2: bl[0][k],
+                inv_l2: bl[1][k],
+            };
+            straight_at(c, r1, n1, r2, n2, len, *dir)
+        }),
+        Legs::Kinked { te, dir } => {
+            let (ex, ey, ez) = (&te.x[..m], &te.y[..m], &te.z[..m]);
+            let ll = [&sh.leg_len.l2[..m], &sh.leg_len.inv_l2[..m]];
+            gradient_loop(a, b, weigh, out, |k, r1, n1, r2, n2| {
+                let (t, tn) = dual_offset([p[0] - ex[k], p[1] - ey[k], p[2] - ez[k]]);
+                let len = |l: [&[f64]; 2]| SegLen {
+                    l2: l[0][k],
+                    inv_l2: l[1][k],
+                };
+                kinked_at(c, [r1, r2, t], [n1, n2, tn], [len(bl), len(ll)], *dir)
+            })
+        }
+    }
+}
+
+/// The loop of [`gradient_elements`] over the nodes, `element` giving the
+/// bound segment's and the leg's velocity of one from the offsets of the
+/// point from it and the next.
+#[inline(always)]
+fn gradient_loop<F>(a: [&[f64]; 3], b: [&[f64]; 3], [gamma, legs]: [&[f64]; 2], out: [&mut [f64]; 6], element: F)
+where
+    F: Fn(usize, [Dual; 3], Dual, [Dual; 3], Dual) -> ([Dual; 3], [Dual; 3]),
+{
+    let m = legs.len();
+    for k in 0..m {
+        let (r1, n1) = dual_offset([a[0][k], a[1][k], a[2][k]]);
+        let (r2, n2) = dual_offset([b[0][k], b[1][k], b[2][k]]);
+        let (vb, vl) = element(k, r1, n1, r2, n2);
+        let g = if k < gamma.len() { gamma[k] } else { 0.0 };
+        for d in 0..3 {
+            for e in 0..2 {
+                out[2 * d + e][k] = g * vb[d].d[e] + legs[k] * vl[d].d[e];
+            }
+        }
     }
 }
 
@@ -512,6 +651,64 @@ mod tests {
             let w =
                 sh.velocity(q, &gamma, Core::Singular, &mut s)[2] + img.velocity(q, &gamma, Core::Singular, &mut s)[2];
             assert!(w.abs() < 1e-15, "w on ground = {w}");
+        }
+    }
+
+    /// The velocity's derivatives equal Richardson-extrapolated central
+    /// differences of the velocity, to 1e-8 of its size, at random points
+    /// and at points close to a bound segment and to its extension, for
+    /// both kinds of legs and every core.
+    #[test]
+    fn gradient_equals_differences_of_the_velocity() {
+        use crate::vortex::core::CoreKind;
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+        let gamma = [0.3, 0.7, 0.9, 0.4];
+        let cores = [
+            Core::Singular,
+            Core::new(CoreKind::Vatistas, 0.25),
+            Core::new(CoreKind::LambOseen, 0.25),
+        ];
+        for kinked in [false, true] {
+            let sh = sheet(kinked);
+            let (a, b) = (sh.nodes.get(1), sh.nodes.get(2));
+            let along: [f64; 3] = std::array::from_fn(|d| b[d] - a[d]);
+            let mut points: Vec<([f64; 3], f64)> = (0..40)
+                .map(|_| (std::array::from_fn(|_| rng.random_range(-2.0..2.0)), 1.0))
+                .collect();
+            for off in [1e-2, 1e-3] {
+                // Beside the middle of the bound segment, and on its
+                // extension beyond node 2.
+                points.push((std::array::from_fn(|d| a[d] + 0.5 * along[d] + [0.0, 0.0, off][d]), off));
+                points.push((std::array::from_fn(|d| a[d] + 1.7 * along[d] + [off, 0.0, 0.0][d]), off));
+            }
+            let mut s = Scratch::default();
+            for core in cores {
+                for &(p, scale) in &points {
+                    let g = sh.velocity_gradient(p, &gamma, core, &mut s);
+                    let mut v = |q: [f64; 3]| sh.velocity(q, &gamma, core, &mut s);
+                    let size = g.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
+                    for e in 1..3 {
+                        let mut central = |h: f64| {
+                            let (mut q, mut r) = (p, p);
+                            q[e] += h;
+                            r[e] -= h;
+                            let (vq, vr) = (v(q), v(r));
+                            std::array::from_fn::<f64, 3, _>(|d| (vq[d] - vr[d]) / (2.0 * h))
+                        };
+                        let h = 1e-4 * scale;
+                        let (coarse, fine) = (central(2.0 * h), central(h));
+                        for d in 0..3 {
+                            let reference = (4.0 * fine[d] - coarse[d]) / 3.0;
+                            assert!(
+                                (g[d][e - 1] - reference).abs() < 1e-8 * size,
+                                "kinked={kinked} {core:?} p={p:?} d={d} e={e}: {} vs {reference}",
+                                g[d][e - 1]
+                            );
+                        }
+                    }
+                }
+            }
         }
     }
 }
