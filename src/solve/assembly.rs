@@ -207,6 +207,34 @@ impl VortexSystem {
         v
     }
 
+    /// The derivatives along `y` and `z` of `p` of the velocity that each surface's sheet and
+    /// its ground image induce at `p` (see [`Sheet::velocity_gradient`]),
+    /// `[sheet, image]` per surface; zero for surface `skip` (whose own
+    /// sheet moves with the point) and for a missing image.
+    pub fn velocity_gradients(
+        &self,
+        p: [f64; 3],
+        gamma: &[f64],
+        skip: usize,
+        s: &mut Scratch,
+    ) -> Vec<[[[f64; 2]; 3]; 2]> {
+        (0..self.sheets.len())
+            .map(|k| {
+                let g = &gamma[self.offsets[k]..self.offsets[k + 1]];
+                let sheet = if k == skip {
+                    [[0.0; 2]; 3]
+                } else {
+                    self.sheets[k].velocity_gradient(p, g, self.core, s)
+                };
+                let image = self
+                    .images
+                    .get(k)
+                    .map_or([[0.0; 2]; 3], |i| i.velocity_gradient(p, g, self.core, s));
+                [sheet, image]
+            })
+            .collect()
+    }
+
     /// The row-major station-velocity matrices, one per component: entry
     /// `(i, j)` of matrix `d` is component `d` of the velocity at station
     /// `i` induced by unit circulation on horseshoe `j`, images included.

@@ -17,13 +17,17 @@
 //! functionals, and `S` is the exact trim Jacobian, the geometry's motion
 //! included. What involves the linear system is exact: solves with the
 //! factored blocks, and `J_Γ` through the station-velocity matrix. The
-//! partial derivatives at fixed Γ of what the geometry changes (`R_p`,
-//! `J_p`, `R_δ`, `J_δ`) are central differences of just the terms that
-//! change when one aircraft moves: at its own points, every sheet's
-//! velocity; at every other point, its own sheets' and their images'.
-//! That is a third of an evaluation per side and direction, against the
-//! two or three evaluations of a re-trimmed solve that a difference of the
-//! trimmed drag costs.
+//! partial derivatives at fixed Γ of what the geometry changes are exact
+//! too for a translation (`R_p`, `J_p`): a point that moves by `q`
+//! relative to a sheet that moves by `s` sees its velocity change by
+//! `∇u (q − s)`, so one pass of the velocity gradient `∇u` of every sheet
+//! and image at every control point and station gives every direction of
+//! every mover. For a trim rotation (`R_δ`, `J_δ`) they are central
+//! differences of just the terms that change when one aircraft pitches: at
+//! its own points, every sheet's velocity; at every other point, its own
+//! sheets' and their images'. That is a third of an evaluation per side,
+//! against the two or three evaluations of a re-trimmed solve that a
+//! difference of the trimmed drag costs.
 
 use std::sync::Arc;
 
@@ -57,16 +61,7 @@ pub struct Sensitivity {
     pub trim_jacobian: Option<DMatrix<f64>>,
 }
 
-/// A rigid motion of one aircraft.
-#[derive(Clone, Copy, Debug)]
-enum Motion {
-    /// Along axis 1 (`y`) or 2 (`z`).
-    Translate(usize),
-    /// Its trim rotation.
-    Pitch,
-}
-
-/// The terms that depend on aircraft `aircraft`'s geometry, at fixed Γ: the
+/// The terms that depend on an aircraft's geometry, at fixed Γ: the
 /// boundary-condition residual and the functionals `[drag; lift; M_x]` per
 /// aircraft (moment about each aircraft's pivot).
 struct Partial {
@@ -91,44 +86,30 @@ fn add_strip(j: &mut DVector<f64>, na: usize, a: usize, force: [f64; 3], station
     j[2 * na + a] += cross(arm, force)[0];
 }
 
-/// [`Partial`] with aircraft `m` moved by `amount` (a length, or radians
-/// for [`Motion::Pitch`]).
-fn partial(f: &Formation, e: &Evaluation, delta: &[f64], m: usize, motion: Motion, amount: f64) -> Partial {
+/// [`Partial`] with aircraft `m`'s trim rotation changed by `amount`
+/// radians.
+fn partial(f: &Formation, e: &Evaluation, delta: &[f64], m: usize, amount: f64) -> Partial {
     let mut delta = delta.to_vec();
-    let translated;
-    let fm = match motion {
-        Motion::Translate(axis) => {
-            let mut p: Vec<[f64; 3]> = f.specs.iter().map(|s| s.position).collect();
-            f.surfaces_of(m).for_each(|s| p[s][axis] += amount);
-            translated = f.with_positions(&p);
-            &translated
-        }
-        Motion::Pitch => {
-            delta[m] += amount;
-            f
-        }
-    };
-    let moved: Vec<usize> = fm.surfaces_of(m).collect();
-    let poses = fm.poses(&delta);
+    delta[m] += amount;
+    let moved: Vec<usize> = f.surfaces_of(m).collect();
+    let poses = f.poses(&delta);
     let mut lattices = e.lattices.clone();
     let mut self_blocks = e.system.self_blocks.clone();
     for &s in &moved {
-        lattices[s] = Lattice::new(&fm.bodies[s], &poses[s]);
-        if let Motion::Pitch = motion {
-            // Not through the cache: it keeps one incidence per surface, the
-            // evaluation's.
-            let alpha = poses[s].alpha + poses[s].delta;
-            self_blocks[s] = Arc::new(SelfBlock::new(&fm.bodies[s], alpha, fm.wake, Core::Singular));
-        }
+        lattices[s] = Lattice::new(&f.bodies[s], &poses[s]);
+        // Not through the cache: it keeps one incidence per surface, the
+        // evaluation's.
+        let alpha = poses[s].alpha + poses[s].delta;
+        self_blocks[s] = Arc::new(SelfBlock::new(&f.bodies[s], alpha, f.wake, Core::Singular));
     }
-    let sheets = lattices.iter().map(|l| l.sheet(fm.wake)).collect();
-    let system = VortexSystem::new(sheets, self_blocks, fm.ground_z, fm.core);
-    let (gamma, na) = (&e.gamma, fm.aircraft_count());
+    let sheets = lattices.iter().map(|l| l.sheet(f.wake)).collect();
+    let system = VortexSystem::new(sheets, self_blocks, f.ground_z, f.core);
+    let (gamma, na) = (&e.gamma, f.aircraft_count());
     let mut r = DVector::zeros(system.unknowns());
     let mut j = DVector::zeros(3 * na);
     let mut s = Scratch::default();
     for (t, l) in lattices.iter().enumerate() {
-        let (a, off) = (fm.aircraft_of[t], system.offsets[t]);
+        let (a, off) = (f.aircraft_of[t], system.offsets[t]);
         for i in 0..l.len() {
             // The free stream's share is the same on both sides of a
             // difference for a point that does not move.
@@ -143,10 +124,53 @@ fn partial(f: &Formation, e: &Evaluation, delta: &[f64], m: usize, motion: Motio
             };
             r[off + i] = normal_flow;
             let force = cross([free + w[0], w[1], w[2]], l.bound[i]).map(|c| c * gamma[off + i]);
-            add_strip(&mut j, na, a, force, l.stations.get(i), fm.pivot(a));
+            add_strip(&mut j, na, a, force, l.stations.get(i), f.pivot(a));
         }
     }
     Partial { r, j }
+}
+
+/// Velocity gradients of every sheet and image at a point (as
+/// [`VortexSystem::velocity_gradients`]).
+type Gradients = Vec<[[[f64; 2]; 3]; 2]>;
+
+/// The derivatives of [`Partial`] along a translation of aircraft `m`
+/// along `axis` (1 or 2), from the velocity gradients at every control
+/// point and station (`grads`, per unknown). An image moves by its sheet's
+/// motion mirrored in the ground.
+fn translation(
+    f: &Formation,
+    e: &Evaluation,
+    grads: &[(Gradients, Gradients)],
+    m: usize,
+    axis: usize,
+) -> (DVector<f64>, DVector<f64>) {
+    let na = f.aircraft_count();
+    let mirror = if axis == 2 { -1.0 } else { 1.0 };
+    let mut r = DVector::zeros(e.system.unknowns());
+    let mut j = DVector::zeros(3 * na);
+    for (t, l) in e.lattices.iter().enumerate() {
+        let (a, off) = (f.aircraft_of[t], e.system.offsets[t]);
+        let q = if a == m { 1.0 } else { 0.0 };
+        let change = |g: &Gradients| {
+            let mut dv = [0.0; 3];
+            for (k, [sheet, image]) in g.iter().enumerate() {
+                let s = if f.aircraft_of[k] == m { 1.0 } else { 0.0 };
+                for d in 0..3 {
+                    dv[d] += sheet[d][axis - 1] * (q - s) + image[d][axis - 1] * (q - mirror * s);
+                }
+            }
+            dv
+        };
+        for i in 0..l.len() {
+            let (control, station) = &grads[off + i];
+            let v = change(control);
+            r[off + i] = (0..3).map(|d| l.normals[i][d] * v[d]).sum();
+            let force = cross(change(station), l.bound[i]).map(|c| c * e.gamma[off + i]);
+            add_strip(&mut j, na, a, force, l.stations.get(i), f.pivot(a));
+        }
+    }
+    (r, j)
 }
 
 /// The change of the functionals `[drag; lift; M_x]` for a change `v` of
@@ -186,8 +210,8 @@ fn trim_part(f: &Formation, targets: &[Target], unknowns: &[usize], j: &DVector<
 /// The total derivatives of every aircraft's drag, roll and trim rotation
 /// with respect to the `y` and `z` translations of each aircraft of
 /// `movers`, at the trimmed state `t` of `f` (trimmed to `targets`).
-/// `step` is the length of the central differences of the geometric terms;
-/// a trim rotation is differenced by `step` over the aircraft's root chord.
+/// A trim rotation's geometric terms are differenced by `step` (a length)
+/// over the aircraft's root chord.
 pub fn sensitivities(
     f: &Formation,
     t: &mut Trimmed,
@@ -197,27 +221,35 @@ pub fn sensitivities(
 ) -> Result<Sensitivity, SolveError> {
     let na = f.aircraft_count();
     let unknowns: Vec<usize> = (0..na).filter(|&a| targets[a] != Target::Free).collect();
-    let motions: Vec<(usize, Motion, f64)> = movers
+    let pitches: Vec<(usize, f64)> = unknowns
         .iter()
-        .flat_map(|&m| [(m, Motion::Translate(1), step), (m, Motion::Translate(2), step)])
-        .chain(unknowns.iter().map(|&u| {
-            let chord = f.specs[f.aircraft_main[u]].root_chord;
-            (u, Motion::Pitch, step / chord)
-        }))
+        .map(|&u| (u, step / f.specs[f.aircraft_main[u]].root_chord))
         .collect();
     let (e, delta) = (&t.eval, &t.delta);
-    let jobs: Vec<(usize, f64)> = (0..motions.len()).flat_map(|k| [(k, 1.0), (k, -1.0)]).collect();
-    let sides: Vec<Partial> = jobs
+    let jobs: Vec<(usize, f64)> = pitches.iter().flat_map(|&(u, h)| [(u, h), (u, -h)]).collect();
+    let sides: Vec<Partial> = jobs.par_iter().map(|&(u, h)| partial(f, e, delta, u, h)).collect();
+    let owner: Vec<(usize, usize)> = e
+        .lattices
+        .iter()
+        .enumerate()
+        .flat_map(|(t, l)| (0..l.len()).map(move |i| (t, i)))
+        .collect();
+    let grads: Vec<(Gradients, Gradients)> = owner
         .par_iter()
-        .map(|&(k, sign)| {
-            let (m, motion, h) = motions[k];
-            partial(f, e, delta, m, motion, sign * h)
+        .map_init(Scratch::default, |s, &(t, i)| {
+            let l = &e.lattices[t];
+            let mut at = |p| e.system.velocity_gradients(p, &e.gamma, t, s);
+            (at(l.control.get(i)), at(l.stations.get(i)))
         })
         .collect();
-    let derivative = |k: usize| {
-        let (plus, minus, h) = (&sides[2 * k], &sides[2 * k + 1], motions[k].2);
-        ((&plus.r - &minus.r) / (2.0 * h), (&plus.j - &minus.j) / (2.0 * h))
-    };
+    let derivatives: Vec<(DVector<f64>, DVector<f64>)> = movers
+        .iter()
+        .flat_map(|&m| [1, 2].map(|axis| translation(f, e, &grads, m, axis)))
+        .chain(pitches.iter().enumerate().map(|(k, &(_, h))| {
+            let (plus, minus) = (&sides[2 * k], &sides[2 * k + 1]);
+            ((&plus.r - &minus.r) / (2.0 * h), (&plus.j - &minus.j) / (2.0 * h))
+        }))
+        .collect();
     let w_mat = e.system.station_velocity_matrix(&e.lattices);
     let n = e.system.unknowns();
     let w: Vec<[f64; 3]> = (0..n)
@@ -225,9 +257,8 @@ pub fn sensitivities(
         .collect();
     // P (translations) and T (trim rotations): the functionals' change with
     // the circulations re-solved, the trim rotations held.
-    let mut resolved = Vec::with_capacity(motions.len());
-    for k in 0..motions.len() {
-        let (r, j) = derivative(k);
+    let mut resolved = Vec::with_capacity(derivatives.len());
+    for (r, j) in derivatives {
         let z = t.eval.solver.solve(r.as_slice())?;
         resolved.push(j - linearised(f, &t.eval, &w_mat, &w, &z));
     }
