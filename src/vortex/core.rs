@@ -61,13 +61,12 @@ impl Core {
     /// line (1 for the singular vortex).
     #[inline(always)]
     pub fn ratio(self, h2: f64) -> f64 {
-        let (num, den) = crate::dispatch_core!(self, split, h2);
-        num / den
+        crate::dispatch_core!(self, ratio_of, h2)
     }
 }
 
-fn split<C: CoreFn>(core: C, h2: f64) -> (f64, f64) {
-    core.split(h2)
+fn ratio_of<C: CoreFn>(core: C, h2: f64) -> f64 {
+    core.ratio(h2)
 }
 
 #[cfg(test)]

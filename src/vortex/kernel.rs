@@ -22,7 +22,7 @@
 
 use super::core::{Core, ON_LINE_TOLERANCE};
 use nalgebra::Vector3;
-use std::ops::{Add, Mul, Neg, Sub};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// `1/(4π)`.
 pub const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;
@@ -45,12 +45,12 @@ pub fn semi_infinite(p: &Vector3<f64>, a: &Vector3<f64>, d: &Vector3<f64>, core:
 
 fn segment_alone<C: CoreFn>(c: C, r1: [f64; 3], n1: f64, r2: [f64; 3], n2: f64, len: SegLen) -> [f64; 3] {
     let parts = seg_parts(c, r1, n1, r2, n2, len);
-    finish(parts, 1.0 / parts.den)
+    finish(c, parts, 1.0 / parts.den)
 }
 
 fn semi_alone<C: CoreFn>(c: C, r: [f64; 3], n: f64, d: [f64; 3]) -> [f64; 3] {
     let parts = semi_parts(c, r, n, d);
-    finish(parts, 1.0 / parts.den)
+    finish(c, parts, 1.0 / parts.den)
 }
 
 const TOL2: f64 = ON_LINE_TOLERANCE * ON_LINE_TOLERANCE;
@@ -58,7 +58,13 @@ const TOL2: f64 = ON_LINE_TOLERANCE * ON_LINE_TOLERANCE;
 /// The arithmetic the kernels run on: `f64` for velocities, [`Dual`] for
 /// velocities together with their gradient in the field point.
 pub(crate) trait Real:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Mul<f64, Output = Self> + Neg<Output = Self>
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Mul<f64, Output = Self>
+    + Neg<Output = Self>
 {
     /// A constant.
     fn cst(x: f64) -> Self;
@@ -153,6 +159,19 @@ impl Mul for Dual {
         }
     }
 }
+impl Div for Dual {
+    type Output = Dual;
+    /// The quotient rule.
+    #[allow(clippy::suspicious_arithmetic_impl)]
+    #[inline(always)]
+    fn div(self, o: Dual) -> Dual {
+        let (v, r) = (self.v / o.v, 1.0 / o.v);
+        Dual {
+            v,
+            d: std::array::from_fn(|k| (self.d[k] - v * o.d[k]) * r),
+        }
+    }
+}
 impl Mul<f64> for Dual {
     type Output = Dual;
     #[inline(always)]
@@ -196,9 +215,8 @@ impl Real for Dual {
 /// The core models as types, so that the hot loops are compiled once per
 /// model with no branch on the model inside.
 pub(crate) trait CoreFn: Copy {
-    /// [`Core::ratio`] as a fraction `(numerator, denominator)`, so that
-    /// its division joins the kernel's shared one.
-    fn split<T: Real>(self, h2: T) -> (T, T);
+    /// [`Core::ratio`].
+    fn ratio<T: Real>(self, h2: T) -> T;
     /// Whether the ratio needs `h²` at all (not for the singular vortex).
     const CORED: bool;
 }
@@ -211,29 +229,25 @@ pub(crate) struct LambOseenCore(pub f64);
 impl CoreFn for SingularCore {
     const CORED: bool = false;
     #[inline(always)]
-    fn split<T: Real>(self, _: T) -> (T, T) {
-        (T::cst(1.0), T::cst(1.0))
+    fn ratio<T: Real>(self, _: T) -> T {
+        T::cst(1.0)
     }
 }
 impl CoreFn for VatistasCore {
     const CORED: bool = true;
     /// `h² / sqrt(h⁴ + r_c⁴)`.
     #[inline(always)]
-    fn split<T: Real>(self, h2: T) -> (T, T) {
+    fn ratio<T: Real>(self, h2: T) -> T {
         let d = (h2 * h2 + T::cst(self.0)).sqrt();
-        if d.val() > 0.0 {
-            (h2, d)
-        } else {
-            (T::cst(0.0), T::cst(1.0))
-        }
+        if d.val() > 0.0 { h2 / d } else { T::cst(0.0) }
     }
 }
 impl CoreFn for LambOseenCore {
     const CORED: bool = true;
     /// `1 − exp(−α h²/r_c²)`.
     #[inline(always)]
-    fn split<T: Real>(self, h2: T) -> (T, T) {
-        (-(h2 * -self.0).exp_m1(), T::cst(1.0))
+    fn ratio<T: Real>(self, h2: T) -> T {
+        -(h2 * -self.0).exp_m1()
     }
 }
 
@@ -267,33 +281,29 @@ impl SegLen {
     }
 }
 
-/// A kernel's velocity before its one division: `c · num/den / 4π`, the
-/// core's ratio folded into `num` and `den`, or zero where `ok` is false
-/// (then `den` is 1). Keeping the division apart lets a batched loop share
-/// one division among several kernels (`1/(d₁d₂) · d₂ = 1/d₁`), which is
-/// where most of its time went.
+/// A kernel's velocity before its one division: `c · K(h²) · num/den / 4π`,
+/// or zero where `ok` is false (then `den` is 1). Keeping the division
+/// apart lets a batched loop share one division among several kernels
+/// (`1/(d₁d₂) · d₂ = 1/d₁`), which is where most of its time went.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Parts<T> {
     pub c: [T; 3],
     pub num: T,
     pub den: T,
     pub ok: bool,
+    /// The core's ratio `K(h²)` (1 for the singular vortex).
+    pub k: T,
 }
 
-/// [`Parts`] with the core's ratio at squared distance `h2` folded in.
+/// [`Parts`] with the core's ratio at squared distance `h2`.
 #[inline(always)]
 fn cored<T: Real, C: CoreFn>(core: C, c: [T; 3], num: T, den: T, ok: bool, h2: T) -> Parts<T> {
-    let (num, den) = if C::CORED {
-        let (kn, kd) = core.split(h2);
-        (num * kn, den * kd)
-    } else {
-        (num, den)
-    };
     Parts {
         c,
         num,
         den: if ok { den } else { T::cst(1.0) },
         ok,
+        k: if C::CORED { core.ratio(h2) } else { T::cst(1.0) },
     }
 }
 
@@ -341,8 +351,14 @@ pub(crate) fn semi_parts<T: Real, C: CoreFn>(core: C, r: [T; 3], n: T, d: [f64; 
 
 /// The velocity of [`Parts`] given `inv_den = 1/parts.den`.
 #[inline(always)]
-pub(crate) fn finish<T: Real>(p: Parts<T>, inv_den: T) -> [T; 3] {
-    let f = if p.ok { p.num * INV_4PI * inv_den } else { T::cst(0.0) };
+pub(crate) fn finish<T: Real, C: CoreFn>(_: C, p: Parts<T>, inv_den: T) -> [T; 3] {
+    let f = if !p.ok {
+        T::cst(0.0)
+    } else if C::CORED {
+        p.num * INV_4PI * inv_den * p.k
+    } else {
+        p.num * INV_4PI * inv_den
+    };
     [p.c[0] * f, p.c[1] * f, p.c[2] * f]
 }
 
