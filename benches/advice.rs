@@ -3,13 +3,17 @@
 //! trailers' (Δy, Δz), formation objective. Cold: from the V's start;
 //! warm: from the converged answer (the next cycle of a formation that
 //! flew the advice), without and with the previous cycle's warm start
-//! (`advise_from`).
+//! (`advise_from`). And the two parts of an optimiser's iteration: one
+//! evaluation (assembly, solve, loads) at the trimmed state, and one
+//! gradient (the sensitivities to the four trailers' translations).
 //!
 //! Run: `cargo bench --bench advice`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use formation_drag::advice::{advise, advise_from};
 use formation_drag::scene::Scene;
+use formation_drag::solve::sensitivity::sensitivities;
+use formation_drag::solve::{targets, trimmed};
 
 fn scene() -> Scene {
     let mut yaml = String::from("wake: freestream\nground_height: 2\nsurfaces:\n");
@@ -22,6 +26,13 @@ fn scene() -> Scene {
 
 fn benches(c: &mut Criterion) {
     let cold = scene();
+    let (f, mut t) = trimmed(&cold).unwrap();
+    let tg = targets(&cold, &f);
+    c.bench_function("evaluation 5x60 ground", |b| b.iter(|| f.evaluate(&t.delta).unwrap()));
+    // The advice's step: 1e-5 spans.
+    c.bench_function("gradient 5x60 ground", |b| {
+        b.iter(|| sensitivities(&f, &mut t, &tg, &[1, 2, 3, 4], 1e-4).unwrap())
+    });
     let (first, state) = advise_from(&cold, &cold.advice, None).unwrap();
     let mut warm = cold.clone();
     for (k, t) in first.trailers.iter().enumerate() {
