@@ -45,12 +45,12 @@ pub fn semi_infinite(p: &Vector3<f64>, a: &Vector3<f64>, d: &Vector3<f64>, core:
 
 fn segment_alone<C: CoreFn>(c: C, r1: [f64; 3], n1: f64, r2: [f64; 3], n2: f64, len: SegLen) -> [f64; 3] {
     let parts = seg_parts(c, r1, n1, r2, n2, len);
-    finish(c, parts, 1.0 / parts.den)
+    finish(parts, 1.0 / parts.den)
 }
 
 fn semi_alone<C: CoreFn>(c: C, r: [f64; 3], n: f64, d: [f64; 3]) -> [f64; 3] {
     let parts = semi_parts(c, r, n, d);
-    finish(c, parts, 1.0 / parts.den)
+    finish(parts, 1.0 / parts.den)
 }
 
 const TOL2: f64 = ON_LINE_TOLERANCE * ON_LINE_TOLERANCE;
@@ -318,7 +318,7 @@ pub(crate) fn seg_parts<T: Real, C: CoreFn>(core: C, r1: [T; 3], n1: T, r2: [T; 
     let n12 = n1 * n2;
     let dot = x1 * x2 + y1 * y2 + z1 * z2;
     let beside = dot.val() < 0.0;
-    let num = if beside { (n1 + n2) * (n12 - dot) } else { n1 + n2 };
+    let num = (n1 + n2) * if beside { n12 - dot } else { T::cst(1.0) };
     let den = n12 * if beside { c2 } else { n12 + dot };
     // Beside the segment, |c|² → 0 only on it; beyond, den > 0 but at an end.
     let ok = if beside {
@@ -351,13 +351,11 @@ pub(crate) fn semi_parts<T: Real, C: CoreFn>(core: C, r: [T; 3], n: T, d: [f64; 
 
 /// The velocity of [`Parts`] given `inv_den = 1/parts.den`.
 #[inline(always)]
-pub(crate) fn finish<T: Real, C: CoreFn>(_: C, p: Parts<T>, inv_den: T) -> [T; 3] {
-    let f = if !p.ok {
-        T::cst(0.0)
-    } else if C::CORED {
+pub(crate) fn finish<T: Real>(p: Parts<T>, inv_den: T) -> [T; 3] {
+    let f = if p.ok {
         p.num * INV_4PI * inv_den * p.k
     } else {
-        p.num * INV_4PI * inv_den
+        T::cst(0.0)
     };
     [p.c[0] * f, p.c[1] * f, p.c[2] * f]
 }

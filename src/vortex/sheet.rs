@@ -464,7 +464,7 @@ fn straight_at<T: Real, C: CoreFn>(
     let b = seg_parts(c, r1, n1, r2, n2, len);
     let l = semi_parts(c, r1, n1, dir);
     let inv = (b.den * l.den).recip();
-    (finish(c, b, l.den * inv), finish(c, l, b.den * inv))
+    (finish(b, l.den * inv), finish(l, b.den * inv))
 }
 
 /// The bound segment and the kinked leg (chord to the trailing-edge point
@@ -483,9 +483,9 @@ fn kinked_at<T: Real, C: CoreFn>(
     let chord = seg_parts(c, r[0], n[0], r[2], n[2], llen);
     let tail = semi_parts(c, r[2], n[2], dir);
     let inv = (b.den * chord.den * tail.den).recip();
-    let vb = finish(c, b, chord.den * tail.den * inv);
-    let vc = finish(c, chord, b.den * tail.den * inv);
-    let vt = finish(c, tail, b.den * chord.den * inv);
+    let vb = finish(b, chord.den * tail.den * inv);
+    let vc = finish(chord, b.den * tail.den * inv);
+    let vt = finish(tail, b.den * chord.den * inv);
     (vb, std::array::from_fn(|d| vc[d] + vt[d]))
 }
 
