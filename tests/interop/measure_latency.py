@@ -64,8 +64,9 @@ def main():
             if warm_up is None and m is not None and all(w.status in GOOD for w in m.wings):
                 warm_up = len(advice.msgs)
         msgs = list(zip(advice.msgs, arrivals))[warm_up or 0:]
+        # Every advice that modelled every aircraft, converged or not.
         lat = sorted(a - (m.header.stamp.sec + m.header.stamp.nanosec * 1e-9) for m, a in msgs
-                     if all(w.status in GOOD for w in m.wings))
+                     if all(math.isfinite(w.drag_ratio) for w in m.wings))
         cyc = sorted(m.cycle_time for m, _ in msgs)
         if not lat:
             print('no advice with every aircraft modelled')
