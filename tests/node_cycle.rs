@@ -27,30 +27,8 @@ fn config() -> NodeConfig {
 const OFFSETS: [[f64; 3]; 2] = [[11.0, -8.5, -0.4], [11.5, 8.0, 0.3]];
 const HEIGHT: f64 = 6.0;
 
-fn yaw_quaternion(yaw: f64) -> Quaternion {
-    Quaternion {
-        x: 0.0,
-        y: 0.0,
-        z: (yaw / 2.0).sin(),
-        w: (yaw / 2.0).cos(),
-    }
-}
-
 fn stamped(frame: &str, p: [f64; 3], q: Quaternion, stamp: Time) -> PoseStamped {
-    PoseStamped {
-        header: Header {
-            stamp,
-            frame_id: frame.into(),
-        },
-        pose: Pose {
-            position: Point {
-                x: p[0],
-                y: p[1],
-                z: p[2],
-            },
-            orientation: q,
-        },
-    }
+    PoseStamped::new(frame, stamp, p, q)
 }
 
 fn range(h: f64, stamp: Time) -> Range {
@@ -71,7 +49,7 @@ fn enu_inputs(c: &NodeConfig, yaw: f64) -> Inputs {
     let mut inputs = Inputs::new(c);
     let lead = [100.0, 200.0, 50.0];
     let (d, s) = ([yaw.cos(), yaw.sin()], [yaw.sin(), -yaw.cos()]);
-    let q = yaw_quaternion(yaw);
+    let q = Quaternion::from_yaw(yaw);
     inputs.tracks[0].on_pose(&stamped("world", lead, q, NOW), NOW, c);
     for (k, o) in OFFSETS.iter().enumerate() {
         let p = [
@@ -150,7 +128,7 @@ fn ned_world_poses_give_the_same_advice() {
     let mut ned = Inputs::new(&c);
     for (i, t) in enu.tracks.iter().enumerate() {
         let p = t.pose.unwrap().position;
-        let q = yaw_quaternion(std::f64::consts::FRAC_PI_2 - 0.7);
+        let q = Quaternion::from_yaw(std::f64::consts::FRAC_PI_2 - 0.7);
         ned.tracks[i].on_pose(&stamped("world_ned", [p[1], p[0], -p[2]], q, NOW), NOW, &c);
     }
     ned.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
@@ -185,7 +163,7 @@ fn odometry_heading_follows_the_velocity() {
         let p = t.pose.unwrap().position;
         // Crabbing: the nose 0.3 rad off the track; the body-frame velocity
         // points along the track at 50 m/s.
-        let q = yaw_quaternion(0.4 + 0.3);
+        let q = Quaternion::from_yaw(0.4 + 0.3);
         let v = [50.0 * (-0.3f64).cos(), 50.0 * (-0.3f64).sin(), 0.0];
         let mut o = Odometry {
             header: Header {

@@ -14,6 +14,8 @@ pub enum CdrError {
     Encapsulation(u8, u8),
     #[error("does not decode as the topic's type: {0}")]
     Body(String),
+    #[error("cannot encode: {0}")]
+    Encode(String),
 }
 
 /// Decodes a message.
@@ -31,11 +33,10 @@ pub fn decode<T: DeserializeOwned>(data: &[u8]) -> Result<T, CdrError> {
 }
 
 /// Encodes a message, little-endian.
-pub fn encode<T: Serialize>(msg: &T) -> Vec<u8> {
+pub fn encode<T: Serialize>(msg: &T) -> Result<Vec<u8>, CdrError> {
     let mut out = vec![0, 1, 0, 0];
-    // Serializing our own plain structs into memory cannot fail.
-    out.extend(cdr_encoding::to_vec::<T, LittleEndian>(msg).unwrap_or_default());
-    out
+    out.extend(cdr_encoding::to_vec::<T, LittleEndian>(msg).map_err(|e| CdrError::Encode(e.to_string()))?);
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -55,7 +56,7 @@ mod tests {
                 ..Default::default()
             },
         };
-        let bytes = encode(&p);
+        let bytes = encode(&p).unwrap();
         assert_eq!(&bytes[..4], &[0, 1, 0, 0]);
         assert_eq!(decode::<PoseStamped>(&bytes), Ok(p));
         assert_eq!(decode::<PoseStamped>(&[0, 1]), Err(CdrError::Short(2)));

@@ -114,8 +114,12 @@ impl BagWriter {
             publish_time: t,
         };
         *n += 1;
+        let data = cdr::encode(msg).map_err(|e| BagError::Write {
+            path: self.dir.clone(),
+            why: format!("{topic}: {e}"),
+        })?;
         self.mcap
-            .write_to_known_channel(&header, &cdr::encode(msg))
+            .write_to_known_channel(&header, &data)
             .map_err(|e| BagError::Write {
                 path: self.dir.clone(),
                 why: e.to_string(),

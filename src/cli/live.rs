@@ -11,6 +11,7 @@ use super::CliError;
 use crate::node::msgs::{Clock, FormationAdvice, PoseStamped, Range, Time, WingAdvice};
 use crate::node::ros::{domain_id, publisher, qos_outputs, topic, wall_now};
 use crate::node::sim::{Formation, SimSettings};
+use crate::node::topics;
 
 fn ros<E: std::fmt::Display>(e: E) -> CliError {
     CliError::Usage(format!("ROS 2: {e}"))
@@ -71,7 +72,7 @@ pub fn sim(run: SimRun) -> Result<String, CliError> {
             publisher::<PoseStamped>(
                 &mut node,
                 &under(&run.namespace, &format!("{id}/pose")),
-                ("geometry_msgs", "PoseStamped"),
+                topics::POSE,
                 &sensor,
             )
             .map_err(ros)?,
@@ -80,14 +81,14 @@ pub fn sim(run: SimRun) -> Result<String, CliError> {
             publisher::<Range>(
                 &mut node,
                 &under(&run.namespace, &format!("{id}/altitude")),
-                ("sensor_msgs", "Range"),
+                topics::RANGE,
                 &sensor,
             )
             .map_err(ros)?,
         );
     }
     let clock = if run.sim_time {
-        Some(publisher::<Clock>(&mut node, "/clock", ("rosgraph_msgs", "Clock"), &qos_outputs()).map_err(ros)?)
+        Some(publisher::<Clock>(&mut node, "/clock", topics::CLOCK, &qos_outputs()).map_err(ros)?)
     } else {
         None
     };
@@ -178,7 +179,7 @@ pub fn echo(topic_name: &str, count: Option<usize>, yaml: bool, timeout: Option<
     let rt = runtime()?;
     let (_ctx, mut node) = node("formation_drag_echo", &rt)?;
     let q = qos_outputs();
-    let t = topic(&mut node, topic_name, "formation_drag_msgs", "FormationAdvice", &q).map_err(ros)?;
+    let t = topic(&mut node, topic_name, topics::ADVICE, &q).map_err(ros)?;
     let sub = node
         .create_subscription::<FormationAdvice>(&t, Some(q))
         .map_err(|e| ros(format!("{e:?}")))?;

@@ -11,7 +11,8 @@ use crate::bag::writer::BagWriter;
 use crate::bag::{self, BagError};
 use crate::node::cycle::{CycleOutput, NODE_NAME};
 use crate::node::params::Parameters;
-use crate::node::replay::{OutputTopics, replay};
+use crate::node::replay::{naming, replay};
+use crate::node::topics::{self, OutputTopics, type_name};
 
 fn bag_err(e: BagError) -> CliError {
     CliError::Usage(e.to_string())
@@ -46,27 +47,17 @@ fn csv_rows(t: u64, out: &CycleOutput, csv: &mut String) {
 }
 
 /// Writes one cycle's messages.
-fn write_cycle(w: &mut BagWriter, topics: &OutputTopics, t: u64, out: &CycleOutput) -> Result<(), BagError> {
-    w.write(
-        &topics.advice,
-        "formation_drag_msgs/msg/FormationAdvice",
-        t,
-        &out.advice,
-    )?;
-    for (name, m) in topics.drag_ratio.iter().zip(&out.drag_ratios) {
-        w.write(name, "std_msgs/msg/Float64", t, m)?;
+fn write_cycle(w: &mut BagWriter, names: &OutputTopics, t: u64, out: &CycleOutput) -> Result<(), BagError> {
+    w.write(&names.advice, &type_name(topics::ADVICE), t, &out.advice)?;
+    for (name, m) in names.drag_ratio.iter().zip(&out.drag_ratios) {
+        w.write(name, &type_name(topics::FLOAT64), t, m)?;
     }
-    for (name, m) in topics.offset.iter().zip(&out.offsets) {
-        w.write(name, "geometry_msgs/msg/Vector3Stamped", t, m)?;
+    for (name, m) in names.offset.iter().zip(&out.offsets) {
+        w.write(name, &type_name(topics::VECTOR3_STAMPED), t, m)?;
     }
-    w.write(
-        &topics.diagnostics,
-        "diagnostic_msgs/msg/DiagnosticArray",
-        t,
-        &out.diagnostics,
-    )?;
-    if let Some(name) = &topics.markers {
-        w.write(name, "visualization_msgs/msg/MarkerArray", t, &out.markers)?;
+    w.write(&names.diagnostics, &type_name(topics::DIAGNOSTICS), t, &out.diagnostics)?;
+    if let Some(name) = &names.markers {
+        w.write(name, &type_name(topics::MARKERS), t, &out.markers)?;
     }
     Ok(())
 }
@@ -94,7 +85,7 @@ pub fn run(
     let config = p.config().map_err(|e| CliError::Usage(e.to_string()))?;
     let settings = config.advice.settings().map_err(|e| CliError::Usage(e.to_string()))?;
     let bag = bag::read(input).map_err(bag_err)?;
-    let topics = OutputTopics::new(&config);
+    let topics = OutputTopics::new(&config, &naming());
     let mut writer = BagWriter::create(out).map_err(bag_err)?;
     let mut table = csv.map(|_| CSV_HEADER.to_string());
     let bar = indicatif::ProgressBar::new(bag.messages.len() as u64);

@@ -166,25 +166,39 @@ fn in_order(stamp: Time, last: Option<Time>, received: Time, tolerance: f64) -> 
     }
 }
 
+/// Stores an accepted sample in `slot`, clearing the standing refusal, or
+/// records why one was refused; `true` if refused. An out-of-order sample
+/// leaves the newer one in place, and with `keep` also a standing refusal
+/// (a pose: the cycle ignores out-of-order refusals, so a refused newest
+/// pose must not be masked by one).
+fn settle<S>(
+    got: Result<S, InputError>,
+    (slot, refused): (&mut Option<S>, &mut Option<Rejection>),
+    stamp: Time,
+    keep: bool,
+) -> bool {
+    match got {
+        Ok(s) => {
+            *slot = Some(s);
+            *refused = None;
+            false
+        }
+        Err(why @ InputError::OutOfOrder { .. }) if keep => {
+            refused.get_or_insert(Rejection { stamp, why });
+            true
+        }
+        Err(why) => {
+            *refused = Some(Rejection { stamp, why });
+            true
+        }
+    }
+}
+
 impl Track {
     fn accept_pose(&mut self, got: Result<PoseState, InputError>, stamp: Time, received: Time, config: &NodeConfig) {
         let last = self.pose.map(|p| p.stamp);
         let got = got.and_then(|s| in_order(s.stamp, last, received, config.stale_timeout_s).map(|_| s));
-        match got {
-            Ok(s) => {
-                self.pose = Some(s);
-                self.pose_rejected = None;
-            }
-            Err(why) => {
-                // An out-of-order sample leaves the newer pose standing.
-                if !matches!(why, InputError::OutOfOrder { .. }) {
-                    self.pose_rejected = Some(Rejection { stamp, why });
-                } else {
-                    self.pose_rejected.get_or_insert(Rejection { stamp, why });
-                }
-                self.rejections += 1;
-            }
-        }
+        self.rejections += u64::from(settle(got, (&mut self.pose, &mut self.pose_rejected), stamp, true));
     }
 
     /// A `geometry_msgs/msg/PoseStamped` arrived; `received` is the node's
@@ -228,20 +242,9 @@ impl Track {
         };
         let last = self.height.map(|h| h.stamp);
         let got = got.and_then(|h| in_order(h.stamp, last, received, config.stale_timeout_s).map(|_| h));
-        match got {
-            Ok(h) => {
-                self.height = Some(h);
-                self.height_rejected = None;
-            }
-            Err(why) => {
-                self.height_rejected = Some(Rejection { stamp, why });
-                self.rejections += 1;
-            }
-        }
+        self.rejections += u64::from(settle(got, (&mut self.height, &mut self.height_rejected), stamp, false));
     }
-}
 
-impl Track {
     /// An input that could not even be decoded: refused like a bad one
     /// (`pose`: a pose or odometry; else a range).
     pub fn refuse(&mut self, pose: bool, received: Time, why: InputError) {
@@ -253,6 +256,14 @@ impl Track {
         }
         self.rejections += 1;
     }
+}
+
+/// An input message, decoded.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InputMsg {
+    Pose(PoseStamped),
+    Odometry(Odometry),
+    Range(Range),
 }
 
 fn stamp_or(stamp: Time, received: Time) -> Time {
@@ -276,36 +287,29 @@ impl Inputs {
             tracks: vec![Track::default(); config.aircraft_ids.len()],
         }
     }
+
+    /// Hands `msg` to the track of `aircraft`; `received` is the node's
+    /// clock at arrival.
+    pub fn apply(&mut self, aircraft: usize, msg: &InputMsg, received: Time, config: &NodeConfig) {
+        let t = &mut self.tracks[aircraft];
+        match msg {
+            InputMsg::Pose(m) => t.on_pose(m, received, config),
+            InputMsg::Odometry(m) => t.on_odometry(m, received, config),
+            InputMsg::Range(m) => t.on_range(m, received, config),
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::node::msgs::{Header, Point, Quaternion};
+    use crate::node::msgs::{Header, Quaternion};
 
     /// The stamp of the test poses, and when they arrive.
     const ONE: Time = Time { sec: 1, nanosec: 0 };
 
-    fn pose(frame: &str, p: [f64; 3], q: [f64; 4]) -> PoseStamped {
-        PoseStamped {
-            header: Header {
-                stamp: Time { sec: 1, nanosec: 0 },
-                frame_id: frame.into(),
-            },
-            pose: Pose {
-                position: Point {
-                    x: p[0],
-                    y: p[1],
-                    z: p[2],
-                },
-                orientation: Quaternion {
-                    x: q[0],
-                    y: q[1],
-                    z: q[2],
-                    w: q[3],
-                },
-            },
-        }
+    fn pose(frame: &str, p: [f64; 3], [x, y, z, w]: [f64; 4]) -> PoseStamped {
+        PoseStamped::new(frame, ONE, p, Quaternion { x, y, z, w })
     }
 
     #[test]

@@ -12,3 +12,4 @@ pub mod params;
 pub mod replay;
 pub mod ros;
 pub mod sim;
+pub mod topics;

@@ -92,6 +92,18 @@ impl Default for Quaternion {
     }
 }
 
+impl Quaternion {
+    /// A rotation by `yaw` rad about z.
+    pub fn from_yaw(yaw: f64) -> Self {
+        Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: (yaw / 2.0).sin(),
+            w: (yaw / 2.0).cos(),
+        }
+    }
+}
+
 /// `geometry_msgs/msg/Pose`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
@@ -104,6 +116,22 @@ pub struct Pose {
 pub struct PoseStamped {
     pub header: Header,
     pub pose: Pose,
+}
+
+impl PoseStamped {
+    /// The pose at `position` with `orientation` in `frame_id`, at `stamp`.
+    pub fn new(frame_id: &str, stamp: Time, [x, y, z]: [f64; 3], orientation: Quaternion) -> Self {
+        PoseStamped {
+            header: Header {
+                stamp,
+                frame_id: frame_id.into(),
+            },
+            pose: Pose {
+                position: Point { x, y, z },
+                orientation,
+            },
+        }
+    }
 }
 
 /// `geometry_msgs/msg/Vector3Stamped`.

@@ -7,20 +7,13 @@
 //! slot's messages and then its `/clock` tick. `cycle_time` stays 0.
 
 use super::args::{Naming, RosArgs};
-use super::config::{NodeConfig, PoseSource};
+use super::config::NodeConfig;
 use super::cycle::{self, CycleOutput, NODE_NAME, Ticker};
-use super::inputs::{InputError, Inputs};
+use super::inputs::{InputError, InputMsg, Inputs};
 use super::msgs::{Odometry, PoseStamped, Range, Time};
+use super::topics::{self, InputTopic, Kind, type_name};
 use crate::advice::settings::AdviceSettings;
 use crate::bag::{Bag, cdr};
-
-/// What an input topic carries.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Input {
-    Pose(usize),
-    Odometry(usize),
-    Range(usize),
-}
 
 /// What the replay made of a bag's topics and messages.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -34,70 +27,28 @@ pub struct Summary {
     pub ignored: Vec<(String, String)>,
 }
 
-/// The output topics, resolved as the node resolves them.
-pub struct OutputTopics {
-    pub advice: String,
-    pub drag_ratio: Vec<String>,
-    pub offset: Vec<String>,
-    pub diagnostics: String,
-    pub markers: Option<String>,
-}
-
-impl OutputTopics {
-    pub fn new(config: &NodeConfig) -> Self {
-        let n = Naming::new(&RosArgs::default(), NODE_NAME);
-        let per = |name: &str| {
-            config
-                .aircraft_ids
-                .iter()
-                .map(|id| n.resolve(&format!("{id}/{name}")))
-                .collect()
-        };
-        OutputTopics {
-            advice: n.resolve(&config.topics.advice),
-            drag_ratio: per(&config.topics.drag_ratio),
-            offset: per(&config.topics.recommended_offset),
-            diagnostics: n.resolve(&config.topics.diagnostics),
-            markers: config.publish_markers.then(|| n.resolve(&config.topics.markers)),
-        }
-    }
+/// The names a replay reads and writes: the node's, without ROS arguments.
+pub fn naming() -> Naming {
+    Naming::new(&RosArgs::default(), NODE_NAME)
 }
 
 /// Which input each bag topic is, and notes on the others.
-fn route(bag: &Bag, config: &NodeConfig) -> (Vec<Option<Input>>, Vec<(String, String)>) {
-    let n = Naming::new(&RosArgs::default(), NODE_NAME);
-    let mut wanted = Vec::new();
-    for (i, id) in config.aircraft_ids.iter().enumerate() {
-        match config.pose_source {
-            PoseSource::Pose => wanted.push((
-                n.resolve(&format!("{id}/{}", config.topics.pose)),
-                "geometry_msgs/msg/PoseStamped",
-                Input::Pose(i),
-            )),
-            PoseSource::Odom => wanted.push((
-                n.resolve(&format!("{id}/{}", config.topics.odom)),
-                "nav_msgs/msg/Odometry",
-                Input::Odometry(i),
-            )),
-        }
-        wanted.push((
-            n.resolve(&format!("{id}/{}", config.topics.altitude)),
-            "sensor_msgs/msg/Range",
-            Input::Range(i),
-        ));
-    }
+fn route(bag: &Bag, config: &NodeConfig) -> (Vec<Option<InputTopic>>, Vec<(String, String)>) {
+    let wanted = topics::inputs(config, &naming());
     let mut notes = Vec::new();
     let routes = bag
         .topics
         .iter()
-        .map(|t| match wanted.iter().find(|(name, _, _)| *name == t.name) {
-            Some((_, ty, input)) if t.ty == *ty && t.serialization_format == "cdr" => Some(*input),
-            Some((_, ty, _)) => {
+        .map(|t| match wanted.iter().find(|w| w.name == t.name) {
+            Some(w) if t.ty == type_name(w.kind.ros_type()) && t.serialization_format == "cdr" => Some(w.clone()),
+            Some(w) => {
                 notes.push((
                     t.name.clone(),
                     format!(
-                        "type {} ({}), expected {ty} (cdr): not used",
-                        t.ty, t.serialization_format
+                        "type {} ({}), expected {} (cdr): not used",
+                        t.ty,
+                        t.serialization_format,
+                        type_name(w.kind.ros_type())
                     ),
                 ));
                 None
@@ -114,6 +65,15 @@ fn route(bag: &Bag, config: &NodeConfig) -> (Vec<Option<Input>>, Vec<(String, St
         })
         .collect();
     (routes, notes)
+}
+
+/// A recorded input message, decoded as its topic's kind.
+fn decode(kind: Kind, data: &[u8]) -> Result<InputMsg, cdr::CdrError> {
+    Ok(match kind {
+        Kind::Pose => InputMsg::Pose(cdr::decode::<PoseStamped>(data)?),
+        Kind::Odometry => InputMsg::Odometry(cdr::decode::<Odometry>(data)?),
+        Kind::Range => InputMsg::Range(cdr::decode::<Range>(data)?),
+    })
 }
 
 /// Replays `bag`: calls `sink(t, output)` for every cycle, `t` its clock
@@ -142,25 +102,15 @@ pub fn replay<E>(
         while i < msgs.len() && msgs[i].log_time == t {
             let m = &msgs[i];
             i += 1;
-            let Some(input) = routes[m.topic] else { continue };
+            let Some(input) = &routes[m.topic] else { continue };
             summary.inputs += 1;
-            let undecodable = |s: &mut Summary, e: cdr::CdrError| {
-                s.undecodable += 1;
-                InputError::Undecodable(e.to_string())
-            };
-            match input {
-                Input::Pose(a) => match cdr::decode::<PoseStamped>(&m.data) {
-                    Ok(p) => inputs.tracks[a].on_pose(&p, now, config),
-                    Err(e) => inputs.tracks[a].refuse(true, now, undecodable(&mut summary, e)),
-                },
-                Input::Odometry(a) => match cdr::decode::<Odometry>(&m.data) {
-                    Ok(o) => inputs.tracks[a].on_odometry(&o, now, config),
-                    Err(e) => inputs.tracks[a].refuse(true, now, undecodable(&mut summary, e)),
-                },
-                Input::Range(a) => match cdr::decode::<Range>(&m.data) {
-                    Ok(r) => inputs.tracks[a].on_range(&r, now, config),
-                    Err(e) => inputs.tracks[a].refuse(false, now, undecodable(&mut summary, e)),
-                },
+            match decode(input.kind, &m.data) {
+                Ok(msg) => inputs.apply(input.aircraft, &msg, now, config),
+                Err(e) => {
+                    summary.undecodable += 1;
+                    let why = InputError::Undecodable(e.to_string());
+                    inputs.tracks[input.aircraft].refuse(input.kind != Kind::Range, now, why);
+                }
             }
         }
         progress(i);

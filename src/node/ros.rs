@@ -15,13 +15,12 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use super::args::{ArgsError, Naming, RosArgs};
-use super::config::{InputReliability, NodeConfig, PoseSource};
+use super::config::{InputReliability, NodeConfig};
 use super::cycle::{self, CycleOutput, NODE_NAME};
-use super::inputs::Inputs;
-use super::msgs::{
-    Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray, Odometry, PoseStamped, Range, Time, Vector3Stamped,
-};
+use super::inputs::{InputMsg, Inputs};
+use super::msgs::{Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray, Time, Vector3Stamped};
 use super::params::{ParamError, Parameters};
+use super::topics::{self, Kind, OutputTopics, RosType};
 use crate::advice::settings::AdviceSettings;
 
 /// The node cannot start or run.
@@ -91,7 +90,8 @@ impl Launch {
 /// What the parameter callbacks and the cycle share.
 struct Shared {
     params: Parameters,
-    config: NodeConfig,
+    /// Shared, not copied: every input message reads it.
+    config: Arc<NodeConfig>,
     settings: AdviceSettings,
     /// Before the node runs, ros2-client replays every declared value
     /// through the callbacks; those are accepted as loaded.
@@ -119,8 +119,7 @@ pub fn qos_outputs() -> QosProfile {
 pub fn topic(
     node: &mut Node,
     fqn: &str,
-    package: &str,
-    ty: &str,
+    (package, ty): RosType,
     qos: &QosProfile,
 ) -> Result<ros2_client::dds::rustdds::Topic, NodeError> {
     let name = Name::parse(fqn).map_err(ros("topic name"))?;
@@ -132,10 +131,10 @@ pub fn topic(
 pub fn publisher<M: Serialize>(
     node: &mut Node,
     fqn: &str,
-    (package, ty): (&str, &str),
+    ty: RosType,
     qos: &QosProfile,
 ) -> Result<Publisher<M>, NodeError> {
-    let t = topic(node, fqn, package, ty, qos)?;
+    let t = topic(node, fqn, ty, qos)?;
     node.create_publisher(&t, Some(qos.clone()))
         .map_err(ros("create publisher"))
 }
@@ -145,7 +144,7 @@ fn subscribe<M, F>(
     rt: &tokio::runtime::Handle,
     node: &mut Node,
     fqn: &str,
-    (package, ty): (&str, &str),
+    ty: RosType,
     qos: &QosProfile,
     mut f: F,
 ) -> Result<(), NodeError>
@@ -153,7 +152,7 @@ where
     M: DeserializeOwned + 'static + Send + Sync,
     F: FnMut(M) + Send + 'static,
 {
-    let t = topic(node, fqn, package, ty, qos)?;
+    let t = topic(node, fqn, ty, qos)?;
     let sub = node
         .create_subscription::<M>(&t, Some(qos.clone()))
         .map_err(ros("create subscription"))?;
@@ -229,7 +228,7 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
     let settings = config.advice.settings().map_err(ParamError::from)?;
     let shared = Arc::new(Mutex::new(Shared {
         params: params.clone(),
-        config: config.clone(),
+        config: Arc::new(config.clone()),
         settings,
         running: false,
     }));
@@ -259,7 +258,7 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             let (params, config) = s.params.with_runtime_change(name, value).map_err(|e| e.to_string())?;
             s.settings = config.advice.settings().map_err(|e| e.to_string())?;
             s.params = params;
-            s.config = config;
+            s.config = Arc::new(config);
             tracing::info!("parameter {name} set to {value:?}");
             Ok(())
         }));
@@ -288,54 +287,22 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
 
     // Inputs.
     let qos_in = qos_inputs(&config);
-    for (i, id) in config.aircraft_ids.iter().enumerate() {
+    for input in topics::inputs(&config, &naming) {
         let (inp, sh, now) = (inputs.clone(), shared.clone(), node_time.clone());
-        let received = move |sh: &Arc<Mutex<Shared>>| {
-            let s = sh.lock().unwrap_or_else(|e| e.into_inner());
-            (now(s.config.use_sim_time).unwrap_or_default(), s.config.clone())
+        let a = input.aircraft;
+        let feed = move |m: InputMsg| {
+            let config = sh.lock().unwrap_or_else(|e| e.into_inner()).config.clone();
+            let t = now(config.use_sim_time).unwrap_or_default();
+            inp.lock().unwrap_or_else(|e| e.into_inner()).apply(a, &m, t, &config);
         };
-        match config.pose_source {
-            PoseSource::Pose => {
-                let received = received.clone();
-                subscribe::<PoseStamped, _>(
-                    &handle,
-                    &mut node,
-                    &naming.resolve(&format!("{id}/{}", config.topics.pose)),
-                    ("geometry_msgs", "PoseStamped"),
-                    &qos_in,
-                    move |m| {
-                        let (t, c) = received(&sh);
-                        inp.lock().unwrap_or_else(|e| e.into_inner()).tracks[i].on_pose(&m, t, &c);
-                    },
-                )?
-            }
-            PoseSource::Odom => {
-                let received = received.clone();
-                subscribe::<Odometry, _>(
-                    &handle,
-                    &mut node,
-                    &naming.resolve(&format!("{id}/{}", config.topics.odom)),
-                    ("nav_msgs", "Odometry"),
-                    &qos_in,
-                    move |m| {
-                        let (t, c) = received(&sh);
-                        inp.lock().unwrap_or_else(|e| e.into_inner()).tracks[i].on_odometry(&m, t, &c);
-                    },
-                )?
-            }
+        let (name, ty) = (&input.name, input.kind.ros_type());
+        match input.kind {
+            Kind::Pose => subscribe(&handle, &mut node, name, ty, &qos_in, move |m| feed(InputMsg::Pose(m)))?,
+            Kind::Odometry => subscribe(&handle, &mut node, name, ty, &qos_in, move |m| {
+                feed(InputMsg::Odometry(m))
+            })?,
+            Kind::Range => subscribe(&handle, &mut node, name, ty, &qos_in, move |m| feed(InputMsg::Range(m)))?,
         }
-        let (inp, sh) = (inputs.clone(), shared.clone());
-        subscribe::<Range, _>(
-            &handle,
-            &mut node,
-            &naming.resolve(&format!("{id}/{}", config.topics.altitude)),
-            ("sensor_msgs", "Range"),
-            &qos_in,
-            move |m| {
-                let (t, c) = received(&sh);
-                inp.lock().unwrap_or_else(|e| e.into_inner()).tracks[i].on_range(&m, t, &c);
-            },
-        )?;
     }
     // `/clock`, as rosbag2 and simulators publish it.
     let (clock_tx, mut clock_rx) = tokio::sync::watch::channel(None::<Time>);
@@ -344,61 +311,31 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
         let qos = QosProfile::subscription_default()
             .reliability(Reliability::BestEffort)
             .history(History::KeepLast { depth: 1 });
-        subscribe::<Clock, _>(
-            &handle,
-            &mut node,
-            "/clock",
-            ("rosgraph_msgs", "Clock"),
-            &qos,
-            move |m| {
-                *sim_clock.lock().unwrap_or_else(|e| e.into_inner()) = Some(m.clock);
-                clock_tx.send_replace(Some(m.clock));
-            },
-        )?;
+        subscribe::<Clock, _>(&handle, &mut node, "/clock", topics::CLOCK, &qos, move |m| {
+            *sim_clock.lock().unwrap_or_else(|e| e.into_inner()) = Some(m.clock);
+            clock_tx.send_replace(Some(m.clock));
+        })?;
     }
 
     // Outputs.
     let q = qos_outputs();
-    let per = |node: &mut Node, name: &str| -> Vec<String> {
-        let _ = node;
-        config
-            .aircraft_ids
-            .iter()
-            .map(|id| naming.resolve(&format!("{id}/{name}")))
-            .collect()
-    };
-    let ratio_names = per(&mut node, &config.topics.drag_ratio);
-    let offset_names = per(&mut node, &config.topics.recommended_offset);
+    let names = OutputTopics::new(&config, &naming);
     let outputs = Outputs {
-        advice: publisher(
-            &mut node,
-            &naming.resolve(&config.topics.advice),
-            ("formation_drag_msgs", "FormationAdvice"),
-            &q,
-        )?,
-        drag_ratio: ratio_names
+        advice: publisher(&mut node, &names.advice, topics::ADVICE, &q)?,
+        drag_ratio: names
+            .drag_ratio
             .iter()
-            .map(|n| publisher(&mut node, n, ("std_msgs", "Float64"), &q))
+            .map(|n| publisher(&mut node, n, topics::FLOAT64, &q))
             .collect::<Result<_, _>>()?,
-        offset: offset_names
+        offset: names
+            .offset
             .iter()
-            .map(|n| publisher(&mut node, n, ("geometry_msgs", "Vector3Stamped"), &q))
+            .map(|n| publisher(&mut node, n, topics::VECTOR3_STAMPED, &q))
             .collect::<Result<_, _>>()?,
-        diagnostics: publisher(
-            &mut node,
-            &naming.resolve(&config.topics.diagnostics),
-            ("diagnostic_msgs", "DiagnosticArray"),
-            &q,
-        )?,
-        markers: if config.publish_markers {
-            Some(publisher(
-                &mut node,
-                &naming.resolve(&config.topics.markers),
-                ("visualization_msgs", "MarkerArray"),
-                &q,
-            )?)
-        } else {
-            None
+        diagnostics: publisher(&mut node, &names.diagnostics, topics::DIAGNOSTICS, &q)?,
+        markers: match &names.markers {
+            Some(n) => Some(publisher(&mut node, n, topics::MARKERS, &q)?),
+            None => None,
         },
     };
 

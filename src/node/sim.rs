@@ -11,7 +11,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Normal};
 
-use super::msgs::{Header, Point, Pose, PoseStamped, Quaternion, Range, Time};
+use super::msgs::{Header, PoseStamped, Quaternion, Range, Time};
 
 /// How the simulated formation flies.
 #[derive(Clone, Debug, PartialEq)]
@@ -138,12 +138,7 @@ impl Formation {
         let (c, sn) = (h.cos(), h.sin());
         let lead = [s.speed * t * c, s.speed * t * sn, s.altitude];
         let normal = Normal::new(0.0, s.noise.max(0.0)).unwrap_or_else(|_| Normal::new(0.0, 0.0).expect("σ = 0"));
-        let q = Quaternion {
-            x: 0.0,
-            y: 0.0,
-            z: (h / 2.0).sin(),
-            w: (h / 2.0).cos(),
-        };
+        let q = Quaternion::from_yaw(h);
         let mut step = Step {
             poses: vec![],
             ranges: vec![],
@@ -160,21 +155,7 @@ impl Formation {
                 *v += normal.sample(&mut self.noise);
             }
             height += normal.sample(&mut self.noise);
-            let header = Header {
-                stamp,
-                frame_id: s.frame_id.clone(),
-            };
-            step.poses.push(PoseStamped {
-                header: header.clone(),
-                pose: Pose {
-                    position: Point {
-                        x: p[0],
-                        y: p[1],
-                        z: p[2],
-                    },
-                    orientation: q,
-                },
-            });
+            step.poses.push(PoseStamped::new(&s.frame_id, stamp, p, q));
             step.ranges.push(Range {
                 header: Header {
                     stamp,
