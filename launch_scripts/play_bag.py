@@ -251,6 +251,13 @@ def main(argv=None):
             if a.lockstep and a.rate > 0 and k > 0:
                 pause_until(time.monotonic() + (ns - slots[k - 1][0]) * 1e-9 / a.rate)
             tick(ns)
+        if a.qos == 'reliable' and not stopping:
+            # Destroying a reliable writer drops what its readers have not
+            # acknowledged yet: the last slot would be lost.
+            from rclpy.duration import Duration
+            for pub in list(pubs.values()) + [clock_pub]:
+                if not pub.wait_for_all_acked(Duration(seconds=5.0)):
+                    say(f'{pub.topic_name}: not acknowledged within 5 s')
     except TimeoutError as e:
         print(f'play_bag: {e}', file=sys.stderr)
         code = 1
