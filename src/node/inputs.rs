@@ -258,8 +258,10 @@ impl Track {
     }
 }
 
-/// An input message, decoded.
+/// An input message, decoded. Moved once per arrival, so the odometry
+/// variant's size (two covariances) costs nothing worth a box.
 #[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)]
 pub enum InputMsg {
     Pose(PoseStamped),
     Odometry(Odometry),
