@@ -33,10 +33,16 @@ def test():
     sim = start_script('sim_formation.py', '--count', 3, '--noise', 0, '--drift', 0, '--heading', 25,
                        '--duration', 60, '--wait-for-subscribers', 30, '--quiet')
     try:
+        # The V flies at 50 m/s: a cycle that took one aircraft's pose of one
+        # step and another's of the next sees dx off by 2.5 m. Wait for a
+        # cycle whose poses are all of one step (the node does not align
+        # poses in time; see the closing note).
         def good():
             m = advice.last()
-            return m is not None and all(w.status in GOOD for w in m.wings)
-        wait_until(good, 60, 'advice for the simulated V', nodes=[node], describe=advice.describe)
+            return m is not None and all(w.status in GOOD for w in m.wings) and all(
+                abs(wing(m, i).dx - o[0]) < 1e-6 for i, o in OFFSETS.items())
+        wait_until(good, 60, 'advice for the simulated V from poses of one step', nodes=[node],
+                   describe=advice.describe)
         msg = advice.last()
         now = library('solve', scene(0.25))
         opt = library('optimize', scene(0.0))
