@@ -222,6 +222,7 @@ pub fn minimize<P: Problem>(
             });
         };
         let small = step.iter().all(|v| v.abs() < s.step_tolerance);
+        tracing::debug!(iteration, f, evaluations = c.count, ?step, "sqp");
         if small && violation(&g) <= s.feasibility_tolerance {
             return Ok(SqpResult {
                 x,

@@ -279,6 +279,35 @@ impl BlockSolver {
         self.checked(x, b)
     }
 
+    /// Solves `A x = b` for several right-hand sides, Gauss–Seidel on both
+    /// cores, each falling back to the dense LU on its own.
+    pub fn solve_many(&mut self, bs: &[&[f64]]) -> Result<Vec<Vec<f64>>, LinearError> {
+        if self.method == Method::Dense || self.method == Method::Single {
+            return bs.iter().map(|b| self.solve(b)).collect();
+        }
+        let tries: Vec<Option<(Vec<f64>, usize)>> = bs
+            .par_iter()
+            .map(|b| {
+                self.gauss_seidel(b, None)
+                    .filter(|(x, _)| self.residual(x, b) <= RESIDUAL_TOLERANCE)
+            })
+            .collect();
+        bs.iter()
+            .zip(tries)
+            .map(|(b, t)| match t {
+                Some((x, sweeps)) => {
+                    self.method = Method::BlockGaussSeidel { sweeps };
+                    Ok(x)
+                }
+                None => {
+                    self.method = Method::Dense;
+                    let x = self.solve_dense(b);
+                    self.checked(x, b)
+                }
+            })
+            .collect()
+    }
+
     fn checked(&self, x: Vec<f64>, b: &[f64]) -> Result<Vec<f64>, LinearError> {
         let residual = self.residual(&x, b);
         if residual <= RESIDUAL_TOLERANCE {

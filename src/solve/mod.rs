@@ -22,6 +22,7 @@ use std::collections::HashMap;
 use serde::Serialize;
 
 use crate::geometry::lattice::Wake;
+use crate::geometry::spec::SurfaceSpec;
 use crate::scene::{Scene, SceneError, Trim};
 use linear::{LinearError, Method};
 use model::{Evaluation, Formation};
@@ -129,9 +130,21 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
 pub fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solution, SolveError> {
     let mut solo = SoloCache::default();
     let cl = f.aircraft_cl(&t.eval);
+    // A trimmed aircraft flies alone at its target, which its trim met to
+    // `TRIM_TOLERANCE`: aircraft of one shape trimmed to one lift then share
+    // one solo flight.
+    let solo_cl: Vec<f64> = targets(scene, f)
+        .iter()
+        .zip(&cl)
+        .map(|(target, &own)| match *target {
+            Target::Fixed(c) => c,
+            Target::Leader => cl[f.leader],
+            Target::Free => own,
+        })
+        .collect();
     let mut notes = Vec::new();
     let mut solo_of: Vec<Option<SoloFlight>> = Vec::new();
-    for (a, &cl) in cl.iter().enumerate() {
+    for (a, &cl) in solo_cl.iter().enumerate() {
         // A lift the aircraft cannot reach alone (deep in ground effect, say)
         // leaves it without a drag ratio, and says why.
         solo_of.push(match solo.get(scene, f, a, cl) {
@@ -192,9 +205,22 @@ impl SoloCache {
                 spec
             })
             .collect();
+        // The shape, not the names: aircraft alike share their flight.
+        let shapes: Vec<_> = surfaces
+            .iter()
+            .map(|s| SurfaceSpec {
+                id: String::new(),
+                aircraft: None,
+                ..s.clone()
+            })
+            .collect();
         let key = format!(
-            "{:?}|{:?}|{}|{:?}|{:.12e}",
-            surfaces, scene.wake, scene.core_radius, scene.core_model, cl
+            "{:?}|{:?}|{}|{:?}|{:?}",
+            shapes,
+            scene.wake,
+            scene.core_radius,
+            scene.core_model,
+            cl.to_bits()
         );
         if let Some(hit) = self.0.get(&key) {
             return Ok(hit.clone());

@@ -173,24 +173,45 @@ fn translation(
     (r, j)
 }
 
-/// The change of the functionals `[drag; lift; M_x]` for a change `v` of
-/// the circulations, the geometry fixed: `W` holds the station-velocity
-/// matrices and `w` the velocities at the stations.
-fn linearised(f: &Formation, e: &Evaluation, w_mat: &[Vec<f64>; 3], w: &[[f64; 3]], v: &[f64]) -> DVector<f64> {
-    let (n, na) = (v.len(), f.aircraft_count());
-    let mut j = DVector::zeros(3 * na);
-    for (t, l) in e.lattices.iter().enumerate() {
-        let (a, off) = (f.aircraft_of[t], e.system.offsets[t]);
-        for i in 0..l.len() {
-            let k = off + i;
-            let dw: [f64; 3] = std::array::from_fn(|d| dot(&w_mat[d][k * n..(k + 1) * n], v));
-            let own = cross([1.0 + w[k][0], w[k][1], w[k][2]], l.bound[i]);
-            let induced = cross(dw, l.bound[i]);
-            let force = std::array::from_fn(|d| v[k] * own[d] + e.gamma[k] * induced[d]);
-            add_strip(&mut j, na, a, force, l.stations.get(i), f.pivot(a));
-        }
-    }
-    j
+/// The derivatives of the functionals `[drag; lift; M_x]` (rows) in the
+/// circulations (columns), the geometry fixed: `W` holds the
+/// station-velocity matrices and `w` the velocities at the stations. A
+/// strip's force `Γₖ (V∞ + wₖ) × bₖ` changes with its own circulation, and
+/// with every circulation through `wₖ`; an aircraft's functionals weigh
+/// only its own strips' forces, `c · F` with `c` the unit vector of drag or
+/// lift or the moment arm's `(0, −arm_z, arm_y)`, and
+/// `c · (dw × b) = dw · (b × c)`.
+fn functional_jacobian(f: &Formation, e: &Evaluation, w_mat: &[Vec<f64>; 3], w: &[[f64; 3]]) -> DMatrix<f64> {
+    let (n, na) = (w.len(), f.aircraft_count());
+    let rows: Vec<[Vec<f64>; 3]> = (0..na)
+        .into_par_iter()
+        .map(|a| {
+            let mut out = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+            let pivot = f.pivot(a);
+            for t in f.surfaces_of(a) {
+                let (l, off) = (&e.lattices[t], e.system.offsets[t]);
+                for i in 0..l.len() {
+                    let k = off + i;
+                    let s = l.stations.get(i);
+                    let arm: [f64; 3] = std::array::from_fn(|d| s[d] - pivot[d]);
+                    let own = cross([1.0 + w[k][0], w[k][1], w[k][2]], l.bound[i]);
+                    let weights = [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -arm[2], arm[1]]];
+                    for (row, c) in out.iter_mut().zip(weights) {
+                        row[k] += (0..3).map(|d| c[d] * own[d]).sum::<f64>();
+                        let g = cross(l.bound[i], c).map(|v| v * e.gamma[k]);
+                        for (d, wd) in w_mat.iter().enumerate() {
+                            if g[d] != 0.0 {
+                                let src = &wd[k * n..(k + 1) * n];
+                                row.iter_mut().zip(src).for_each(|(r, x)| *r += g[d] * x);
+                            }
+                        }
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    DMatrix::from_fn(3 * na, n, |r, j| rows[r % na][r / na][j])
 }
 
 /// The trim residuals' change (`C_L − target` of each trimmed aircraft)
@@ -255,13 +276,16 @@ pub fn sensitivities(
     let w: Vec<[f64; 3]> = (0..n)
         .map(|k| std::array::from_fn(|d| dot(&w_mat[d][k * n..(k + 1) * n], &e.gamma)))
         .collect();
+    let j_gamma = functional_jacobian(f, e, &w_mat, &w);
     // P (translations) and T (trim rotations): the functionals' change with
     // the circulations re-solved, the trim rotations held.
-    let mut resolved = Vec::with_capacity(derivatives.len());
-    for (r, j) in derivatives {
-        let z = t.eval.solver.solve(r.as_slice())?;
-        resolved.push(j - linearised(f, &t.eval, &w_mat, &w, &z));
-    }
+    let rhs: Vec<&[f64]> = derivatives.iter().map(|(r, _)| r.as_slice()).collect();
+    let z = t.eval.solver.solve_many(&rhs)?;
+    let resolved: Vec<DVector<f64>> = derivatives
+        .iter()
+        .zip(z)
+        .map(|((_, j), z)| j - &j_gamma * DVector::from_vec(z))
+        .collect();
     let (p, tr) = resolved.split_at(2 * movers.len());
     let ku = unknowns.len();
     let s = DMatrix::from_fn(ku, ku, |v, u| trim_part(f, targets, &unknowns, &tr[u])[v]);
