@@ -5,7 +5,8 @@
 //! flew the advice), without and with the previous cycle's warm start
 //! (`advise_from`). And the two parts of an optimiser's iteration: one
 //! evaluation (assembly, solve, loads) at the trimmed state, and one
-//! gradient (the sensitivities to the four trailers' translations).
+//! gradient (the sensitivities to the four trailers' translations), both
+//! of the cored model the optimiser flies.
 //!
 //! Run: `cargo bench --bench advice`.
 
@@ -26,8 +27,13 @@ fn scene() -> Scene {
 
 fn benches(c: &mut Criterion) {
     let cold = scene();
-    let (f, mut t) = trimmed(&cold).unwrap();
-    let tg = targets(&cold, &f);
+    // The model the optimiser flies: the vortex core of the advice settings.
+    let cored = Scene {
+        core_radius: cold.advice.core_radius * cold.surfaces[0].root_chord,
+        ..cold.clone()
+    };
+    let (f, mut t) = trimmed(&cored).unwrap();
+    let tg = targets(&cored, &f);
     c.bench_function("evaluation 5x60 ground", |b| b.iter(|| f.evaluate(&t.delta).unwrap()));
     // The advice's step: 1e-5 spans.
     c.bench_function("gradient 5x60 ground", |b| {

@@ -217,6 +217,12 @@ impl Real for Dual {
 pub(crate) trait CoreFn: Copy {
     /// [`Core::ratio`].
     fn ratio<T: Real>(self, h2: T) -> T;
+    /// A kernel's numerator and denominator times the ratio at `h2`, the
+    /// ratio's own division folded into the kernel's (see [`Parts`]).
+    #[inline(always)]
+    fn fold<T: Real>(self, num: T, den: T, h2: T) -> (T, T) {
+        (num * self.ratio(h2), den)
+    }
     /// Whether the ratio needs `h²` at all (not for the singular vortex).
     const CORED: bool;
 }
@@ -240,6 +246,11 @@ impl CoreFn for VatistasCore {
     fn ratio<T: Real>(self, h2: T) -> T {
         let d = (h2 * h2 + T::cst(self.0)).sqrt();
         if d.val() > 0.0 { h2 / d } else { T::cst(0.0) }
+    }
+    /// `r_c⁴ > 0`, so the square root is never zero.
+    #[inline(always)]
+    fn fold<T: Real>(self, num: T, den: T, h2: T) -> (T, T) {
+        (num * h2, den * (h2 * h2 + T::cst(self.0)).sqrt())
     }
 }
 impl CoreFn for LambOseenCore {
@@ -281,29 +292,28 @@ impl SegLen {
     }
 }
 
-/// A kernel's velocity before its one division: `c · K(h²) · num/den / 4π`,
-/// or zero where `ok` is false (then `den` is 1). Keeping the division
-/// apart lets a batched loop share one division among several kernels
-/// (`1/(d₁d₂) · d₂ = 1/d₁`), which is where most of its time went.
+/// A kernel's velocity before its one division: `c · num/den / 4π`, the
+/// core's ratio `K(h²)` folded into `num` and `den`, or zero where `ok` is
+/// false (then `den` is 1). Keeping the division apart lets a batched loop
+/// share one division among several kernels (`1/(d₁d₂) · d₂ = 1/d₁`), and
+/// the core's own with them, which is where most of its time went.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Parts<T> {
     pub c: [T; 3],
     pub num: T,
     pub den: T,
     pub ok: bool,
-    /// The core's ratio `K(h²)` (1 for the singular vortex).
-    pub k: T,
 }
 
 /// [`Parts`] with the core's ratio at squared distance `h2`.
 #[inline(always)]
 fn cored<T: Real, C: CoreFn>(core: C, c: [T; 3], num: T, den: T, ok: bool, h2: T) -> Parts<T> {
+    let (num, den) = if C::CORED { core.fold(num, den, h2) } else { (num, den) };
     Parts {
         c,
         num,
         den: if ok { den } else { T::cst(1.0) },
         ok,
-        k: if C::CORED { core.ratio(h2) } else { T::cst(1.0) },
     }
 }
 
@@ -352,11 +362,7 @@ pub(crate) fn semi_parts<T: Real, C: CoreFn>(core: C, r: [T; 3], n: T, d: [f64; 
 /// The velocity of [`Parts`] given `inv_den = 1/parts.den`.
 #[inline(always)]
 pub(crate) fn finish<T: Real>(p: Parts<T>, inv_den: T) -> [T; 3] {
-    let f = if p.ok {
-        p.num * INV_4PI * inv_den * p.k
-    } else {
-        T::cst(0.0)
-    };
+    let f = if p.ok { p.num * INV_4PI * inv_den } else { T::cst(0.0) };
     [p.c[0] * f, p.c[1] * f, p.c[2] * f]
 }
 
