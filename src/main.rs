@@ -148,6 +148,15 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // `RUST_LOG=formation_drag::advice=debug` shows the optimiser's
+    // iterations.
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
     let args = Args::parse();
     let result = match args.command {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),
