@@ -20,6 +20,7 @@
     world_frame: world            # frame id of world poses: ENU (REP 103), or <world_frame>_ned for NED
     leader_frame: lead/base_link  # frame id of relative poses: FLU, or <leader_frame>_ned for FRD
     min_heading_speed: 1.0        # m/s: above it the leader's heading is its velocity's (odometry), below its yaw's
+    time_align: true              # move every position to the cycle's newest pose stamp along its velocity (odometry's, or from its last two poses)
     altitude_source: range        # (fixed) range: the leader's sensor_msgs/msg/Range on <id>/altitude; pose_z: pose z - ground_elevation; none: no ground
     ground_elevation: 0.0         # world z of the ground (altitude_source: pose_z)
 
@@ -67,5 +68,5 @@
       max_roll: 0.0               # largest |rolling-moment coefficient| advised; 0: no limit
       robust_sigma: 0.0           # position error sigma of the robust objective, spans; 0: nominal
       core_radius: 0.25           # vortex core of the model, leader root chords
-      max_iterations: 40          # SQP iterations per optimisation
+      max_iterations: 40          # SQP iterations per optimisation (per cycle: a few, e.g. 2, hold the cycle time and go on next cycle, not_converged until settled)
       tolerance: 1.0e-05          # converged when no offset moves more, leader spans

@@ -200,6 +200,75 @@ fn odometry_heading_follows_the_velocity() {
     assert!((out.advice.wings[0].height - HEIGHT).abs() < 1e-9);
 }
 
+/// `NOW` less `ms` milliseconds.
+fn before(ms: u32) -> Time {
+    Time {
+        sec: NOW.sec - 1,
+        nanosec: (1000 - ms) * 1_000_000,
+    }
+}
+
+/// The V flying east at 50 m/s, each aircraft's two poses published at its
+/// own instants (50 ms apart, the trailers' 30 and 20 ms after the
+/// leader's): aligned to the newest stamp, the offsets are the V's to 1e-9 m
+/// and the advice the library's; not aligned, each trailer's Δx is off by
+/// the 50 m/s times its lead over the leader's stamp.
+#[test]
+fn poses_of_different_instants_are_aligned_along_the_track() {
+    let mut c = config();
+    let speed = 50.0;
+    let lags = [0, 30, 20];
+    let mut inputs = Inputs::new(&c);
+    let lead = [100.0, 200.0, 50.0];
+    for (i, lag) in lags.iter().enumerate() {
+        let o = if i == 0 { [0.0; 3] } else { OFFSETS[i - 1] };
+        for ms in [100 - lag, 50 - lag] {
+            // East at `speed`, so the position at `NOW − ms` is `ms` behind.
+            let x = lead[0] - o[0] - speed * f64::from(ms) * 1e-3;
+            let p = [x, lead[1] - o[1], lead[2] + o[2]];
+            let stamp = before(ms);
+            inputs.tracks[i].on_pose(&stamped("world", p, Quaternion::from_yaw(0.0), stamp), stamp, &c);
+        }
+    }
+    inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
+    let s = c.advice.settings().unwrap();
+    assert_matches(&run(&c, &s, &inputs, NOW, None), &direct(&c, Some(HEIGHT)));
+    c.time_align = false;
+    let out = run(&c, &s, &inputs, NOW, None);
+    for (k, o) in OFFSETS.iter().enumerate() {
+        let w = &out.advice.wings[k + 1];
+        let expect = o[0] - speed * f64::from(lags[k + 1]) * 1e-3;
+        assert!((w.dx - expect).abs() < 1e-9, "{}: dx {} vs {expect}", w.id, w.dx);
+    }
+}
+
+/// Leader-relative poses drifting aft at 2 m/s (each trailer's two poses
+/// 50 ms apart, right1's 30 ms after left1's): aligned, both are taken at
+/// right1's newest instant, where left1's Δx has grown by 2 m/s × 30 ms.
+#[test]
+fn relative_poses_are_aligned_by_their_own_drift() {
+    let mut c = config();
+    c.pose_reference = PoseReference::Leader;
+    let drift = 2.0;
+    let mut inputs = Inputs::new(&c);
+    for (k, o) in OFFSETS.iter().enumerate() {
+        let lag = if k == 0 { 30 } else { 0 };
+        for ms in [50 + lag, lag] {
+            // FLU: forward = −aft; aft grows at `drift` up to `NOW`.
+            let aft = o[0] - drift * f64::from(ms) * 1e-3;
+            let stamp = before(ms);
+            let flu = [-aft, -o[1], o[2]];
+            inputs.tracks[k + 1].on_pose(&stamped("lead/base_link", flu, Quaternion::default(), stamp), stamp, &c);
+        }
+    }
+    inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
+    let out = run(&c, &c.advice.settings().unwrap(), &inputs, NOW, None);
+    for (k, o) in OFFSETS.iter().enumerate() {
+        let w = &out.advice.wings[k + 1];
+        assert!((w.dx - o[0]).abs() < 1e-9, "{}: dx {} vs {}", w.id, w.dx, o[0]);
+    }
+}
+
 #[test]
 fn stale_and_invalid_inputs_are_left_out_and_flagged() {
     let c = config();

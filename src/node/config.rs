@@ -266,6 +266,12 @@ pub struct NodeConfig {
     /// Below this horizontal speed, m/s, the leader's heading is its yaw,
     /// not its velocity's direction.
     pub min_heading_speed: f64,
+    /// Move every aircraft's position to the newest pose stamp of the cycle
+    /// along its velocity (odometry's twist with world poses; else the
+    /// difference of its last two poses), so that poses published at
+    /// different instants give the offsets of one instant: at 50 m/s, poses
+    /// 50 ms apart otherwise put Δx 2.5 m off.
+    pub time_align: bool,
     pub input_reliability: InputReliability,
     /// Depth of the keep-last history of the input subscriptions.
     pub input_depth: usize,
@@ -297,6 +303,7 @@ impl Default for NodeConfig {
             world_frame: "world".into(),
             leader_frame: "lead/base_link".into(),
             min_heading_speed: 1.0,
+            time_align: true,
             input_reliability: InputReliability::BestEffort,
             input_depth: 5,
             publish_markers: true,

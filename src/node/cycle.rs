@@ -122,6 +122,27 @@ fn flight_path_axes(leader: &PoseState, config: &NodeConfig) -> Result<([f64; 2]
     Ok(([-along[0], -along[1]], [along[1], -along[0]]))
 }
 
+/// `p` moved to the instant `at` along its velocity when
+/// [`NodeConfig::time_align`] is on: odometry's with world poses, else the
+/// one from its last two poses (none yet: not moved).
+fn aligned(p: &PoseState, at: Time, config: &NodeConfig) -> PoseState {
+    let v = match config.pose_reference {
+        PoseReference::World => p.velocity.or(p.track_velocity),
+        // Odometry's twist is the aircraft's own, not relative to the leader.
+        PoseReference::Leader => p.track_velocity,
+    };
+    match v.filter(|_| config.time_align) {
+        Some(v) => {
+            let dt = age(at, p.stamp);
+            PoseState {
+                position: std::array::from_fn(|d| p.position[d] + v[d] * dt),
+                ..*p
+            }
+        }
+        None => *p,
+    }
+}
+
 /// The offset of `p` from the leader in its flight-path frame.
 fn offset(p: &PoseState, leader: &PoseState, axes: ([f64; 2], [f64; 2]), config: &NodeConfig) -> [f64; 3] {
     match config.pose_reference {
@@ -250,6 +271,7 @@ pub fn run(
             position: [0.0; 3],
             forward: [1.0, 0.0, 0.0],
             velocity: None,
+            track_velocity: None,
         })
     } else {
         let t = &inputs.tracks[lead];
@@ -294,6 +316,7 @@ pub fn run(
             if !relative {
                 wings[lead].input_age = age(now, lp.stamp);
             }
+            let mut trailers = Vec::new();
             for (i, t) in inputs.tracks.iter().enumerate() {
                 if i == lead {
                     continue;
@@ -303,11 +326,19 @@ pub fn run(
                     continue;
                 }
                 let Some(p) = t.pose else { continue };
-                newest = newest.max(p.stamp);
                 wings[i].input_age = age(now, p.stamp);
+                trailers.push((i, p));
+            }
+            // Every position at the newest pose's instant (the leader's
+            // counts with world poses; a relative one is made up, at `now`).
+            let first = if relative { Time::default() } else { lp.stamp };
+            let instant = trailers.iter().map(|(_, p)| p.stamp).fold(first, Time::max);
+            let lp = aligned(&lp, instant, config);
+            for (i, p) in trailers {
+                newest = newest.max(p.stamp);
                 members.push(Member {
                     index: i,
-                    offset: offset(&p, &lp, axes, config),
+                    offset: offset(&aligned(&p, instant, config), &lp, axes, config),
                 });
             }
             let scene = scene_of(config, &members, height, settings);

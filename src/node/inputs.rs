@@ -44,6 +44,10 @@ pub struct PoseState {
     pub forward: [f64; 3],
     /// Velocity, m/s, when the message carried one (odometry).
     pub velocity: Option<[f64; 3]>,
+    /// Velocity, m/s, from this pose and the one accepted before it, when
+    /// that one is newer than `stale_timeout_s` (in the frame of the poses:
+    /// relative to the leader for relative poses).
+    pub track_velocity: Option<[f64; 3]>,
 }
 
 /// A height accepted, metres above ground; `None`: out of the sensor's
@@ -146,6 +150,7 @@ fn pose_state(
         position: to_enu(Vector3::new(p.x, p.y, p.z), ned, relative),
         forward: to_enu(forward, ned, relative),
         velocity,
+        track_velocity: None,
     })
 }
 
@@ -198,6 +203,20 @@ impl Track {
     fn accept_pose(&mut self, got: Result<PoseState, InputError>, stamp: Time, received: Time, config: &NodeConfig) {
         let last = self.pose.map(|p| p.stamp);
         let got = got.and_then(|s| in_order(s.stamp, last, received, config.stale_timeout_s).map(|_| s));
+        let got = got.map(|mut s| {
+            s.track_velocity = self.pose.and_then(|prev| {
+                let dt = age(s.stamp, prev.stamp);
+                if dt <= 0.0 {
+                    // The same instant again: the estimate stands.
+                    prev.track_velocity
+                } else if dt <= config.stale_timeout_s {
+                    Some(std::array::from_fn(|d| (s.position[d] - prev.position[d]) / dt))
+                } else {
+                    None
+                }
+            });
+            s
+        });
         self.rejections += u64::from(settle(got, (&mut self.pose, &mut self.pose_rejected), stamp, true));
     }
 
