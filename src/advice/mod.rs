@@ -265,6 +265,7 @@ impl Model<'_> {
                 let near = last.as_ref().map(Here::near);
                 match trim_near(&moved, &self.targets, x, near, INNER_TRIM_TOLERANCE) {
                     Ok(trimmed) => {
+                        tracing::trace!(evaluations = trimmed.iterations, residual = trimmed.residual, "trim");
                         self.solves += 1;
                         let slope = last.and_then(|h| h.slope);
                         Ok(self.here.insert(Here {
