@@ -232,7 +232,13 @@ fn poses_of_different_instants_are_aligned_along_the_track() {
     }
     inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
     let s = c.advice.settings().unwrap();
-    assert_matches(&run(&c, &s, &inputs, NOW, None), &direct(&c, Some(HEIGHT)));
+    let out = run(&c, &s, &inputs, NOW, None);
+    assert_matches(&out, &direct(&c, Some(HEIGHT)));
+    // The speed that aligned them is in each aircraft's diagnostics.
+    for status in &out.diagnostics.status[1..] {
+        let speed = status.values.iter().find(|kv| kv.key == "track_speed_mps");
+        assert_eq!(speed.map(|kv| kv.value.as_str()), Some("50.000"), "{}", status.name);
+    }
     c.time_align = false;
     let out = run(&c, &s, &inputs, NOW, None);
     for (k, o) in OFFSETS.iter().enumerate() {

@@ -482,9 +482,14 @@ fn diagnostics(
             _ => DiagnosticStatus::OK,
         };
         let ages = |s: Option<Time>| s.map_or("none".to_string(), |s| format!("{:.3}", age(now, s)));
+        // The speed along the track of the last two poses, which aligns them.
+        let speed = t.pose.and_then(|p| p.track_velocity).map_or("none".to_string(), |v| {
+            format!("{:.3}", v.iter().map(|c| c * c).sum::<f64>().sqrt())
+        });
         let mut values = vec![
             kv("pose_age_s", ages(t.pose.map(|p| p.stamp))),
             kv("altitude_age_s", ages(t.height.map(|h| h.stamp))),
+            kv("track_speed_mps", speed),
             kv("inputs_refused", t.rejections),
         ];
         if let Some(r) = t.pose_rejected.as_ref().or(t.height_rejected.as_ref()) {
