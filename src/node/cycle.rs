@@ -482,7 +482,8 @@ fn diagnostics(
             _ => DiagnosticStatus::OK,
         };
         let ages = |s: Option<Time>| s.map_or("none".to_string(), |s| format!("{:.3}", age(now, s)));
-        // The speed along the track of the last two poses, which aligns them.
+        // The speed from the last two poses: what aligns them unless an
+        // odometry twist does (see `aligned`).
         let speed = t.pose.and_then(|p| p.track_velocity).map_or("none".to_string(), |v| {
             format!("{:.3}", v.iter().map(|c| c * c).sum::<f64>().sqrt())
         });

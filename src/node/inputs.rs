@@ -45,8 +45,8 @@ pub struct PoseState {
     /// Velocity, m/s, when the message carried one (odometry).
     pub velocity: Option<[f64; 3]>,
     /// Velocity, m/s, from this pose and the one accepted before it, when
-    /// that one is newer than `stale_timeout_s` (in the frame of the poses:
-    /// relative to the leader for relative poses).
+    /// that one is at most `stale_timeout_s` older (in the frame of the
+    /// poses: relative to the leader for relative poses).
     pub track_velocity: Option<[f64; 3]>,
 }
 

@@ -274,6 +274,11 @@ impl BlockSolver {
             self.method = Method::BlockGaussSeidel { sweeps };
             return Ok(x);
         }
+        self.fall_back(b)
+    }
+
+    /// Solves with the dense LU, the method from then on.
+    fn fall_back(&mut self, b: &[f64]) -> Result<Vec<f64>, LinearError> {
         self.method = Method::Dense;
         let x = self.solve_dense(b);
         self.checked(x, b)
@@ -299,11 +304,7 @@ impl BlockSolver {
                     self.method = Method::BlockGaussSeidel { sweeps };
                     Ok(x)
                 }
-                None => {
-                    self.method = Method::Dense;
-                    let x = self.solve_dense(b);
-                    self.checked(x, b)
-                }
+                None => self.fall_back(b),
             })
             .collect()
     }

@@ -77,13 +77,20 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// The weights `c` of a strip's force `F` in its aircraft's functionals
+/// `[drag; lift; M_x]`, each `c · F`, for the arm `arm` from the pivot:
+/// drag is `F_x`, lift `F_z`, `M_x = (arm × F)_x`.
+fn functional_weights(arm: [f64; 3]) -> [[f64; 3]; 3] {
+    [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -arm[2], arm[1]]]
+}
+
 /// Adds a strip's force and its moment about `pivot` to aircraft `a`'s
 /// functionals.
 fn add_strip(j: &mut DVector<f64>, na: usize, a: usize, force: [f64; 3], station: [f64; 3], pivot: [f64; 3]) {
     let arm = std::array::from_fn(|d| station[d] - pivot[d]);
-    j[a] += force[0];
-    j[na + a] += force[2];
-    j[2 * na + a] += cross(arm, force)[0];
+    for (k, c) in functional_weights(arm).iter().enumerate() {
+        j[k * na + a] += (0..3).map(|d| c[d] * force[d]).sum::<f64>();
+    }
 }
 
 /// [`Partial`] with aircraft `m`'s trim rotation changed by `amount`
@@ -178,8 +185,7 @@ fn translation(
 /// station-velocity matrices and `w` the velocities at the stations. A
 /// strip's force `Γₖ (V∞ + wₖ) × bₖ` changes with its own circulation, and
 /// with every circulation through `wₖ`; an aircraft's functionals weigh
-/// only its own strips' forces, `c · F` with `c` the unit vector of drag or
-/// lift or the moment arm's `(0, −arm_z, arm_y)`, and
+/// only its own strips' forces (see [`functional_weights`]), and
 /// `c · (dw × b) = dw · (b × c)`.
 fn functional_jacobian(f: &Formation, e: &Evaluation, w_mat: &[Vec<f64>; 3], w: &[[f64; 3]]) -> DMatrix<f64> {
     let (n, na) = (w.len(), f.aircraft_count());
@@ -195,8 +201,7 @@ fn functional_jacobian(f: &Formation, e: &Evaluation, w_mat: &[Vec<f64>; 3], w: 
                     let s = l.stations.get(i);
                     let arm: [f64; 3] = std::array::from_fn(|d| s[d] - pivot[d]);
                     let own = cross([1.0 + w[k][0], w[k][1], w[k][2]], l.bound[i]);
-                    let weights = [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -arm[2], arm[1]]];
-                    for (row, c) in out.iter_mut().zip(weights) {
+                    for (row, c) in out.iter_mut().zip(functional_weights(arm)) {
                         row[k] += (0..3).map(|d| c[d] * own[d]).sum::<f64>();
                         let g = cross(l.bound[i], c).map(|v| v * e.gamma[k]);
                         for (d, wd) in w_mat.iter().enumerate() {

@@ -2,6 +2,7 @@
 target/release/formation_drag_node or $FORMATION_DRAG_NODE) against rclpy
 peers: start and stop it, publish poses and heights, collect its advice."""
 
+import contextlib
 import json
 import math
 import os
@@ -47,6 +48,21 @@ class Node:
                 self.proc.kill()
                 self.proc.wait()
         return self.proc.returncode
+
+
+@contextlib.contextmanager
+def stopped_after(fd, node):
+    """Runs the block, then, whatever happened, stops `fd` (a Node) with
+    SIGINT, destroys the rclpy `node` and shuts rclpy down; if the block
+    passed, checks that the node exited cleanly."""
+    import rclpy
+    try:
+        yield
+    finally:
+        code = fd.stop()
+        node.destroy_node()
+        rclpy.shutdown()
+    check(code == 0, f'the node exited with {code} on SIGINT:\n{fd.output()}')
 
 
 def yaw_quaternion(yaw):

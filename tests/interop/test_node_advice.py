@@ -22,7 +22,7 @@ from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, Advice, Feeder, Node, close, flight_to_world, library, wing
+from node_common import GOOD, Advice, Feeder, Node, close, flight_to_world, library, stopped_after, wing
 
 IDS = ['lead', 'left1', 'right1']
 OFFSETS = {'lead': (0.0, 0.0, 0.0), 'left1': (11.0, -8.2, 0.3), 'right1': (11.6, 7.9, -0.2)}
@@ -54,7 +54,7 @@ def test():
     node.create_subscription(MarkerArray, 'drag_markers', markers.append, rel)
     fd = Node('-p', 'aircraft_ids:=[lead, left1, right1]', '-p', f'model.panels:={PANELS}',
               '-p', 'rate_hz:=5.0', '-p', 'stale_timeout_s:=2.0')
-    try:
+    with stopped_after(fd, node):
         wait_until(feeder.matched, 30, 'the node to subscribe to every pose', nodes=[node])
         world = {i: flight_to_world(LEAD, YAW, OFFSETS[i]) for i in IDS}
 
@@ -102,11 +102,6 @@ def test():
         names = [s.name for s in diags[-1].status]
         check('formation_drag_node: cycle' in names and 'formation_drag_node: left1 inputs' in names, names)
         check(any(m.ns == 'wings' for m in markers[-1].markers), 'no wing markers')
-    finally:
-        code = fd.stop()
-        node.destroy_node()
-        rclpy.shutdown()
-    check(code == 0, f'the node exited with {code} on SIGINT:\n{fd.output()}')
 
 
 run(test)

@@ -21,7 +21,7 @@ from geometry_msgs.msg import Quaternion
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, Advice, Feeder, Node, STATUS, flight_to_world, wing
+from node_common import GOOD, Advice, Feeder, Node, STATUS, flight_to_world, stopped_after, wing
 
 IDS = ['lead', 'left1', 'right1']
 OFFSETS = {'lead': (0.0, 0.0, 0.0), 'left1': (11.0, -8.0, 0.0), 'right1': (11.0, 8.0, 0.0)}
@@ -63,7 +63,7 @@ def test():
         wait_until(ok, 30, what, nodes=[node], describe=advice.describe)
         return advice.last()
 
-    try:
+    with stopped_after(fd, node):
         wait_until(feeder.matched, 30, 'the node to subscribe', nodes=[node])
         wait_for('every aircraft modelled', lambda m: all(w.status in GOOD for w in m.wings))
 
@@ -102,11 +102,6 @@ def test():
         m = wait_for('recovery', lambda m: all(w.status in GOOD for w in m.wings)
                      and not math.isnan(wing(m, 'lead').height))
         check(fd.alive(), 'the node died')
-    finally:
-        code = fd.stop()
-        node.destroy_node()
-        rclpy.shutdown()
-    check(code == 0, f'the node exited with {code}:\n{fd.output()}')
 
 
 run(test)

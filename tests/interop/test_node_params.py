@@ -10,7 +10,7 @@ from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, Advice, Feeder, Node, flight_to_world, wing
+from node_common import GOOD, Advice, Feeder, Node, flight_to_world, stopped_after, wing
 
 IDS = ['lead', 'left1']
 FQN = '/formation_drag_node'
@@ -55,7 +55,7 @@ def test():
         r = call(node, set_, SetParameters.Request(parameters=[Parameter(name=name, value=v)]), 'set_parameters')
         return r.results[0]
 
-    try:
+    with stopped_after(fd, node):
         v = get_values('rate_hz', 'advice.trust_radius', 'aircraft_ids', 'aircraft.left1.span')
         check(v[0].type == ParameterType.PARAMETER_DOUBLE and v[0].double_value == 5.0, f'rate_hz {v[0]}')
         check(v[1].double_value == 0.25, f'advice.trust_radius {v[1]}')
@@ -92,11 +92,6 @@ def test():
         check(abs(w.recommended_dy - w.dy) < 1e-9, f'dy held: {w.dy} → {w.recommended_dy}')
         check(abs(w.recommended_dz - w.dz) > 1e-3, f'dz should move: {w.dz} → {w.recommended_dz}')
         check(fd.alive(), 'the node exited')
-    finally:
-        code = fd.stop()
-        node.destroy_node()
-        rclpy.shutdown()
-    check(code == 0, f'the node exited with {code}:\n{fd.output()}')
 
 
 run(test)

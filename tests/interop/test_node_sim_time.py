@@ -17,7 +17,7 @@ from rosgraph_msgs.msg import Clock
 from builtin_interfaces.msg import Time
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, Advice, Feeder, Node, flight_to_world, wing
+from node_common import GOOD, Advice, Feeder, Node, flight_to_world, stopped_after, wing
 
 IDS = ['lead', 'left1']
 
@@ -48,7 +48,7 @@ def test():
         while time.monotonic() < end:
             rclpy.spin_once(node, timeout_sec=0.01)
 
-    try:
+    with stopped_after(fd, node):
         wait_until(lambda: feeder.matched() and clock.get_subscription_count() > 0, 30,
                    'the node to subscribe to the poses and /clock', nodes=[node])
 
@@ -79,11 +79,6 @@ def test():
         spin_for(1.5)
         check(len(advice.msgs) <= held + 1, f'{len(advice.msgs) - held} cycles while the clock stood still')
         check(fd.alive(), 'the node died')
-    finally:
-        code = fd.stop()
-        node.destroy_node()
-        rclpy.shutdown()
-    check(code == 0, f'the node exited with {code}:\n{fd.output()}')
 
 
 run(test)
