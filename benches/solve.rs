@@ -27,6 +27,7 @@ fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, ground_height: Option<f64>) -> 
         core_model: Default::default(),
         ground_height,
         trim: Trim::None,
+        trim_rotation: Default::default(),
         leader: None,
         surfaces,
         advice: Default::default(),

@@ -68,5 +68,6 @@
       max_roll: 0.0               # largest |rolling-moment coefficient| advised; 0: no limit
       robust_sigma: 0.0           # position error sigma of the robust objective, spans; 0: nominal
       core_radius: 0.25           # vortex core of the model, leader root chords
+      trim_rotation: normals      # normals: the trim turns the boundary condition, the lattice stays (fast); geometry: the lattice pitches
       max_iterations: 40          # SQP iterations per optimisation (per cycle: a few, e.g. 2, hold the cycle time and go on next cycle, not_converged until settled)
       tolerance: 1.0e-05          # converged when no offset moves more, leader spans

@@ -21,6 +21,25 @@ pub enum Trim {
     ConstantLift,
 }
 
+/// How a trim rotation acts on a surface.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrimRotation {
+    /// The lattice turns about the aircraft's pivot: bound vortices,
+    /// control points and legs move with the pitch (the paper's trim).
+    #[default]
+    Geometry,
+    /// The lattice stays at its incidence and only the control-point
+    /// normals turn, as AVL applies an incidence change (`AINC`): the
+    /// boundary condition pitches, the geometry does not. With the geometry
+    /// fixed, every influence coefficient is computed once per placement
+    /// and the trim is a Newton iteration on values already known; the
+    /// model differs from [`TrimRotation::Geometry`] by the lattice's
+    /// displacement under the trim angle (a few tenths of a degree), well
+    /// below the mesh error (see the README).
+    Normals,
+}
+
 /// The whole problem: surfaces plus modelling choices.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -45,6 +64,9 @@ pub struct Scene {
     pub ground_height: Option<f64>,
     #[serde(default)]
     pub trim: Trim,
+    /// What a trim rotation turns: the lattice, or its normals only.
+    #[serde(default)]
+    pub trim_rotation: TrimRotation,
     /// The aircraft whose lift the others match (default: the first
     /// surface's aircraft).
     #[serde(default)]

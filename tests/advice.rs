@@ -8,7 +8,7 @@ use formation_drag::advice::settings::{AdviceSettings, Objective};
 use formation_drag::advice::{AdviceStatus, advise};
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
-use formation_drag::scene::{Scene, Trim};
+use formation_drag::scene::{Scene, Trim, TrimRotation};
 use formation_drag::solve::solve;
 
 /// A leader and trailers at quarter-chord offsets `(dx, dy, dz)`.
@@ -234,10 +234,15 @@ fn nothing_to_advise_is_an_empty_answer() {
 }
 
 /// The optimum is the one the previous optimiser (one-sided differences of
-/// re-trimmed solves) found, to within that optimiser's own scatter: the
-/// paper's Table 1 cases with Δy free (40 cosine strips, singular chord
-/// wake model of the paper), and the five-wing V of Figs 9–10 on the
-/// formation objective. References recorded from commit 8a6b7be.
+/// re-trimmed solves) found: the paper's Table 1 cases with Δy free (40
+/// cosine strips, singular chord wake model of the paper, each trailer its
+/// own drag), and the five-wing V of Figs 9–10 on the formation objective.
+/// References recorded from commit 8a6b7be, with the geometric trim. With
+/// the geometric trim the optimum is the same to that optimiser's scatter;
+/// with the trim that turns the normals (a slightly different model, see
+/// `tests/trim_rotation.rs`) the Table 1 offsets stay within 1e-4 span
+/// (1e-3 chord here) and the ratios within 1e-3, and the five-wing V's
+/// offsets move by less than the mesh error.
 #[test]
 fn optimum_is_the_previous_optimisers() {
     let previous = [
@@ -246,26 +251,77 @@ fn optimum_is_the_previous_optimisers() {
         (9.338480, -0.541163, 0.27561952),
         (9.378004, -0.070162, 0.37852155),
     ];
-    for (o, (dy, dz, ratio)) in formation_drag::paper::table1_free(40).unwrap().iter().zip(previous) {
-        println!(
-            "α {} Δx {}: ({:.6}, {:.6}) {:.8}",
-            o.alpha_deg, o.dx, o.dy, o.dz, o.ratio
-        );
-        assert!((o.dy - dy).abs() < 1e-4 && (o.dz - dz).abs() < 1e-4, "{o:?}");
-        assert!((o.ratio - ratio).abs() < 1e-6, "{o:?}");
-    }
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/config/scenes/five_wing_v.yaml");
-    let s = Scene::from_yaml(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let a = advise(&s, &s.advice).unwrap();
-    let previous = [
+    let five_previous = [
         [-4.266869, -0.961208],
         [4.266880, -0.961215],
         [-12.5, -1.978147],
         [12.5, -1.978184],
     ];
-    for (t, p) in a.trailers.iter().zip(previous) {
-        println!("{}: {:?}", t.id, t.recommended);
+    for (rotation, at, ratio_tol) in [
+        (TrimRotation::Geometry, 1e-4, 1e-6),
+        (TrimRotation::Normals, 1e-3, 1e-3),
+    ] {
+        for (o, (dy, dz, ratio)) in formation_drag::paper::table1_free(40, rotation)
+            .unwrap()
+            .iter()
+            .zip(previous)
+        {
+            println!(
+                "{rotation:?} α {} Δx {}: ({:.6}, {:.6}) {:.8}, moved ({:.1e}, {:.1e}) {:.1e}",
+                o.alpha_deg,
+                o.dx,
+                o.dy,
+                o.dz,
+                o.ratio,
+                o.dy - dy,
+                o.dz - dz,
+                o.ratio - ratio
+            );
+            assert!((o.dy - dy).abs() < at && (o.dz - dz).abs() < at, "{rotation:?} {o:?}");
+            assert!((o.ratio - ratio).abs() < ratio_tol, "{rotation:?} {o:?}");
+        }
+    }
+    // The five-wing V: the geometric trim gives the previous optimum. With
+    // the freestream wake, the normals' optimum differs from the geometric
+    // trim's by less than the mesh error of the latter (its change from
+    // N = 60 to N = 120). With the paper's chord wake it does not: the legs
+    // of the first-rank trailers then leave along their untrimmed chord
+    // (AVL's convention for an incidence change), and the second rank,
+    // which flies in them 11 chords downstream, follows them by
+    // Δx·δ ≈ 11 × 0.28° = 0.054 chord (measured 0.053, mesh error 0.043).
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/config/scenes/five_wing_v.yaml");
+    let five = Scene::from_yaml(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let at = |scene: &Scene, rotation| {
+        let settings = AdviceSettings {
+            trim_rotation: rotation,
+            ..scene.advice.clone()
+        };
+        advise(scene, &settings).unwrap()
+    };
+    let geometric = at(&five, TrimRotation::Geometry);
+    for (t, p) in geometric.trailers.iter().zip(five_previous) {
         assert!((0..2).all(|d| (t.recommended[d] - p[d]).abs() < 1e-4), "{t:?}");
     }
-    assert!((a.total_cd_ratio_recommended - 0.55409987).abs() < 1e-7, "{a:?}");
+    let total = geometric.total_cd_ratio_recommended;
+    assert!((total - 0.55409987).abs() < 1e-7, "{geometric:?}");
+    let freestream = Scene {
+        wake: Wake::Freestream,
+        ..five.clone()
+    };
+    let geometric = at(&freestream, TrimRotation::Geometry);
+    let normals = at(&freestream, TrimRotation::Normals);
+    let mut fine = freestream.clone();
+    fine.surfaces.iter_mut().for_each(|s| s.panels = 120);
+    let refined = at(&fine, TrimRotation::Geometry);
+    let gap = |a: &formation_drag::advice::Advice| {
+        (a.trailers.iter().zip(&geometric.trailers))
+            .flat_map(|(p, q)| (0..2).map(move |d| (p.recommended[d] - q.recommended[d]).abs()))
+            .fold(0.0, f64::max)
+    };
+    let (trim_gap, mesh) = (gap(&normals), gap(&refined));
+    println!(
+        "five-wing V, freestream wake: offsets {trim_gap:.2e} from the geometric trim's, mesh error {mesh:.2e}; total {:.8} vs {:.8}",
+        normals.total_cd_ratio_recommended, geometric.total_cd_ratio_recommended
+    );
+    assert!(trim_gap < mesh, "trim gap {trim_gap:.3e} against mesh error {mesh:.3e}");
 }

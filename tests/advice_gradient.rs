@@ -2,13 +2,15 @@
 //! ones: central differences of fully re-trimmed solves (to 1e-11 in C_L),
 //! Richardson-extrapolated from steps of 2e-3 and 1e-3 chord so that their
 //! own truncation error (≈ 1e-6 near a vortex core of a quarter chord) does
-//! not hide a wrong term.
+//! not hide a wrong term. Both trims: the geometric one (whose trim
+//! rotations' terms are central differences) and the one that turns the
+//! normals (whose terms are exact).
 
 mod common;
 use common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
-use formation_drag::scene::{Scene, Trim};
+use formation_drag::scene::{Scene, Trim, TrimRotation};
 use formation_drag::solve::model::Formation;
 use formation_drag::solve::sensitivity::sensitivities;
 use formation_drag::solve::targets;
@@ -28,9 +30,21 @@ fn state(f: &Formation, scene: &Scene, m: usize, axis: usize, h: f64) -> Vec<f64
     out
 }
 
+/// [`check_one`] with each trim rotation.
+fn check(scene: &Scene, movers: &[usize], tolerance: f64) {
+    for trim_rotation in [TrimRotation::Geometry, TrimRotation::Normals] {
+        println!("{trim_rotation:?}");
+        let s = Scene {
+            trim_rotation,
+            ..scene.clone()
+        };
+        check_one(&s, movers, tolerance);
+    }
+}
+
 /// Checks every derivative of drag, roll and trim rotation with respect to
 /// the translations of `movers`, relative to the largest of its kind.
-fn check(scene: &Scene, movers: &[usize], tolerance: f64) {
+fn check_one(scene: &Scene, movers: &[usize], tolerance: f64) {
     let f = Formation::new(scene);
     let tg = targets(scene, &f);
     let mut t = trim(&f, &tg).unwrap();
@@ -57,7 +71,8 @@ fn check(scene: &Scene, movers: &[usize], tolerance: f64) {
                     println!("mover {m} axis {axis} {kind}[{a}]: {got:.10e} vs {want:.10e}");
                     assert!(
                         (got - want).abs() <= tolerance * scale,
-                        "mover {m} axis {axis} {kind}[{a}]: {got:e} vs {want:e} (scale {scale:e})"
+                        "{:?} mover {m} axis {axis} {kind}[{a}]: {got:e} vs {want:e} (scale {scale:e})",
+                        scene.trim_rotation
                     );
                 }
             }

@@ -9,7 +9,7 @@ use formation_drag::node::inputs::Inputs;
 use formation_drag::node::msgs::{
     Header, Odometry, Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, Range, Time, WingAdvice,
 };
-use formation_drag::scene::{Scene, Trim};
+use formation_drag::scene::{Scene, Trim, TrimRotation};
 
 const NOW: Time = Time { sec: 100, nanosec: 0 };
 
@@ -304,11 +304,13 @@ fn stale_and_invalid_inputs_are_left_out_and_flagged() {
     assert!(w[2].drag_ratio.is_nan() && w[1].drag_ratio.is_nan());
     // The leader alone in ground effect: below 1, and what the library
     // gives for the wing alone at that height.
-    // (The advice's model has a core of 0.25 chord on the ground images.)
+    // (The advice's model has a core of 0.25 chord on the ground images,
+    // and its solo flight is trimmed by turning the normals.)
     let alone = formation_drag::solve::solve(&Scene {
         surfaces: vec![c.surface("lead", [0.0; 3])],
         ground_height: Some(HEIGHT),
         core_radius: 0.25,
+        trim_rotation: TrimRotation::Normals,
         ..scene(&c)
     })
     .unwrap();
@@ -326,6 +328,7 @@ fn scene(c: &NodeConfig) -> Scene {
         core_model: Default::default(),
         ground_height: None,
         trim: Trim::ConstantLift,
+        trim_rotation: Default::default(),
         leader: Some("lead".into()),
         surfaces: vec![],
         advice: c.advice.settings().unwrap(),

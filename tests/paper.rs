@@ -2,6 +2,7 @@
 //! reference (the paper's own numbers, classical estimates).
 
 use formation_drag::paper::{Model, fig7, fig16, scan_min};
+use formation_drag::scene::TrimRotation;
 use formation_drag::solve::solve;
 
 /// Fig. 16's wing: the zero-lift angle we chose gives this lattice the
@@ -51,7 +52,7 @@ fn table1_optimum_sits_on_the_leaders_legs() {
 /// is a small tip overlap whose ratio is the paper's Table 1 minimum.
 #[test]
 fn table1_minimum_is_the_optimum_over_dy_too() {
-    let r = &formation_drag::paper::table1_free(40).unwrap()[0];
+    let r = &formation_drag::paper::table1_free(40, TrimRotation::Normals).unwrap()[0];
     assert!((r.ratio - 0.27).abs() < 0.015, "{r:?}");
     assert!(r.dy > 9.0 && r.dy < 9.7, "{r:?}");
 }

@@ -505,6 +505,7 @@ pub fn advise_from(
     let lead_chord = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.root_chord);
     let cored = Scene {
         core_radius: settings.core_radius * lead_chord,
+        trim_rotation: settings.trim_rotation,
         ..scene.clone()
     };
     cored.validate().map_err(SolveError::from)?;
@@ -646,7 +647,12 @@ fn recommendation(
         return Ok((now.clone(), h.trimmed));
     }
     let positions = model.positions_at(x);
-    let at = model.base.with_positions(&positions);
+    // The optimiser's last state is usually at `x`: its placement (and
+    // frame) serves again.
+    let at = match &model.here {
+        Some(h) if h.x == x => h.formation.with_positions(&positions),
+        _ => model.base.with_positions(&positions),
+    };
     let t = trim_near(
         &at,
         &model.targets,

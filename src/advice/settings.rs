@@ -4,6 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::scene::TrimRotation;
+
 /// What the recommended offsets minimise.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -51,6 +53,12 @@ pub struct AdviceSettings {
     /// the trailer's ratio is 0.7901, 0.7911, 0.7936, 0.7938 at N = 40, 60,
     /// 120, 240, where a core of 0.1 chord gives 0.84, 0.78, 0.74, 0.74.
     pub core_radius: f64,
+    /// What the trim of the optimiser's model turns. `normals` (the
+    /// default) keeps each lattice where the aircraft is and turns its
+    /// boundary condition, so that the kernels run once per placement and
+    /// the trim's derivatives are exact; `geometry` pitches the lattices,
+    /// as the scene's default trim does.
+    pub trim_rotation: TrimRotation,
     /// SQP iterations per optimisation.
     pub max_iterations: usize,
     /// Converged when no offset changes by more than this, leader spans.
@@ -69,6 +77,7 @@ impl Default for AdviceSettings {
             max_roll: None,
             robust_sigma: None,
             core_radius: 0.25,
+            trim_rotation: TrimRotation::Normals,
             max_iterations: 40,
             tolerance: 1e-5,
         }

@@ -224,10 +224,11 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
         "| α₁ | Δx | Δy_opt | Δz_opt | trailer min | paper min (at Δy = 5) |"
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|");
-    let free = crate::paper::table1_free(60).map_err(|source| CliError::Advice {
-        path: "paper".into(),
-        source,
-    })?;
+    let free =
+        crate::paper::table1_free(60, crate::scene::TrimRotation::Normals).map_err(|source| CliError::Advice {
+            path: "paper".into(),
+            source,
+        })?;
     for r in &free {
         let _ = writeln!(
             md,

@@ -144,6 +144,16 @@ impl Lattice {
         }
     }
 
+    /// The same lattice with its normals pitched nose-up by `delta`
+    /// radians and nothing else moved: a trim rotation that turns only the
+    /// boundary condition (see `TrimRotation::Normals` in the scene).
+    pub fn with_normals_turned(&self, delta: f64) -> Lattice {
+        Lattice {
+            normals: self.normals.iter().map(|&n| pitch(n, delta)).collect(),
+            ..self.clone()
+        }
+    }
+
     /// Number of strips.
     pub fn len(&self) -> usize {
         self.normals.len()

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::advice::settings::{AdviceSettings, Objective};
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::{Planform, Spacing, SurfaceSpec};
+use crate::scene::TrimRotation;
 
 /// A configuration value that cannot be used.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -191,6 +192,7 @@ pub struct Advice {
     /// Position error σ of the robust objective, spans; 0: nominal.
     pub robust_sigma: f64,
     pub core_radius: f64,
+    pub trim_rotation: TrimRotation,
     pub max_iterations: usize,
     pub tolerance: f64,
 }
@@ -208,6 +210,7 @@ impl Default for Advice {
             max_roll: d.max_roll.unwrap_or(0.0),
             robust_sigma: d.robust_sigma.unwrap_or(0.0),
             core_radius: d.core_radius,
+            trim_rotation: d.trim_rotation,
             max_iterations: d.max_iterations,
             tolerance: d.tolerance,
         }
@@ -231,6 +234,7 @@ impl Advice {
             max_roll: off(self.max_roll),
             robust_sigma: off(self.robust_sigma),
             core_radius: self.core_radius,
+            trim_rotation: self.trim_rotation,
             max_iterations: self.max_iterations,
             tolerance: self.tolerance,
         };

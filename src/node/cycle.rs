@@ -233,6 +233,7 @@ fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>, settin
         core_model: Default::default(),
         ground_height: height,
         trim: Trim::ConstantLift,
+        trim_rotation: Default::default(),
         leader: Some(config.leader.clone()),
         surfaces: members
             .iter()

@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::{Spacing, SurfaceSpec};
-use crate::scene::{Scene, Trim};
+use crate::scene::{Scene, Trim, TrimRotation};
 use crate::solve::{SolveError, solve};
 
 /// A lattice-and-core choice of the comparison.
@@ -78,6 +78,7 @@ pub fn three_wings(m: Model, alpha_deg: f64, dx: f64, dy: f64, dz: f64, ground: 
         core_model: Default::default(),
         ground_height: ground,
         trim: Trim::ConstantLift,
+        trim_rotation: Default::default(),
         leader: None,
         surfaces: vec![
             wing("lead", [0.0; 3]),
@@ -181,14 +182,16 @@ pub struct FreeOptimum {
     pub paper_ratio: f64,
 }
 
-/// [`FreeOptimum`] for every Table 1 case, `panels` cosine strips a wing.
-pub fn table1_free(panels: usize) -> Result<Vec<FreeOptimum>, crate::advice::AdviceError> {
+/// [`FreeOptimum`] for every Table 1 case, `panels` cosine strips a wing, the
+/// optimiser's trim turning `trim_rotation`.
+pub fn table1_free(panels: usize, trim_rotation: TrimRotation) -> Result<Vec<FreeOptimum>, crate::advice::AdviceError> {
     use crate::advice::advise;
     use crate::advice::settings::{AdviceSettings, Objective};
     let settings = AdviceSettings {
         objective: Objective::Own,
         trust_radius: 0.8,
         dz_range: [-0.6, 0.3],
+        trim_rotation,
         ..Default::default()
     };
     let m = Model {
@@ -257,6 +260,7 @@ fn alone(w: SurfaceSpec, ground_height: Option<f64>) -> Scene {
         core_model: Default::default(),
         ground_height,
         trim: Trim::None,
+        trim_rotation: Default::default(),
         leader: None,
         surfaces: vec![w],
         advice: Default::default(),

@@ -23,6 +23,15 @@ fn owners(lattices: &[Lattice]) -> Vec<(usize, usize)> {
         .collect()
 }
 
+/// Which points of the lattices a velocity matrix is of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Site {
+    /// The force points (bound-vortex midpoints).
+    Station,
+    /// The control points (three-quarter chord).
+    Control,
+}
+
 /// The vortex system of a formation: one sheet per surface, its ground
 /// image when there is a ground, and each surface's influence on itself.
 pub struct VortexSystem {
@@ -235,10 +244,12 @@ impl VortexSystem {
             .collect()
     }
 
-    /// The row-major station-velocity matrices, one per component: entry
-    /// `(i, j)` of matrix `d` is component `d` of the velocity at station
-    /// `i` induced by unit circulation on horseshoe `j`, images included.
-    pub fn station_velocity_matrix(&self, lattices: &[Lattice]) -> [Vec<f64>; 3] {
+    /// The row-major velocity matrices at the stations or the control
+    /// points of every surface (`at`), one per component: entry `(i, j)` of
+    /// matrix `d` is component `d` of the velocity at point `i` induced by
+    /// unit circulation on horseshoe `j`, images included; each surface's
+    /// own sheet from its self block.
+    pub fn velocity_matrices(&self, lattices: &[Lattice], at: Site) -> [Vec<f64>; 3] {
         let n = self.unknowns();
         let rows = owners(lattices);
         let mut w = [vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]];
@@ -252,16 +263,19 @@ impl VortexSystem {
             .collect();
         self.for_each(n, items, |s, r, mut row| {
             let (t, i) = rows[r];
-            let p = lattices[t].stations.get(i);
+            let b = &self.self_blocks[t];
+            let (p, own) = match at {
+                Site::Station => (lattices[t].stations.get(i), &b.velocity),
+                Site::Control => (lattices[t].control.get(i), &b.control),
+            };
             let mut tmp = [Vec::new(), Vec::new(), Vec::new()];
             for (k, sheet) in self.sheets.iter().enumerate() {
                 let range = self.offsets[k]..self.offsets[k + 1];
                 let [ox, oy, oz] = &mut row;
                 let mut out = [&mut ox[range.clone()], &mut oy[range.clone()], &mut oz[range]];
                 if k == t {
-                    let b = &self.self_blocks[t];
                     out.iter_mut()
-                        .zip(&b.velocity)
+                        .zip(own)
                         .for_each(|(o, v)| o.copy_from_slice(&v[i * b.n..(i + 1) * b.n]));
                 } else {
                     let [x, y, z] = &mut out;

@@ -37,11 +37,23 @@ pub fn loads(
     moment_points: &[[f64; 3]],
 ) -> Vec<SurfaceLoads> {
     let v = system.station_velocities(lattices, gamma);
+    loads_at(&system.offsets, lattices, gamma, &v, moment_points)
+}
+
+/// The loads of every surface from the induced velocity `v` at every
+/// station (concatenated per surface, first unknown of each at `offsets`).
+pub fn loads_at(
+    offsets: &[usize],
+    lattices: &[Lattice],
+    gamma: &[f64],
+    v: &[[f64; 3]],
+    moment_points: &[[f64; 3]],
+) -> Vec<SurfaceLoads> {
     lattices
         .iter()
         .enumerate()
         .map(|(t, l)| {
-            let off = system.offsets[t];
+            let off = offsets[t];
             let mut force = [0.0; 3];
             let mut moment = [0.0; 3];
             let strips = (0..l.len())

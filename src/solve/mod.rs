@@ -10,6 +10,7 @@
 pub mod assembly;
 pub mod field;
 pub mod forces;
+pub mod frame;
 pub mod linear;
 pub mod model;
 pub mod self_block;

@@ -4,16 +4,17 @@
 use crate::geometry::lattice::{Lattice, Pose, Wake};
 use crate::geometry::planform::BodyStrips;
 use crate::geometry::spec::SurfaceSpec;
-use crate::scene::Scene;
+use crate::scene::{Scene, TrimRotation};
 use crate::vortex::core::Core;
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use rayon::prelude::*;
 
 use super::SolveError;
 use super::assembly::VortexSystem;
-use super::forces::{SurfaceLoads, loads};
+use super::forces::{SurfaceLoads, loads, loads_at};
+use super::frame::Frame;
 use super::linear::BlockSolver;
 use super::self_block::SelfBlockCache;
 
@@ -33,19 +34,27 @@ pub struct Formation {
     pub wake: Wake,
     pub core: Core,
     pub ground_z: Option<f64>,
+    /// What a trim rotation turns.
+    pub trim_rotation: TrimRotation,
     /// Self-influence blocks, shared with formations made by
     /// [`Formation::with_positions`].
     self_cache: Arc<SelfBlockCache>,
+    /// With [`TrimRotation::Normals`], the influence of this placement,
+    /// built by the first evaluation and shared by every later one.
+    frame: OnceLock<Arc<Frame>>,
 }
 
 /// One evaluation: geometry at the trim rotations, circulations, loads.
 pub struct Evaluation {
     pub lattices: Vec<Lattice>,
-    pub system: VortexSystem,
+    pub system: Arc<VortexSystem>,
     pub solver: BlockSolver,
     /// Circulation of every horseshoe, concatenated per surface.
     pub gamma: Vec<f64>,
     pub loads: Vec<SurfaceLoads>,
+    /// The fixed-geometry influence it was computed from
+    /// ([`TrimRotation::Normals`]); `None` when the lattices turn.
+    pub frame: Option<Arc<Frame>>,
 }
 
 /// Surfaces grouped for the block solver, upstream group first. Two
@@ -157,17 +166,20 @@ impl Formation {
             wake: scene.wake,
             core: Core::new(scene.core_model, scene.core_radius),
             ground_z: scene.ground_z(),
+            trim_rotation: scene.trim_rotation,
             self_cache: Arc::default(),
+            frame: OnceLock::new(),
         }
     }
 
     /// The same formation with its surfaces' root quarter chords moved to
     /// `positions` (the ground stays where it was). Self-influence blocks
     /// already computed are reused: a surface that has only moved costs no
-    /// new self block.
+    /// new self block, and the same positions share the frame.
     pub fn with_positions(&self, positions: &[[f64; 3]]) -> Formation {
         let mut specs = self.specs.clone();
         specs.iter_mut().zip(positions).for_each(|(s, p)| s.position = *p);
+        let same = self.specs.iter().zip(positions).all(|(s, p)| s.position == *p);
         Formation {
             specs,
             bodies: self.bodies.clone(),
@@ -178,7 +190,9 @@ impl Formation {
             wake: self.wake,
             core: self.core,
             ground_z: self.ground_z,
+            trim_rotation: self.trim_rotation,
             self_cache: self.self_cache.clone(),
+            frame: if same { self.frame.clone() } else { OnceLock::new() },
         }
     }
 
@@ -207,7 +221,9 @@ impl Formation {
         self.specs[self.aircraft_main[a]].position
     }
 
-    /// Pose of every surface for per-aircraft trim rotations `delta` (rad).
+    /// Pose of every surface's lattice for per-aircraft trim rotations
+    /// `delta` (rad): with [`TrimRotation::Normals`] the lattices stay at
+    /// zero rotation.
     pub fn poses(&self, delta: &[f64]) -> Vec<Pose> {
         self.specs
             .iter()
@@ -218,14 +234,18 @@ impl Formation {
                     position: spec.position,
                     alpha: spec.alpha_deg.to_radians(),
                     pivot: self.pivot(a),
-                    delta: delta[a],
+                    delta: match self.trim_rotation {
+                        TrimRotation::Geometry => delta[a],
+                        TrimRotation::Normals => 0.0,
+                    },
                 }
             })
             .collect()
     }
 
     /// The lattices and vortex system at trim rotations `delta`, checked
-    /// against the ground.
+    /// against the ground; with [`TrimRotation::Normals`], the lattices at
+    /// rest with their normals turned.
     pub fn geometry(&self, delta: &[f64]) -> Result<(Vec<Lattice>, VortexSystem), SolveError> {
         let poses = self.poses(delta);
         let lattices: Vec<Lattice> = self
@@ -234,6 +254,10 @@ impl Formation {
             .zip(&poses)
             .map(|(b, p)| Lattice::new(b, p))
             .collect();
+        let lattices = match self.trim_rotation {
+            TrimRotation::Geometry => lattices,
+            TrimRotation::Normals => self.turned(&lattices, delta),
+        };
         if let Some(zg) = self.ground_z {
             for (s, l) in lattices.iter().enumerate() {
                 let low = l.lowest_z();
@@ -261,6 +285,38 @@ impl Formation {
         ))
     }
 
+    /// `lattices` with each surface's normals turned by its aircraft's trim
+    /// rotation.
+    fn turned(&self, lattices: &[Lattice], delta: &[f64]) -> Vec<Lattice> {
+        (lattices.iter().enumerate())
+            .map(|(s, l)| l.with_normals_turned(delta[self.aircraft_of[s]]))
+            .collect()
+    }
+
+    /// The fixed-geometry influence of this placement, built once.
+    pub fn frame(&self) -> Result<Arc<Frame>, SolveError> {
+        if let Some(f) = self.frame.get() {
+            return Ok(f.clone());
+        }
+        let (lattices, system) = self.geometry(&vec![0.0; self.aircraft_count()])?;
+        let blocks = self.solver_blocks(&lattices, &system);
+        let frame = Arc::new(Frame::new(lattices, system, blocks));
+        Ok(self.frame.get_or_init(|| frame).clone())
+    }
+
+    /// The unknowns of each group of surfaces near each other, upstream
+    /// group first: the block solver's diagonal blocks.
+    fn solver_blocks(&self, lattices: &[Lattice], system: &VortexSystem) -> Vec<Vec<usize>> {
+        proximity_groups(lattices)
+            .into_iter()
+            .map(|g| {
+                g.into_iter()
+                    .flat_map(|s| system.offsets[s]..system.offsets[s + 1])
+                    .collect()
+            })
+            .collect()
+    }
+
     /// Moment reference of each surface: its aircraft's pivot.
     fn moment_points(&self) -> Vec<[f64; 3]> {
         (0..self.specs.len()).map(|s| self.pivot(self.aircraft_of[s])).collect()
@@ -279,28 +335,44 @@ impl Formation {
     }
 
     /// As [`Formation::evaluate`], the iterative solver starting from the
-    /// circulations `guess` of a nearby evaluation.
+    /// circulations `guess` of a nearby evaluation. With
+    /// [`TrimRotation::Normals`] the kernels run once per placement (the
+    /// [`Frame`]), and an evaluation is linear algebra on their values.
     pub fn evaluate_from(&self, delta: &[f64], guess: Option<&[f64]>) -> Result<Evaluation, SolveError> {
-        let (lattices, system) = self.geometry(delta)?;
-        let a = system.influence_matrix(&lattices);
-        let blocks = proximity_groups(&lattices)
-            .into_iter()
-            .map(|g| {
-                g.into_iter()
-                    .flat_map(|s| system.offsets[s]..system.offsets[s + 1])
-                    .collect()
-            })
-            .collect();
+        let (lattices, system, a, blocks, frame) = match self.trim_rotation {
+            TrimRotation::Geometry => {
+                let (lattices, system) = self.geometry(delta)?;
+                let a = system.influence_matrix(&lattices);
+                let blocks = self.solver_blocks(&lattices, &system);
+                (lattices, Arc::new(system), a, blocks, None)
+            }
+            TrimRotation::Normals => {
+                let frame = self.frame()?;
+                let lattices = self.turned(&frame.lattices, delta);
+                let a = frame.influence(&lattices);
+                (lattices, frame.system.clone(), a, frame.blocks.clone(), Some(frame))
+            }
+        };
         let mut solver = BlockSolver::new(a, blocks);
         let rhs: Vec<f64> = lattices.iter().flat_map(|l| l.normals.iter().map(|n| -n[0])).collect();
         let gamma = solver.solve_from(&rhs, guess)?;
-        let loads = loads(&system, &lattices, &gamma, &self.moment_points());
+        let loads = match &frame {
+            None => loads(&system, &lattices, &gamma, &self.moment_points()),
+            Some(fr) => loads_at(
+                &system.offsets,
+                &lattices,
+                &gamma,
+                &fr.station_velocities(&gamma),
+                &self.moment_points(),
+            ),
+        };
         Ok(Evaluation {
             lattices,
             system,
             solver,
             gamma,
             loads,
+            frame,
         })
     }
 

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use crate::geometry::lattice::{Lattice, Pose, Wake};
 use crate::geometry::planform::BodyStrips;
 use crate::vortex::core::Core;
-use crate::vortex::sheet::Scratch;
+use crate::vortex::sheet::{Points, Scratch, Sheet};
 
 /// Three output rows of one station.
 type RowTriple<'a> = ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]);
@@ -33,9 +33,39 @@ pub struct SelfBlock {
     /// Row-major `n × n`: normal velocity at control point `i` from unit
     /// horseshoe `j`.
     pub normal: Vec<f64>,
+    /// Row-major `n × n` per component: velocity at control point `i` from
+    /// unit horseshoe `j` (what a trim that turns only the normals dots
+    /// with its turned normals).
+    pub control: [Vec<f64>; 3],
     /// Row-major `n × n` per component: velocity at station `i` from unit
     /// horseshoe `j`.
     pub velocity: [Vec<f64>; 3],
+}
+
+/// The velocity rows of a sheet at `points`, one `n × n` matrix per
+/// component, on both cores for large surfaces.
+fn velocity_matrices(sheet: &Sheet, points: &Points, core: Core) -> [Vec<f64>; 3] {
+    let n = sheet.len();
+    let mut out = [
+        vec![0.0; points.len() * n],
+        vec![0.0; points.len() * n],
+        vec![0.0; points.len() * n],
+    ];
+    let [vx, vy, vz] = &mut out;
+    let rows =
+        |s: &mut Scratch, (i, ((x, y), z)): (usize, RowTriple)| sheet.velocity_rows(points.get(i), core, s, [x, y, z]);
+    if n >= PARALLEL_STRIPS {
+        vx.par_chunks_mut(n)
+            .zip(vy.par_chunks_mut(n))
+            .zip(vz.par_chunks_mut(n))
+            .enumerate()
+            .for_each_init(Scratch::default, rows);
+    } else {
+        let mut s = Scratch::default();
+        let triples = vx.chunks_mut(n).zip(vy.chunks_mut(n)).zip(vz.chunks_mut(n)).enumerate();
+        triples.for_each(|x| rows(&mut s, x));
+    }
+    out
 }
 
 impl SelfBlock {
@@ -52,32 +82,20 @@ impl SelfBlock {
         );
         let sheet = local.sheet(wake);
         let n = local.len();
-        let mut normal = vec![0.0; n * n];
-        let mut velocity = [vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]];
-        let normal_row = |s: &mut Scratch, (i, row): (usize, &mut [f64])| {
-            sheet.normal_row(local.control.get(i), local.normals[i], core, s, row)
-        };
-        let [vx, vy, vz] = &mut velocity;
-        let velocity_rows = |s: &mut Scratch, (i, ((x, y), z)): (usize, RowTriple)| {
-            sheet.velocity_rows(local.stations.get(i), core, s, [x, y, z])
-        };
-        if n >= PARALLEL_STRIPS {
-            normal
-                .par_chunks_mut(n)
-                .enumerate()
-                .for_each_init(Scratch::default, normal_row);
-            vx.par_chunks_mut(n)
-                .zip(vy.par_chunks_mut(n))
-                .zip(vz.par_chunks_mut(n))
-                .enumerate()
-                .for_each_init(Scratch::default, velocity_rows);
-        } else {
-            let mut s = Scratch::default();
-            normal.chunks_mut(n).enumerate().for_each(|x| normal_row(&mut s, x));
-            let rows = vx.chunks_mut(n).zip(vy.chunks_mut(n)).zip(vz.chunks_mut(n)).enumerate();
-            rows.for_each(|x| velocity_rows(&mut s, x));
+        let control = velocity_matrices(&sheet, &local.control, core);
+        let normal = (0..n * n)
+            .map(|k| {
+                let nrm = local.normals[k / n];
+                (0..3).map(|d| nrm[d] * control[d][k]).sum()
+            })
+            .collect();
+        let velocity = velocity_matrices(&sheet, &local.stations, core);
+        SelfBlock {
+            n,
+            normal,
+            control,
+            velocity,
         }
-        SelfBlock { n, normal, velocity }
     }
 }
 

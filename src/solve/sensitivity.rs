@@ -35,7 +35,8 @@ use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 
 use super::SolveError;
-use super::assembly::VortexSystem;
+use super::assembly::{Site, VortexSystem};
+use super::frame::Frame;
 use super::linear::dot;
 use super::model::{Evaluation, Formation};
 use super::self_block::SelfBlock;
@@ -135,6 +136,35 @@ fn partial(f: &Formation, e: &Evaluation, delta: &[f64], m: usize, amount: f64) 
         }
     }
     Partial { r, j }
+}
+
+/// The exact derivatives of [`Partial`] in each trimmed aircraft's trim
+/// rotation (`unknowns`) when the rotation turns only the normals (see
+/// [`Frame`]): the boundary condition of each of its control points changes
+/// by `t · (x̂ + v)`, `t = ∂n/∂δ = (n_z, 0, −n_x)`, and the loads, whose
+/// geometry does not move, not at all.
+fn turned_normals(
+    f: &Formation,
+    e: &Evaluation,
+    frame: &Frame,
+    unknowns: &[usize],
+) -> Vec<(DVector<f64>, DVector<f64>)> {
+    let v = frame.control_velocities(&e.gamma);
+    let n = e.system.unknowns();
+    unknowns
+        .iter()
+        .map(|&u| {
+            let mut r = DVector::zeros(n);
+            for s in f.surfaces_of(u) {
+                let off = e.system.offsets[s];
+                for (i, nrm) in e.lattices[s].normals.iter().enumerate() {
+                    let w = v[off + i];
+                    r[off + i] = nrm[2] * (1.0 + w[0]) - nrm[0] * w[2];
+                }
+            }
+            (r, DVector::zeros(3 * f.aircraft_count()))
+        })
+        .collect()
 }
 
 /// Velocity gradients of every sheet and image at a point (as
@@ -252,8 +282,19 @@ pub fn sensitivities(
         .map(|&u| (u, step / f.specs[f.aircraft_main[u]].root_chord))
         .collect();
     let (e, delta) = (&t.eval, &t.delta);
-    let jobs: Vec<(usize, f64)> = pitches.iter().flat_map(|&(u, h)| [(u, h), (u, -h)]).collect();
-    let sides: Vec<Partial> = jobs.par_iter().map(|&(u, h)| partial(f, e, delta, u, h)).collect();
+    let pitch_terms = match &e.frame {
+        Some(frame) => turned_normals(f, e, frame, &unknowns),
+        None => {
+            let jobs: Vec<(usize, f64)> = pitches.iter().flat_map(|&(u, h)| [(u, h), (u, -h)]).collect();
+            let sides: Vec<Partial> = jobs.par_iter().map(|&(u, h)| partial(f, e, delta, u, h)).collect();
+            (pitches.iter().enumerate())
+                .map(|(k, &(_, h))| {
+                    let (plus, minus) = (&sides[2 * k], &sides[2 * k + 1]);
+                    ((&plus.r - &minus.r) / (2.0 * h), (&plus.j - &minus.j) / (2.0 * h))
+                })
+                .collect()
+        }
+    };
     let owner: Vec<(usize, usize)> = e
         .lattices
         .iter()
@@ -271,17 +312,21 @@ pub fn sensitivities(
     let derivatives: Vec<(DVector<f64>, DVector<f64>)> = movers
         .iter()
         .flat_map(|&m| [1, 2].map(|axis| translation(f, e, &grads, m, axis)))
-        .chain(pitches.iter().enumerate().map(|(k, &(_, h))| {
-            let (plus, minus) = (&sides[2 * k], &sides[2 * k + 1]);
-            ((&plus.r - &minus.r) / (2.0 * h), (&plus.j - &minus.j) / (2.0 * h))
-        }))
+        .chain(pitch_terms)
         .collect();
-    let w_mat = e.system.station_velocity_matrix(&e.lattices);
+    let computed;
+    let w_mat = match &e.frame {
+        Some(frame) => &frame.station,
+        None => {
+            computed = e.system.velocity_matrices(&e.lattices, Site::Station);
+            &computed
+        }
+    };
     let n = e.system.unknowns();
     let w: Vec<[f64; 3]> = (0..n)
         .map(|k| std::array::from_fn(|d| dot(&w_mat[d][k * n..(k + 1) * n], &e.gamma)))
         .collect();
-    let j_gamma = functional_jacobian(f, e, &w_mat, &w);
+    let j_gamma = functional_jacobian(f, e, w_mat, &w);
     // P (translations) and T (trim rotations): the functionals' change with
     // the circulations re-solved, the trim rotations held.
     let rhs: Vec<&[f64]> = derivatives.iter().map(|(r, _)| r.as_slice()).collect();

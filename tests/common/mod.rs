@@ -21,6 +21,7 @@ pub fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, trim: Trim, ground_height: 
         core_model: Default::default(),
         ground_height,
         trim,
+        trim_rotation: Default::default(),
         leader: None,
         surfaces,
         advice: Default::default(),
