@@ -325,3 +325,27 @@ fn optimum_is_the_previous_optimisers() {
     );
     assert!(trim_gap < mesh, "trim gap {trim_gap:.3e} against mesh error {mesh:.3e}");
 }
+
+/// A trailer more than one trust radius outside `dy_range` (Δy = −30 with
+/// the range ±2 spans of 10 and a trust radius of 2.5) is advised back
+/// towards its range by one trust radius, flagged `trust_region`, and the
+/// trailer inside its range is advised as if it flew alone with the
+/// leader's wake. (This once panicked in `f64::clamp` with min > max and
+/// took every trailer's advice down.)
+#[test]
+fn a_trailer_outside_its_range_is_advised_back_and_the_others_still_advised() {
+    let s = formation(20, &[[31.0, -30.0, 0.0], [11.0, 9.0, 0.0]], Wake::Freestream);
+    let a = advise(&s, &s.advice).unwrap();
+    let far = &a.trailers[0];
+    assert_eq!(far.status, AdviceStatus::TrustRegion, "{far:?}");
+    assert!((far.recommended[0] - (-27.5)).abs() < 1e-12, "{far:?}");
+    assert!((far.correction[0] - 2.5).abs() < 1e-12, "{far:?}");
+    let near = &a.trailers[1];
+    assert_eq!(near.status, AdviceStatus::Converged, "{near:?}");
+    assert!(near.cd_ratio_recommended < near.cd_ratio, "{near:?}");
+    // And above its range in Δz, by more than a trust radius: moved down.
+    let high = formation(20, &[[11.0, 9.0, 12.0]], Wake::Freestream);
+    let t = &advise(&high, &high.advice).unwrap().trailers[0];
+    assert_eq!(t.status, AdviceStatus::TrustRegion, "{t:?}");
+    assert!((t.recommended[1] - 9.5).abs() < 1e-12, "{t:?}");
+}

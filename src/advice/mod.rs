@@ -61,9 +61,30 @@ pub enum AdviceStatus {
     TrustRegion,
     /// No offset satisfies the separation and roll constraints.
     Infeasible,
-    /// The optimiser stopped before converging; the recommendation is its
-    /// best point.
+    /// The optimiser stopped at its iteration limit before converging; the
+    /// recommendation is its best point.
     NotConverged,
+    /// No step decreased the drag any more before the optimiser converged;
+    /// the recommendation is its best point.
+    Stalled,
+    /// The optimiser's subproblem failed numerically; the recommendation is
+    /// its best point.
+    NumericalFailure,
+}
+
+impl AdviceStatus {
+    /// What the status tells a pilot, in a few words (empty when converged).
+    pub fn describe(self) -> &'static str {
+        match self {
+            AdviceStatus::Converged => "",
+            AdviceStatus::AtBound => "the optimum lies on a dy/dz bound",
+            AdviceStatus::TrustRegion => "the optimum is beyond one step: fly the correction, then re-advise",
+            AdviceStatus::Infeasible => "no offset meets the separation and roll limits",
+            AdviceStatus::NotConverged => "the optimiser stopped at its iteration limit: its best point",
+            AdviceStatus::Stalled => "the optimiser stalled before converging: its best point",
+            AdviceStatus::NumericalFailure => "the optimiser's subproblem failed numerically: its best point",
+        }
+    }
 }
 
 /// The advice for one trailing aircraft. Offsets are to the leader's root
@@ -558,20 +579,7 @@ pub fn advise_from(
         here: Some(here),
         solves: 0,
     };
-    // Bounds: the ranges, intersected with the trust region.
-    let (mut lower, mut upper) = (Vec::new(), Vec::new());
-    for k in 0..trailers.len() {
-        for (d, range) in [(0, settings.dy_range), (1, settings.dz_range)] {
-            let here = x0[2 * k + d];
-            if d == 0 && settings.hold_dy {
-                lower.push(here);
-                upper.push(here);
-            } else {
-                lower.push((range[0] * span).max(here - settings.trust_radius * span));
-                upper.push((range[1] * span).min(here + settings.trust_radius * span));
-            }
-        }
-    }
+    let (lower, upper) = bounds(&x0, settings, span);
     let sqp = SqpSettings {
         max_iterations: settings.max_iterations,
         step_tolerance: settings.tolerance * span,
@@ -629,6 +637,35 @@ pub fn advise_from(
         hessians,
     };
     Ok((advice, warm_out))
+}
+
+/// The bounds of the offsets `x0` (`[Δy₀, Δz₀, Δy₁, …]`): each range
+/// intersected with the trust region around where the trailer is. A
+/// trailer further than one trust radius outside its range is bounded to
+/// the one move of a trust radius towards it, so that it is advised back
+/// (and the others are advised as usual).
+fn bounds(x0: &[f64], settings: &AdviceSettings, span: f64) -> (Vec<f64>, Vec<f64>) {
+    let reach = settings.trust_radius * span;
+    (0..x0.len())
+        .map(|i| {
+            let here = x0[i];
+            let range = if i % 2 == 0 {
+                settings.dy_range
+            } else {
+                settings.dz_range
+            };
+            let (lo, hi) = (range[0] * span, range[1] * span);
+            if i % 2 == 0 && settings.hold_dy {
+                (here, here)
+            } else if here + reach < lo {
+                (here + reach, here + reach)
+            } else if here - reach > hi {
+                (here - reach, here - reach)
+            } else {
+                (lo.max(here - reach), hi.min(here + reach))
+            }
+        })
+        .unzip()
 }
 
 /// The solution at the recommendation `x`, trimmed to [`TRIM_TOLERANCE`]
@@ -701,9 +738,18 @@ fn report(
                 ((v - lo).abs() < tol && (lo - r[0] * span).abs() < 1e-12)
                     || ((v - hi).abs() < tol && (hi - r[1] * span).abs() < 1e-12)
             });
+            let outside = [(0, settings.dy_range), (1, settings.dz_range)].iter().any(|&(d, r)| {
+                let v = x0[2 * k + d];
+                v < r[0] * span || v > r[1] * span
+            });
             let status = match statuses[k] {
                 SqpStatus::Infeasible => AdviceStatus::Infeasible,
-                SqpStatus::MaxIterations | SqpStatus::LineSearchFailed => AdviceStatus::NotConverged,
+                SqpStatus::MaxIterations => AdviceStatus::NotConverged,
+                SqpStatus::Stalled => AdviceStatus::Stalled,
+                SqpStatus::NumericalFailure => AdviceStatus::NumericalFailure,
+                // Outside its range, a trailer is advised back towards it
+                // by at most the trust radius.
+                _ if outside => AdviceStatus::TrustRegion,
                 SqpStatus::Converged if on_range => AdviceStatus::AtBound,
                 SqpStatus::Converged if pinned.count() > 0 => AdviceStatus::TrustRegion,
                 SqpStatus::Converged => AdviceStatus::Converged,

@@ -35,8 +35,20 @@ pub enum SqpStatus {
     MaxIterations,
     /// The linearised constraints have no solution within the bounds.
     Infeasible,
-    /// No step along the search direction decreased the merit function.
-    LineSearchFailed,
+    /// No step along the search direction decreased the merit function
+    /// while the predicted decrease was still above round-off: progress
+    /// stalled.
+    Stalled,
+    /// The quadratic subproblem could not be solved (a numerical failure
+    /// of the QP solver, not an infeasible one), or the problem gave a
+    /// derivative that is not finite.
+    NumericalFailure,
+}
+
+/// How a quadratic subproblem ended, when it gave no step.
+enum QpFailure {
+    Infeasible,
+    Numerical,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -87,7 +99,7 @@ impl<P: Problem> Counted<'_, P> {
     }
 }
 
-/// Solves the QP subproblem; `None` if it is infeasible or fails.
+/// Solves the QP subproblem: the step and the constraints' multipliers.
 fn qp_step(
     b: &[Vec<f64>],
     grad: &[f64],
@@ -95,7 +107,7 @@ fn qp_step(
     jac: &[Vec<f64>],
     lo: &[f64],
     hi: &[f64],
-) -> Option<(Vec<f64>, Vec<f64>)> {
+) -> Result<(Vec<f64>, Vec<f64>), QpFailure> {
     let n = grad.len();
     let m = g.len();
     // P: upper triangle of B, column by column.
@@ -137,14 +149,21 @@ fn qp_step(
         ..DefaultSettings::default()
     };
     let cones = [NonnegativeConeT(rows)];
-    let mut solver = DefaultSolver::new(&p, grad, &a, &c, &cones, settings).ok()?;
+    let mut solver = DefaultSolver::new(&p, grad, &a, &c, &cones, settings).map_err(|_| QpFailure::Numerical)?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            Some((solver.solution.x.clone(), solver.solution.z[..m].to_vec()))
+            Ok((solver.solution.x.clone(), solver.solution.z[..m].to_vec()))
         }
-        _ => None,
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Err(QpFailure::Infeasible),
+        _ => Err(QpFailure::Numerical),
     }
+}
+
+/// `v` within `[lo, hi]`; `hi` when the bounds cross (they never should:
+/// the caller's bounds are checked, but a panic must not be the answer).
+fn clip(v: f64, lo: f64, hi: f64) -> f64 {
+    v.max(lo).min(hi)
 }
 
 fn violation(g: &[f64]) -> f64 {
@@ -164,7 +183,7 @@ pub fn minimize<P: Problem>(
 ) -> Result<SqpResult, P::Error> {
     let n = p.dim();
     let mut c = Counted { p, count: 0 };
-    let mut x: Vec<f64> = (0..n).map(|i| x0[i].clamp(lower[i], upper[i])).collect();
+    let mut x: Vec<f64> = (0..n).map(|i| clip(x0[i], lower[i], upper[i])).collect();
     let (mut f, mut g) = c.eval(&x)?;
     let start = hessian.filter(|h| h.len() == n && h.iter().all(|r| r.len() == n));
     let mut b: Vec<Vec<f64>> = match start {
@@ -204,22 +223,29 @@ pub fn minimize<P: Problem>(
                 g,
                 iterations: iteration,
                 evaluations: c.count,
-                status: SqpStatus::LineSearchFailed,
+                status: SqpStatus::NumericalFailure,
                 hessian: b,
             });
         }
         let lo: Vec<f64> = (0..n).map(|i| lower[i] - x[i]).collect();
         let hi: Vec<f64> = (0..n).map(|i| upper[i] - x[i]).collect();
-        let Some((step, lambda)) = qp_step(&b, &grad, &g, &jac, &lo, &hi) else {
-            return Ok(SqpResult {
-                x,
-                f,
-                g,
-                iterations: iteration,
-                evaluations: c.count,
-                status: SqpStatus::Infeasible,
-                hessian: b,
-            });
+        let (step, lambda) = match qp_step(&b, &grad, &g, &jac, &lo, &hi) {
+            Ok(step) => step,
+            Err(failure) => {
+                let status = match failure {
+                    QpFailure::Infeasible => SqpStatus::Infeasible,
+                    QpFailure::Numerical => SqpStatus::NumericalFailure,
+                };
+                return Ok(SqpResult {
+                    x,
+                    f,
+                    g,
+                    iterations: iteration,
+                    evaluations: c.count,
+                    status,
+                    hessian: b,
+                });
+            }
         };
         let small = step.iter().all(|v| v.abs() < s.step_tolerance);
         tracing::debug!(iteration, f, evaluations = c.count, ?step, "sqp");
@@ -241,7 +267,7 @@ pub fn minimize<P: Problem>(
         let mut accepted = None;
         for _ in 0..12 {
             let xn: Vec<f64> = (0..n)
-                .map(|i| (x[i] + alpha * step[i]).clamp(lower[i], upper[i]))
+                .map(|i| clip(x[i] + alpha * step[i], lower[i], upper[i]))
                 .collect();
             if let Ok((fn_, gn)) = c.eval(&xn)
                 && fn_.is_finite()
@@ -259,7 +285,7 @@ pub fn minimize<P: Problem>(
             let status = if small || exhausted {
                 SqpStatus::Converged
             } else {
-                SqpStatus::LineSearchFailed
+                SqpStatus::Stalled
             };
             return Ok(SqpResult {
                 x,
@@ -410,5 +436,20 @@ mod tests {
         assert!((r.x[0] - 3.0).abs() < 1e-7 && (r.x[1] + 1.0).abs() < 1e-7, "{:?}", r.x);
         let cold = minimize(&mut Bowl, &[0.0, 0.0], bounds, None, &s).unwrap();
         assert!(cold.iterations > r.iterations, "{cold:?}");
+    }
+
+    /// Bounds that cross (a caller's mistake) give an answer at the upper
+    /// bound, not a panic.
+    #[test]
+    fn crossed_bounds_do_not_panic() {
+        let r = minimize(
+            &mut Bowl,
+            &[0.0, 0.0],
+            (&[1.0, -1.0], &[0.5, -2.0]),
+            None,
+            &SqpSettings::default(),
+        )
+        .unwrap();
+        assert_eq!(r.x, vec![0.5, -2.0]);
     }
 }

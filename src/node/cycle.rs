@@ -214,7 +214,9 @@ fn status_code(s: AdviceStatus) -> u8 {
         AdviceStatus::AtBound => WingAdvice::STATUS_AT_BOUND,
         AdviceStatus::TrustRegion => WingAdvice::STATUS_TRUST_REGION,
         AdviceStatus::Infeasible => WingAdvice::STATUS_INFEASIBLE,
-        AdviceStatus::NotConverged => WingAdvice::STATUS_NOT_CONVERGED,
+        AdviceStatus::NotConverged | AdviceStatus::Stalled | AdviceStatus::NumericalFailure => {
+            WingAdvice::STATUS_NOT_CONVERGED
+        }
     }
 }
 
@@ -380,14 +382,7 @@ pub fn run(
                 [w.correction_dy, w.correction_dz] = t.correction;
                 w.predicted_drag_ratio = t.cd_ratio_recommended;
                 w.status = status_code(t.status);
-                w.message = match t.status {
-                    AdviceStatus::Converged => "",
-                    AdviceStatus::AtBound => "the optimum lies on a dy/dz bound",
-                    AdviceStatus::TrustRegion => "the optimum is beyond one step: fly the correction, then re-advise",
-                    AdviceStatus::Infeasible => "no offset meets the separation and roll limits",
-                    AdviceStatus::NotConverged => "the optimiser stopped early: its best point",
-                }
-                .into();
+                w.message = t.status.describe().into();
             }
         }
     }
