@@ -10,11 +10,17 @@
 //! - one evaluation (the unit), and the same at a new placement with the
 //!   trim turning the normals (the frame of velocity matrices built, then
 //!   solved), and re-solved at new trim angles on that frame;
-//! - one gradient of the four trailers' offsets, both trims;
+//! - one gradient of the four trailers' offsets: the adjoint the advice
+//!   uses, and the direct method with either trim;
 //! - the advice cold (from the V), at the optimum with no warm state, and
 //!   warm-started from the previous cycle after the formation drifted by
 //!   one cycle of `formation-drag sim` (20 Hz: 0.02 chord along track and
-//!   span, 0.01 vertically, above its 0.05 m noise scaled to chords).
+//!   span, 0.01 vertically, above its 0.05 m noise scaled to chords);
+//!   and the previous method (geometric trim) cold, in the same run.
+//!
+//! Each case is timed in turn with one evaluation, pair by pair, and the
+//! median of the pairs' ratios is the figure: it holds when the machine's
+//! speed drifts during the run.
 //!
 //! Run: `cargo bench --bench advice` (`-- --runs N` for more samples).
 
@@ -22,7 +28,7 @@ use std::time::{Duration, Instant};
 
 use formation_drag::advice::{advise, advise_from};
 use formation_drag::scene::{Scene, TrimRotation};
-use formation_drag::solve::sensitivity::sensitivities;
+use formation_drag::solve::sensitivity::{objective_gradient, sensitivities};
 use formation_drag::solve::{targets, trimmed};
 
 fn scene() -> Scene {
@@ -34,18 +40,31 @@ fn scene() -> Scene {
     Scene::from_yaml(&yaml).unwrap()
 }
 
-/// The median wall time of `runs` calls of `f`, after one call not counted.
-fn median<T>(runs: usize, mut f: impl FnMut() -> T) -> Duration {
+/// The wall time of one call of `f`.
+fn time<T>(f: &mut impl FnMut() -> T) -> f64 {
+    let t = Instant::now();
     std::hint::black_box(f());
-    let mut times: Vec<Duration> = (0..runs)
-        .map(|_| {
-            let t = Instant::now();
-            std::hint::black_box(f());
-            t.elapsed()
-        })
-        .collect();
-    times.sort();
-    times[runs / 2]
+    t.elapsed().as_secs_f64()
+}
+
+/// One case timed in turn with the unit, `runs` pairs after one not
+/// counted: the median time of the case and the median of the pairs'
+/// ratios case/unit, which holds when the machine's speed drifts.
+fn timed<T, U>(runs: usize, unit: &mut impl FnMut() -> U, mut case: impl FnMut() -> T) -> (Duration, f64) {
+    time(unit);
+    time(&mut case);
+    let mut pairs: Vec<(f64, f64)> = (0..runs).map(|_| (time(unit), time(&mut case))).collect();
+    median_of(&mut pairs)
+}
+
+/// The median case time of `(unit, case)` pairs, and their median ratio.
+fn median_of(pairs: &mut [(f64, f64)]) -> (Duration, f64) {
+    let runs = pairs.len();
+    let mut times: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+    times.sort_by(f64::total_cmp);
+    pairs.sort_by(|a, b| (a.1 / a.0).total_cmp(&(b.1 / b.0)));
+    let (u, c) = pairs[runs / 2];
+    (Duration::from_secs_f64(times[runs / 2]), c / u)
 }
 
 /// The scene with every trailer moved by `(dx, dy, dz)`, alternating the
@@ -74,47 +93,50 @@ fn main() {
         trim_rotation: rotation,
         ..cold.clone()
     };
-    let mut rows: Vec<(String, Duration)> = Vec::new();
+    let mut rows: Vec<(&str, Duration, f64)> = Vec::new();
 
     // The unit: one evaluation of the geometric trim's lattices.
     let geometric = cored(TrimRotation::Geometry);
     let (f, mut t) = trimmed(&geometric).unwrap();
     let tg = targets(&geometric, &f);
-    let unit = median(runs, || f.evaluate(&t.delta).unwrap());
-    rows.push(("one evaluation (assembly, solve, loads)".into(), unit));
+    let delta = t.delta.clone();
+    let mut unit = || f.evaluate(&delta).unwrap();
+    let mut alone: Vec<(f64, f64)> = (0..=runs).map(|_| (1.0, time(&mut unit))).collect();
+    rows.push(("one evaluation (assembly, solve, loads)", median_of(&mut alone[1..]).0, 1.0));
 
     // The trim that turns the normals: a new placement builds its frame.
     let normals = cored(TrimRotation::Normals);
     let (fnorm, mut tn) = trimmed(&normals).unwrap();
     let positions: Vec<[f64; 3]> = fnorm.specs.iter().map(|s| s.position).collect();
     let mut nudge = 0.0;
-    let placed = median(runs, || {
+    let (d, r) = timed(runs, &mut unit, || {
         // A placement 1e-12 chord away: a new frame every time.
         nudge += 1e-12;
         let moved: Vec<[f64; 3]> = positions.iter().map(|p| [p[0], p[1] + nudge, p[2]]).collect();
         fnorm.with_positions(&moved).evaluate(&tn.delta).unwrap()
     });
-    rows.push((
-        "evaluation at a new placement, normals trim (frame + solve)".into(),
-        placed,
-    ));
-    let resolve = median(runs, || fnorm.evaluate_from(&tn.delta, Some(&tn.eval.gamma)).unwrap());
-    rows.push(("re-evaluation at new trim angles on the frame".into(), resolve));
+    rows.push(("evaluation at a new placement, normals trim (frame + solve)", d, r));
+    let (d, r) = timed(runs, &mut unit, || {
+        fnorm.evaluate_from(&tn.delta, Some(&tn.eval.gamma)).unwrap()
+    });
+    rows.push(("re-evaluation at new trim angles on the frame", d, r));
     println!(
-        "trims: geometric {} evaluations, normals {} (of which one builds the frame)",
+        "trims from zero: geometric {} evaluations, normals {} (one builds the frame)",
         t.iterations, tn.iterations
     );
 
-    // Gradients of the four trailers' offsets; the advice's step 1e-5 spans.
-    let gradient = median(runs, || {
-        sensitivities(&fnorm, &mut tn, &tg, &[1, 2, 3, 4], 1e-4).unwrap()
+    // Gradients of the four trailers' offsets, of the formation's drag
+    // (equal weights); the advice's step, 1e-5 spans.
+    let movers = [1, 2, 3, 4];
+    let weights = [1.0; 5];
+    let (d, r) = timed(runs, &mut unit, || {
+        objective_gradient(&fnorm, &mut tn, &tg, &movers, &weights, 1e-4).unwrap()
     });
-    rows.push(("one gradient, normals trim (exact trim derivatives)".into(), gradient));
-    let gradient_geometric = median(runs, || sensitivities(&f, &mut t, &tg, &[1, 2, 3, 4], 1e-4).unwrap());
-    rows.push((
-        "one gradient, geometric trim (trim rotations differenced)".into(),
-        gradient_geometric,
-    ));
+    rows.push(("one gradient, normals trim, adjoint (what the advice uses)", d, r));
+    let (d, r) = timed(runs, &mut unit, || sensitivities(&fnorm, &mut tn, &tg, &movers, 1e-4).unwrap());
+    rows.push(("one gradient, normals trim, direct (every drag and roll)", d, r));
+    let (d, r) = timed(runs, &mut unit, || sensitivities(&f, &mut t, &tg, &movers, 1e-4).unwrap());
+    rows.push(("one gradient, geometric trim, direct (rotations differenced)", d, r));
 
     // The advice.
     let (first, state) = advise_from(&cold, &cold.advice, None).unwrap();
@@ -128,15 +150,15 @@ fn main() {
             tr.id, tr.recommended[0], tr.recommended[1], tr.cd_ratio_recommended, tr.status
         );
     }
-    let advice_cold = median(runs.min(5), || advise(&cold, &cold.advice).unwrap());
-    rows.push(("advice, cold (from the V)".into(), advice_cold));
+    let (d, r) = timed(runs.min(7), &mut unit, || advise(&cold, &cold.advice).unwrap());
+    rows.push(("advice, cold (from the V)", d, r));
     let mut at_optimum = cold.clone();
     for (k, tr) in first.trailers.iter().enumerate() {
         at_optimum.surfaces[k + 1].position[1] = tr.recommended[0];
         at_optimum.surfaces[k + 1].position[2] = tr.recommended[1];
     }
-    let optimum = median(runs, || advise(&at_optimum, &at_optimum.advice).unwrap());
-    rows.push(("advice at the optimum, no warm state".into(), optimum));
+    let (d, r) = timed(runs, &mut unit, || advise(&at_optimum, &at_optimum.advice).unwrap());
+    rows.push(("advice at the optimum, no warm state", d, r));
     let next = drifted(&at_optimum, [0.02, 0.02, 0.01]);
     let (again, _) = advise_from(&next, &next.advice, Some(&state)).unwrap();
     println!(
@@ -144,19 +166,21 @@ fn main() {
         again.evaluations,
         again.trailers.iter().map(|t| t.status).collect::<Vec<_>>()
     );
-    let warm = median(runs, || advise_from(&next, &next.advice, Some(&state)).unwrap());
-    rows.push(("advice warm-started after one cycle's drift".into(), warm));
-    let same = median(runs, || {
+    let (d, r) = timed(runs, &mut unit, || advise_from(&next, &next.advice, Some(&state)).unwrap());
+    rows.push(("advice warm-started after one cycle's drift", d, r));
+    let (d, r) = timed(runs, &mut unit, || {
         advise_from(&at_optimum, &at_optimum.advice, Some(&state)).unwrap()
     });
-    rows.push(("advice warm-started, the formation where it was advised".into(), same));
+    rows.push(("advice warm-started, the formation where it was advised", d, r));
+    // The previous method in the same run: the geometric trim, its
+    // rotations differenced, the direct method.
+    let mut previous = cold.advice.clone();
+    previous.trim_rotation = TrimRotation::Geometry;
+    let (d, r) = timed(runs.min(5), &mut unit, || advise(&cold, &previous).unwrap());
+    rows.push(("advice, cold, geometric trim (the previous method)", d, r));
 
-    println!("\n| case | median | evaluations |\n| --- | --- | --- |");
-    for (name, d) in &rows {
-        println!(
-            "| {name} | {:.2} ms | {:.2} |",
-            d.as_secs_f64() * 1e3,
-            d.as_secs_f64() / unit.as_secs_f64()
-        );
+    println!("\n| case | median | evaluations (median of paired ratios) |\n| --- | --- | --- |");
+    for (name, d, r) in &rows {
+        println!("| {name} | {:.2} ms | {r:.2} |", d.as_secs_f64() * 1e3);
     }
 }

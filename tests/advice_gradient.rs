@@ -4,7 +4,9 @@
 //! own truncation error (≈ 1e-6 near a vortex core of a quarter chord) does
 //! not hide a wrong term. Both trims: the geometric one (whose trim
 //! rotations' terms are central differences) and the one that turns the
-//! normals (whose terms are exact).
+//! normals (whose terms are exact); the direct method's derivatives of
+//! every drag, roll and trim rotation, and the adjoint gradient of one
+//! weighted drag.
 
 mod common;
 use common::*;
@@ -12,7 +14,7 @@ use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
 use formation_drag::scene::{Scene, Trim, TrimRotation};
 use formation_drag::solve::model::Formation;
-use formation_drag::solve::sensitivity::sensitivities;
+use formation_drag::solve::sensitivity::{objective_gradient, sensitivities};
 use formation_drag::solve::targets;
 use formation_drag::solve::trim::trim;
 use formation_drag::vortex::core::CoreKind;
@@ -50,6 +52,10 @@ fn check_one(scene: &Scene, movers: &[usize], tolerance: f64) {
     let mut t = trim(&f, &tg).unwrap();
     let s = sensitivities(&f, &mut t, &tg, movers, 1e-4).unwrap();
     let na = f.aircraft_count();
+    // The adjoint gradient of a weighted drag, checked below against the
+    // same weights of the differenced drags.
+    let weights: Vec<f64> = (0..na).map(|a| 1.0 / (1.0 + a as f64)).collect();
+    let adjoint = objective_gradient(&f, &mut t, &tg, movers, &weights, 1e-4).unwrap();
     for (k, &m) in movers.iter().enumerate() {
         for axis in [1, 2] {
             let col = 2 * k + axis - 1;
@@ -59,6 +65,15 @@ fn check_one(scene: &Scene, movers: &[usize], tolerance: f64) {
             };
             let (coarse, fine) = (central(2e-3), central(1e-3));
             let reference: Vec<f64> = coarse.iter().zip(&fine).map(|(c, f)| (4.0 * f - c) / 3.0).collect();
+            let want: f64 = (0..na).map(|a| weights[a] * reference[a]).sum();
+            let scale = (0..na).map(|a| (weights[a] * reference[a]).abs()).sum::<f64>();
+            let got = adjoint.gradient[col];
+            println!("mover {m} axis {axis} adjoint: {got:.10e} vs {want:.10e}");
+            assert!(
+                (got - want).abs() <= tolerance * scale,
+                "{:?} mover {m} axis {axis} adjoint: {got:e} vs {want:e}",
+                scene.trim_rotation
+            );
             for (kind, rows) in [("drag", &s.drag), ("roll", &s.roll), ("delta", &s.delta)] {
                 let base = match kind {
                     "drag" => 0,

@@ -10,10 +10,15 @@
 //! not converge with the mesh, and its "optimum" would be an artefact.
 //! Every number in an [`Advice`] is of that cored model.
 //!
-//! The optimiser's gradients are exact derivatives of the trimmed model
-//! ([`crate::solve::sensitivity`]), and each trim starts from the last one
-//! moved along its derivative. [`advise_from`] starts from the previous
-//! cycle's [`WarmStart`].
+//! By default the model's trim turns the normals, not the lattices
+//! ([`crate::scene::TrimRotation::Normals`]): each placement of the
+//! formation computes its influence coefficients once
+//! ([`crate::solve::frame`]) and every trim iteration on it is linear
+//! algebra. The optimiser's gradients are exact derivatives of the trimmed
+//! model ([`crate::solve::sensitivity`]): by the adjoint method (one solve
+//! for the objective, one per trim rotation) unless a roll limit needs the
+//! derivatives of every trailer's roll too, then by the direct method.
+//! [`advise_from`] starts from the previous cycle's [`WarmStart`].
 
 pub mod settings;
 pub mod sqp;
@@ -23,7 +28,7 @@ use serde::Serialize;
 
 use crate::scene::Scene;
 use crate::solve::model::Formation;
-use crate::solve::sensitivity::sensitivities;
+use crate::solve::sensitivity::{objective_gradient, sensitivities};
 use crate::solve::trim::{Start, TRIM_TOLERANCE, Target, Trimmed, trim, trim_from};
 use crate::solve::{Solution, SolveError, solution, targets};
 use settings::{AdviceSettings, Objective};
@@ -331,7 +336,8 @@ impl Model<'_> {
 
     /// The gradient of the ratio over the offsets of `movers` (indices
     /// into the trailers), and the derivatives of every aircraft's roll
-    /// (aircraft × offsets of the movers), at `x`.
+    /// (aircraft × offsets of the movers; zero when no roll limit needs
+    /// them), at `x`.
     fn gradient(
         &mut self,
         x: &[f64],
@@ -341,7 +347,17 @@ impl Model<'_> {
         let aircraft: Vec<usize> = movers.iter().map(|&t| self.trailers[t]).collect();
         let weights = self.weights(who);
         let (step, targets, n) = (SENSITIVITY_STEP * self.span, self.targets.clone(), x.len());
+        let adjoint = self.settings.max_roll.is_none();
         let h = self.here_at(x)?;
+        if adjoint && h.trimmed.eval.frame.is_some() {
+            // One weighted drag and no roll limit: the adjoint, one solve
+            // for the objective whatever the number of movers. (With the
+            // trim on a frame its iterations are cheap, so no `dδ/dx` is
+            // kept to predict the next trim from.)
+            let g = objective_gradient(&h.formation, &mut h.trimmed, &targets, &aircraft, &weights, step)?;
+            h.trimmed.jacobian = g.trim_jacobian;
+            return Ok((g.gradient, DMatrix::zeros(h.formation.aircraft_count(), 2 * movers.len())));
+        }
         let s = sensitivities(&h.formation, &mut h.trimmed, &targets, &aircraft, step)?;
         let slope = h.slope.get_or_insert_with(|| DMatrix::zeros(s.delta.nrows(), n));
         for (k, &t) in movers.iter().enumerate() {

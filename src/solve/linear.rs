@@ -102,6 +102,25 @@ impl Lu {
     }
 }
 
+impl Lu {
+    /// Solves `Mᵀ y = x` in place for the factored `M`.
+    fn solve_transposed(&self, x: &mut [f64]) {
+        let m = x.len();
+        let perm = PermRef::new_checked(&self.fwd, &self.bwd, m);
+        let mut buf = MemBuffer::new(solve::solve_transpose_in_place_scratch::<usize, f64>(m, 1, Par::Seq));
+        let rhs = MatMut::from_column_major_slice_mut(x, m, 1);
+        solve::solve_transpose_in_place_with_conj(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            perm,
+            Conj::No,
+            rhs,
+            Par::Seq,
+            MemStack::new(&mut buf),
+        );
+    }
+}
+
 fn lu_of(a: &[f64], n: usize, idx: &[usize]) -> Lu {
     let m = idx.len();
     Lu::new(Mat::from_fn(m, m, |i, j| a[idx[i] * n + idx[j]]))
@@ -309,6 +328,114 @@ impl BlockSolver {
             .collect()
     }
 
+    /// Solves `Aᵀ y = c`, the adjoint system: block Gauss–Seidel on `Aᵀ`
+    /// in the reverse of the sweep order (the transpose couples downstream
+    /// to upstream), each diagonal block's factors solved transposed, with
+    /// the dense LU as the fallback.
+    pub fn solve_transpose(&mut self, c: &[f64]) -> Result<Vec<f64>, LinearError> {
+        assert_eq!(c.len(), self.n, "BlockSolver::solve_transpose: right-hand side length");
+        if matches!(self.method, Method::BlockGaussSeidel { .. }) {
+            if let Some(y) = self.gauss_seidel_transposed(c)
+                && self.residual_transposed(&y, c) <= RESIDUAL_TOLERANCE
+            {
+                return Ok(y);
+            }
+            self.method = Method::Dense;
+        }
+        let y = self.solve_dense_transposed(c);
+        let residual = self.residual_transposed(&y, c);
+        if residual <= RESIDUAL_TOLERANCE {
+            Ok(y)
+        } else {
+            Err(LinearError::Singular { residual })
+        }
+    }
+
+    /// `Σ_r y_r A[r, j]` over the rows `r` outside the block `idx`, for its
+    /// columns `j` (the runs of `idx`), as a full-length vector.
+    fn transposed_rows(&self, y: &[f64], idx: &[usize], runs: &[Range<usize>]) -> Vec<f64> {
+        let n = self.n;
+        let mut acc = vec![0.0; n];
+        let mut inside = vec![false; n];
+        idx.iter().for_each(|&i| inside[i] = true);
+        for (r, &yr) in y.iter().enumerate() {
+            if inside[r] || yr == 0.0 {
+                continue;
+            }
+            let row = &self.a[r * n..(r + 1) * n];
+            for run in runs {
+                acc[run.clone()].iter_mut().zip(&row[run.clone()]).for_each(|(o, a)| *o += yr * a);
+            }
+        }
+        acc
+    }
+
+    fn gauss_seidel_transposed(&self, c: &[f64]) -> Option<Vec<f64>> {
+        let n = self.n;
+        let mut y = vec![0.0; n];
+        let mut growth = 0;
+        let mut last_change = f64::INFINITY;
+        for _ in 1..=MAX_SWEEPS {
+            let mut change: f64 = 0.0;
+            for ((idx, lu), runs) in self.blocks.iter().zip(&self.diag).zip(&self.runs).rev() {
+                let off = self.transposed_rows(&y, idx, runs);
+                let mut rhs: Vec<f64> = idx.iter().map(|&i| c[i] - off[i]).collect();
+                lu.solve_transposed(&mut rhs);
+                for (k, &i) in idx.iter().enumerate() {
+                    change = change.max((rhs[k] - y[i]).abs());
+                    y[i] = rhs[k];
+                }
+            }
+            let scale = inf_norm(&y).max(f64::MIN_POSITIVE);
+            if !change.is_finite() {
+                return None;
+            }
+            if change <= SWEEP_TOLERANCE * scale {
+                return Some(y);
+            }
+            growth = if change > last_change { growth + 1 } else { 0 };
+            if growth >= 3 {
+                return None;
+            }
+            last_change = change;
+        }
+        None
+    }
+
+    fn solve_dense_transposed(&mut self, c: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let a = &self.a;
+        let idx: Vec<usize> = match self.method {
+            Method::Single => self.blocks[0].clone(),
+            _ => (0..n).collect(),
+        };
+        let lu = self.dense.get_or_insert_with(|| lu_of(a, n, &idx));
+        // `M = A[idx, idx]`: `Aᵀ y = c` is `Mᵀ u = c[idx]`, `y[idx] = u`.
+        let mut u: Vec<f64> = idx.iter().map(|&i| c[i]).collect();
+        lu.solve_transposed(&mut u);
+        let mut y = vec![0.0; n];
+        idx.iter().zip(u).for_each(|(&i, v)| y[i] = v);
+        y
+    }
+
+    /// `‖Aᵀ y − c‖∞ / max(‖c‖∞, tiny)`.
+    fn residual_transposed(&self, y: &[f64], c: &[f64]) -> f64 {
+        if y.iter().any(|v| !v.is_finite()) {
+            return f64::INFINITY;
+        }
+        let n = self.n;
+        let mut aty = vec![0.0; n];
+        for (r, &yr) in y.iter().enumerate() {
+            aty.iter_mut().zip(&self.a[r * n..(r + 1) * n]).for_each(|(o, a)| *o += yr * a);
+        }
+        let r = aty.iter().zip(c).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        if r.is_finite() {
+            r / inf_norm(c).max(f64::MIN_POSITIVE)
+        } else {
+            f64::INFINITY
+        }
+    }
+
     fn checked(&self, x: Vec<f64>, b: &[f64]) -> Result<Vec<f64>, LinearError> {
         let residual = self.residual(&x, b);
         if residual <= RESIDUAL_TOLERANCE {
@@ -368,6 +495,30 @@ mod tests {
                 "{:?}",
                 s.method()
             );
+        }
+    }
+
+    /// The transposed solve against the dense transpose, for a weakly
+    /// coupled system (Gauss–Seidel) and a strongly coupled one (the
+    /// dense fallback), and for a single block.
+    #[test]
+    fn transposed_solves_agree_with_the_dense_transpose() {
+        use faer::linalg::solvers::Solve;
+        for coupling in [0.1, 3.0] {
+            let (a, c) = system(coupling);
+            let dense: Vec<f64> = Mat::from_fn(9, 9, |i, j| a[j * 9 + i])
+                .partial_piv_lu()
+                .solve(faer::Col::from_fn(9, |i| c[i]))
+                .iter()
+                .copied()
+                .collect();
+            for blocks in [vec![vec![6, 7, 8], vec![0, 1, 2], vec![3, 4, 5]], vec![vec![4, 0, 8, 1, 2, 3, 5, 6, 7]]] {
+                let mut s = BlockSolver::new(a.clone(), blocks);
+                let y = s.solve_transpose(&c).unwrap();
+                for (p, q) in y.iter().zip(&dense) {
+                    assert!((p - q).abs() < 1e-12, "coupling {coupling}: {p} vs {q}");
+                }
+            }
         }
     }
 

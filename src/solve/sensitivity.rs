@@ -249,6 +249,20 @@ fn functional_jacobian(f: &Formation, e: &Evaluation, w_mat: &[Vec<f64>; 3], w: 
     DMatrix::from_fn(3 * na, n, |r, j| rows[r % na][r / na][j])
 }
 
+/// `Cᵀ w`: the functionals' weights of the combination `Σ_u w_u C_u` of the
+/// trim residuals (the transpose of [`trim_part`]).
+fn trim_part_transposed(f: &Formation, targets: &[Target], unknowns: &[usize], w: &DVector<f64>) -> DVector<f64> {
+    let na = f.aircraft_count();
+    let mut out = DVector::zeros(3 * na);
+    for (&a, &wa) in unknowns.iter().zip(w.iter()) {
+        out[na + a] += 2.0 * wa / f.area(f.aircraft_main[a]);
+        if targets[a] == Target::Leader {
+            out[na + f.leader] -= 2.0 * wa / f.area(f.aircraft_main[f.leader]);
+        }
+    }
+    out
+}
+
 /// The trim residuals' change (`C_L − target` of each trimmed aircraft)
 /// for a change `j` of the functionals.
 fn trim_part(f: &Formation, targets: &[Target], unknowns: &[usize], j: &DVector<f64>) -> DVector<f64> {
@@ -263,28 +277,29 @@ fn trim_part(f: &Formation, targets: &[Target], unknowns: &[usize], j: &DVector<
     )
 }
 
-/// The total derivatives of every aircraft's drag, roll and trim rotation
-/// with respect to the `y` and `z` translations of each aircraft of
-/// `movers`, at the trimmed state `t` of `f` (trimmed to `targets`).
-/// A trim rotation's geometric terms are differenced by `step` (a length)
-/// over the aircraft's root chord.
-pub fn sensitivities(
-    f: &Formation,
-    t: &mut Trimmed,
-    targets: &[Target],
-    movers: &[usize],
-    step: f64,
-) -> Result<Sensitivity, SolveError> {
+/// The partial derivatives both methods start from, at a trimmed state:
+/// `(R_p, J_p)` of each mover's `y` and `z` translation, `(R_δ, J_δ)` of
+/// each trimmed aircraft's rotation, and `J_Γ`.
+struct Partials {
+    unknowns: Vec<usize>,
+    translations: Vec<(DVector<f64>, DVector<f64>)>,
+    pitches: Vec<(DVector<f64>, DVector<f64>)>,
+    j_gamma: DMatrix<f64>,
+}
+
+/// [`Partials`] of `f` trimmed to `t`; a geometric trim rotation's terms
+/// are differenced by `step` (a length) over the aircraft's root chord.
+fn partials(f: &Formation, t: &Trimmed, targets: &[Target], movers: &[usize], step: f64) -> Partials {
     let na = f.aircraft_count();
     let unknowns: Vec<usize> = (0..na).filter(|&a| targets[a] != Target::Free).collect();
-    let pitches: Vec<(usize, f64)> = unknowns
-        .iter()
-        .map(|&u| (u, step / f.specs[f.aircraft_main[u]].root_chord))
-        .collect();
     let (e, delta) = (&t.eval, &t.delta);
-    let pitch_terms = match &e.frame {
+    let pitches = match &e.frame {
         Some(frame) => turned_normals(f, e, frame, &unknowns),
         None => {
+            let pitches: Vec<(usize, f64)> = unknowns
+                .iter()
+                .map(|&u| (u, step / f.specs[f.aircraft_main[u]].root_chord))
+                .collect();
             let jobs: Vec<(usize, f64)> = pitches.iter().flat_map(|&(u, h)| [(u, h), (u, -h)]).collect();
             let sides: Vec<Partial> = jobs.par_iter().map(|&(u, h)| partial(f, e, delta, u, h)).collect();
             (pitches.iter().enumerate())
@@ -309,10 +324,9 @@ pub fn sensitivities(
             (at(l.control.get(i)), at(l.stations.get(i)))
         })
         .collect();
-    let derivatives: Vec<(DVector<f64>, DVector<f64>)> = movers
+    let translations = movers
         .iter()
         .flat_map(|&m| [1, 2].map(|axis| translation(f, e, &grads, m, axis)))
-        .chain(pitch_terms)
         .collect();
     let computed;
     let w_mat = match &e.frame {
@@ -326,19 +340,53 @@ pub fn sensitivities(
     let w: Vec<[f64; 3]> = (0..n)
         .map(|k| std::array::from_fn(|d| dot(&w_mat[d][k * n..(k + 1) * n], &e.gamma)))
         .collect();
-    let j_gamma = functional_jacobian(f, e, w_mat, &w);
-    // P (translations) and T (trim rotations): the functionals' change with
-    // the circulations re-solved, the trim rotations held.
-    let rhs: Vec<&[f64]> = derivatives.iter().map(|(r, _)| r.as_slice()).collect();
+    Partials {
+        unknowns,
+        translations,
+        pitches,
+        j_gamma: functional_jacobian(f, e, w_mat, &w),
+    }
+}
+
+/// `J − J_Γ A⁻¹ R` of each `(R, J)`: the functionals' change with the
+/// circulations re-solved, the trim rotations held (one solve each).
+fn resolved(t: &mut Trimmed, j_gamma: &DMatrix<f64>, terms: &[(DVector<f64>, DVector<f64>)]) -> Result<Vec<DVector<f64>>, SolveError> {
+    let rhs: Vec<&[f64]> = terms.iter().map(|(r, _)| r.as_slice()).collect();
     let z = t.eval.solver.solve_many(&rhs)?;
-    let resolved: Vec<DVector<f64>> = derivatives
-        .iter()
-        .zip(z)
-        .map(|((_, j), z)| j - &j_gamma * DVector::from_vec(z))
-        .collect();
-    let (p, tr) = resolved.split_at(2 * movers.len());
+    Ok(terms.iter().zip(z).map(|((_, j), z)| j - j_gamma * DVector::from_vec(z)).collect())
+}
+
+/// The exact trim Jacobian `S_vu = C_v(T_u)` from the re-solved rotation
+/// terms `tr`.
+fn trim_jacobian(f: &Formation, targets: &[Target], unknowns: &[usize], tr: &[DVector<f64>]) -> DMatrix<f64> {
     let ku = unknowns.len();
-    let s = DMatrix::from_fn(ku, ku, |v, u| trim_part(f, targets, &unknowns, &tr[u])[v]);
+    DMatrix::from_fn(ku, ku, |v, u| trim_part(f, targets, unknowns, &tr[u])[v])
+}
+
+/// The total derivatives of every aircraft's drag, roll and trim rotation
+/// with respect to the `y` and `z` translations of each aircraft of
+/// `movers`, at the trimmed state `t` of `f` (trimmed to `targets`), by the
+/// direct method: one solve per translation and per trim rotation.
+/// A geometric trim rotation's terms are differenced by `step` (a length)
+/// over the aircraft's root chord.
+pub fn sensitivities(
+    f: &Formation,
+    t: &mut Trimmed,
+    targets: &[Target],
+    movers: &[usize],
+    step: f64,
+) -> Result<Sensitivity, SolveError> {
+    let na = f.aircraft_count();
+    let Partials {
+        unknowns,
+        translations,
+        pitches,
+        j_gamma,
+    } = partials(f, t, targets, movers, step);
+    let p = resolved(t, &j_gamma, &translations)?;
+    let tr = resolved(t, &j_gamma, &pitches)?;
+    let ku = unknowns.len();
+    let s = trim_jacobian(f, targets, &unknowns, &tr);
     let lu = s.clone().lu();
     let mut out = Sensitivity {
         drag: DMatrix::zeros(na, p.len()),
@@ -367,4 +415,61 @@ pub fn sensitivities(
         }
     }
     Ok(out)
+}
+
+/// The gradient of one weighted drag `φ = Σ_a weights[a] · D_a` with
+/// respect to the movers' translations ([`ObjectiveGradient`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectiveGradient {
+    /// `dφ/d(y, z)` of each mover, in the order of the movers.
+    pub gradient: Vec<f64>,
+    /// As [`Sensitivity::trim_jacobian`].
+    pub trim_jacobian: Option<DMatrix<f64>>,
+}
+
+/// The gradient of `φ = Σ_a weights[a] · D_a` (drags `D/(ρV∞²)`) in the
+/// `y` and `z` translations of `movers`, by the adjoint method: one
+/// transposed solve for `φ` and one solve per trim rotation, whatever the
+/// number of movers (the direct method of [`sensitivities`] solves once
+/// per translation as well). With the trim's rotation terms `T̃ = J_δ − J_Γ
+/// A⁻¹ R_δ`, the exact trim Jacobian `S = C(T̃)` and `c` the weights of
+/// `φ` over the functionals,
+///
+/// ```text
+/// q = c − Cᵀ S⁻ᵀ T̃ᵀ c,   Aᵀ λ = J_Γᵀ q,   dφ/dp = q · J_p − λ · R_p.
+/// ```
+pub fn objective_gradient(
+    f: &Formation,
+    t: &mut Trimmed,
+    targets: &[Target],
+    movers: &[usize],
+    weights: &[f64],
+    step: f64,
+) -> Result<ObjectiveGradient, SolveError> {
+    let na = f.aircraft_count();
+    let Partials {
+        unknowns,
+        translations,
+        pitches,
+        j_gamma,
+    } = partials(f, t, targets, movers, step);
+    let mut q = DVector::zeros(3 * na);
+    q.rows_mut(0, na).copy_from_slice(weights);
+    let trim_jacobian = if unknowns.is_empty() {
+        None
+    } else {
+        let tr = resolved(t, &j_gamma, &pitches)?;
+        let s = trim_jacobian(f, targets, &unknowns, &tr);
+        let v = DVector::from_iterator(tr.len(), tr.iter().map(|tu| tu.dot(&q)));
+        let w = s.transpose().lu().solve(&v).ok_or(SolveError::TrimSingular)?;
+        q -= trim_part_transposed(f, targets, &unknowns, &w);
+        Some(s)
+    };
+    let lambda = t.eval.solver.solve_transpose((j_gamma.transpose() * &q).as_slice())?;
+    let lambda = DVector::from_vec(lambda);
+    let gradient = translations.iter().map(|(r, j)| q.dot(j) - lambda.dot(r)).collect();
+    Ok(ObjectiveGradient {
+        gradient,
+        trim_jacobian,
+    })
 }
