@@ -102,7 +102,11 @@ fn main() {
     let delta = t.delta.clone();
     let mut unit = || f.evaluate(&delta).unwrap();
     let mut alone: Vec<(f64, f64)> = (0..=runs).map(|_| (1.0, time(&mut unit))).collect();
-    rows.push(("one evaluation (assembly, solve, loads)", median_of(&mut alone[1..]).0, 1.0));
+    rows.push((
+        "one evaluation (assembly, solve, loads)",
+        median_of(&mut alone[1..]).0,
+        1.0,
+    ));
 
     // The trim that turns the normals: a new placement builds its frame.
     let normals = cored(TrimRotation::Normals);
@@ -133,9 +137,13 @@ fn main() {
         objective_gradient(&fnorm, &mut tn, &tg, &movers, &weights, 1e-4).unwrap()
     });
     rows.push(("one gradient, normals trim, adjoint (what the advice uses)", d, r));
-    let (d, r) = timed(runs, &mut unit, || sensitivities(&fnorm, &mut tn, &tg, &movers, 1e-4).unwrap());
+    let (d, r) = timed(runs, &mut unit, || {
+        sensitivities(&fnorm, &mut tn, &tg, &movers, 1e-4).unwrap()
+    });
     rows.push(("one gradient, normals trim, direct (every drag and roll)", d, r));
-    let (d, r) = timed(runs, &mut unit, || sensitivities(&f, &mut t, &tg, &movers, 1e-4).unwrap());
+    let (d, r) = timed(runs, &mut unit, || {
+        sensitivities(&f, &mut t, &tg, &movers, 1e-4).unwrap()
+    });
     rows.push(("one gradient, geometric trim, direct (rotations differenced)", d, r));
 
     // The advice.
@@ -166,7 +174,9 @@ fn main() {
         again.evaluations,
         again.trailers.iter().map(|t| t.status).collect::<Vec<_>>()
     );
-    let (d, r) = timed(runs, &mut unit, || advise_from(&next, &next.advice, Some(&state)).unwrap());
+    let (d, r) = timed(runs, &mut unit, || {
+        advise_from(&next, &next.advice, Some(&state)).unwrap()
+    });
     rows.push(("advice warm-started after one cycle's drift", d, r));
     let (d, r) = timed(runs, &mut unit, || {
         advise_from(&at_optimum, &at_optimum.advice, Some(&state)).unwrap()

@@ -98,7 +98,22 @@ fn bad_parameters_are_refused_by_name() {
     assert_eq!(load(&wrap("    rate: 3.0\n")), Err(ParamError::Unknown("rate".into())));
     assert!(matches!(load(&wrap("    rate_hz: fast\n")), Err(ParamError::Type { name, .. }) if name == "rate_hz"));
     let e = load(&wrap("    rate_hz: -1.0\n")).unwrap_err().to_string();
-    assert!(e.contains("rate_hz") && e.contains("positive"), "{e}");
+    assert!(e.contains("rate_hz") && e.contains("between 0.01 and 1000"), "{e}");
+    // Rates whose period no timer keeps (these once stopped the node at
+    // start: "period must be non-zero", "cannot convert float seconds to
+    // Duration"), and timeouts likewise.
+    for rate in ["1e10", "1e308", "1e-30", "5e-324", "5e-20", "1e-19"] {
+        let e = load(&wrap(&format!("    rate_hz: {rate}\n"))).unwrap_err().to_string();
+        assert!(e.contains("rate_hz") && e.contains("between"), "{rate}: {e}");
+    }
+    for timeout in ["0.0", "1e-9", "1e300"] {
+        let e = load(&wrap(&format!("    stale_timeout_s: {timeout}\n")))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("stale_timeout_s") && e.contains("between"), "{timeout}: {e}");
+    }
+    assert_eq!(load(&wrap("    rate_hz: 1000.0\n")).unwrap().rate_hz, 1000.0);
+    assert_eq!(load(&wrap("    rate_hz: 0.01\n")).unwrap().rate_hz, 0.01);
     let e = load(&wrap("    pose_source: gps\n")).unwrap_err().to_string();
     assert!(e.contains("pose_source") && e.contains("gps"), "{e}");
     let e = load(&wrap("    leader: nobody\n")).unwrap_err().to_string();
@@ -142,6 +157,15 @@ fn runtime_changes_are_validated_before_they_apply() {
     );
     assert!(p.with_runtime_change("rate_hz", &P::Double(0.0)).is_err());
     assert!(p.with_runtime_change("rate_hz", &P::Double(f64::NAN)).is_err());
+    // At run time too (where `SetParameters` once answered success and the
+    // node then died).
+    for rate in [1e10, 1e-30, 5e-324] {
+        let e = p
+            .with_runtime_change("rate_hz", &P::Double(rate))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("rate_hz") && e.contains("between"), "{rate}: {e}");
+    }
     assert!(p.with_runtime_change("leader", &P::String("ghost".into())).is_err());
     assert!(matches!(
         p.with_runtime_change("stale_timeout_s", &P::String("1".into())),

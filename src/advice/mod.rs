@@ -356,7 +356,10 @@ impl Model<'_> {
             // kept to predict the next trim from.)
             let g = objective_gradient(&h.formation, &mut h.trimmed, &targets, &aircraft, &weights, step)?;
             h.trimmed.jacobian = g.trim_jacobian;
-            return Ok((g.gradient, DMatrix::zeros(h.formation.aircraft_count(), 2 * movers.len())));
+            return Ok((
+                g.gradient,
+                DMatrix::zeros(h.formation.aircraft_count(), 2 * movers.len()),
+            ));
         }
         let s = sensitivities(&h.formation, &mut h.trimmed, &targets, &aircraft, step)?;
         let slope = h.slope.get_or_insert_with(|| DMatrix::zeros(s.delta.nrows(), n));

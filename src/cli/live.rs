@@ -58,9 +58,8 @@ pub struct SimRun {
 /// Flies the formation, publishing `<id>/pose` and `<id>/altitude` with
 /// sensor-data QoS (and `/clock`), at `rate_hz` of wall time.
 pub fn sim(run: SimRun) -> Result<String, CliError> {
-    if !(run.rate_hz.is_finite() && run.rate_hz > 0.0) {
-        return Err(CliError::Usage(format!("--rate must be positive, got {}", run.rate_hz)));
-    }
+    crate::node::config::within("--rate", run.rate_hz, crate::node::config::RATE_HZ_RANGE)
+        .map_err(|e| CliError::Usage(e.to_string()))?;
     let rt = runtime()?;
     let (_ctx, mut node) = node("formation_sim", &rt)?;
     let sensor = QosProfile::subscription_default().history(History::KeepLast { depth: 5 });

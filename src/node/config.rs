@@ -328,18 +328,28 @@ fn is_name_token(s: &str) -> bool {
         && !s.contains("__")
 }
 
+/// The cycle rates the node accepts, Hz: beyond them a period is not a
+/// time a timer can keep (below, a cycle every few minutes at most; above,
+/// a period shorter than a millisecond).
+pub const RATE_HZ_RANGE: [f64; 2] = [0.01, 1000.0];
+
+/// The input timeouts the node accepts, seconds.
+pub const STALE_TIMEOUT_S_RANGE: [f64; 2] = [1e-3, 3600.0];
+
+/// `Ok` when `v` lies in `range`, else an error naming `key`.
+pub fn within(key: &str, v: f64, [lo, hi]: [f64; 2]) -> Result<(), ConfigError> {
+    if (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        bad(key, format!("must be between {lo} and {hi}, got {v}"))
+    }
+}
+
 impl NodeConfig {
     /// Checks every value; the error names the parameter.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let positive = |k: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                bad(k, format!("must be a positive finite number, got {v}"))
-            }
-        };
-        positive("rate_hz", self.rate_hz)?;
-        positive("stale_timeout_s", self.stale_timeout_s)?;
+        within("rate_hz", self.rate_hz, RATE_HZ_RANGE)?;
+        within("stale_timeout_s", self.stale_timeout_s, STALE_TIMEOUT_S_RANGE)?;
         if !(self.min_heading_speed.is_finite() && self.min_heading_speed >= 0.0) {
             return bad(
                 "min_heading_speed",

@@ -239,6 +239,10 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
         options = options.declare_parameter(name, value.clone());
     }
     let (v, a) = (shared.clone(), shared.clone());
+    // Wakes the cycle loop when a parameter changes, so that a new rate
+    // applies at once rather than after the old period.
+    let changed = Arc::new(tokio::sync::Notify::new());
+    let notify = changed.clone();
     options = options
         .parameter_validator(Box::new(move |name, value| {
             let s = v.lock().map_err(|_| "state poisoned".to_string())?;
@@ -259,6 +263,7 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             s.settings = config.advice.settings().map_err(|e| e.to_string())?;
             s.params = params;
             s.config = Arc::new(config);
+            notify.notify_one();
             tracing::info!("parameter {name} set to {value:?}");
             Ok(())
         }));
@@ -380,6 +385,7 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             let now = tokio::select! {
                 _ = sigint.recv() => break,
                 _ = sigterm.recv() => break,
+                _ = changed.notified() => continue,
                 _ = interval.tick(), if !use_sim => wall_now(),
                 changed = clock_rx.changed(), if use_sim => {
                     if changed.is_err() { break; }

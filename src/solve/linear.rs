@@ -364,7 +364,10 @@ impl BlockSolver {
             }
             let row = &self.a[r * n..(r + 1) * n];
             for run in runs {
-                acc[run.clone()].iter_mut().zip(&row[run.clone()]).for_each(|(o, a)| *o += yr * a);
+                acc[run.clone()]
+                    .iter_mut()
+                    .zip(&row[run.clone()])
+                    .for_each(|(o, a)| *o += yr * a);
             }
         }
         acc
@@ -426,7 +429,9 @@ impl BlockSolver {
         let n = self.n;
         let mut aty = vec![0.0; n];
         for (r, &yr) in y.iter().enumerate() {
-            aty.iter_mut().zip(&self.a[r * n..(r + 1) * n]).for_each(|(o, a)| *o += yr * a);
+            aty.iter_mut()
+                .zip(&self.a[r * n..(r + 1) * n])
+                .for_each(|(o, a)| *o += yr * a);
         }
         let r = aty.iter().zip(c).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         if r.is_finite() {
@@ -512,7 +517,10 @@ mod tests {
                 .iter()
                 .copied()
                 .collect();
-            for blocks in [vec![vec![6, 7, 8], vec![0, 1, 2], vec![3, 4, 5]], vec![vec![4, 0, 8, 1, 2, 3, 5, 6, 7]]] {
+            for blocks in [
+                vec![vec![6, 7, 8], vec![0, 1, 2], vec![3, 4, 5]],
+                vec![vec![4, 0, 8, 1, 2, 3, 5, 6, 7]],
+            ] {
                 let mut s = BlockSolver::new(a.clone(), blocks);
                 let y = s.solve_transpose(&c).unwrap();
                 for (p, q) in y.iter().zip(&dense) {

@@ -350,10 +350,18 @@ fn partials(f: &Formation, t: &Trimmed, targets: &[Target], movers: &[usize], st
 
 /// `J − J_Γ A⁻¹ R` of each `(R, J)`: the functionals' change with the
 /// circulations re-solved, the trim rotations held (one solve each).
-fn resolved(t: &mut Trimmed, j_gamma: &DMatrix<f64>, terms: &[(DVector<f64>, DVector<f64>)]) -> Result<Vec<DVector<f64>>, SolveError> {
+fn resolved(
+    t: &mut Trimmed,
+    j_gamma: &DMatrix<f64>,
+    terms: &[(DVector<f64>, DVector<f64>)],
+) -> Result<Vec<DVector<f64>>, SolveError> {
     let rhs: Vec<&[f64]> = terms.iter().map(|(r, _)| r.as_slice()).collect();
     let z = t.eval.solver.solve_many(&rhs)?;
-    Ok(terms.iter().zip(z).map(|((_, j), z)| j - j_gamma * DVector::from_vec(z)).collect())
+    Ok(terms
+        .iter()
+        .zip(z)
+        .map(|((_, j), z)| j - j_gamma * DVector::from_vec(z))
+        .collect())
 }
 
 /// The exact trim Jacobian `S_vu = C_v(T_u)` from the re-solved rotation

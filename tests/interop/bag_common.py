@@ -160,7 +160,8 @@ def flight_path_offsets(positions, leader, q_leader):
 def scene_yaml(ids, offsets, height, panels, core):
     """A scene of the node's default wing (span 10, chord 1, alpha 5) per
     aircraft, as test_node_advice.py writes it."""
-    lines = ['wake: freestream', f'core_radius: {core}']
+    # The advice's model: its core and its trim, which turns the normals.
+    lines = ['wake: freestream', f'core_radius: {core}', 'trim_rotation: normals']
     if height is not None:
         lines.append(f'ground_height: {height!r}')
     lines.append('surfaces:')

@@ -33,7 +33,8 @@ PANELS = 16
 
 
 def scene(core):
-    lines = [f'wake: freestream\nground_height: {HEIGHT}\ncore_radius: {core}\nsurfaces:']
+    # The advice's model: its core and its trim, which turns the normals.
+    lines = [f'wake: freestream\nground_height: {HEIGHT}\ncore_radius: {core}\ntrim_rotation: normals\nsurfaces:']
     for i in IDS:
         o = OFFSETS[i]
         lines.append(f'  - {{id: {i}, span: 10, root_chord: 1, panels: {PANELS}, alpha_deg: 5, '

@@ -3,7 +3,9 @@
 rcl_interfaces services rclpy calls (what ros2cli would do): values from
 the params file and -p are served, a valid change is applied (and shows in
 the advice), an invalid one is refused with the reason and leaves the value
-as it was, and parameters that name DDS entities are read-only."""
+as it was (absurd rates included), a rate change applies at once (the
+slowest rate and back), and parameters that name DDS entities are
+read-only."""
 
 import rclpy
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
@@ -65,8 +67,14 @@ def test():
         check('model.panels' in names and 'aircraft.lead.alpha_deg' in names, f'listed: {names}')
 
         r = set_one('rate_hz', value(ParameterType.PARAMETER_DOUBLE, -1.0))
-        check(not r.successful and 'rate_hz' in r.reason and 'positive' in r.reason, f'rate_hz -1: {r}')
+        check(not r.successful and 'rate_hz' in r.reason and 'between' in r.reason, f'rate_hz -1: {r}')
         check(get_values('rate_hz')[0].double_value == 5.0, 'a refused value was applied')
+        # Rates whose period no timer keeps are refused (1e10 once answered
+        # success and then killed the node).
+        for absurd in (1e10, 1e308, 1e-30, 5e-324):
+            r = set_one('rate_hz', value(ParameterType.PARAMETER_DOUBLE, absurd))
+            check(not r.successful and 'rate_hz' in r.reason, f'rate_hz {absurd}: {r}')
+        check(fd.alive(), 'the node exited after absurd rates')
         r = set_one('aircraft_ids', value(ParameterType.PARAMETER_STRING_ARRAY, ['x']))
         check(not r.successful and 'restart' in r.reason, f'aircraft_ids: {r}')
         r = set_one('rate_hz', value(ParameterType.PARAMETER_INTEGER, 3))
@@ -91,6 +99,17 @@ def test():
         w = wing(advice.last(), 'left1')
         check(abs(w.recommended_dy - w.dy) < 1e-9, f'dy held: {w.dy} → {w.recommended_dy}')
         check(abs(w.recommended_dz - w.dz) > 1e-3, f'dz should move: {w.dz} → {w.recommended_dz}')
+
+        # The slowest rate, then back: the new rate applies at once, not
+        # after the old 100 s period (a lowered rate once never came back).
+        r = set_one('rate_hz', value(ParameterType.PARAMETER_DOUBLE, 0.01))
+        check(r.successful, f'rate_hz 0.01: {r.reason}')
+        held()
+        advice.msgs.clear()
+        r = set_one('rate_hz', value(ParameterType.PARAMETER_DOUBLE, 20.0))
+        check(r.successful, f'rate_hz 20: {r.reason}')
+        wait_until(lambda: held() and len(advice.msgs) >= 3, 3, 'advice within a few periods of rate 20 after 0.01',
+                   nodes=[node], describe=advice.describe)
         check(fd.alive(), 'the node exited')
 
 

@@ -18,7 +18,8 @@ OFFSETS = {'lead': (0, 0, 0), 'left1': (11, -8, 0), 'right1': (11, 8, 0)}
 
 
 def scene(core):
-    s = f'wake: freestream\nground_height: 20\ncore_radius: {core}\nsurfaces:\n'
+    # The advice's model: its core and its trim, which turns the normals.
+    s = f'wake: freestream\nground_height: 20\ncore_radius: {core}\ntrim_rotation: normals\nsurfaces:\n'
     for i, o in OFFSETS.items():
         s += f'  - {{id: {i}, span: 10, root_chord: 1, panels: {PANELS}, alpha_deg: 5, position: {list(o)}}}\n'
     return s
