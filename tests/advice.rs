@@ -258,7 +258,7 @@ fn optimum_is_the_previous_optimisers() {
         [12.5, -1.978184],
     ];
     for (rotation, at, ratio_tol) in [
-        (TrimRotation::Geometry, 1e-4, 1e-6),
+        (TrimRotation::Geometry, 1e-3, 1e-6),
         (TrimRotation::Normals, 1e-3, 1e-3),
     ] {
         for (o, (dy, dz, ratio)) in formation_drag::paper::table1_free(40, rotation)

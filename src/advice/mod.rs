@@ -26,6 +26,7 @@ pub mod sqp;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
+use crate::geometry::lattice::Wake;
 use crate::scene::Scene;
 use crate::solve::model::Formation;
 use crate::solve::sensitivity::{objective_gradient, sensitivities};
@@ -608,9 +609,30 @@ pub fn advise_from(
     // Warm, the optimiser goes on from the previous recommendation (within
     // this cycle's bounds), so that a few iterations per cycle track the
     // optimum as the formation moves (a real-time iteration scheme).
+    // Cold, it starts in the wakes when that lies within the bounds (a
+    // start clipped by the trust region says little of where in it the
+    // optimum is), is feasible, and is better than where the trailers are:
+    // the optimiser's first iterations then refine a place near the
+    // optimum instead of crawling towards it. Held offsets stay held.
+    let clip = |v: &[f64]| -> Vec<f64> { (0..x0.len()).map(|i| v[i].clamp(lower[i], upper[i])).collect() };
     let mut x = match warm {
-        Some(w) => (0..x0.len()).map(|i| w.offsets[i].clamp(lower[i], upper[i])).collect(),
-        None => x0.clone(),
+        Some(w) => clip(&w.offsets),
+        None => {
+            let start: Vec<f64> = (wake_start(&model, WAKE_OVERLAP).into_iter().enumerate())
+                .map(|(i, v)| if lower[i] == upper[i] { lower[i] } else { v })
+                .collect();
+            let inside = (0..x0.len()).all(|i| (lower[i]..=upper[i]).contains(&start[i]));
+            let start = clip(&start);
+            let here = model.state(&x0)?;
+            let movers: Vec<usize> = model.trailers.clone();
+            let better = inside
+                && start != x0
+                && model.state(&start).is_ok_and(|there| {
+                    let feasible = model.constraints(&start, &there, &movers).iter().all(|g| *g <= 0.0);
+                    feasible && model.ratio(&there, None) < model.ratio(&here, None)
+                });
+            if better { start } else { x0.clone() }
+        }
     };
     let mut statuses = vec![SqpStatus::Converged; trailers.len()];
     let mut hessians = Vec::new();
@@ -656,6 +678,49 @@ pub fn advise_from(
         hessians,
     };
     Ok((advice, warm_out))
+}
+
+/// The tip overlap of a cold start in the wakes, spans of the wing ahead:
+/// the middle of the optima of the cored model (0.066–0.099 span over the
+/// advice bench's V, the five-wing V and Table 1 with Δy free). The legs of
+/// a lifting line do not roll up here, so the π/4 spacing of a rolled-up
+/// pair does not apply.
+const WAKE_OVERLAP: f64 = 0.08;
+
+/// A start in the wakes: each trailer, taken from the front, placed with
+/// its wing tip `overlap` spans inboard of the tip of the aircraft ahead of
+/// it that is nearest in span, on its side, at the height of that
+/// aircraft's wake where the trailer is (its trailing edge's for the
+/// freestream wake; the chord line's, at the trailer, for the chord wake).
+fn wake_start(model: &Model, overlap: f64) -> Vec<f64> {
+    let f = &model.base;
+    let lead = model.pivots[f.leader];
+    let mut placed: Vec<(usize, [f64; 3])> = vec![(f.leader, lead)];
+    let mut order: Vec<usize> = (0..model.trailers.len()).collect();
+    order.sort_by(|&a, &b| model.pivots[model.trailers[a]][0].total_cmp(&model.pivots[model.trailers[b]][0]));
+    let mut x = model.x0.clone();
+    for k in order {
+        let a = model.trailers[k];
+        let p = model.pivots[a];
+        let ahead = placed
+            .iter()
+            .filter(|(_, q)| q[0] < p[0] - f.specs[f.aircraft_main[a]].root_chord)
+            .min_by(|(_, q), (_, r)| (p[1] - q[1]).abs().total_cmp(&(p[1] - r[1]).abs()));
+        let Some(&(j, q)) = ahead else { continue };
+        let (bj, bk) = (f.span(f.aircraft_main[j]), f.span(f.aircraft_main[a]));
+        let side = if p[1] >= q[1] { 1.0 } else { -1.0 };
+        let y = q[1] + side * (0.5 * (bj + bk) - overlap * bj);
+        let spec = &f.specs[f.aircraft_main[j]];
+        let alpha = spec.alpha_deg.to_radians();
+        let z = match f.wake {
+            Wake::Freestream => q[2] - 0.75 * spec.root_chord * alpha.sin(),
+            Wake::Chord => q[2] - (p[0] - q[0]) * alpha.tan(),
+        };
+        x[2 * k] = y - lead[1];
+        x[2 * k + 1] = z - lead[2];
+        placed.push((a, [p[0], y, z]));
+    }
+    x
 }
 
 /// The bounds of the offsets `x0` (`[Δy₀, Δz₀, Δy₁, …]`): each range
