@@ -624,6 +624,7 @@ pub fn advise_from(
             let inside = (0..x0.len()).all(|i| (lower[i]..=upper[i]).contains(&start[i]));
             let start = clip(&start);
             let here = model.state(&x0)?;
+            let now_state = model.here.take();
             let movers: Vec<usize> = model.trailers.clone();
             let better = inside
                 && start != x0
@@ -631,7 +632,14 @@ pub fn advise_from(
                     let feasible = model.constraints(&start, &there, &movers).iter().all(|g| *g <= 0.0);
                     feasible && model.ratio(&there, None) < model.ratio(&here, None)
                 });
-            if better { start } else { x0.clone() }
+            if better {
+                start
+            } else {
+                // The state where the trailers are serves the optimiser's
+                // first iteration again.
+                model.here = now_state;
+                x0.clone()
+            }
         }
     };
     let mut statuses = vec![SqpStatus::Converged; trailers.len()];

@@ -489,6 +489,22 @@ fn kinked_at<T: Real, C: CoreFn>(
     (vb, std::array::from_fn(|d| vc[d] + vt[d]))
 }
 
+/// A node's offset `r` from the field point and its norm `n` (computed
+/// once by [`node_offsets`]) as duals in the point's `y` and `z`:
+/// `∂r/∂p` is the identity, `∂n/∂p = r/n`.
+#[inline(always)]
+fn node_dual(r: [f64; 3], n: f64) -> ([Dual; 3], Dual) {
+    let inv = 1.0 / n;
+    let r: [Dual; 3] = std::array::from_fn(|d| Dual::coordinate(r[d], d));
+    (
+        r,
+        Dual {
+            v: n,
+            d: [r[1].v * inv, r[2].v * inv],
+        },
+    )
+}
+
 /// `r` as an offset of the field point, with its gradient in the point,
 /// and its norm.
 #[inline(always)]
@@ -511,8 +527,8 @@ fn gradient_elements<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], gamma: &[f64], le
         }
     }
     node_offsets(sh, p, s);
-    let a = [&s.rx[..m], &s.ry[..m], &s.rz[..m]];
-    let b = [&s.rx[1..=m], &s.ry[1..=m], &s.rz[1..=m]];
+    let a = [&s.rx[..m], &s.ry[..m], &s.rz[..m], &s.rn[..m]];
+    let b = [&s.rx[1..=m], &s.ry[1..=m], &s.rz[1..=m], &s.rn[1..=m]];
     let bl = [&sh.bound_len.l2[..m], &sh.bound_len.inv_l2[..m]];
     // Γ of the padding past the last strip is zero.
     let (gamma, legs) = (&gamma[..m - 1], &legs[..m]);
@@ -553,14 +569,14 @@ fn gradient_elements<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], gamma: &[f64], le
 /// bound segment's and the leg's velocity of one from the offsets of the
 /// point from it and the next.
 #[inline(always)]
-fn gradient_loop<F>(a: [&[f64]; 3], b: [&[f64]; 3], [gamma, legs]: [&[f64]; 2], out: [&mut [f64]; 6], element: F)
+fn gradient_loop<F>(a: [&[f64]; 4], b: [&[f64]; 4], [gamma, legs]: [&[f64]; 2], out: [&mut [f64]; 6], element: F)
 where
     F: Fn(usize, [Dual; 3], Dual, [Dual; 3], Dual) -> ([Dual; 3], [Dual; 3]),
 {
     let m = legs.len();
     for k in 0..m {
-        let (r1, n1) = dual_offset([a[0][k], a[1][k], a[2][k]]);
-        let (r2, n2) = dual_offset([b[0][k], b[1][k], b[2][k]]);
+        let (r1, n1) = node_dual([a[0][k], a[1][k], a[2][k]], a[3][k]);
+        let (r2, n2) = node_dual([b[0][k], b[1][k], b[2][k]], b[3][k]);
         let (vb, vl) = element(k, r1, n1, r2, n2);
         let g = if k < gamma.len() { gamma[k] } else { 0.0 };
         for d in 0..3 {
