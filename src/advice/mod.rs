@@ -609,9 +609,10 @@ pub fn advise_from(
     // Warm, the optimiser goes on from the previous recommendation (within
     // this cycle's bounds), so that a few iterations per cycle track the
     // optimum as the formation moves (a real-time iteration scheme).
-    // Cold, it starts in the wakes when that lies within the bounds (a
-    // start clipped by the trust region says little of where in it the
-    // optimum is), is feasible, and is better than where the trailers are:
+    // Cold, it starts in the wakes when the trailers are not already there
+    // and that start lies within the bounds (a start clipped by the trust
+    // region says little of where in it the optimum is), is feasible, and
+    // is better than where the trailers are:
     // the optimiser's first iterations then refine a place near the
     // optimum instead of crawling towards it. Held offsets stay held.
     let clip = |v: &[f64]| -> Vec<f64> { (0..x0.len()).map(|i| v[i].clamp(lower[i], upper[i])).collect() };
@@ -626,8 +627,10 @@ pub fn advise_from(
             let here = model.state(&x0)?;
             let now_state = model.here.take();
             let movers: Vec<usize> = model.trailers.clone();
+            // Already in the wakes, the trailers are as good a start.
+            let near = (0..x0.len()).all(|i| (start[i] - x0[i]).abs() <= WAKE_NEAR * span);
             let better = inside
-                && start != x0
+                && !near
                 && model.state(&start).is_ok_and(|there| {
                     let feasible = model.constraints(&start, &there, &movers).iter().all(|g| *g <= 0.0);
                     feasible && model.ratio(&there, None) < model.ratio(&here, None)
@@ -694,6 +697,10 @@ pub fn advise_from(
 /// a lifting line do not roll up here, so the π/4 spacing of a rolled-up
 /// pair does not apply.
 const WAKE_OVERLAP: f64 = 0.08;
+
+/// How close to the wake start (spans, every offset) the trailers may be
+/// for it to be passed over: there they are already in the wakes.
+const WAKE_NEAR: f64 = 0.05;
 
 /// A start in the wakes: each trailer, taken from the front, placed with
 /// its wing tip `overlap` spans inboard of the tip of the aircraft ahead of
