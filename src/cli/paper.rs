@@ -216,8 +216,9 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
     let _ = writeln!(md, "### Table 1 with Δy free\n");
     let _ = writeln!(
         md,
-        "Each trailer optimises its own drag over Δy and Δz (advice SQP, core 0.25 c, N = 60 cosine), from Δy = 5 in the \
-         wake plane:\n"
+        "Each trailer optimises its own drag over Δy and Δz (advice SQP, core 0.25 c, N = 60 cosine, the trim turning \
+         the normals: its ratios differ from the geometric trim's by at most 6e-4, below the mesh error), from Δy = 5 in \
+         the wake plane:\n"
     );
     let _ = writeln!(
         md,
