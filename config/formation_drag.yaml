@@ -69,5 +69,10 @@
       robust_sigma: 0.0           # position error sigma of the robust objective, spans; 0: nominal
       core_radius: 0.25           # vortex core of the model, leader root chords
       trim_rotation: normals      # normals: the trim turns the boundary condition, the lattice stays (fast); geometry: the lattice pitches
-      max_iterations: 40          # SQP iterations per optimisation (per cycle: a few, e.g. 2, hold the cycle time and go on next cycle, not_converged until settled)
+      max_iterations: 40          # SQP iterations of one optimisation at most (the optimizer's steps below take fewer)
       tolerance: 1.0e-05          # converged when no offset moves more, leader spans
+
+    optimizer:                    # how the optimiser runs beside the cycles, which publish every drag ratio at rate_hz regardless
+      background: true            # wall clock: a background task, whose latest result each cycle publishes with its age (read-only);
+                                  # with use_sim_time (and in the bag replay) it runs inline, so that the output depends on the inputs only
+      iterations_per_cycle: 2     # SQP iterations per step (per cycle inline, per result in the background), each going on from the last

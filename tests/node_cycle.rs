@@ -1,10 +1,12 @@
 //! The node's cycle against the library called directly on the same
 //! geometry: frames (ENU, NED, leader-relative), heading from yaw and from
-//! velocity, heights, and what is flagged.
+//! velocity, heights, and what is flagged; and its schedule: the ratios
+//! every cycle whatever the optimiser does, its result reported with its
+//! age, and the inline budget that spreads an optimisation over cycles.
 
 use formation_drag::advice::advise;
 use formation_drag::node::config::{AltitudeSource, NodeConfig, PoseReference, PoseSource};
-use formation_drag::node::cycle::run;
+use formation_drag::node::cycle::{CycleState, Optimiser, Recommendation, run};
 use formation_drag::node::inputs::Inputs;
 use formation_drag::node::msgs::{
     Header, Odometry, Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, Range, Time, WingAdvice,
@@ -12,6 +14,10 @@ use formation_drag::node::msgs::{
 use formation_drag::scene::{Scene, Trim, TrimRotation};
 
 const NOW: Time = Time { sec: 100, nanosec: 0 };
+
+/// The optimiser run inline to convergence within one cycle, so that a
+/// cycle's recommendation is the library's advice.
+const CONVERGED: Optimiser = Optimiser::Inline { iterations: usize::MAX };
 
 /// A small, quick formation: three AR 10 wings of 12 strips.
 fn config() -> NodeConfig {
@@ -110,7 +116,14 @@ fn enu_world_poses_give_the_library_numbers_at_any_heading() {
     let c = config();
     let truth = direct(&c, Some(HEIGHT));
     for yaw in [0.0, 1.1, -2.5] {
-        let out = run(&c, &c.advice.settings().unwrap(), &enu_inputs(&c, yaw), NOW, None);
+        let out = run(
+            &c,
+            &c.advice.settings().unwrap(),
+            &enu_inputs(&c, yaw),
+            NOW,
+            None,
+            CONVERGED,
+        );
         assert_matches(&out, &truth);
         assert_eq!(out.advice.header.stamp, NOW);
         assert_eq!(out.advice.header.frame_id, "lead/flight_path");
@@ -133,7 +146,7 @@ fn ned_world_poses_give_the_same_advice() {
     }
     ned.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
     let s = c.advice.settings().unwrap();
-    assert_matches(&run(&c, &s, &ned, NOW, None), &direct(&c, Some(HEIGHT)));
+    assert_matches(&run(&c, &s, &ned, NOW, None, CONVERGED), &direct(&c, Some(HEIGHT)));
 }
 
 #[test]
@@ -148,7 +161,7 @@ fn leader_relative_poses_need_no_leader_pose() {
     }
     inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
     let s = c.advice.settings().unwrap();
-    assert_matches(&run(&c, &s, &inputs, NOW, None), &direct(&c, Some(HEIGHT)));
+    assert_matches(&run(&c, &s, &inputs, NOW, None, CONVERGED), &direct(&c, Some(HEIGHT)));
 }
 
 #[test]
@@ -192,7 +205,7 @@ fn odometry_heading_follows_the_velocity() {
         inputs.tracks[i].on_odometry(&o, NOW, &c);
     }
     let s = c.advice.settings().unwrap();
-    let out = run(&c, &s, &inputs, NOW, None);
+    let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
     for (k, o) in OFFSETS.iter().enumerate() {
         let w = &out.advice.wings[k + 1];
         assert!((w.dx - o[0]).abs() < 1e-9 && (w.dy - o[1]).abs() < 1e-9, "{w:?}");
@@ -232,7 +245,7 @@ fn poses_of_different_instants_are_aligned_along_the_track() {
     }
     inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
     let s = c.advice.settings().unwrap();
-    let out = run(&c, &s, &inputs, NOW, None);
+    let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
     assert_matches(&out, &direct(&c, Some(HEIGHT)));
     // The speed that aligned them is in each aircraft's diagnostics.
     for status in &out.diagnostics.status[1..] {
@@ -240,7 +253,7 @@ fn poses_of_different_instants_are_aligned_along_the_track() {
         assert_eq!(speed.map(|kv| kv.value.as_str()), Some("50.000"), "{}", status.name);
     }
     c.time_align = false;
-    let out = run(&c, &s, &inputs, NOW, None);
+    let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
     for (k, o) in OFFSETS.iter().enumerate() {
         let w = &out.advice.wings[k + 1];
         let expect = o[0] - speed * f64::from(lags[k + 1]) * 1e-3;
@@ -268,7 +281,7 @@ fn relative_poses_are_aligned_by_their_own_drift() {
         }
     }
     inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
-    let out = run(&c, &c.advice.settings().unwrap(), &inputs, NOW, None);
+    let out = run(&c, &c.advice.settings().unwrap(), &inputs, NOW, None, CONVERGED);
     for (k, o) in OFFSETS.iter().enumerate() {
         let w = &out.advice.wings[k + 1];
         assert!((w.dx - o[0]).abs() < 1e-9, "{}: dx {} vs {}", w.id, w.dx, o[0]);
@@ -296,7 +309,7 @@ fn stale_and_invalid_inputs_are_left_out_and_flagged() {
         later,
         &c,
     );
-    let out = run(&c, &s, &inputs, later, None);
+    let out = run(&c, &s, &inputs, later, None, CONVERGED);
     let w = &out.advice.wings;
     assert_eq!(w[1].status, WingAdvice::STATUS_INVALID_INPUT);
     assert!(w[1].message.contains("position is not finite"), "{}", w[1].message);
@@ -341,7 +354,7 @@ fn no_leader_no_model() {
     let s = c.advice.settings().unwrap();
     let mut inputs = enu_inputs(&c, 0.0);
     inputs.tracks[0].pose = None;
-    let out = run(&c, &s, &inputs, NOW, None);
+    let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
     assert_eq!(out.advice.wings[0].status, WingAdvice::STATUS_NO_DATA);
     assert!(
         out.advice.wings[1..]
@@ -350,4 +363,109 @@ fn no_leader_no_model() {
     );
     assert!(out.advice.formation_drag_ratio.is_nan());
     assert_eq!(out.diagnostics.status[0].level, 2);
+}
+
+/// With the optimiser beside the cycle and no result from it yet, the
+/// cycle still gives every ratio (the library's, where the aircraft are),
+/// says the recommendation is not there yet, and hands on the formation
+/// for the optimiser.
+#[test]
+fn ratios_do_not_wait_for_the_optimiser() {
+    let c = config();
+    let s = c.advice.settings().unwrap();
+    let truth = direct(&c, Some(HEIGHT));
+    let out = run(&c, &s, &enu_inputs(&c, 0.3), NOW, None, Optimiser::Beside(None));
+    let w = &out.advice.wings;
+    assert!((w[0].drag_ratio - truth.now.aircraft[0].cd_ratio.unwrap()).abs() < 1e-9);
+    for (k, t) in truth.trailers.iter().enumerate() {
+        assert!((w[k + 1].drag_ratio - t.cd_ratio).abs() < 1e-9, "{:?}", w[k + 1]);
+        assert_eq!(w[k + 1].status, WingAdvice::STATUS_NOT_CONVERGED);
+        assert!(
+            w[k + 1].message.contains("no recommendation yet"),
+            "{}",
+            w[k + 1].message
+        );
+        assert!(w[k + 1].recommended_dy.is_nan());
+    }
+    assert!((out.advice.formation_drag_ratio - truth.total_cd_ratio).abs() < 1e-9);
+    assert!(out.advice.recommendation_age.is_nan());
+    assert_eq!(out.advice.recommendation_stamp, Time::default());
+    let job = out.job.expect("the formation for the optimiser");
+    assert_eq!(job.stamp, NOW);
+    assert_eq!(job.scene.surfaces.len(), 3);
+}
+
+/// A result of the optimiser for poses half a second older is reported
+/// with that age, its recommendation as it was, and the correction from
+/// where each trailer is now.
+#[test]
+fn a_recommendation_of_earlier_poses_comes_with_its_age() {
+    let c = config();
+    let s = c.advice.settings().unwrap();
+    let earlier = Recommendation {
+        stamp: Time {
+            sec: NOW.sec - 1,
+            nanosec: 500_000_000,
+        },
+        advice: direct(&c, Some(HEIGHT)),
+    };
+    let out = run(
+        &c,
+        &s,
+        &enu_inputs(&c, 0.3),
+        NOW,
+        None,
+        Optimiser::Beside(Some(&earlier)),
+    );
+    assert!((out.advice.recommendation_age - 0.5).abs() < 1e-12);
+    assert_eq!(out.advice.recommendation_stamp, earlier.stamp);
+    for (k, t) in earlier.advice.trailers.iter().enumerate() {
+        let w = &out.advice.wings[k + 1];
+        assert_eq!([w.recommended_dy, w.recommended_dz], t.recommended);
+        assert!((w.correction_dy - (t.recommended[0] - OFFSETS[k][1])).abs() < 1e-9);
+        assert!((w.correction_dz - (t.recommended[1] - OFFSETS[k][2])).abs() < 1e-9);
+        assert_eq!(w.predicted_drag_ratio, t.cd_ratio_recommended);
+    }
+}
+
+/// Inline, two SQP iterations a cycle from the previous cycle's state: the
+/// first cycles say the optimiser has not converged, and within a few
+/// cycles the recommendation is the library's converged advice, the same
+/// bit for bit on a second run.
+#[test]
+fn an_inline_budget_spreads_the_optimisation_over_cycles() {
+    let c = config();
+    let s = c.advice.settings().unwrap();
+    let truth = direct(&c, Some(HEIGHT));
+    let inputs = enu_inputs(&c, 0.3);
+    let cycles = |n: usize| {
+        let mut state: Option<CycleState> = None;
+        let mut outs = Vec::new();
+        for _ in 0..n {
+            let mut out = run(
+                &c,
+                &s,
+                &inputs,
+                NOW,
+                state.as_ref(),
+                Optimiser::Inline { iterations: 2 },
+            );
+            state = Some(std::mem::take(&mut out.state));
+            outs.push(out);
+        }
+        outs
+    };
+    let outs = cycles(12);
+    assert_eq!(outs[0].advice.wings[1].status, WingAdvice::STATUS_NOT_CONVERGED);
+    assert!(
+        outs[0].advice.evaluations < truth.evaluations as u32,
+        "{}",
+        outs[0].advice.evaluations
+    );
+    let last = outs.last().unwrap();
+    assert_matches(last, &truth);
+    assert!(last.advice.wings[1..].iter().all(|w| w.status == WingAdvice::STATUS_OK));
+    assert_eq!(last.advice.recommendation_age, 0.0);
+    let again = cycles(12);
+    assert!(outs.iter().zip(&again).all(|(a, b)| a.advice == b.advice));
 }

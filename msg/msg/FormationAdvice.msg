@@ -3,6 +3,10 @@
 #
 # header.stamp is the stamp of the newest input used in this cycle;
 # header.frame_id names the leader's flight-path frame the offsets are in.
+# The drag ratios are of this cycle's poses. The recommendation is the
+# optimiser's latest result, which may be of earlier poses (it runs beside
+# the cycle, a few iterations at a time): recommendation_stamp says which,
+# and each wing's status whether it has settled.
 
 std_msgs/Header header
 
@@ -15,5 +19,8 @@ WingAdvice[] wings                # every configured aircraft, leader first
 
 float64 formation_drag_ratio              # sum of induced drags over the sum alone, now
 float64 predicted_formation_drag_ratio    # the same at the recommended offsets
-uint32 evaluations                # trimmed solves the optimiser used
-float64 cycle_time                # wall time of this cycle's model and optimiser, s
+uint32 evaluations                # trimmed solves the optimiser used for the recommendation
+float64 cycle_time                # wall time of this cycle (its model, and the optimiser's step when inline), s
+builtin_interfaces/Time recommendation_stamp  # header.stamp of the poses the recommendation was computed for (zero: none yet)
+float64 recommendation_age        # header.stamp minus recommendation_stamp, s (NaN: no recommendation yet)
+uint32 skipped_ticks              # ticks of rate_hz skipped before this cycle because a cycle overran

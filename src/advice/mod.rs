@@ -213,6 +213,11 @@ impl Here {
 }
 
 impl WarmStart {
+    /// Whether the state was made for these aircraft and horseshoes.
+    fn fits(&self, aircraft: &[String], unknowns: usize, offsets: usize) -> bool {
+        self.aircraft == aircraft && self.unknowns == unknowns && self.offsets.len() == offsets
+    }
+
     fn near(&self) -> Near<'_> {
         Near {
             from: &self.offsets,
@@ -524,6 +529,87 @@ impl Problem for Sub<'_, '_> {
     }
 }
 
+/// The optimiser's model where the aircraft are now: the cored scene, its
+/// formation, the trim there and its solution.
+struct Present {
+    cored: Scene,
+    base: Formation,
+    targets: Vec<Target>,
+    trailers: Vec<usize>,
+    pivots: Vec<[f64; 3]>,
+    /// The trailers' offsets now, `[Δy₀, Δz₀, Δy₁, …]`.
+    x0: Vec<f64>,
+    unknowns: usize,
+    now_trim: Trimmed,
+    now: Solution,
+}
+
+/// [`Present`] for a scene, its trim started from `warm` when that fits.
+fn present(scene: &Scene, settings: &AdviceSettings, warm: Option<&WarmStart>) -> Result<Present, AdviceError> {
+    settings
+        .validate()
+        .map_err(|(key, why)| AdviceError::Invalid { key, why })?;
+    let lead_chord = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.root_chord);
+    let cored = Scene {
+        core_radius: settings.core_radius * lead_chord,
+        trim_rotation: settings.trim_rotation,
+        ..scene.clone()
+    };
+    cored.validate().map_err(SolveError::from)?;
+    let base = Formation::new(&cored);
+    let targets = targets(&cored, &base);
+    let trailers: Vec<usize> = (0..base.aircraft_count()).filter(|&a| a != base.leader).collect();
+    let pivots: Vec<[f64; 3]> = (0..base.aircraft_count()).map(|a| base.pivot(a)).collect();
+    let leader_at = pivots[base.leader];
+    let x0: Vec<f64> = trailers
+        .iter()
+        .flat_map(|&a| [pivots[a][1] - leader_at[1], pivots[a][2] - leader_at[2]])
+        .collect();
+    let unknowns = base.bodies.iter().map(|b| b.len()).sum();
+    let now_trim = match warm.filter(|w| w.fits(&base.aircraft_ids, unknowns, x0.len())) {
+        Some(w) => trim_near(&base, &targets, &x0, Some(w.near()), TRIM_TOLERANCE)?,
+        None => trim(&base, &targets)?,
+    };
+    let now = solution(&cored, &base, &now_trim)?;
+    Ok(Present {
+        cored,
+        base,
+        targets,
+        trailers,
+        pivots,
+        x0,
+        unknowns,
+        now_trim,
+        now,
+    })
+}
+
+/// Every aircraft's trimmed drag ratio where it is now, in the optimiser's
+/// model (its core and trim), without optimising: what the advice reports
+/// as [`Advice::now`], for a cycle that publishes ratios while the
+/// optimiser runs elsewhere. The trim starts from `warm` (the previous
+/// call's, or an advice's) when it fits, and the returned state starts the
+/// next call; it carries `warm`'s optimiser state on.
+pub fn ratios_from(
+    scene: &Scene,
+    settings: &AdviceSettings,
+    warm: Option<&WarmStart>,
+) -> Result<(Solution, WarmStart), AdviceError> {
+    let p = present(scene, settings, warm)?;
+    let warm = warm.filter(|w| w.fits(&p.base.aircraft_ids, p.unknowns, p.x0.len()));
+    let next = WarmStart {
+        aircraft: p.base.aircraft_ids.clone(),
+        unknowns: p.unknowns,
+        offsets: p.x0,
+        delta: p.now_trim.delta,
+        gamma: p.now_trim.eval.gamma,
+        jacobian: p.now_trim.jacobian,
+        slope: None,
+        hessians: warm.map(|w| w.hessians.clone()).unwrap_or_default(),
+    };
+    Ok((p.now, next))
+}
+
 /// Advice for a scene: its surfaces where they are now, and its
 /// `advice` settings.
 pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, AdviceError> {
@@ -540,35 +626,19 @@ pub fn advise_from(
     settings: &AdviceSettings,
     warm: Option<&WarmStart>,
 ) -> Result<(Advice, WarmStart), AdviceError> {
-    settings
-        .validate()
-        .map_err(|(key, why)| AdviceError::Invalid { key, why })?;
-    let lead_chord = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.root_chord);
-    let cored = Scene {
-        core_radius: settings.core_radius * lead_chord,
-        trim_rotation: settings.trim_rotation,
-        ..scene.clone()
-    };
-    cored.validate().map_err(SolveError::from)?;
-    let base = Formation::new(&cored);
-    let targets = targets(&cored, &base);
-    let lead_main = base.aircraft_main[base.leader];
-    let span = base.span(lead_main);
-    let trailers: Vec<usize> = (0..base.aircraft_count()).filter(|&a| a != base.leader).collect();
-    let pivots: Vec<[f64; 3]> = (0..base.aircraft_count()).map(|a| base.pivot(a)).collect();
-    let leader_at = pivots[base.leader];
-    let x0: Vec<f64> = trailers
-        .iter()
-        .flat_map(|&a| [pivots[a][1] - leader_at[1], pivots[a][2] - leader_at[2]])
-        .collect();
-    let unknowns = base.bodies.iter().map(|b| b.len()).sum();
-    let warm =
-        warm.filter(|w| w.aircraft == base.aircraft_ids && w.unknowns == unknowns && w.offsets.len() == x0.len());
-    let now_trim = match warm {
-        Some(w) => trim_near(&base, &targets, &x0, Some(w.near()), TRIM_TOLERANCE)?,
-        None => trim(&base, &targets)?,
-    };
-    let now = solution(&cored, &base, &now_trim)?;
+    let Present {
+        cored,
+        base,
+        targets,
+        trailers,
+        pivots,
+        x0,
+        unknowns,
+        now_trim,
+        now,
+    } = present(scene, settings, warm)?;
+    let warm = warm.filter(|w| w.fits(&base.aircraft_ids, unknowns, x0.len()));
+    let span = base.span(base.aircraft_main[base.leader]);
     let solo_drag: Vec<f64> = now
         .aircraft
         .iter()

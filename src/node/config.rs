@@ -288,6 +288,33 @@ pub struct NodeConfig {
     /// Per-aircraft wings, keyed by id; keys not given come from `wing`.
     pub aircraft: BTreeMap<String, Wing>,
     pub advice: Advice,
+    pub optimizer: Optimizer,
+}
+
+/// How the optimiser runs beside the cycles, which publish every
+/// aircraft's drag ratio at `rate_hz` whatever it does.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Optimizer {
+    /// On the wall clock, run the optimiser in a background task that
+    /// takes the newest cycle's formation each time it has a result, so
+    /// that no cycle waits for it. With `use_sim_time`, and in the bag
+    /// replay, it always runs inline: each cycle runs its next
+    /// `iterations_per_cycle` iterations, so that the output depends on the
+    /// inputs only.
+    pub background: bool,
+    /// SQP iterations per step of the optimiser (per cycle inline, per
+    /// result in the background); each step goes on from the last.
+    pub iterations_per_cycle: usize,
+}
+
+impl Default for Optimizer {
+    fn default() -> Self {
+        Optimizer {
+            background: true,
+            iterations_per_cycle: 2,
+        }
+    }
 }
 
 impl Default for NodeConfig {
@@ -316,6 +343,7 @@ impl Default for NodeConfig {
             wing: Wing::default(),
             aircraft: BTreeMap::new(),
             advice: Advice::default(),
+            optimizer: Optimizer::default(),
         }
     }
 }
@@ -350,6 +378,15 @@ impl NodeConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         within("rate_hz", self.rate_hz, RATE_HZ_RANGE)?;
         within("stale_timeout_s", self.stale_timeout_s, STALE_TIMEOUT_S_RANGE)?;
+        if !(1..=1000).contains(&self.optimizer.iterations_per_cycle) {
+            return bad(
+                "optimizer.iterations_per_cycle",
+                format!(
+                    "must be between 1 and 1000, got {}",
+                    self.optimizer.iterations_per_cycle
+                ),
+            );
+        }
         if !(self.min_heading_speed.is_finite() && self.min_heading_speed >= 0.0) {
             return bad(
                 "min_heading_speed",

@@ -2,6 +2,15 @@
 //! inputs received so far and the time: the live node and the bag replay
 //! both call [`run`], so that they give the same numbers.
 //!
+//! Each cycle computes every aircraft's trimmed drag ratio where it is now
+//! (one trimmed evaluation of the optimiser's model, warm-started), and
+//! reports the optimiser's latest recommendation beside it. The optimiser
+//! runs either inside the cycle, a fixed number of iterations per cycle
+//! from its own state ([`Optimiser::Inline`]: simulated time and bag
+//! replay, so that the output is a function of the inputs), or beside it
+//! ([`Optimiser::Beside`]: the live node's background task, whose latest
+//! result the cycle is handed), so that the ratios never wait for it.
+//!
 //! Offsets are from the leader's root quarter chord, in metres, in the
 //! leader's flight-path frame: x aft, y starboard, z up (the model's
 //! formation frame). The heading is the leader's velocity's when it flies
@@ -14,8 +23,44 @@ use super::msgs::{
     Point, Pose, Quaternion, Time, Vector3Stamped, WingAdvice,
 };
 use crate::advice::settings::{AdviceSettings, Objective};
-use crate::advice::{Advice, AdviceStatus, WarmStart, advise_from};
+use crate::advice::{Advice, AdviceStatus, WarmStart, advise_from, ratios_from};
 use crate::scene::{Scene, Trim};
+use crate::solve::Solution;
+
+/// Where a cycle's recommendation comes from.
+#[derive(Clone, Copy, Debug)]
+pub enum Optimiser<'a> {
+    /// The cycle runs the optimiser's next `iterations` SQP iterations
+    /// itself, after the ratios, going on from the previous cycle's state.
+    Inline { iterations: usize },
+    /// The optimiser runs elsewhere; this is its latest result.
+    Beside(Option<&'a Recommendation>),
+}
+
+/// The optimiser's result for the poses of one instant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Recommendation {
+    /// The header stamp of the cycle whose poses it was computed for.
+    pub stamp: Time,
+    pub advice: Advice,
+}
+
+/// What one cycle leaves for the next.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CycleState {
+    /// The last trim, and inline the optimiser's state.
+    warm: Option<WarmStart>,
+    /// Inline: the latest recommendation.
+    latest: Option<Recommendation>,
+}
+
+/// The formation one cycle modelled, for an optimiser that runs beside the
+/// cycles: its scene and the stamp of its poses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Job {
+    pub scene: Scene,
+    pub stamp: Time,
+}
 
 /// The messages one cycle publishes.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,22 +72,29 @@ pub struct CycleOutput {
     pub offsets: Vec<Vector3Stamped>,
     pub diagnostics: DiagnosticArray,
     pub markers: MarkerArray,
-    /// What the next cycle's optimiser starts from.
-    pub warm: Option<WarmStart>,
+    /// What the next cycle starts from.
+    pub state: CycleState,
+    /// The formation this cycle modelled (none when no model could be
+    /// built), for an optimiser beside the cycles.
+    pub job: Option<Job>,
 }
 
 impl CycleOutput {
-    /// Records the wall time the cycle took, s. It is the one output that
-    /// is not a function of the inputs; offline replay leaves it 0.
-    pub fn set_cycle_time(&mut self, seconds: f64) {
+    /// Records the wall time the cycle took, s, and the ticks skipped
+    /// before it because a cycle overran: the outputs that are not a
+    /// function of the inputs, which offline replay leaves 0.
+    pub fn set_timing(&mut self, seconds: f64, skipped_ticks: u32) {
         self.advice.cycle_time = seconds;
-        if let Some(kv) = self
-            .diagnostics
-            .status
-            .first_mut()
-            .and_then(|s| s.values.iter_mut().find(|kv| kv.key == "cycle_time_s"))
-        {
-            kv.value = format!("{seconds:.6}");
+        self.advice.skipped_ticks = skipped_ticks;
+        self.set_cycle_value("cycle_time_s", format!("{seconds:.6}"));
+        self.set_cycle_value("skipped_ticks", skipped_ticks.to_string());
+    }
+
+    /// Sets one value of the cycle's diagnostic status.
+    fn set_cycle_value(&mut self, key: &str, value: String) {
+        let status = self.diagnostics.status.first_mut();
+        if let Some(kv) = status.and_then(|s| s.values.iter_mut().find(|kv| kv.key == key)) {
+            kv.value = value;
         }
     }
 }
@@ -245,15 +297,17 @@ fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>, settin
     }
 }
 
-/// Runs one cycle at `now` (the node's clock: wall or simulated), the
-/// optimiser starting from the previous cycle's `warm` state.
+/// Runs one cycle at `now` (the node's clock: wall or simulated) from the
+/// previous cycle's state, the recommendation from `optimiser`.
 pub fn run(
     config: &NodeConfig,
     settings: &AdviceSettings,
     inputs: &Inputs,
     now: Time,
-    warm: Option<&WarmStart>,
+    previous: Option<&CycleState>,
+    optimiser: Optimiser,
 ) -> CycleOutput {
+    let warm = previous.and_then(|p| p.warm.as_ref());
     let ids = &config.aircraft_ids;
     let lead = ids.iter().position(|id| *id == config.leader).unwrap_or(0);
     let mut wings: Vec<WingAdvice> = ids
@@ -261,8 +315,12 @@ pub fn run(
         .map(|id| nan_wing(id, WingAdvice::STATUS_NO_DATA, String::new()))
         .collect();
     let mut newest = Time::default();
-    let mut advice: Option<Advice> = None;
-    let mut next_warm = None;
+    let mut present: Option<Solution> = None;
+    let mut state = CycleState {
+        warm: None,
+        latest: previous.and_then(|p| p.latest.clone()),
+    };
+    let mut job = None;
     let mut members: Vec<Member> = Vec::new();
     let mut height = None;
     let relative = config.pose_reference == PoseReference::Leader;
@@ -345,10 +403,27 @@ pub fn run(
                 });
             }
             let scene = scene_of(config, &members, height, settings);
-            match advise_from(&scene, settings, warm) {
-                Ok((a, w)) => {
-                    advice = Some(a);
-                    next_warm = Some(w);
+            let modelled = match optimiser {
+                Optimiser::Inline { iterations } => {
+                    let step = AdviceSettings {
+                        max_iterations: iterations.clamp(1, settings.max_iterations),
+                        ..settings.clone()
+                    };
+                    advise_from(&scene, &step, warm).map(|(a, w)| {
+                        state.latest = Some(Recommendation {
+                            stamp: newest,
+                            advice: a.clone(),
+                        });
+                        (a.now, w)
+                    })
+                }
+                Optimiser::Beside(_) => ratios_from(&scene, settings, warm),
+            };
+            match modelled {
+                Ok((now_solution, w)) => {
+                    present = Some(now_solution);
+                    state.warm = Some(w);
+                    job = Some(Job { scene, stamp: newest });
                 }
                 Err(e) => {
                     for m in &members {
@@ -360,14 +435,23 @@ pub fn run(
             }
         }
     }
+    let recommendation = match optimiser {
+        Optimiser::Inline { .. } => state.latest.as_ref(),
+        Optimiser::Beside(r) => r,
+    };
 
-    // Fill in the members' numbers.
+    // Fill in the members' numbers: the ratios now, and the latest
+    // recommendation for each trailer it has.
     let mut total = (f64::NAN, f64::NAN, 0u32);
-    if let Some(a) = &advice {
-        total = (a.total_cd_ratio, a.total_cd_ratio_recommended, a.evaluations as u32);
+    if let Some(now_solution) = &present {
+        total.0 = now_solution.total_cd_ratio.unwrap_or(f64::NAN);
+        if let Some(r) = recommendation {
+            total.1 = r.advice.total_cd_ratio_recommended;
+            total.2 = r.advice.evaluations as u32;
+        }
         for (k, m) in members.iter().enumerate() {
             let w = &mut wings[m.index];
-            let (now_a, now_s) = (&a.now.aircraft[k], &a.now.surfaces[k]);
+            let (now_a, now_s) = (&now_solution.aircraft[k], &now_solution.surfaces[k]);
             w.drag_ratio = now_a.cd_ratio.unwrap_or(f64::NAN);
             w.cl = now_a.cl;
             w.alpha_deg = now_s.alpha_deg;
@@ -377,12 +461,15 @@ pub fn run(
             if m.index == lead {
                 [w.recommended_dy, w.recommended_dz, w.correction_dy, w.correction_dz] = [0.0; 4];
                 w.predicted_drag_ratio = w.drag_ratio;
-            } else if let Some(t) = a.trailers.iter().find(|t| t.id == w.id) {
+            } else if let Some(t) = recommendation.and_then(|r| r.advice.trailers.iter().find(|t| t.id == w.id)) {
                 [w.recommended_dy, w.recommended_dz] = t.recommended;
-                [w.correction_dy, w.correction_dz] = t.correction;
+                [w.correction_dy, w.correction_dz] = [t.recommended[0] - m.offset[1], t.recommended[1] - m.offset[2]];
                 w.predicted_drag_ratio = t.cd_ratio_recommended;
                 w.status = status_code(t.status);
                 w.message = t.status.describe().into();
+            } else {
+                w.status = WingAdvice::STATUS_NOT_CONVERGED;
+                w.message = "no recommendation yet: the optimiser is still at work".into();
             }
         }
     }
@@ -404,7 +491,15 @@ pub fn run(
             },
         })
         .collect();
-    let diagnostics = diagnostics(config, inputs, &wings, &header, now, advice.as_ref());
+    let rec_stamp = recommendation.map_or(Time::default(), |r| r.stamp);
+    let rec_age = recommendation.map_or(f64::NAN, |r| age(header.stamp, r.stamp));
+    let summary = Summary {
+        model: present.is_some(),
+        ratio: total.0,
+        evaluations: total.2,
+        recommendation_age: rec_age,
+    };
+    let diagnostics = diagnostics(config, inputs, &wings, &header, now, &summary);
     let markers = markers(config, &wings, lead, &header);
     CycleOutput {
         advice: FormationAdvice {
@@ -419,12 +514,16 @@ pub fn run(
             predicted_formation_drag_ratio: total.1,
             evaluations: total.2,
             cycle_time: 0.0,
+            recommendation_stamp: rec_stamp,
+            recommendation_age: rec_age,
+            skipped_ticks: 0,
         },
         drag_ratios,
         offsets,
         diagnostics,
         markers,
-        warm: next_warm,
+        state,
+        job,
     }
 }
 
@@ -435,6 +534,18 @@ fn kv(key: &str, value: impl std::fmt::Display) -> KeyValue {
     }
 }
 
+/// The cycle's own figures in `/diagnostics`.
+struct Summary {
+    /// Whether the formation could be modelled.
+    model: bool,
+    /// The formation's drag ratio now.
+    ratio: f64,
+    /// The optimiser's trimmed solves for the recommendation.
+    evaluations: u32,
+    /// Its age, s (NaN: none yet).
+    recommendation_age: f64,
+}
+
 /// `/diagnostics`: the cycle, then one status per aircraft's inputs.
 fn diagnostics(
     config: &NodeConfig,
@@ -442,11 +553,11 @@ fn diagnostics(
     wings: &[WingAdvice],
     header: &Header,
     now: Time,
-    advice: Option<&Advice>,
+    summary: &Summary,
 ) -> DiagnosticArray {
     let modelled = wings.iter().filter(|w| w.drag_ratio.is_finite()).count();
     let failed = wings.iter().any(|w| w.status == WingAdvice::STATUS_MODEL_FAILED);
-    let level = if advice.is_none() || failed {
+    let level = if !summary.model || failed {
         DiagnosticStatus::ERROR
     } else if modelled < wings.len() {
         DiagnosticStatus::WARN
@@ -465,8 +576,10 @@ fn diagnostics(
         values: vec![
             kv("cycle_time_s", "0"),
             kv("aircraft_modelled", modelled),
-            kv("evaluations", advice.map_or(0, |a| a.evaluations)),
-            kv("formation_drag_ratio", advice.map_or(f64::NAN, |a| a.total_cd_ratio)),
+            kv("skipped_ticks", 0),
+            kv("evaluations", summary.evaluations),
+            kv("formation_drag_ratio", summary.ratio),
+            kv("recommendation_age_s", summary.recommendation_age),
             kv("newest_input_stamp_s", header.stamp.to_nanos() as f64 * 1e-9),
         ],
     }];

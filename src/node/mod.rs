@@ -8,6 +8,7 @@ pub mod config;
 pub mod cycle;
 pub mod inputs;
 pub mod msgs;
+pub mod optimizer;
 pub mod params;
 pub mod replay;
 pub mod ros;

@@ -374,6 +374,9 @@ pub struct FormationAdvice {
     pub predicted_formation_drag_ratio: f64,
     pub evaluations: u32,
     pub cycle_time: f64,
+    pub recommendation_stamp: Time,
+    pub recommendation_age: f64,
+    pub skipped_ticks: u32,
 }
 
 impl FormationAdvice {

@@ -53,6 +53,7 @@ fn read_only(name: &str) -> bool {
         "input_reliability",
         "input_depth",
         "publish_markers",
+        "optimizer.background",
     ]
     .contains(&name)
         || name.starts_with("topics.")

@@ -93,7 +93,7 @@ pub fn replay<E>(
     let mut inputs = Inputs::new(config);
     let mut ticker = Ticker::default();
     let period = (1e9 / config.rate_hz) as i64;
-    let mut warm = None;
+    let mut state = None;
     let msgs = &bag.messages;
     let mut i = 0;
     while i < msgs.len() {
@@ -115,8 +115,11 @@ pub fn replay<E>(
         }
         progress(i);
         if ticker.due(t as i64, period) {
-            let mut out = cycle::run(config, settings, &inputs, now, warm.as_ref());
-            warm = out.warm.take();
+            let inline = cycle::Optimiser::Inline {
+                iterations: config.optimizer.iterations_per_cycle,
+            };
+            let mut out = cycle::run(config, settings, &inputs, now, state.as_ref(), inline);
+            state = Some(std::mem::take(&mut out.state));
             sink(t, &out)?;
             summary.cycles += 1;
         }

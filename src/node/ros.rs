@@ -19,6 +19,7 @@ use super::config::{InputReliability, NodeConfig};
 use super::cycle::{self, CycleOutput, NODE_NAME};
 use super::inputs::{InputMsg, Inputs};
 use super::msgs::{Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray, Time, Vector3Stamped};
+use super::optimizer::Background;
 use super::params::{ParamError, Parameters};
 use super::topics::{self, Kind, OutputTopics, RosType};
 use crate::advice::settings::AdviceSettings;
@@ -361,9 +362,11 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
     );
 
     let node_ref = &node;
+    let background = Background::spawn(&rt);
     rt.block_on(async move {
         let mut ticker = cycle::Ticker::default();
-        let mut warm = None;
+        let mut state = None;
+        let mut last_tick: Option<Time> = None;
         let mut interval_rate = 0.0;
         let mut interval = tokio::time::interval(std::time::Duration::from_secs(1));
         // Listeners made once, so that a signal during a cycle is kept.
@@ -401,14 +404,33 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             };
             let snapshot = inputs.lock().unwrap_or_else(|e| e.into_inner()).clone();
             let started = Instant::now();
-            let previous = warm.take();
-            let out =
-                tokio::task::spawn_blocking(move || cycle::run(&config, &settings, &snapshot, now, previous.as_ref()))
-                    .await;
+            let previous: Option<cycle::CycleState> = state.take();
+            // Ticks that passed since the last cycle without one: a cycle
+            // overran, and the timer skipped them rather than queue them.
+            let skipped = last_tick.map_or(0, |l| {
+                let periods = (now.to_nanos() - l.to_nanos()) as f64 / period as f64;
+                (periods.round() as i64 - 1).clamp(0, u32::MAX as i64) as u32
+            });
+            last_tick = Some(now);
+            let iterations = config.optimizer.iterations_per_cycle;
+            let beside = config.optimizer.background && !use_sim;
+            let latest = if beside { background.latest() } else { None };
+            let step_settings = settings.clone();
+            let out = tokio::task::spawn_blocking(move || {
+                let optimiser = match beside {
+                    true => cycle::Optimiser::Beside(latest.as_ref()),
+                    false => cycle::Optimiser::Inline { iterations },
+                };
+                cycle::run(&config, &settings, &snapshot, now, previous.as_ref(), optimiser)
+            })
+            .await;
             match out {
                 Ok(mut out) => {
-                    warm = out.warm.take();
-                    out.set_cycle_time(started.elapsed().as_secs_f64());
+                    state = Some(std::mem::take(&mut out.state));
+                    if let Some(job) = out.job.take().filter(|_| beside) {
+                        background.submit(job, &step_settings, iterations);
+                    }
+                    out.set_timing(started.elapsed().as_secs_f64(), skipped);
                     tracing::debug!(
                         "cycle at {:.3} s took {:.3} s",
                         now.to_nanos() as f64 * 1e-9,

@@ -7,3 +7,5 @@
     leader: lead
     model:
       panels: 12
+    optimizer:
+      iterations_per_cycle: 40   # each cycle converges, as before the per-cycle budget

@@ -57,9 +57,13 @@ def check_replay_ok(r, what):
 
 def params_file(ids=('lead', 'left1', 'right1'), panels=12, rate=20.0, **more):
     """A params file (the node's --params-file layout) for the tests."""
+    # Each cycle's optimiser step runs to convergence, so that every cycle's
+    # recommendation is the library's (`formation-drag optimize`) for its
+    # poses; the default budget of a few iterations per cycle is tested in
+    # tests/node_cycle.rs.
     lines = ['/**:', '  ros__parameters:', f'    rate_hz: {rate!r}',
              f'    aircraft_ids: [{", ".join(ids)}]', f'    leader: {ids[0]}',
-             '    model:', f'      panels: {panels}']
+             '    model:', f'      panels: {panels}', '    optimizer:', '      iterations_per_cycle: 40']
     for k, v in more.items():
         lines.insert(3, f'    {k}: {v}')
     f = tempfile.NamedTemporaryFile('w', prefix='bag_params.', suffix='.yaml', delete=False)

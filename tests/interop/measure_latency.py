@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
-"""End-to-end latency of formation_drag_node: from an rclpy pose publish to
-the advice that used it arriving in rclpy, for 5 aircraft at 20 Hz on the
-default configuration (config/formation_drag.yaml, 40 strips per wing,
-ground effect). Not a test (no timed assertions): run it to measure.
+"""End-to-end latency and rate of formation_drag_node: from an rclpy pose
+publish to the advice that used it arriving in rclpy, for COUNT aircraft
+(default 5) in a drifting V at 20 Hz on the default configuration
+(config/formation_drag.yaml, PANELS strips per wing, default 40, ground
+effect). Halfway through, every trailer steps 0.1 span (1 m) to starboard,
+and the time until every trailer's recommendation is settled again for
+poses after the step is measured. Not a test (no timed assertions): run it
+to measure.
 
     bash tests/interop/setup_ros_env.sh && . target/ros-venv/env.sh
-    launch_scripts/netns.sh python3 tests/interop/measure_latency.py [SECONDS]
+    launch_scripts/netns.sh python3 tests/interop/measure_latency.py [SECONDS [COUNT [PANELS]]]
 
 Each advice's header stamp is the newest pose stamp it used; the poses are
 stamped with the wall clock at publishing, so latency = arrival time −
@@ -24,18 +28,28 @@ import rclpy
 from interop_common import wait_until
 from node_common import GOOD, Advice, Feeder, Node, flight_to_world
 
-IDS = ['lead', 'left1', 'right1', 'left2', 'right2']
+SETTLED = (0, 1, 2)  # ok, at_bound, trust_region
+
+
+def ids_of(count):
+    out = ['lead']
+    for n in range(1, count):
+        out.append(f"{'left' if n % 2 == 1 else 'right'}{(n + 1) // 2}")
+    return out
 
 
 def main():
     seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 30.0
+    count = int(sys.argv[2]) if len(sys.argv) > 2 else 5
+    panels = int(sys.argv[3]) if len(sys.argv) > 3 else 40
+    IDS = ids_of(count)
     rclpy.init()
     node = rclpy.create_node('latency')
     feeder = Feeder(node, IDS)
     advice = Advice(node)
     arrivals = []
     advice.sub.callback = lambda m: (advice.msgs.append(m), arrivals.append(time.time()))
-    fd = Node()
+    fd = Node('-p', f"aircraft_ids:=[{', '.join(IDS)}]", '-p', f'model.panels:={panels}')
     try:
         wait_until(feeder.matched, 30, 'the node to subscribe', nodes=[node])
         start = time.monotonic()
@@ -48,11 +62,13 @@ def main():
                 row = (n + 1) // 2
                 side = -1 if n % 2 == 1 else 1
                 drift = 0.5 * math.sin(0.2 * t + n)
-                o = (11.0 * row, side * (8.0 * row + drift), 0.2 * drift) if n else (0, 0, 0)
+                step = 1.0 if t >= seconds / 2 else 0.0
+                o = (11.0 * row, side * (8.0 * row + drift) + step, 0.2 * drift) if n else (0, 0, 0)
                 feeder.pose(i, flight_to_world((50.0 * t, 0.0, 20.0), 0.0, o))
             feeder.height('lead', 20.0)
             k += 1
 
+        start_wall = time.time() - (time.monotonic() - start)
         next_at = time.monotonic()
         warm_up = None
         while time.monotonic() - start < seconds:
@@ -64,6 +80,14 @@ def main():
             if warm_up is None and m is not None and all(w.status in GOOD for w in m.wings):
                 warm_up = len(advice.msgs)
         msgs = list(zip(advice.msgs, arrivals))[warm_up or 0:]
+        stamp = lambda t: t.sec + t.nanosec * 1e-9
+        gaps = [b - a for (_, a), (_, b) in zip(msgs, msgs[1:])]
+        # The step: the first advice whose recommendation is of poses after
+        # it and settled for every trailer.
+        step_at = min((stamp(m.header.stamp) for m, _ in msgs
+                       if stamp(m.header.stamp) >= start_wall + seconds / 2), default=None)
+        settled = [a for m, a in msgs if step_at is not None and stamp(m.recommendation_stamp) >= step_at
+                   and all(w.status in SETTLED for w in m.wings[1:])]
         # Every advice that modelled every aircraft, converged or not.
         lat = sorted(a - (m.header.stamp.sec + m.header.stamp.nanosec * 1e-9) for m, a in msgs
                      if all(math.isfinite(w.drag_ratio) for w in m.wings))
@@ -76,6 +100,18 @@ def main():
         print(f'latency pose publish -> advice arrival: median {1e3 * statistics.median(lat):.1f} ms, '
               f'p99 {1e3 * p(lat, 0.99):.1f} ms, max {1e3 * lat[-1]:.1f} ms')
         print(f'cycle time: median {1e3 * statistics.median(cyc):.1f} ms, p99 {1e3 * p(cyc, 0.99):.1f} ms')
+        ages = sorted(m.recommendation_age for m, _ in msgs if math.isfinite(m.recommendation_age))
+        if ages:
+            print(f'recommendation age: median {1e3 * statistics.median(ages):.1f} ms, p99 {1e3 * p(ages, 0.99):.1f} ms')
+        print(f'largest gap between advice messages {1e3 * max(gaps, default=0):.1f} ms, '
+              f'skipped ticks {sum(m.skipped_ticks for m, _ in msgs)}')
+        if settled:
+            print(f'settled {settled[0] - step_at:.2f} s after a 0.1-span step')
+        else:
+            print('not settled after the step')
+        with open(f'/proc/{fd.proc.pid}/status') as f:
+            hwm = next((line.split()[1] for line in f if line.startswith('VmHWM')), '?')
+        print(f'node peak RSS {int(hwm) / 1024:.0f} MiB' if hwm != '?' else 'node peak RSS unknown')
     finally:
         fd.stop()
         node.destroy_node()

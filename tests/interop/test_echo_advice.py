@@ -63,6 +63,11 @@ formation_drag_ratio: 0.8774
 predicted_formation_drag_ratio: 0.85
 evaluations: 12
 cycle_time: 0.0015
+recommendation_stamp:
+  sec: 1699999999
+  nanosec: 500000005
+recommendation_age: 0.5
+skipped_ticks: 1
 ---
 """
 
@@ -72,9 +77,11 @@ def advice():
 
     m = FormationAdvice(leader_id='lead', objective=FormationAdvice.OBJECTIVE_FORMATION,
                         formation_drag_ratio=0.8774, predicted_formation_drag_ratio=0.85,
-                        evaluations=12, cycle_time=0.0015)
+                        evaluations=12, cycle_time=0.0015, recommendation_age=0.5, skipped_ticks=1)
     m.header.stamp.sec = 1700000000
     m.header.stamp.nanosec = 5
+    m.recommendation_stamp.sec = 1699999999
+    m.recommendation_stamp.nanosec = 500000005
     m.header.frame_id = 'lead/flight_path'
     nan = math.nan
     m.wings = [

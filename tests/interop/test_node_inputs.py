@@ -87,7 +87,11 @@ def test():
             bad['left1'] = publish_bad
             m = wait_for(f'left1 flagged for a {name}', lambda m: wing(m, 'left1').status == invalid
                          and reason in wing(m, 'left1').message)
-            check(wing(m, 'right1').status in GOOD and wing(m, 'lead').status in GOOD,
+            # Modelled: a drag ratio, and advice that may still be settling
+            # for the formation without left1 (not_converged).
+            modelled = GOOD | {STATUS.index('not_converged')}
+            check(wing(m, 'right1').status in modelled and wing(m, 'lead').status in GOOD
+                  and math.isfinite(wing(m, 'right1').drag_ratio),
                   f'the others must still be modelled: {advice.describe()}')
             check(math.isnan(wing(m, 'left1').drag_ratio), f'{name}: left1 still modelled')
         del bad['left1']

@@ -29,8 +29,11 @@ def test():
     rclpy.init()
     node = rclpy.create_node('sim_chain_test')
     advice = Advice(node)
+    # The optimiser inline and to convergence each cycle, so that a cycle's
+    # recommendation is the library's for that cycle's poses.
     fd = Node('-p', 'aircraft_ids:=[lead, left1, right1]', '-p', f'model.panels:={PANELS}', '-p', 'rate_hz:=5.0',
-              '-p', 'stale_timeout_s:=1.0')
+              '-p', 'stale_timeout_s:=1.0', '-p', 'optimizer.background:=false',
+              '-p', 'optimizer.iterations_per_cycle:=40')
     sim = start_script('sim_formation.py', '--count', 3, '--noise', 0, '--drift', 0, '--heading', 25,
                        '--duration', 60, '--wait-for-subscribers', 30, '--quiet')
     with stopped_after(fd, node):

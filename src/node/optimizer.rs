@@ -1,0 +1,78 @@
+//! The live node's optimiser beside the cycles: a task that takes the
+//! newest cycle's formation, runs the next few SQP iterations on it from
+//! its own state ([`advise_from`] with a small iteration budget), stores
+//! the result for the next cycle to publish, and starts again on whatever
+//! formation is newest then. Cycles never wait for it; formations it had no
+//! time for are passed over, not queued.
+
+use std::sync::{Arc, Mutex};
+
+use tokio::sync::watch;
+
+use super::cycle::{Job, Recommendation};
+use crate::advice::settings::AdviceSettings;
+use crate::advice::{WarmStart, advise_from};
+
+/// One step to run: the formation, the settings, the iteration budget.
+#[derive(Clone)]
+struct Step {
+    job: Job,
+    settings: AdviceSettings,
+    iterations: usize,
+}
+
+/// The handle of the optimiser task.
+pub struct Background {
+    steps: watch::Sender<Option<Step>>,
+    latest: Arc<Mutex<Option<Recommendation>>>,
+}
+
+impl Background {
+    /// Starts the task on `rt`.
+    pub fn spawn(rt: &tokio::runtime::Runtime) -> Self {
+        let (steps, mut rx) = watch::channel(None::<Step>);
+        let latest = Arc::new(Mutex::new(None));
+        let sink = latest.clone();
+        rt.spawn(async move {
+            let mut warm: Option<WarmStart> = None;
+            while rx.changed().await.is_ok() {
+                let Some(step) = rx.borrow_and_update().clone() else {
+                    continue;
+                };
+                let from = warm.take();
+                let settings = AdviceSettings {
+                    max_iterations: step.iterations.clamp(1, step.settings.max_iterations),
+                    ..step.settings
+                };
+                let job = step.job;
+                let run = move || advise_from(&job.scene, &settings, from.as_ref()).map(|r| (job.stamp, r));
+                match tokio::task::spawn_blocking(run).await {
+                    Ok(Ok((stamp, (advice, next)))) => {
+                        warm = Some(next);
+                        *sink.lock().unwrap_or_else(|e| e.into_inner()) = Some(Recommendation { stamp, advice });
+                    }
+                    // The cycle reports the model's failure for the same
+                    // formation; the optimiser starts cold on the next.
+                    Ok(Err(e)) => tracing::debug!("the optimiser's step failed: {e}"),
+                    Err(e) => tracing::error!("the optimiser's step panicked: {e}"),
+                }
+            }
+        });
+        Background { steps, latest }
+    }
+
+    /// Hands the optimiser the newest formation, in place of any it has
+    /// not started yet.
+    pub fn submit(&self, job: Job, settings: &AdviceSettings, iterations: usize) {
+        self.steps.send_replace(Some(Step {
+            job,
+            settings: settings.clone(),
+            iterations,
+        }));
+    }
+
+    /// The optimiser's latest result.
+    pub fn latest(&self) -> Option<Recommendation> {
+        self.latest.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+}
