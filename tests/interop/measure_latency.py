@@ -3,13 +3,14 @@
 publish to the advice that used it arriving in rclpy, for COUNT aircraft
 (default 5) in a drifting V at 20 Hz on the default configuration
 (config/formation_drag.yaml, PANELS strips per wing, default 40, ground
-effect). Halfway through, every trailer steps 0.1 span (1 m) to starboard,
-and the time until every trailer's recommendation is settled again for
-poses after the step is measured. Not a test (no timed assertions): run it
+effect), drifting by DRIFT m (default 0.5). Halfway through, every
+trailer steps 0.1 span (1 m) to starboard, and the time until every
+trailer's recommendation is settled again for poses after the step is
+measured (with DRIFT 0, so that there is an optimum to settle on). Not a test (no timed assertions): run it
 to measure.
 
     bash tests/interop/setup_ros_env.sh && . target/ros-venv/env.sh
-    launch_scripts/netns.sh python3 tests/interop/measure_latency.py [SECONDS [COUNT [PANELS]]]
+    launch_scripts/netns.sh python3 tests/interop/measure_latency.py [SECONDS [COUNT [PANELS [DRIFT]]]]
 
 Each advice's header stamp is the newest pose stamp it used; the poses are
 stamped with the wall clock at publishing, so latency = arrival time −
@@ -42,6 +43,7 @@ def main():
     seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 30.0
     count = int(sys.argv[2]) if len(sys.argv) > 2 else 5
     panels = int(sys.argv[3]) if len(sys.argv) > 3 else 40
+    amplitude = float(sys.argv[4]) if len(sys.argv) > 4 else 0.5
     IDS = ids_of(count)
     rclpy.init()
     node = rclpy.create_node('latency')
@@ -61,7 +63,7 @@ def main():
             for n, i in enumerate(IDS):
                 row = (n + 1) // 2
                 side = -1 if n % 2 == 1 else 1
-                drift = 0.5 * math.sin(0.2 * t + n)
+                drift = amplitude * math.sin(0.2 * t + n)
                 step = 1.0 if t >= seconds / 2 else 0.0
                 o = (11.0 * row, side * (8.0 * row + drift) + step, 0.2 * drift) if n else (0, 0, 0)
                 feeder.pose(i, flight_to_world((50.0 * t, 0.0, 20.0), 0.0, o))
@@ -96,7 +98,9 @@ def main():
             print('no advice with every aircraft modelled')
             return 1
         p = lambda v, q: v[min(len(v) - 1, int(q * len(v)))]
-        print(f'{len(lat)} advice messages over {seconds:.0f} s ({len(lat) / seconds:.1f} Hz) from {k} pose sets')
+        span = msgs[-1][1] - msgs[0][1] if len(msgs) > 1 else float('nan')
+        print(f'{len(lat)} advice messages over the {span:.1f} s after the first settled one '
+              f'({(len(msgs) - 1) / span:.2f} Hz) from {k} pose sets')
         print(f'latency pose publish -> advice arrival: median {1e3 * statistics.median(lat):.1f} ms, '
               f'p99 {1e3 * p(lat, 0.99):.1f} ms, max {1e3 * lat[-1]:.1f} ms')
         print(f'cycle time: median {1e3 * statistics.median(cyc):.1f} ms, p99 {1e3 * p(cyc, 0.99):.1f} ms')
