@@ -52,12 +52,17 @@ fn range(h: f64, stamp: Time) -> Range {
 /// World ENU poses of the V, the leader at (100, 200, 50) heading `yaw`
 /// (from east, counter-clockwise).
 fn enu_inputs(c: &NodeConfig, yaw: f64) -> Inputs {
+    enu_at(c, yaw, &OFFSETS, HEIGHT)
+}
+
+/// The same with the trailers at `offsets` and the leader's range `height`.
+fn enu_at(c: &NodeConfig, yaw: f64, offsets: &[[f64; 3]], height: f64) -> Inputs {
     let mut inputs = Inputs::new(c);
     let lead = [100.0, 200.0, 50.0];
     let (d, s) = ([yaw.cos(), yaw.sin()], [yaw.sin(), -yaw.cos()]);
     let q = Quaternion::from_yaw(yaw);
     inputs.tracks[0].on_pose(&stamped("world", lead, q, NOW), NOW, c);
-    for (k, o) in OFFSETS.iter().enumerate() {
+    for (k, o) in offsets.iter().enumerate() {
         let p = [
             lead[0] - o[0] * d[0] + o[1] * s[0],
             lead[1] - o[0] * d[1] + o[1] * s[1],
@@ -65,7 +70,7 @@ fn enu_inputs(c: &NodeConfig, yaw: f64) -> Inputs {
         ];
         inputs.tracks[k + 1].on_pose(&stamped("world", p, q, NOW), NOW, c);
     }
-    inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, c);
+    inputs.tracks[0].on_range(&range(height, NOW), NOW, c);
     inputs
 }
 
@@ -468,4 +473,100 @@ fn an_inline_budget_spreads_the_optimisation_over_cycles() {
     assert_eq!(last.advice.recommendation_age, 0.0);
     let again = cycles(12);
     assert!(outs.iter().zip(&again).all(|(a, b)| a.advice == b.advice));
+}
+
+/// One bad but finite aircraft never takes the others' advice down: a
+/// trailer 1e300 m away is refused as an input, one below the ground is
+/// left out of the model, and a leader's height that puts it below the
+/// ground leaves ground effect out; each says why, and the rest are
+/// modelled and advised. (Each once marked every wing `model_failed`.)
+#[test]
+fn one_bad_aircraft_is_left_out_and_the_others_advised() {
+    let c = config();
+    let s = c.advice.settings().unwrap();
+    let advised = |w: &WingAdvice| w.drag_ratio.is_finite() && w.recommended_dy.is_finite();
+    let far = run(
+        &c,
+        &s,
+        &enu_at(&c, 0.3, &[OFFSETS[0], [11.5, 1e300, 0.3]], HEIGHT),
+        NOW,
+        None,
+        CONVERGED,
+    );
+    let w = &far.advice.wings;
+    assert_eq!(w[2].status, WingAdvice::STATUS_INVALID_INPUT, "{}", w[2].message);
+    assert!(w[2].message.contains("beyond 1000 spans"), "{}", w[2].message);
+    assert!(advised(&w[1]) && w[0].drag_ratio.is_finite(), "{w:?}");
+
+    let below = run(
+        &c,
+        &s,
+        &enu_at(&c, 0.3, &[OFFSETS[0], [11.5, 8.0, -7.0]], HEIGHT),
+        NOW,
+        None,
+        CONVERGED,
+    );
+    let w = &below.advice.wings;
+    assert_eq!(w[2].status, WingAdvice::STATUS_MODEL_FAILED, "{}", w[2].message);
+    assert!(
+        w[2].message.contains("left out") && w[2].message.contains("below the ground"),
+        "{}",
+        w[2].message
+    );
+    assert!(advised(&w[1]) && w[0].drag_ratio.is_finite(), "{w:?}");
+
+    let low = run(&c, &s, &enu_at(&c, 0.3, &OFFSETS, 1e-3), NOW, None, CONVERGED);
+    let w = &low.advice.wings;
+    assert_eq!(w[0].status, WingAdvice::STATUS_LEADER);
+    assert!(w[0].message.contains("ground effect left out"), "{}", w[0].message);
+    assert!(w[0].height.is_nan() && w[1..].iter().all(advised), "{w:?}");
+    let alone = run(&c, &s, &enu_at(&c, 0.3, &OFFSETS, 1e6), NOW, None, CONVERGED);
+    for (a, b) in w.iter().zip(&alone.advice.wings) {
+        assert!(
+            (a.drag_ratio - b.drag_ratio).abs() < 1e-9,
+            "out of ground effect: {a:?} {b:?}"
+        );
+    }
+}
+
+/// A pose older than the last accepted is refused and never used: the
+/// aircraft flies on with its newest pose, and its `/diagnostics` warn
+/// with the refusal. A stamp before the epoch is refused and flagged.
+#[test]
+fn out_of_order_and_negative_stamps_are_refused_and_flagged() {
+    let c = config();
+    let s = c.advice.settings().unwrap();
+    let mut inputs = enu_inputs(&c, 0.3);
+    let older = Time {
+        sec: NOW.sec - 1,
+        nanosec: 0,
+    };
+    inputs.tracks[1].on_pose(
+        &stamped("world", [0.0, 0.0, 50.0], Quaternion::from_yaw(0.3), older),
+        NOW,
+        &c,
+    );
+    let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
+    assert_matches(&out, &direct(&c, Some(HEIGHT)));
+    let d = &out.diagnostics.status[2];
+    assert_eq!(d.level, formation_drag::node::msgs::DiagnosticStatus::WARN, "{d:?}");
+    let refusal = d.values.iter().find(|kv| kv.key == "last_refusal").expect("a refusal");
+    assert!(
+        refusal.value.contains("older than the last accepted"),
+        "{}",
+        refusal.value
+    );
+
+    let mut inputs = enu_inputs(&c, 0.3);
+    let before_epoch = Time { sec: -5, nanosec: 0 };
+    inputs.tracks[2].on_pose(
+        &stamped("world", [0.0, 0.0, 50.0], Quaternion::from_yaw(0.3), before_epoch),
+        NOW,
+        &c,
+    );
+    let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
+    let w = &out.advice.wings[2];
+    assert_eq!(w.status, WingAdvice::STATUS_INVALID_INPUT, "{}", w.message);
+    assert!(w.message.contains("before the epoch"), "{}", w.message);
+    assert!(out.advice.wings[1].drag_ratio.is_finite());
 }

@@ -272,6 +272,27 @@ fn status_code(s: AdviceStatus) -> u8 {
     }
 }
 
+/// How far from the leader a trailer may be, leader spans: beyond, its
+/// pose is no formation's (a wrong frame, a unit error, a corrupt value).
+const MAX_OFFSET_SPANS: f64 = 1000.0;
+
+fn norm(v: [f64; 3]) -> f64 {
+    v.iter().map(|c| c * c).sum::<f64>().sqrt()
+}
+
+/// The member (index into `members`, 0 the leader) a model's failure is
+/// due to, when it names one.
+fn culprit(e: &crate::advice::AdviceError, members: &[Member], ids: &[String]) -> Option<usize> {
+    use crate::advice::AdviceError;
+    use crate::solve::SolveError;
+    let name = match e {
+        AdviceError::Solve(SolveError::BelowGround { surface, .. }) => surface,
+        AdviceError::Solve(SolveError::TrimOutOfRange { aircraft, .. }) => aircraft,
+        _ => return None,
+    };
+    members.iter().position(|m| ids[m.index] == *name)
+}
+
 /// The aircraft in this cycle's model: index into `aircraft_ids`, and its
 /// offset from the leader.
 struct Member {
@@ -395,41 +416,72 @@ pub fn run(
             let first = if relative { Time::default() } else { lp.stamp };
             let instant = trailers.iter().map(|(_, p)| p.stamp).fold(first, Time::max);
             let lp = aligned(&lp, instant, config);
+            let reach = MAX_OFFSET_SPANS * config.wing_of(&config.leader).span;
             for (i, p) in trailers {
+                let o = offset(&aligned(&p, instant, config), &lp, axes, config);
+                if !o.iter().all(|v| v.abs() <= reach) {
+                    // Beyond any formation: left out, and says where it is.
+                    let why = format!("{:.3e} m from the leader, beyond {MAX_OFFSET_SPANS} spans", norm(o));
+                    wings[i] = nan_wing(&ids[i], WingAdvice::STATUS_INVALID_INPUT, why);
+                    continue;
+                }
                 newest = newest.max(p.stamp);
-                members.push(Member {
-                    index: i,
-                    offset: offset(&aligned(&p, instant, config), &lp, axes, config),
-                });
+                members.push(Member { index: i, offset: o });
             }
-            let scene = scene_of(config, &members, height, settings);
-            let modelled = match optimiser {
-                Optimiser::Inline { iterations } => {
-                    let step = AdviceSettings {
-                        max_iterations: iterations.clamp(1, settings.max_iterations),
-                        ..settings.clone()
-                    };
-                    advise_from(&scene, &step, warm).map(|(a, w)| {
-                        state.latest = Some(Recommendation {
-                            stamp: newest,
-                            advice: a.clone(),
-                        });
-                        (a.now, w)
-                    })
-                }
-                Optimiser::Beside(_) => ratios_from(&scene, settings, warm),
-            };
-            match modelled {
-                Ok((now_solution, w)) => {
-                    present = Some(now_solution);
-                    state.warm = Some(w);
-                    job = Some(Job { scene, stamp: newest });
-                }
-                Err(e) => {
-                    for m in &members {
-                        let w = &mut wings[m.index];
-                        w.status = WingAdvice::STATUS_MODEL_FAILED;
-                        w.message = format!("the model failed: {e}");
+            // The model of the members; an aircraft the model cannot take
+            // (a trailer below the ground, or one that no incidence trims)
+            // is left out and flagged, the leader's height at fault leaves
+            // ground effect out, and the others are modelled without them.
+            loop {
+                let scene = scene_of(config, &members, height, settings);
+                let modelled = match optimiser {
+                    Optimiser::Inline { iterations } => {
+                        let step = AdviceSettings {
+                            max_iterations: iterations.clamp(1, settings.max_iterations),
+                            ..settings.clone()
+                        };
+                        advise_from(&scene, &step, warm).map(|(a, w)| {
+                            state.latest = Some(Recommendation {
+                                stamp: newest,
+                                advice: a.clone(),
+                            });
+                            (a.now, w)
+                        })
+                    }
+                    Optimiser::Beside(_) => ratios_from(&scene, settings, warm),
+                };
+                let e = match modelled {
+                    Ok((now_solution, w)) => {
+                        present = Some(now_solution);
+                        state.warm = Some(w);
+                        job = Some(Job { scene, stamp: newest });
+                        break;
+                    }
+                    Err(e) => e,
+                };
+                match culprit(&e, &members, ids) {
+                    Some(k) if k > 0 => {
+                        let m = members.remove(k);
+                        wings[m.index] =
+                            nan_wing(&ids[m.index], WingAdvice::STATUS_MODEL_FAILED, format!("left out: {e}"));
+                    }
+                    Some(_) if height.is_some() => {
+                        height = None;
+                        let note = format!("ground effect left out: {e}");
+                        let w = &mut wings[lead];
+                        w.message = if w.message.is_empty() {
+                            note
+                        } else {
+                            format!("{}; {note}", w.message)
+                        };
+                    }
+                    _ => {
+                        for m in &members {
+                            let w = &mut wings[m.index];
+                            w.status = WingAdvice::STATUS_MODEL_FAILED;
+                            w.message = format!("the model failed: {e}");
+                        }
+                        break;
                     }
                 }
             }
@@ -587,7 +639,11 @@ fn diagnostics(
         let level = match w.status {
             WingAdvice::STATUS_STALE | WingAdvice::STATUS_NO_DATA => DiagnosticStatus::STALE,
             WingAdvice::STATUS_INVALID_INPUT | WingAdvice::STATUS_MODEL_FAILED => DiagnosticStatus::ERROR,
-            _ if !w.message.is_empty() => DiagnosticStatus::WARN,
+            // A refused sample the aircraft goes on without (an
+            // out-of-order pose, a refused height) is a warning.
+            _ if !w.message.is_empty() || t.pose_rejected.is_some() || t.height_rejected.is_some() => {
+                DiagnosticStatus::WARN
+            }
             _ => DiagnosticStatus::OK,
         };
         let ages = |s: Option<Time>| s.map_or("none".to_string(), |s| format!("{:.3}", age(now, s)));

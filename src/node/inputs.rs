@@ -20,14 +20,16 @@ pub enum InputError {
     ZeroQuaternion,
     #[error("frame `{got}` is not the expected `{expected}` or `{expected}_ned`")]
     UnknownFrame { got: String, expected: String },
-    #[error("range {0} m is negative")]
-    NegativeRange(f32),
+    #[error("range {range} m is below min_range {min} m or not positive (REP 117: invalid)")]
+    BelowMinRange { range: f32, min: f32 },
     #[error("range reads -inf: closer than the sensor's minimum")]
     TooClose,
     #[error("stamp {got:.3} s is older than the last accepted {last:.3} s")]
     OutOfOrder { got: f64, last: f64 },
     #[error("stamped {0:.3} s ahead of the node's clock (a wall stamp under sim time, or the reverse?)")]
     FutureStamp(f64),
+    #[error("stamp {0:.3} s is before the epoch")]
+    NegativeStamp(f64),
     #[error("the message does not decode: {0}")]
     Undecodable(String),
     #[error("the pose is {0:.3} m below the ground")]
@@ -158,6 +160,9 @@ fn pose_state(
 /// which would otherwise shut out every later, correctly stamped sample as
 /// out of order, and one older than the `last` accepted.
 fn in_order(stamp: Time, last: Option<Time>, received: Time, tolerance: f64) -> Result<(), InputError> {
+    if stamp.to_nanos() < 0 {
+        return Err(InputError::NegativeStamp(secs(stamp)));
+    }
     let ahead = age(stamp, received);
     if ahead > tolerance {
         return Err(InputError::FutureStamp(ahead));
@@ -250,8 +255,11 @@ impl Track {
             Err(InputError::NonFinite("range"))
         } else if r == f32::NEG_INFINITY {
             Err(InputError::TooClose)
-        } else if r < 0.0 {
-            Err(InputError::NegativeRange(r))
+        } else if r <= 0.0 || r < msg.min_range {
+            Err(InputError::BelowMinRange {
+                range: r,
+                min: msg.min_range,
+            })
         } else {
             let beyond = r == f32::INFINITY || (msg.max_range > 0.0 && r > msg.max_range);
             Ok(HeightState {
@@ -387,7 +395,20 @@ mod tests {
         t.on_range(&r(f32::INFINITY, 2), now, &c);
         assert_eq!(t.height.unwrap().height, None);
         t.on_range(&r(-1.0, 3), now, &c);
-        assert_eq!(t.height_rejected.as_ref().unwrap().why, InputError::NegativeRange(-1.0));
+        assert_eq!(
+            t.height_rejected.as_ref().unwrap().why,
+            InputError::BelowMinRange { range: -1.0, min: 0.0 }
+        );
+        // Zero, and below the sensor's own minimum, are invalid too.
+        for (range, min, stamp) in [(0.0, 0.0, 4), (0.2, 0.5, 5)] {
+            let mut m = r(range, stamp);
+            m.min_range = min;
+            t.on_range(&m, now, &c);
+            assert_eq!(
+                t.height_rejected.as_ref().unwrap().why,
+                InputError::BelowMinRange { range, min }
+            );
+        }
         t.on_range(&r(5.0, 1), now, &c);
         assert!(matches!(
             t.height_rejected.as_ref().unwrap().why,
