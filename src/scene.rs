@@ -77,6 +77,17 @@ pub struct Scene {
     pub advice: AdviceSettings,
 }
 
+/// The most memory a scene's linear systems may take, bytes: beyond it a
+/// scene is refused before anything is allocated.
+pub const MEMORY_LIMIT: f64 = 4.0 * (1u64 << 30) as f64;
+
+/// Dense `n × n` matrices a solve may hold at once, `n` the horseshoes in
+/// all: the trim's frame (three velocity components at the control points
+/// and three at the stations), the influence matrix, its dense LU
+/// fallback, and the gradients' station-velocity matrices and
+/// circulation Jacobian.
+const MATRICES: f64 = 12.0;
+
 /// A scene that cannot be solved as written.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SceneError {
@@ -156,6 +167,18 @@ impl Scene {
                 );
             }
         }
+        let strips: usize = self.surfaces.iter().map(|s| s.strips()).sum();
+        let bytes = MATRICES * (strips as f64).powi(2) * 8.0;
+        if bytes > MEMORY_LIMIT {
+            return bad(
+                "surfaces[].panels",
+                format!(
+                    "{strips} strips in all would need about {:.1} GiB for the linear systems, over the {:.0} GiB allowed",
+                    bytes / (1u64 << 30) as f64,
+                    MEMORY_LIMIT / (1u64 << 30) as f64
+                ),
+            );
+        }
         if !first_of_aircraft.contains(self.leader_id()) {
             return bad(
                 "leader",
@@ -212,6 +235,12 @@ mod tests {
             (
                 "leader: x\nsurfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2}\n",
                 "leader",
+            ),
+            // 4 × 4000 strips: 16000² × 12 matrices × 8 bytes ≈ 23 GiB,
+            // refused before anything is allocated.
+            (
+                "surfaces:\n  - {id: a, span: 10, root_chord: 1, panels: 4000}\n  - {id: b, span: 10, root_chord: 1, panels: 4000}\n  - {id: c, span: 10, root_chord: 1, panels: 4000}\n  - {id: d, span: 10, root_chord: 1, panels: 4000}\n",
+                "surfaces[].panels",
             ),
             (
                 "surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 2, sections: [{length: -1, panels: 2}]}\n",

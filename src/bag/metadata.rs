@@ -31,6 +31,17 @@ impl Metadata {
         let info = doc
             .get("rosbag2_bagfile_information")
             .ok_or_else(|| bad("no `rosbag2_bagfile_information`".into()))?;
+        let version = info.get("version").and_then(Value::as_i64);
+        if !version.is_some_and(|v| (4..=9).contains(&v)) {
+            return Err(bad(format!(
+                "`version` {} is not one of the metadata versions 4 to 9 read here",
+                info.get("version")
+                    .map_or("(none)".into(), |v| serde_norway::to_string(v)
+                        .unwrap_or_default()
+                        .trim()
+                        .to_owned())
+            )));
+        }
         let storage = info
             .get("storage_identifier")
             .and_then(Value::as_str)
@@ -47,6 +58,16 @@ impl Metadata {
                     .ok_or_else(|| bad(format!("file path {f:?} is not a string")))
             })
             .collect::<Result<_, _>>()?;
+        for f in &files {
+            // A storage file is a plain name inside the bag's directory.
+            let inside = !f.is_empty()
+                && Path::new(f)
+                    .components()
+                    .all(|c| matches!(c, std::path::Component::Normal(_)));
+            if !inside {
+                return Err(bad(format!("file path `{f}` leaves the bag's directory")));
+            }
+        }
         if info
             .get("compression_mode")
             .and_then(Value::as_str)
@@ -68,10 +89,26 @@ impl Metadata {
                 .get("topic_metadata")
                 .ok_or_else(|| bad("a topic without `topic_metadata`".into()))?;
             let field = |k: &str| m.get(k).and_then(Value::as_str).map(String::from);
+            let name = field("name").ok_or_else(|| bad("a topic without a name".into()))?;
+            if let Some(count) = t.get("message_count")
+                && count.as_u64().is_none()
+            {
+                let count = serde_norway::to_string(count).unwrap_or_default();
+                return Err(bad(format!(
+                    "topic `{name}`: message_count {} is not a count",
+                    count.trim()
+                )));
+            }
+            let serialization_format = field("serialization_format").unwrap_or_else(|| "cdr".into());
+            if serialization_format != "cdr" {
+                return Err(bad(format!(
+                    "topic `{name}`: serialization_format `{serialization_format}` is not cdr"
+                )));
+            }
             topics.push(Topic {
-                name: field("name").ok_or_else(|| bad("a topic without a name".into()))?,
+                name,
                 ty: field("type").ok_or_else(|| bad("a topic without a type".into()))?,
-                serialization_format: field("serialization_format").unwrap_or_else(|| "cdr".into()),
+                serialization_format,
             });
         }
         Ok(Metadata { storage, files, topics })

@@ -75,6 +75,15 @@ pub fn read(dir: &Path) -> Result<Bag, BagError> {
     };
     for file in &meta.files {
         let path = dir.join(file);
+        // A regular file, also through a link (never a device, a pipe or a
+        // directory, which would be read without end).
+        let kind = std::fs::metadata(&path).map_err(io(&path))?;
+        if !kind.is_file() {
+            return Err(BagError::Metadata {
+                path: path.clone(),
+                why: "the storage file is not a regular file".into(),
+            });
+        }
         match meta.storage.as_str() {
             "mcap" => read_mcap::read(&path, &mut bag)?,
             "sqlite3" => read_sqlite::read(&path, &mut bag)?,
@@ -99,5 +108,52 @@ fn topic_index(topics: &mut Vec<Topic>, t: Topic) -> usize {
             topics.push(t);
             topics.len() - 1
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bag directory holding `metadata` (a `metadata.yaml` with `FILE`
+    /// and `VERSION` and `COUNT` to fill in) and a file `data.mcap` that is
+    /// whatever `data` makes it.
+    fn bag_with(name: &str, file: &str, version: &str, count: &str, data: impl FnOnce(&Path)) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("fd_bag_{name}_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let yaml = format!(
+            "rosbag2_bagfile_information:\n  version: {version}\n  storage_identifier: mcap\n  relative_file_paths: [{file}]\n  topics_with_message_count:\n    - topic_metadata: {{name: /lead/pose, type: geometry_msgs/msg/PoseStamped, serialization_format: cdr}}\n      message_count: {count}\n"
+        );
+        std::fs::write(dir.join("metadata.yaml"), yaml).unwrap();
+        data(&dir.join("data.mcap"));
+        dir
+    }
+
+    fn refused(dir: &Path, says: &str) {
+        let e = read(dir).map(|_| ()).unwrap_err().to_string();
+        assert!(e.contains(says), "{e}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    /// What once made the replay read outside the bag or without end is
+    /// refused, naming the file: a path that leaves the directory, a storage
+    /// file that is a link to a device; and metadata the reader does not
+    /// know.
+    #[test]
+    fn a_bag_cannot_make_the_reader_read_outside_itself() {
+        let nothing = |_: &Path| ();
+        refused(
+            &bag_with("abs", "/dev/zero", "8", "1", nothing),
+            "leaves the bag's directory",
+        );
+        refused(
+            &bag_with("up", "../data.mcap", "8", "1", nothing),
+            "leaves the bag's directory",
+        );
+        let device = |p: &Path| std::os::unix::fs::symlink("/dev/zero", p).unwrap();
+        refused(&bag_with("dev", "data.mcap", "8", "1", device), "not a regular file");
+        refused(&bag_with("v99", "data.mcap", "99", "1", nothing), "`version` 99");
+        refused(&bag_with("neg", "data.mcap", "8", "-3", nothing), "message_count");
     }
 }

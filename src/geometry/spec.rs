@@ -136,6 +136,13 @@ fn yes() -> bool {
 }
 
 impl SurfaceSpec {
+    /// Strips of the surface's lattice: its panels and its sections', both
+    /// sides of a symmetric surface (what sizes its linear systems).
+    pub fn strips(&self) -> usize {
+        let sides = if self.symmetric { 2 } else { 1 };
+        self.panels + sides * self.sections.iter().map(|s| s.panels).sum::<usize>()
+    }
+
     /// A flat rectangular wing of the given span and chord at the origin.
     pub fn rectangular(id: &str, span: f64, chord: f64, panels: usize) -> Self {
         SurfaceSpec {

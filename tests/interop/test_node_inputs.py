@@ -98,7 +98,7 @@ def test():
 
         bad['range'] = True
         m = wait_for('the negative range refused', lambda m: 'altitude refused' in wing(m, 'lead').message)
-        check('negative' in wing(m, 'lead').message and 'ground effect left out' in wing(m, 'lead').message,
+        check('below min_range' in wing(m, 'lead').message and 'ground effect left out' in wing(m, 'lead').message,
               wing(m, 'lead').message)
         check(math.isnan(wing(m, 'lead').height), f"height {wing(m, 'lead').height}")
         del bad['range']
