@@ -17,7 +17,7 @@ use serde::de::DeserializeOwned;
 use super::args::{ArgsError, Naming, RosArgs};
 use super::config::{InputReliability, NodeConfig};
 use super::cycle::{self, CycleOutput, NODE_NAME};
-use super::inputs::{InputMsg, Inputs};
+use super::inputs::{InputError, InputMsg, Inputs};
 use super::msgs::{Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray, Time, Vector3Stamped};
 use super::optimizer::Background;
 use super::params::{ParamError, Parameters};
@@ -141,17 +141,18 @@ pub fn publisher<M: Serialize>(
 }
 
 /// Spawns a task that hands every message on `fqn` to `f`.
-fn subscribe<M, F>(
+fn subscribe<M, F, G>(
     rt: &tokio::runtime::Handle,
     node: &mut Node,
     fqn: &str,
     ty: RosType,
     qos: &QosProfile,
-    mut f: F,
+    (mut f, mut undecodable): (F, G),
 ) -> Result<(), NodeError>
 where
     M: DeserializeOwned + 'static + Send + Sync,
     F: FnMut(M) + Send + 'static,
+    G: FnMut(String) + Send + 'static,
 {
     let t = topic(node, fqn, ty, qos)?;
     let sub = node
@@ -161,18 +162,59 @@ where
     rt.spawn(async move {
         let stream = sub.async_stream();
         futures::pin_mut!(stream);
+        let mut warnings = RateLimited::new(std::time::Duration::from_secs(10));
         while let Some(r) = stream.next().await {
             match r {
                 Ok((m, _info)) => {
                     tracing::trace!("{name}: message");
                     f(m)
                 }
-                // A sample that does not decode is reported, not fatal.
-                Err(e) => tracing::warn!("{name}: cannot read a message: {e:?}"),
+                // A sample that does not decode is refused like a bad one
+                // (flagged in the advice, as the replay does), and said
+                // in the log at most every ten seconds.
+                Err(e) => {
+                    let why = format!("{e:?}");
+                    if let Some(quiet) = warnings.allow(Instant::now()) {
+                        let since = if quiet > 0 {
+                            format!(" ({quiet} more since the last warning)")
+                        } else {
+                            String::new()
+                        };
+                        tracing::warn!("{name}: cannot read a message: {why}{since}");
+                    }
+                    undecodable(why)
+                }
             }
         }
     });
     Ok(())
+}
+
+/// A warning let through at most once per `every`, counting those held.
+struct RateLimited {
+    every: std::time::Duration,
+    last: Option<Instant>,
+    held: u64,
+}
+
+impl RateLimited {
+    fn new(every: std::time::Duration) -> Self {
+        RateLimited {
+            every,
+            last: None,
+            held: 0,
+        }
+    }
+
+    /// `Some(held since the last)` when a warning may go out at `now`.
+    fn allow(&mut self, now: Instant) -> Option<u64> {
+        if self.last.is_some_and(|l| now.duration_since(l) < self.every) {
+            self.held += 1;
+            return None;
+        }
+        self.last = Some(now);
+        Some(std::mem::take(&mut self.held))
+    }
 }
 
 /// The wall clock as a ROS time.
@@ -296,18 +338,45 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
     for input in topics::inputs(&config, &naming) {
         let (inp, sh, now) = (inputs.clone(), shared.clone(), node_time.clone());
         let a = input.aircraft;
-        let feed = move |m: InputMsg| {
+        // Runs `f` on the inputs at the node's time now, with the
+        // configuration as it is now.
+        let with_inputs = Arc::new(move |f: &dyn Fn(&mut Inputs, Time, &NodeConfig)| {
             let config = sh.lock().unwrap_or_else(|e| e.into_inner()).config.clone();
             let t = now(config.use_sim_time).unwrap_or_default();
-            inp.lock().unwrap_or_else(|e| e.into_inner()).apply(a, &m, t, &config);
+            f(&mut inp.lock().unwrap_or_else(|e| e.into_inner()), t, &config);
+        });
+        let apply = with_inputs.clone();
+        let feed = move |m: InputMsg| apply(&|i, t, c| i.apply(a, &m, t, c));
+        let pose = input.kind != Kind::Range;
+        let refuse = move |why: String| {
+            with_inputs(&|i, t, _| i.tracks[a].refuse(pose, t, InputError::Undecodable(why.clone())))
         };
         let (name, ty) = (&input.name, input.kind.ros_type());
         match input.kind {
-            Kind::Pose => subscribe(&handle, &mut node, name, ty, &qos_in, move |m| feed(InputMsg::Pose(m)))?,
-            Kind::Odometry => subscribe(&handle, &mut node, name, ty, &qos_in, move |m| {
-                feed(InputMsg::Odometry(m))
-            })?,
-            Kind::Range => subscribe(&handle, &mut node, name, ty, &qos_in, move |m| feed(InputMsg::Range(m)))?,
+            Kind::Pose => subscribe(
+                &handle,
+                &mut node,
+                name,
+                ty,
+                &qos_in,
+                (move |m| feed(InputMsg::Pose(m)), refuse),
+            )?,
+            Kind::Odometry => subscribe(
+                &handle,
+                &mut node,
+                name,
+                ty,
+                &qos_in,
+                (move |m| feed(InputMsg::Odometry(m)), refuse),
+            )?,
+            Kind::Range => subscribe(
+                &handle,
+                &mut node,
+                name,
+                ty,
+                &qos_in,
+                (move |m| feed(InputMsg::Range(m)), refuse),
+            )?,
         }
     }
     // `/clock`, as rosbag2 and simulators publish it.
@@ -317,10 +386,11 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
         let qos = QosProfile::subscription_default()
             .reliability(Reliability::BestEffort)
             .history(History::KeepLast { depth: 1 });
-        subscribe::<Clock, _>(&handle, &mut node, "/clock", topics::CLOCK, &qos, move |m| {
+        let tick = move |m: Clock| {
             *sim_clock.lock().unwrap_or_else(|e| e.into_inner()) = Some(m.clock);
             clock_tx.send_replace(Some(m.clock));
-        })?;
+        };
+        subscribe::<Clock, _, _>(&handle, &mut node, "/clock", topics::CLOCK, &qos, (tick, |_| ()))?;
     }
 
     // Outputs.
@@ -451,4 +521,23 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
     drop(node);
     drop(context);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The log's warnings about undecodable samples: the first at once,
+    /// then one per interval saying how many were held back.
+    #[test]
+    fn warnings_are_rate_limited() {
+        let mut w = RateLimited::new(std::time::Duration::from_secs(10));
+        let t0 = Instant::now();
+        assert_eq!(w.allow(t0), Some(0));
+        for k in 1..1000u64 {
+            assert_eq!(w.allow(t0 + std::time::Duration::from_millis(k)), None);
+        }
+        assert_eq!(w.allow(t0 + std::time::Duration::from_secs(10)), Some(999));
+        assert_eq!(w.allow(t0 + std::time::Duration::from_secs(11)), None);
+    }
 }
