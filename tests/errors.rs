@@ -99,3 +99,33 @@ fn yaml_errors_name_the_key() {
         assert!(e.contains(key), "`{key}` not in `{e}`");
     }
 }
+
+/// A wing at a height of 1e-12 chords is refused, not solved into a lift
+/// coefficient of −1.8e10 (as it once was); at a hundredth of a chord it
+/// still solves.
+#[test]
+fn a_wing_at_the_ground_is_refused() {
+    let w = wing("w", 10.0, 1.0, 20, Spacing::Cosine, 0.0);
+    let e = solve(&scene(vec![w.clone()], Wake::Freestream, Trim::None, Some(1e-12))).unwrap_err();
+    assert!(matches!(e, SolveError::AtTheGround { .. }), "{e}");
+    assert!(e.to_string().contains("`w`"), "{e}");
+    let near = solve(&scene(vec![w], Wake::Freestream, Trim::None, Some(0.01))).unwrap();
+    assert!(
+        near.surfaces[0].cl.is_finite() && near.surfaces[0].cl.abs() < 10.0,
+        "{near:?}"
+    );
+}
+
+/// A wing that carries no lift has no drag ratio, and the solution says
+/// why (it once gave a null ratio with no warning).
+#[test]
+fn no_lift_no_ratio_and_a_warning() {
+    let w = wing("w", 10.0, 1.0, 20, Spacing::Cosine, 0.0);
+    let r = solve(&scene(vec![w], Wake::Freestream, Trim::ConstantLift, None)).unwrap();
+    assert!(r.aircraft[0].cd_ratio.is_none());
+    assert!(
+        r.warnings.iter().any(|n| n.contains("carries no lift")),
+        "{:?}",
+        r.warnings
+    );
+}

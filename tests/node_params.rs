@@ -132,10 +132,55 @@ fn bad_parameters_are_refused_by_name() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("aircraft.ghost"), "{e}");
+    // An output on an input's topic (this once published the advice on the
+    // leader's pose topic).
+    let e = load(&wrap("    topics: {advice: lead/pose}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("topics.advice") && e.contains("input topic"), "{e}");
+    let e = load(&wrap("    topics: {drag_ratio: altitude}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("topics.drag_ratio"), "{e}");
     assert!(matches!(load("- not a mapping\n"), Err(ParamError::File { .. })));
     assert!(matches!(load("/**: {rate_hz: 3}\n"), Err(ParamError::File { .. })));
     let mut p = Parameters::default();
     assert_eq!(p.apply_override("rate_hz"), Err(ParamError::Override("rate_hz".into())));
+    // A number no integer holds is out of range, not a syntax error.
+    let e = p
+        .apply_override("model.panels:=99999999999999999999")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("model.panels") && e.contains("out of range"), "{e}");
+}
+
+/// A string or array parameter longer than the node takes is refused, and
+/// the refusal echoes at most a prefix of it (a 200 kB value once lost the
+/// SetParameters reply, and its refusal echoed it whole).
+#[test]
+fn long_values_are_refused_with_a_prefix() {
+    let p = Parameters::default();
+    let long = "x".repeat(200_000);
+    let e = p
+        .with_runtime_change("leader", &P::String(long.clone()))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("leader") && e.contains("200000 bytes") && e.len() < 300,
+        "{}",
+        &e[..e.len().min(400)]
+    );
+    let e = p
+        .with_runtime_change("rate_hz", &P::String(long))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("rate_hz") && e.len() < 300, "{}", &e[..e.len().min(400)]);
+    let many = vec![1.0; 5000];
+    let e = p
+        .with_runtime_change("advice.dy_range", &P::DoubleArray(many))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("advice.dy_range") && e.contains("5000 elements"), "{e}");
 }
 
 #[test]

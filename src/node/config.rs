@@ -443,6 +443,25 @@ impl NodeConfig {
                 return bad(format!("topics.{k}"), format!("`{v}` is not a valid topic name"));
             }
         }
+        // No output on an input's topic (relative names, as given).
+        let mut inputs = Vec::new();
+        for id in &self.aircraft_ids {
+            for name in [&t.pose, &t.odom, &t.altitude] {
+                inputs.push(format!("{id}/{name}"));
+            }
+        }
+        let mut outputs = vec![("advice", t.advice.clone()), ("markers", t.markers.clone())];
+        outputs.push(("diagnostics", t.diagnostics.clone()));
+        for id in &self.aircraft_ids {
+            outputs.push(("drag_ratio", format!("{id}/{}", t.drag_ratio)));
+            outputs.push(("recommended_offset", format!("{id}/{}", t.recommended_offset)));
+        }
+        if let Some((k, v)) = outputs
+            .iter()
+            .find(|(_, v)| inputs.contains(v) || v.trim_start_matches('/') == "clock")
+        {
+            return bad(format!("topics.{k}"), format!("`{v}` is an input topic of the node"));
+        }
         if self.model.panels < 2 {
             return bad("model.panels", format!("must be at least 2, got {}", self.model.panels));
         }

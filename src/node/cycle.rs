@@ -286,7 +286,9 @@ fn culprit(e: &crate::advice::AdviceError, members: &[Member], ids: &[String]) -
     use crate::advice::AdviceError;
     use crate::solve::SolveError;
     let name = match e {
-        AdviceError::Solve(SolveError::BelowGround { surface, .. }) => surface,
+        AdviceError::Solve(SolveError::BelowGround { surface, .. } | SolveError::AtTheGround { surface, .. }) => {
+            surface
+        }
         AdviceError::Solve(SolveError::TrimOutOfRange { aircraft, .. }) => aircraft,
         _ => return None,
     };

@@ -31,6 +31,8 @@ pub enum ParamError {
     },
     #[error("cannot parse `-p {0}`: expected name:=value")]
     Override(String),
+    #[error("parameter `{name}`: cannot read the value `{text}`: {why}")]
+    Value { name: String, text: String, why: String },
     #[error(transparent)]
     Config(#[from] ConfigError),
     #[error("parameter `{0}` cannot change while the node runs: restart it with the new value")]
@@ -60,6 +62,45 @@ fn read_only(name: &str) -> bool {
         || name.starts_with("wing.")
 }
 
+/// The longest string and the most array elements a parameter may take:
+/// ids, frames and topic names are short, and a reply must fit a sample.
+const MAX_STRING: usize = 1024;
+const MAX_ELEMENTS: usize = 1024;
+
+/// At most the first 64 characters of `text`, marked when cut: what an
+/// error echoes of a value.
+fn prefix(text: &str) -> String {
+    match text.char_indices().nth(64) {
+        Some((at, _)) => format!("{}… ({} bytes)", &text[..at], text.len()),
+        None => text.to_owned(),
+    }
+}
+
+/// Refuses a string or array longer than the node takes.
+fn bounded(name: &str, v: &ParameterValue) -> Result<(), ParamError> {
+    use ParameterValue as P;
+    let (size, limit, unit) = match v {
+        P::String(s) => (s.len(), MAX_STRING, "bytes"),
+        P::StringArray(a) => match a.iter().map(String::len).max() {
+            Some(l) if l > MAX_STRING => (l, MAX_STRING, "bytes"),
+            _ => (a.len(), MAX_ELEMENTS, "elements"),
+        },
+        P::BooleanArray(a) => (a.len(), MAX_ELEMENTS, "elements"),
+        P::IntegerArray(a) => (a.len(), MAX_ELEMENTS, "elements"),
+        P::DoubleArray(a) => (a.len(), MAX_ELEMENTS, "elements"),
+        P::ByteArray(a) => (a.len(), MAX_ELEMENTS, "elements"),
+        _ => return Ok(()),
+    };
+    if size > limit {
+        return Err(ParamError::Value {
+            name: name.into(),
+            text: format!("of {size} {unit}"),
+            why: format!("over the {limit} {unit} allowed"),
+        });
+    }
+    Ok(())
+}
+
 fn type_name(v: &ParameterValue) -> &'static str {
     match v {
         ParameterValue::NotSet => "not set",
@@ -79,6 +120,7 @@ fn type_name(v: &ParameterValue) -> &'static str {
 /// double and an empty array for any array.
 fn coerce(name: &str, declared: &ParameterValue, value: ParameterValue) -> Result<ParameterValue, ParamError> {
     use ParameterValue as P;
+    bounded(name, &value)?;
     let v = match (declared, value) {
         (P::Double(_), P::Integer(i)) => P::Double(i as f64),
         (P::DoubleArray(_), P::IntegerArray(a)) => P::DoubleArray(a.into_iter().map(|i| i as f64).collect()),
@@ -89,7 +131,7 @@ fn coerce(name: &str, declared: &ParameterValue, value: ParameterValue) -> Resul
             return Err(ParamError::Type {
                 name: name.into(),
                 expected: type_name(d).into(),
-                got: format!("{} ({v:?})", type_name(&v)),
+                got: format!("{} ({})", type_name(&v), prefix(&format!("{v:?}"))),
             });
         }
     };
@@ -103,7 +145,7 @@ fn from_yaml(name: &str, y: &Yaml) -> Result<ParameterValue, ParamError> {
     let unsupported = || ParamError::Type {
         name: name.into(),
         expected: "a bool, number, string or an array of one of them".into(),
-        got: format!("{y:?}"),
+        got: prefix(&format!("{y:?}")),
     };
     Ok(match y {
         Yaml::Bool(b) => P::Boolean(*b),
@@ -325,7 +367,15 @@ impl Parameters {
     /// Applies `-p name:=value` (the value parsed as YAML, as rcl does).
     pub fn apply_override(&mut self, arg: &str) -> Result<(), ParamError> {
         let (name, text) = arg.split_once(":=").ok_or_else(|| ParamError::Override(arg.into()))?;
-        let y: Yaml = serde_norway::from_str(text).map_err(|_| ParamError::Override(arg.into()))?;
+        let y: Yaml = serde_norway::from_str(text).map_err(|e| ParamError::Value {
+            name: name.into(),
+            text: prefix(text),
+            why: if !text.is_empty() && text.bytes().all(|b| b.is_ascii_digit() || b == b'-') {
+                "an integer out of range".into()
+            } else {
+                e.to_string()
+            },
+        })?;
         let v = from_yaml(name, &y)?;
         self.set_loading(name, v)
     }

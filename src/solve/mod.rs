@@ -38,6 +38,8 @@ pub enum SolveError {
     Linear(#[from] LinearError),
     #[error("surface `{surface}` reaches {depth:.3e} below the ground plane")]
     BelowGround { surface: String, depth: f64 },
+    #[error("surface `{surface}` comes within {gap:.3e} of the ground plane, closer than a thousandth of its chord")]
+    AtTheGround { surface: String, gap: f64 },
     #[error("the trim Jacobian is singular: some aircraft's lift does not depend on its incidence")]
     TrimSingular,
     #[error("aircraft `{aircraft}` would need an incidence of {alpha_deg:.1}° to reach its lift coefficient")]
@@ -146,6 +148,12 @@ pub fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solution, S
     let mut notes = Vec::new();
     let mut solo_of: Vec<Option<SoloFlight>> = Vec::new();
     for (a, &cl) in solo_cl.iter().enumerate() {
+        if cl.abs() < SOLO_MIN_CL {
+            notes.push(format!(
+                "no drag ratio for `{}`: it carries no lift (C_L = {cl:.1e}), and a drag ratio compares drags at one lift",
+                f.aircraft_ids[a]
+            ));
+        }
         // A lift the aircraft cannot reach alone (deep in ground effect, say)
         // leaves it without a drag ratio, and says why.
         solo_of.push(match solo.get(scene, f, a, cl) {
@@ -167,6 +175,10 @@ pub fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solution, S
     solution.warnings.extend(notes);
     Ok(solution)
 }
+
+/// Below this lift coefficient an aircraft has no solo flight to compare
+/// with, and so no drag ratio.
+const SOLO_MIN_CL: f64 = 1e-9;
 
 /// What each aircraft of `f` is trimmed to under the scene's trim.
 pub fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
@@ -193,7 +205,7 @@ struct SoloCache(HashMap<String, Option<SoloFlight>>);
 
 impl SoloCache {
     fn get(&mut self, scene: &Scene, f: &Formation, a: usize, cl: f64) -> Result<Option<SoloFlight>, SolveError> {
-        if cl.abs() < 1e-9 {
+        if cl.abs() < SOLO_MIN_CL {
             return Ok(None);
         }
         let pivot = f.pivot(a);

@@ -267,6 +267,15 @@ impl Formation {
                         depth: zg - low,
                     });
                 }
+                // Closer, the images' influence is that of the surface
+                // itself and the system's condition is lost (a height of
+                // 1e-12 chord once gave C_L = -1.8e10).
+                if low - zg < 1e-3 * self.specs[s].root_chord {
+                    return Err(SolveError::AtTheGround {
+                        surface: self.specs[s].id.clone(),
+                        gap: low - zg,
+                    });
+                }
             }
         }
         let sheets = lattices.iter().map(|l| l.sheet(self.wake)).collect();
