@@ -75,6 +75,14 @@ def test():
             r = set_one('rate_hz', value(ParameterType.PARAMETER_DOUBLE, absurd))
             check(not r.successful and 'rate_hz' in r.reason, f'rate_hz {absurd}: {r}')
         check(fd.alive(), 'the node exited after absurd rates')
+        # A 200 kB string is refused with a short reason, and the same
+        # client's next request is answered (such a value once lost that
+        # reply and every later one).
+        big = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value='x' * 200_000)
+        r = set_one('leader', big)
+        check(not r.successful and 'leader' in r.reason and len(r.reason) < 300, f'a 200 kB leader: {r.reason[:200]}')
+        r = set_one('rate_hz', value(ParameterType.PARAMETER_DOUBLE, 5.0))
+        check(r.successful, f'the request after the 200 kB one: {r.reason}')
         r = set_one('aircraft_ids', value(ParameterType.PARAMETER_STRING_ARRAY, ['x']))
         check(not r.successful and 'restart' in r.reason, f'aircraft_ids: {r}')
         r = set_one('rate_hz', value(ParameterType.PARAMETER_INTEGER, 3))
