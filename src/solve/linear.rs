@@ -15,7 +15,7 @@ use std::ops::Range;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::PermRef;
-use faer::{Conj, Mat, MatMut, Par};
+use faer::{Conj, Mat, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
 /// Relative change of Γ between sweeps at which Gauss–Seidel stops.
@@ -84,13 +84,34 @@ impl Lu {
         Lu { lu, fwd, bwd }
     }
 
+    /// Solves `M y = x` in place for the factored `M`.
     fn solve(&self, x: &mut [f64]) {
+        self.solve_in_place(x, false)
+    }
+
+    /// Solves `Mᵀ y = x` in place for the factored `M`.
+    fn solve_transposed(&self, x: &mut [f64]) {
+        self.solve_in_place(x, true)
+    }
+
+    fn solve_in_place(&self, x: &mut [f64], transposed: bool) {
         let m = x.len();
         let perm = PermRef::new_checked(&self.fwd, &self.bwd, m);
-        let mut buf = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(m, 1, Par::Seq));
+        let (scratch, run) = if transposed {
+            (
+                solve::solve_transpose_in_place_scratch::<usize, f64>(m, 1, Par::Seq),
+                solve::solve_transpose_in_place_with_conj::<usize, f64> as SolveFn,
+            )
+        } else {
+            (
+                solve::solve_in_place_scratch::<usize, f64>(m, 1, Par::Seq),
+                solve::solve_in_place_with_conj::<usize, f64> as SolveFn,
+            )
+        };
+        let mut buf = MemBuffer::new(scratch);
         let rhs = MatMut::from_column_major_slice_mut(x, m, 1);
         // L (unit lower) and U share the factored matrix.
-        solve::solve_in_place_with_conj(
+        run(
             self.lu.as_ref(),
             self.lu.as_ref(),
             perm,
@@ -102,24 +123,8 @@ impl Lu {
     }
 }
 
-impl Lu {
-    /// Solves `Mᵀ y = x` in place for the factored `M`.
-    fn solve_transposed(&self, x: &mut [f64]) {
-        let m = x.len();
-        let perm = PermRef::new_checked(&self.fwd, &self.bwd, m);
-        let mut buf = MemBuffer::new(solve::solve_transpose_in_place_scratch::<usize, f64>(m, 1, Par::Seq));
-        let rhs = MatMut::from_column_major_slice_mut(x, m, 1);
-        solve::solve_transpose_in_place_with_conj(
-            self.lu.as_ref(),
-            self.lu.as_ref(),
-            perm,
-            Conj::No,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut buf),
-        );
-    }
-}
+/// faer's in-place LU solve, plain or transposed.
+type SolveFn = fn(MatRef<'_, f64>, MatRef<'_, f64>, PermRef<'_, usize>, Conj, MatMut<'_, f64>, Par, &mut MemStack);
 
 fn lu_of(a: &[f64], n: usize, idx: &[usize]) -> Lu {
     let m = idx.len();
