@@ -8,7 +8,9 @@ use libfuzzer_sys::fuzz_target;
 const METADATA: &str = "rosbag2_bagfile_information:\n  version: 8\n  storage_identifier: STORAGE\n  relative_file_paths: [FILE]\n  topics_with_message_count: []\n";
 
 fuzz_target!(|data: &[u8]| {
-    let Some((&kind, rest)) = data.split_first() else { return };
+    let Some((&kind, rest)) = data.split_first() else {
+        return;
+    };
     let dir = std::env::temp_dir().join(format!("fd_fuzz_bag_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();

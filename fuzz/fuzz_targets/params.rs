@@ -8,7 +8,9 @@ use libfuzzer_sys::fuzz_target;
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
     let mut p = Parameters::default();
-    let _ = p.load_file("fuzz.yaml", text, "/formation_drag_node").and_then(|_| p.config());
+    let _ = p
+        .load_file("fuzz.yaml", text, "/formation_drag_node")
+        .and_then(|_| p.config());
     let mut p = Parameters::default();
     for line in text.lines() {
         let _ = p.apply_override(line);
