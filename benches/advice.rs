@@ -81,11 +81,14 @@ fn drifted(s: &Scene, d: [f64; 3]) -> Scene {
 }
 
 fn main() {
+    // `cargo bench` passes `--bench`; `cargo test --all-targets` runs this
+    // too, once each, as a check that it works.
+    let benching = std::env::args().any(|a| a == "--bench");
     let runs = std::env::args()
         .skip_while(|a| a != "--runs")
         .nth(1)
         .and_then(|n| n.parse().ok())
-        .unwrap_or(15);
+        .unwrap_or(if benching { 15 } else { 1 });
     let cold = scene();
     let lead_chord = cold.surfaces[0].root_chord;
     let cored = |rotation| Scene {
