@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """AVL reference numbers for formation_drag, computed with optvl (AVL 3.52 wrapped).
 
-Run with the venv that has optvl:   /work/venv-avl/bin/python tests/avl/avl_reference.py
+Run with a venv that has optvl (`python3 -m venv V && V/bin/pip install optvl numpy`):
+    V/bin/python tests/avl/avl_reference.py
 Prints one JSON object on stdout (AVL's own chatter goes to stdout too, before it,
 so the JSON is also written to the file given by --out, default avl_reference.json
 next to this script).

@@ -2,8 +2,8 @@
 """Baseline: what formation advice costs today with AVL + scipy SLSQP + finite differences.
 
 Run (optvl must NOT have /tmp as sys.path[0] / CWD):
-    mkdir -p /work/scratch && cd /work/scratch && \
-        /work/venv-avl/bin/python /work/main/tests/avl/slsqp_baseline.py
+    python3 -m venv V && V/bin/pip install optvl scipy numpy
+    mkdir -p SCRATCH && cd SCRATCH && V/bin/python REPO/tests/avl/slsqp_baseline.py --modes inplace --no-extra
 
 Case (lengths in chords): five AR 10 rectangular flat wings (span 10, chord 1), one
 full-span SURFACE each (geometry helpers from avl_reference.py), Nspan = 60 panels,
