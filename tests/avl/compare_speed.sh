@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Times AVL 3.52 (through optvl) and formation_drag on the same cases in one
-# run, on this machine. Needs a Python with optvl: set AVL_PYTHON (default
-# $AVL_PYTHON, a venv's python: `python3 -m venv V && V/bin/pip install optvl numpy`).
+# run, on this machine. Needs a Python with optvl: set AVL_PYTHON to a
+# venv's python (`python3 -m venv V && V/bin/pip install optvl numpy`).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 py=${AVL_PYTHON:?set AVL_PYTHON to a python with optvl (python3 -m venv V && V/bin/pip install optvl numpy)}
