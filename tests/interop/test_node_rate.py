@@ -4,7 +4,7 @@ wide: these machines are noisy; the figures belong to measure_latency.py):
 
 1. the shipped configuration (5 aircraft × 40 strips at 20 Hz): drag ratios
    at ≥ 0.75 × rate_hz and no gap over 0.5 s between advice messages;
-2. an optimisation made slow on purpose (3 aircraft × 160 strips, whose
+2. an optimisation made slow on purpose (3 aircraft × 240 strips, whose
    every optimiser step takes several periods): the ratios keep coming at
    ≥ 0.75 × rate_hz while the recommendation is older than a period, and
    they are the library's (`formation-drag solve` on the advice's model);
@@ -107,21 +107,23 @@ def slow_optimiser(node):
     ids = ids_of(3)
     offsets = {'lead': (0.0, 0.0, 0.0), 'left1': (11.0, -8.0, 0.0), 'right1': (11.0, 8.5, -0.3)}
     feeder, advice = Feeder(node, ids), Advice(node)
-    fd = Node('-p', 'aircraft_ids:=[lead, left1, right1]', '-p', 'model.panels:=160', '-p', 'rate_hz:=5.0',
+    fd = Node('-p', 'aircraft_ids:=[lead, left1, right1]', '-p', 'model.panels:=240', '-p', 'rate_hz:=5.0',
               '-p', 'stale_timeout_s:=2.0', '-p', 'optimizer.iterations_per_cycle:=3')
     with running(fd):
         wait_until(feeder.matched, 30, 'the node to subscribe', nodes=[node])
         msgs = watch(node, feeder, advice, offsets, 6.0, 5.0)
-        old = [m for m in msgs if not math.isfinite(m.recommendation_age) or m.recommendation_age > 0.2]
+        # Recommendations older than a period once the optimiser has
+        # given one: it is slower than the cycles, which did not wait.
+        old = [m for m in msgs if math.isfinite(m.recommendation_age) and m.recommendation_age > 0.2]
         check(old, 'the optimiser kept up with every cycle: it was not slow enough to test this')
         print(f'slow optimiser: {len(msgs)} advice messages in 6 s, {len(old)} with a recommendation older '
-              f'than a period or none, cycle time median {sorted(m.cycle_time for m in msgs)[len(msgs) // 2]:.3f} s')
+              f'than a period, cycle time median {sorted(m.cycle_time for m in msgs)[len(msgs) // 2]:.3f} s')
         # The ratios are the library's, on the advice's model.
         scene = ['wake: freestream', 'core_radius: 0.25', 'trim_rotation: normals', f'ground_height: {HEIGHT}',
                  'surfaces:']
         for i in ids:
             o = offsets[i]
-            scene.append(f'  - {{id: {i}, span: 10, root_chord: 1, panels: 160, alpha_deg: 5, '
+            scene.append(f'  - {{id: {i}, span: 10, root_chord: 1, panels: 240, alpha_deg: 5, '
                          f'position: [{o[0]!r}, {o[1]!r}, {o[2]!r}]}}')
         now = library('solve', '\n'.join(scene) + '\n')
         for k, w in enumerate(msgs[-1].wings):
