@@ -27,7 +27,7 @@ bin=$root/target/release
 pids=()
 cleanup() { kill -INT "${pids[@]}" 2>/dev/null || true; wait 2>/dev/null || true; }
 trap cleanup EXIT
-RUST_LOG=${RUST_LOG:-warn} "$bin/formation_drag_node" --ros-args --params-file "$root/config/formation_drag.yaml" &
+"$bin/formation_drag_node" --ros-args --params-file "$root/config/formation_drag.yaml" &
 pids+=($!)
 "$bin/formation-drag" sim ${duration:+--duration "$duration"} &
 pids+=($!)

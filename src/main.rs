@@ -148,15 +148,9 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    // `RUST_LOG=formation_drag::advice=debug` shows the optimiser's
-    // iterations.
-    tracing_subscriber::fmt()
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
-        )
-        .with_writer(std::io::stderr)
-        .init();
+    // Our warnings; the DDS stack's noise off. `RUST_LOG=formation_drag::advice=debug`
+    // shows the optimiser's iterations.
+    formation_drag::node::logging::init("warn");
     let args = Args::parse();
     let result = match args.command {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),

@@ -7,6 +7,7 @@ pub mod args;
 pub mod config;
 pub mod cycle;
 pub mod inputs;
+pub mod logging;
 pub mod msgs;
 pub mod optimizer;
 pub mod params;
