@@ -36,13 +36,15 @@ use settings::{AdviceSettings, Objective};
 use sqp::{Derivatives, Problem, SqpResult, SqpSettings, SqpStatus, minimize};
 
 /// Lift-coefficient error of the optimiser's trims: it moves the drag by
-/// ~3e-11, far below the optimiser's tolerance, and saves a full
-/// evaluation per trim. Reported numbers are trimmed to [`TRIM_TOLERANCE`].
+/// ~3e-11, far below the optimiser's tolerance, and saves an iteration
+/// per trim (a full evaluation with the geometric trim, a fifth of one on
+/// a frame). Reported numbers are trimmed to [`TRIM_TOLERANCE`].
 const INNER_TRIM_TOLERANCE: f64 = 1e-9;
 
-/// Step of the central differences of the geometric terms of the
-/// derivatives, leader spans: their truncation error is ~1e-8 relative
-/// with a core of a quarter chord, their round-off ~1e-11.
+/// Step of the central differences of the geometric trim's rotation terms
+/// of the derivatives, leader spans (the normals' trim has them exact):
+/// their truncation error is ~1e-8 relative with a core of a quarter
+/// chord, their round-off ~1e-11.
 const SENSITIVITY_STEP: f64 = 1e-5;
 
 /// Advice could not be given.
@@ -542,6 +544,8 @@ struct Present {
     unknowns: usize,
     now_trim: Trimmed,
     now: Solution,
+    /// Whether the warm start given fitted this formation (and was used).
+    warm_fits: bool,
 }
 
 /// [`Present`] for a scene, its trim started from `warm` when that fits.
@@ -566,7 +570,8 @@ fn present(scene: &Scene, settings: &AdviceSettings, warm: Option<&WarmStart>) -
         .flat_map(|&a| [pivots[a][1] - leader_at[1], pivots[a][2] - leader_at[2]])
         .collect();
     let unknowns = base.bodies.iter().map(|b| b.len()).sum();
-    let now_trim = match warm.filter(|w| w.fits(&base.aircraft_ids, unknowns, x0.len())) {
+    let warm = warm.filter(|w| w.fits(&base.aircraft_ids, unknowns, x0.len()));
+    let now_trim = match warm {
         Some(w) => trim_near(&base, &targets, &x0, Some(w.near()), TRIM_TOLERANCE)?,
         None => trim(&base, &targets)?,
     };
@@ -581,6 +586,7 @@ fn present(scene: &Scene, settings: &AdviceSettings, warm: Option<&WarmStart>) -
         unknowns,
         now_trim,
         now,
+        warm_fits: warm.is_some(),
     })
 }
 
@@ -596,7 +602,7 @@ pub fn ratios_from(
     warm: Option<&WarmStart>,
 ) -> Result<(Solution, WarmStart), AdviceError> {
     let p = present(scene, settings, warm)?;
-    let warm = warm.filter(|w| w.fits(&p.base.aircraft_ids, p.unknowns, p.x0.len()));
+    let warm = warm.filter(|_| p.warm_fits);
     let next = WarmStart {
         aircraft: p.base.aircraft_ids.clone(),
         unknowns: p.unknowns,
@@ -636,8 +642,9 @@ pub fn advise_from(
         unknowns,
         now_trim,
         now,
+        warm_fits,
     } = present(scene, settings, warm)?;
-    let warm = warm.filter(|w| w.fits(&base.aircraft_ids, unknowns, x0.len()));
+    let warm = warm.filter(|_| warm_fits);
     let span = base.span(base.aircraft_main[base.leader]);
     let solo_drag: Vec<f64> = now
         .aircraft
@@ -763,7 +770,7 @@ pub fn advise_from(
 
 /// The tip overlap of a cold start in the wakes, spans of the wing ahead:
 /// the middle of the optima of the cored model (0.066–0.099 span over the
-/// advice bench's V, the five-wing V and Table 1 with Δy free). The legs of
+/// advice bench's V and Table 1 with Δy free). The legs of
 /// a lifting line do not roll up here, so the π/4 spacing of a rolled-up
 /// pair does not apply.
 const WAKE_OVERLAP: f64 = 0.08;
@@ -907,10 +914,11 @@ fn report(
                 ((v - lo).abs() < tol && (lo - r[0] * span).abs() < 1e-12)
                     || ((v - hi).abs() < tol && (hi - r[1] * span).abs() < 1e-12)
             });
-            let outside = [(0, settings.dy_range), (1, settings.dz_range)].iter().any(|&(d, r)| {
-                let v = x0[2 * k + d];
-                v < r[0] * span || v > r[1] * span
-            });
+            // Bounds that meet but for a held Δy: the one move of a trust
+            // radius back towards a range the trailer is far outside.
+            let outside = bounds
+                .iter()
+                .any(|(lo, hi, d)| lo == hi && !(*d == 0 && settings.hold_dy));
             let status = match statuses[k] {
                 SqpStatus::Infeasible => AdviceStatus::Infeasible,
                 SqpStatus::MaxIterations => AdviceStatus::NotConverged,

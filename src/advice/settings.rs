@@ -85,6 +85,16 @@ impl Default for AdviceSettings {
 }
 
 impl AdviceSettings {
+    /// The same settings for one step of an optimisation spread over
+    /// cycles: at most `iterations` SQP iterations (at least one, and no
+    /// more than `max_iterations`).
+    pub fn step(&self, iterations: usize) -> AdviceSettings {
+        AdviceSettings {
+            max_iterations: iterations.clamp(1, self.max_iterations),
+            ..self.clone()
+        }
+    }
+
     /// Checks every value; the error names the key.
     pub fn validate(&self) -> Result<(), (String, String)> {
         let bad = |k: &str, why: String| Err((format!("advice.{k}"), why));

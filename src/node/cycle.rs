@@ -438,11 +438,7 @@ pub fn run(
                 let scene = scene_of(config, &members, height, settings);
                 let modelled = match optimiser {
                     Optimiser::Inline { iterations } => {
-                        let step = AdviceSettings {
-                            max_iterations: iterations.clamp(1, settings.max_iterations),
-                            ..settings.clone()
-                        };
-                        advise_from(&scene, &step, warm).map(|(a, w)| {
+                        advise_from(&scene, &settings.step(iterations), warm).map(|(a, w)| {
                             state.latest = Some(Recommendation {
                                 stamp: newest,
                                 advice: a.clone(),

@@ -40,10 +40,7 @@ impl Background {
                     continue;
                 };
                 let from = warm.take();
-                let settings = AdviceSettings {
-                    max_iterations: step.iterations.clamp(1, step.settings.max_iterations),
-                    ..step.settings
-                };
+                let settings = step.settings.step(step.iterations);
                 let job = step.job;
                 let run = move || advise_from(&job.scene, &settings, from.as_ref()).map(|r| (job.stamp, r));
                 match tokio::task::spawn_blocking(run).await {

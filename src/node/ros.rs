@@ -487,9 +487,10 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             let latest = if beside { background.latest() } else { None };
             let step_settings = settings.clone();
             let out = tokio::task::spawn_blocking(move || {
-                let optimiser = match beside {
-                    true => cycle::Optimiser::Beside(latest.as_ref()),
-                    false => cycle::Optimiser::Inline { iterations },
+                let optimiser = if beside {
+                    cycle::Optimiser::Beside(latest.as_ref())
+                } else {
+                    cycle::Optimiser::Inline { iterations }
                 };
                 cycle::run(&config, &settings, &snapshot, now, previous.as_ref(), optimiser)
             })
