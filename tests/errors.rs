@@ -100,6 +100,21 @@ fn yaml_errors_name_the_key() {
     }
 }
 
+/// A symmetric wing whose halves fold onto each other (89.9° dihedral
+/// gave C_L = 2.4 on a flat AR 10 plate) is refused, naming the key and
+/// the way out; 85° solves, and so does a fin at 90° (`symmetric: false`).
+#[test]
+fn halves_folded_onto_each_other_are_refused() {
+    let wing =
+        |extra: &str| format!("surfaces: [{{id: w, span: 10, root_chord: 1, panels: 40, alpha_deg: 5, {extra}}}]");
+    let e = Scene::from_yaml(&wing("dihedral_deg: 89.9")).unwrap_err().to_string();
+    assert!(e.contains("dihedral_deg") && e.contains("symmetric: false"), "{e}");
+    for ok in ["dihedral_deg: 85", "dihedral_deg: 90, symmetric: false"] {
+        let scene = Scene::from_yaml(&wing(ok)).unwrap();
+        assert!(formation_drag::solve::solve(&scene).is_ok(), "{ok}");
+    }
+}
+
 /// A wing at a height of 1e-12 chords is refused, not solved into a lift
 /// coefficient of −1.8e10 (as it once was); at a hundredth of a chord it
 /// still solves.

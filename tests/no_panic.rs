@@ -125,7 +125,7 @@ proptest! {
         let dir = std::env::temp_dir().join(format!("fd_prop_bag_{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join("metadata.yaml"), &text).unwrap();
-        let _ = formation_drag::bag::read(&dir);
+        let _ = formation_drag::bag::BagReader::open(&dir).map(|b| b.count());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

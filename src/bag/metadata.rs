@@ -16,6 +16,9 @@ pub struct Metadata {
     /// Storage files, relative to the bag directory.
     pub files: Vec<String>,
     pub topics: Vec<Topic>,
+    /// The messages the topics' `message_count`s add up to (what a
+    /// progress bar expects; the files decide what is read).
+    pub messages: u64,
 }
 
 impl Metadata {
@@ -78,6 +81,7 @@ impl Metadata {
             ));
         }
         let mut topics = Vec::new();
+        let mut messages = 0u64;
         // `topics_with_message_count`, as rosbag2 and rosbags spell it.
         for t in info
             .get("topics_with_message_count")
@@ -90,14 +94,15 @@ impl Metadata {
                 .ok_or_else(|| bad("a topic without `topic_metadata`".into()))?;
             let field = |k: &str| m.get(k).and_then(Value::as_str).map(String::from);
             let name = field("name").ok_or_else(|| bad("a topic without a name".into()))?;
-            if let Some(count) = t.get("message_count")
-                && count.as_u64().is_none()
-            {
-                let count = serde_norway::to_string(count).unwrap_or_default();
-                return Err(bad(format!(
-                    "topic `{name}`: message_count {} is not a count",
-                    count.trim()
-                )));
+            if let Some(count) = t.get("message_count") {
+                let Some(n) = count.as_u64() else {
+                    let count = serde_norway::to_string(count).unwrap_or_default();
+                    return Err(bad(format!(
+                        "topic `{name}`: message_count {} is not a count",
+                        count.trim()
+                    )));
+                };
+                messages = messages.saturating_add(n);
             }
             let serialization_format = field("serialization_format").unwrap_or_else(|| "cdr".into());
             if serialization_format != "cdr" {
@@ -111,7 +116,12 @@ impl Metadata {
                 serialization_format,
             });
         }
-        Ok(Metadata { storage, files, topics })
+        Ok(Metadata {
+            storage,
+            files,
+            topics,
+            messages,
+        })
     }
 }
 

@@ -1,8 +1,8 @@
 //! rosbag2 bags: a directory with a `metadata.yaml` and its storage files,
-//! MCAP or sqlite3. [`read`] loads every message in log-time order;
-//! [`writer::BagWriter`] writes MCAP with `ros2msg` schemas and a
-//! `metadata.yaml` that `ros2 bag info`, the `rosbags` package and Foxglove
-//! read. Messages are CDR ([`cdr`]).
+//! MCAP or sqlite3. [`BagReader`] streams the messages in log-time order in
+//! bounded memory; [`writer::BagWriter`] writes MCAP with `ros2msg` schemas
+//! and a `metadata.yaml` that `ros2 bag info`, the `rosbags` package and
+//! Foxglove read. Messages are CDR ([`cdr`]).
 
 pub mod cdr;
 pub mod metadata;
@@ -50,14 +50,6 @@ pub struct Message {
     pub data: Vec<u8>,
 }
 
-/// A whole bag in memory.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Bag {
-    pub topics: Vec<Topic>,
-    /// Sorted by log time; ties keep the storage's order.
-    pub messages: Vec<Message>,
-}
-
 fn io(path: &Path) -> impl Fn(std::io::Error) -> BagError + '_ {
     move |source| BagError::Io {
         path: path.to_owned(),
@@ -65,39 +57,167 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> BagError + '_ {
     }
 }
 
-/// Reads the bag in directory `dir`: every storage file its metadata
-/// lists, in order.
-pub fn read(dir: &Path) -> Result<Bag, BagError> {
-    let meta = metadata::Metadata::read(dir)?;
-    let mut bag = Bag {
-        topics: Vec::new(),
-        messages: Vec::new(),
-    };
-    for file in &meta.files {
-        let path = dir.join(file);
+/// How far the reader looks ahead to put messages in log-time order: a
+/// recorder writes them as they arrive, so a file is in log-time order but
+/// for the jitter between topics, far inside this window.
+const WINDOW_MESSAGES: usize = 10_000;
+/// The window's bound in bytes, for bags of large messages.
+const WINDOW_BYTES: usize = 64 << 20;
+
+/// One storage file being read.
+#[allow(clippy::large_enum_variant)] // one per reader, never moved in a loop
+enum Storage {
+    Mcap(read_mcap::Messages),
+    Sqlite(read_sqlite::Messages),
+}
+
+/// A message waiting in the window: ordered by log time, then by the order
+/// read.
+struct Pending(u64, u64, Message);
+
+impl PartialEq for Pending {
+    fn eq(&self, other: &Self) -> bool {
+        (self.0, self.1) == (other.0, other.1)
+    }
+}
+impl Eq for Pending {}
+impl PartialOrd for Pending {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Pending {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        (other.0, other.1).cmp(&(self.0, self.1))
+    }
+}
+
+/// A bag opened for reading: its storage files one after the other, their
+/// messages put in log-time order through a window of
+/// [`WINDOW_MESSAGES`] messages (at most [`WINDOW_BYTES`]); memory stays
+/// within the window and one storage record, whatever the bag's size.
+///
+/// A message that comes later than the window can reorder it (older than
+/// one already handed on) is handed on as soon as it is read, and counted in
+/// [`BagReader::late`]: the same bag gives the same messages in the same
+/// order.
+pub struct BagReader {
+    dir: PathBuf,
+    meta: metadata::Metadata,
+    /// The metadata's topics, then those the files add.
+    topics: Vec<Topic>,
+    next_file: usize,
+    storage: Option<Storage>,
+    window: std::collections::BinaryHeap<Pending>,
+    window_bytes: usize,
+    read: u64,
+    last: u64,
+    late: usize,
+    failed: bool,
+}
+
+impl BagReader {
+    /// Opens the bag in directory `dir`.
+    pub fn open(dir: &Path) -> Result<Self, BagError> {
+        let meta = metadata::Metadata::read(dir)?;
+        if !matches!(meta.storage.as_str(), "mcap" | "sqlite3") {
+            return Err(BagError::Storage(meta.storage.clone(), dir.to_owned()));
+        }
+        Ok(Self {
+            dir: dir.to_owned(),
+            topics: meta.topics.clone(),
+            meta,
+            next_file: 0,
+            storage: None,
+            window: std::collections::BinaryHeap::new(),
+            window_bytes: 0,
+            read: 0,
+            last: 0,
+            late: 0,
+            failed: false,
+        })
+    }
+
+    /// The topics met so far: the metadata's first, then any a storage
+    /// file adds. A message's `topic` indexes this list.
+    pub fn topics(&self) -> &[Topic] {
+        &self.topics
+    }
+
+    /// The number of messages the metadata declares.
+    pub fn declared_messages(&self) -> u64 {
+        self.meta.messages
+    }
+
+    /// Messages handed on out of log-time order (see [`BagReader`]).
+    pub fn late(&self) -> usize {
+        self.late
+    }
+
+    /// Opens the next storage file; `None` when there is none.
+    fn open_next(&mut self) -> Option<Result<Storage, BagError>> {
+        let file = self.meta.files.get(self.next_file)?;
+        self.next_file += 1;
+        let path = self.dir.join(file);
         // A regular file, also through a link (never a device, a pipe or a
         // directory, which would be read without end).
-        let kind = std::fs::metadata(&path).map_err(io(&path))?;
-        if !kind.is_file() {
-            return Err(BagError::Metadata {
+        let opened = match std::fs::metadata(&path) {
+            Err(e) => Err(io(&path)(e)),
+            Ok(kind) if !kind.is_file() => Err(BagError::Metadata {
                 path: path.clone(),
                 why: "the storage file is not a regular file".into(),
-            });
-        }
-        match meta.storage.as_str() {
-            "mcap" => read_mcap::read(&path, &mut bag)?,
-            "sqlite3" => read_sqlite::read(&path, &mut bag)?,
-            other => return Err(BagError::Storage(other.to_owned(), dir.to_owned())),
+            }),
+            Ok(_) if self.meta.storage == "mcap" => read_mcap::Messages::open(&path).map(Storage::Mcap),
+            Ok(_) => read_sqlite::Messages::open(&path, &mut self.topics).map(Storage::Sqlite),
+        };
+        Some(opened)
+    }
+
+    /// The next message in storage order, across the files.
+    fn next_stored(&mut self) -> Option<Result<Message, BagError>> {
+        loop {
+            let next = match &mut self.storage {
+                Some(Storage::Mcap(m)) => m.next(&mut self.topics),
+                Some(Storage::Sqlite(m)) => m.next(),
+                None => None,
+            };
+            if next.is_some() {
+                return next;
+            }
+            match self.open_next()? {
+                Ok(s) => self.storage = Some(s),
+                Err(e) => return Some(Err(e)),
+            }
         }
     }
-    // Topics the metadata declares but no file carried still exist.
-    for t in meta.topics {
-        if !bag.topics.iter().any(|b| b.name == t.name) {
-            bag.topics.push(t);
+}
+
+impl Iterator for BagReader {
+    type Item = Result<Message, BagError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        while !self.failed && self.window.len() < WINDOW_MESSAGES && self.window_bytes < WINDOW_BYTES {
+            match self.next_stored() {
+                Some(Ok(m)) => {
+                    self.window_bytes += m.data.len();
+                    self.window.push(Pending(m.log_time, self.read, m));
+                    self.read += 1;
+                }
+                Some(Err(e)) => {
+                    self.failed = true;
+                    return Some(Err(e));
+                }
+                None => break,
+            }
         }
+        let Pending(t, _, m) = self.window.pop()?;
+        self.window_bytes -= m.data.len();
+        if t < self.last {
+            self.late += 1;
+        }
+        self.last = self.last.max(t);
+        Some(Ok(m))
     }
-    bag.messages.sort_by_key(|m| m.log_time);
-    Ok(bag)
 }
 
 /// The index of topic `t` in `topics`, added if new.
@@ -130,8 +250,13 @@ mod tests {
         dir
     }
 
+    /// Every message of the bag in `dir`, or the first error.
+    fn read_all(dir: &Path) -> Result<Vec<Message>, BagError> {
+        BagReader::open(dir)?.collect()
+    }
+
     fn refused(dir: &Path, says: &str) {
-        let e = read(dir).map(|_| ()).unwrap_err().to_string();
+        let e = read_all(dir).map(|_| ()).unwrap_err().to_string();
         assert!(e.contains(says), "{e}");
         std::fs::remove_dir_all(dir).unwrap();
     }
@@ -155,5 +280,33 @@ mod tests {
         refused(&bag_with("dev", "data.mcap", "8", "1", device), "not a regular file");
         refused(&bag_with("v99", "data.mcap", "99", "1", nothing), "`version` 99");
         refused(&bag_with("neg", "data.mcap", "8", "-3", nothing), "message_count");
+    }
+
+    /// Messages written out of log-time order come out in it, within the
+    /// window; one older than the window can reach is handed on as soon as
+    /// it is read, and counted, not lost.
+    #[test]
+    fn the_reader_puts_messages_in_log_time_order_and_loses_none() {
+        let dir = std::env::temp_dir().join(format!("fd_bag_order_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let stamp = crate::node::msgs::Time::from_nanos(0);
+        let mut w = writer::BagWriter::create(&dir).unwrap();
+        let ty = "builtin_interfaces/msg/Time";
+        for t in [30, 10, 20] {
+            w.write("/a", ty, t, &stamp).unwrap();
+        }
+        for t in 100..100 + WINDOW_MESSAGES as u64 {
+            w.write("/a", ty, t, &stamp).unwrap();
+        }
+        w.write("/a", ty, 50, &stamp).unwrap();
+        let written = w.finish().unwrap();
+        let mut reader = BagReader::open(&written).unwrap();
+        let times: Vec<u64> = reader.by_ref().map(|m| m.unwrap().log_time).collect();
+        assert_eq!(times.len(), WINDOW_MESSAGES + 4);
+        // 50 is read when 100 has been handed on: it follows at once.
+        assert_eq!(times[..5], [10, 20, 30, 100, 50]);
+        assert!(times[5..].is_sorted());
+        assert_eq!(reader.late(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -1,73 +1,111 @@
 //! Reading a sqlite3 storage file (rosbag2's `topics` and `messages`
-//! tables).
+//! tables), a page of messages at a time.
 
-use std::path::Path;
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
 
 use rusqlite::{Connection, OpenFlags};
 
-use super::{Bag, BagError, Message, Topic, topic_index};
+use super::{BagError, Message, Topic, topic_index};
 
-/// Appends the messages of the `.db3` file at `path` to `bag`.
-pub fn read(path: &Path, bag: &mut Bag) -> Result<(), BagError> {
-    let bad = |e: rusqlite::Error| BagError::Sqlite {
-        path: path.to_owned(),
-        why: e.to_string(),
-    };
-    if !path.is_file() {
-        return Err(BagError::Sqlite {
+/// Messages read per query: memory stays at one page.
+const PAGE: i64 = 1000;
+
+/// The messages of one `.db3` file, in timestamp order.
+pub struct Messages {
+    path: PathBuf,
+    db: Connection,
+    /// Topic id to topic index.
+    ids: Vec<(i64, usize)>,
+    page: VecDeque<(i64, i64, i64, Vec<u8>)>,
+    /// The (timestamp, id) of the last message read; the next page starts
+    /// after it.
+    after: Option<(i64, i64)>,
+    done: bool,
+}
+
+impl Messages {
+    /// Opens the `.db3` file at `path`, its topics added to `topics`.
+    pub fn open(path: &Path, topics: &mut Vec<Topic>) -> Result<Self, BagError> {
+        let bad = |e: rusqlite::Error| BagError::Sqlite {
             path: path.to_owned(),
-            why: "no such file".into(),
-        });
+            why: e.to_string(),
+        };
+        let db = Connection::open_with_flags(path, OpenFlags::SQLITE_OPEN_READ_ONLY).map_err(bad)?;
+        let mut ids = Vec::new();
+        {
+            let mut q = db
+                .prepare("SELECT id, name, type, serialization_format FROM topics ORDER BY id")
+                .map_err(bad)?;
+            let rows = q
+                .query_map([], |r| {
+                    Ok((
+                        r.get::<_, i64>(0)?,
+                        Topic {
+                            name: r.get(1)?,
+                            ty: r.get(2)?,
+                            serialization_format: r.get(3)?,
+                        },
+                    ))
+                })
+                .map_err(bad)?;
+            for row in rows {
+                let (id, t) = row.map_err(bad)?;
+                ids.push((id, topic_index(topics, t)));
+            }
+        }
+        Ok(Self {
+            path: path.to_owned(),
+            db,
+            ids,
+            page: VecDeque::new(),
+            after: None,
+            done: false,
+        })
     }
-    let db = Connection::open_with_flags(path, OpenFlags::SQLITE_OPEN_READ_ONLY).map_err(bad)?;
-    let mut ids = Vec::new();
-    {
-        let mut q = db
-            .prepare("SELECT id, name, type, serialization_format FROM topics ORDER BY id")
-            .map_err(bad)?;
-        let rows = q
-            .query_map([], |r| {
-                Ok((
-                    r.get::<_, i64>(0)?,
-                    Topic {
-                        name: r.get(1)?,
-                        ty: r.get(2)?,
-                        serialization_format: r.get(3)?,
-                    },
-                ))
-            })
-            .map_err(bad)?;
-        for row in rows {
-            let (id, t) = row.map_err(bad)?;
-            ids.push((id, topic_index(&mut bag.topics, t)));
+
+    fn error(&self, why: String) -> BagError {
+        BagError::Sqlite {
+            path: self.path.clone(),
+            why,
         }
     }
-    let mut q = db
-        .prepare("SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id")
-        .map_err(bad)?;
-    let rows = q
-        .query_map([], |r| {
-            Ok((r.get::<_, i64>(0)?, r.get::<_, i64>(1)?, r.get::<_, Vec<u8>>(2)?))
-        })
-        .map_err(bad)?;
-    for row in rows {
-        let (topic_id, t, data) = row.map_err(bad)?;
-        let topic = ids
-            .iter()
-            .find(|(id, _)| *id == topic_id)
-            .map(|(_, i)| *i)
-            .ok_or_else(|| BagError::Sqlite {
-                path: path.to_owned(),
-                why: format!("a message of topic id {topic_id}, which the topics table lacks"),
-            })?;
-        bag.messages.push(Message {
-            log_time: u64::try_from(t).map_err(|_| BagError::Sqlite {
-                path: path.to_owned(),
-                why: format!("negative timestamp {t}"),
-            })?,
-            topic,
-            data,
-        });
+
+    /// Reads the next page of messages.
+    fn fill(&mut self) -> Result<(), rusqlite::Error> {
+        let (t, id) = self.after.unwrap_or((i64::MIN, i64::MIN));
+        let mut q = self.db.prepare_cached(
+            "SELECT id, topic_id, timestamp, data FROM messages \
+             WHERE timestamp > ?1 OR (timestamp = ?1 AND id > ?2) \
+             ORDER BY timestamp, id LIMIT ?3",
+        )?;
+        let rows = q.query_map((t, id, PAGE), |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?)))?;
+        for row in rows {
+            self.page.push_back(row?);
+        }
+        self.done = (self.page.len() as i64) < PAGE;
+        Ok(())
     }
-    Ok(())
+
+    /// The next message.
+    pub fn next(&mut self) -> Option<Result<Message, BagError>> {
+        if self.page.is_empty()
+            && !self.done
+            && let Err(e) = self.fill()
+        {
+            self.done = true;
+            return Some(Err(self.error(e.to_string())));
+        }
+        let (id, topic_id, t, data) = self.page.pop_front()?;
+        self.after = Some((t, id));
+        let Some(&(_, topic)) = self.ids.iter().find(|(i, _)| *i == topic_id) else {
+            return Some(Err(self.error(format!(
+                "a message of topic id {topic_id}, which the topics table lacks"
+            ))));
+        };
+        let Ok(log_time) = u64::try_from(t) else {
+            return Some(Err(self.error(format!("negative timestamp {t}"))));
+        };
+        Some(Ok(Message { log_time, topic, data }))
+    }
 }

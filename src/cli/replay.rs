@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use super::CliError;
 use crate::bag::writer::BagWriter;
-use crate::bag::{self, BagError};
+use crate::bag::{BagError, BagReader};
 use crate::node::cycle::{CycleOutput, NODE_NAME};
 use crate::node::params::Parameters;
 use crate::node::replay::{naming, replay};
@@ -84,18 +84,18 @@ pub fn run(
     }
     let config = p.config().map_err(|e| CliError::Usage(e.to_string()))?;
     let settings = config.advice.settings().map_err(|e| CliError::Usage(e.to_string()))?;
-    let bag = bag::read(input).map_err(bag_err)?;
+    let mut bag = BagReader::open(input).map_err(bag_err)?;
     let topics = OutputTopics::new(&config, &naming());
     let mut writer = BagWriter::create(out).map_err(bag_err)?;
     let mut table = csv.map(|_| CSV_HEADER.to_string());
-    let bar = indicatif::ProgressBar::new(bag.messages.len() as u64);
+    let bar = indicatif::ProgressBar::new(bag.declared_messages());
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} messages, {per_sec}, eta {eta}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let started = Instant::now();
     let result = replay(
-        &bag,
+        &mut bag,
         &config,
         &settings,
         |t, o| {
@@ -126,7 +126,7 @@ pub fn run(
     }
     let mut s = format!(
         "replayed {} messages ({} inputs, {} undecodable) into {} cycles in {:.3} s ({:.1} cycles/s): {}\n",
-        bag.messages.len(),
+        summary.messages,
         summary.inputs,
         summary.undecodable,
         summary.cycles,
@@ -134,6 +134,13 @@ pub fn run(
         summary.cycles as f64 / seconds.max(1e-9),
         written.display()
     );
+    if summary.late > 0 {
+        let _ = writeln!(
+            s,
+            "  {} messages were further out of log-time order than the reader's window, and were applied late",
+            summary.late
+        );
+    }
     for (topic, why) in &summary.ignored {
         let _ = writeln!(s, "  ignored {topic}: {why}");
     }

@@ -38,6 +38,10 @@ pub enum Planform {
     Elliptic,
 }
 
+/// The largest main-section dihedral of a symmetric surface, degrees: its
+/// halves then meet at 10°.
+pub const MAX_SYMMETRIC_DIHEDRAL_DEG: f64 = 85.0;
+
 /// A straight-tapered panel outboard of the surface's main section (a kink,
 /// a winglet), repeated on both sides of a symmetric surface.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -211,6 +215,21 @@ impl SurfaceSpec {
             if !(v.is_finite() && v.abs() <= limit) {
                 return bad(key, &format!("must be finite with |value| ≤ {limit}°, got {v}"));
             }
+        }
+        // The halves of a symmetric surface meet at 180° − 2Γ: near 90° they
+        // fold onto each other, and the lattice's strips on the two sides,
+        // closer than a chord, induce without bound (at 89.9° a flat AR 10
+        // plate gave C_L = 2.4 and near-field C_Di 1600 times the Trefftz
+        // plane's). A fin is a surface with `symmetric: false`.
+        if self.symmetric && self.dihedral_deg.abs() > MAX_SYMMETRIC_DIHEDRAL_DEG {
+            return bad(
+                "dihedral_deg",
+                &format!(
+                    "{} folds the two halves of a symmetric surface to within {:.1}° of each other (at most {MAX_SYMMETRIC_DIHEDRAL_DEG}° allowed); model a fin with `symmetric: false`",
+                    self.dihedral_deg,
+                    180.0 - 2.0 * self.dihedral_deg.abs()
+                ),
+            );
         }
         if self.panels == 0 {
             return bad("panels", "must be at least 1");

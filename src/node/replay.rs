@@ -13,16 +13,22 @@ use super::inputs::{InputError, InputMsg, Inputs};
 use super::msgs::{Odometry, PoseStamped, Range, Time};
 use super::topics::{self, InputTopic, Kind, type_name};
 use crate::advice::settings::AdviceSettings;
-use crate::bag::{Bag, cdr};
+use crate::bag::{BagError, BagReader, Topic, cdr};
 
 /// What the replay made of a bag's topics and messages.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Summary {
     pub cycles: usize,
+    /// Messages read from the bag.
+    pub messages: usize,
     /// Messages applied to the inputs (refused ones included).
     pub inputs: usize,
     /// Messages that did not decode as their topic's type.
     pub undecodable: usize,
+    /// Messages applied late, at the clock of the message before them,
+    /// because they were further out of log-time order than the reader's
+    /// window ([`BagReader`]).
+    pub late: usize,
     /// Topics not used, each with why.
     pub ignored: Vec<(String, String)>,
 }
@@ -32,14 +38,16 @@ pub fn naming() -> Naming {
     Naming::new(&RosArgs::default(), NODE_NAME)
 }
 
-/// Which input each bag topic is, and notes on the others.
-fn route(bag: &Bag, config: &NodeConfig) -> (Vec<Option<InputTopic>>, Vec<(String, String)>) {
-    let wanted = topics::inputs(config, &naming());
-    let mut notes = Vec::new();
-    let routes = bag
-        .topics
-        .iter()
-        .map(|t| match wanted.iter().find(|w| w.name == t.name) {
+/// Which input each bag topic is, and notes on the others: routes the
+/// topics of `topics` past those already in `routes`.
+fn route(
+    topics: &[Topic],
+    wanted: &[InputTopic],
+    routes: &mut Vec<Option<InputTopic>>,
+    notes: &mut Vec<(String, String)>,
+) {
+    for t in &topics[routes.len().min(topics.len())..] {
+        let route = match wanted.iter().find(|w| w.name == t.name) {
             Some(w) if t.ty == type_name(w.kind.ros_type()) && t.serialization_format == "cdr" => Some(w.clone()),
             Some(w) => {
                 notes.push((
@@ -62,9 +70,9 @@ fn route(bag: &Bag, config: &NodeConfig) -> (Vec<Option<InputTopic>>, Vec<(Strin
                 notes.push((t.name.clone(), why.into()));
                 None
             }
-        })
-        .collect();
-    (routes, notes)
+        };
+        routes.push(route);
+    }
 }
 
 /// A recorded input message, decoded as its topic's kind.
@@ -77,43 +85,54 @@ fn decode(kind: Kind, data: &[u8]) -> Result<InputMsg, cdr::CdrError> {
 }
 
 /// Replays `bag`: calls `sink(t, output)` for every cycle, `t` its clock
-/// time in ns, and `progress(messages done)` as it goes.
-pub fn replay<E>(
-    bag: &Bag,
+/// time in ns, and `progress(messages done)` as it goes. A bag that turns
+/// out unreadable part-way stops the replay with its error.
+pub fn replay<E: From<BagError>>(
+    bag: &mut BagReader,
     config: &NodeConfig,
     settings: &AdviceSettings,
     mut sink: impl FnMut(u64, &CycleOutput) -> Result<(), E>,
     mut progress: impl FnMut(usize),
 ) -> Result<Summary, E> {
-    let (routes, ignored) = route(bag, config);
-    let mut summary = Summary {
-        ignored,
-        ..Summary::default()
-    };
+    let wanted = topics::inputs(config, &naming());
+    let mut routes = Vec::new();
+    let mut summary = Summary::default();
+    route(bag.topics(), &wanted, &mut routes, &mut summary.ignored);
     let mut inputs = Inputs::new(config);
     let mut ticker = Ticker::default();
     let period = (1e9 / config.rate_hz) as i64;
     let mut state = None;
-    let msgs = &bag.messages;
-    let mut i = 0;
-    while i < msgs.len() {
-        let t = msgs[i].log_time;
+    // The clock: the log time of the messages last applied. A late
+    // message is applied at it, never before it.
+    let mut clock = 0;
+    let mut next = bag.next().transpose()?;
+    while let Some(first) = next.take() {
+        let t = first.log_time.max(clock);
         let now = Time::from_nanos(t as i64);
-        while i < msgs.len() && msgs[i].log_time == t {
-            let m = &msgs[i];
-            i += 1;
-            let Some(input) = &routes[m.topic] else { continue };
-            summary.inputs += 1;
-            match decode(input.kind, &m.data) {
-                Ok(msg) => inputs.apply(input.aircraft, &msg, now, config),
-                Err(e) => {
-                    summary.undecodable += 1;
-                    let why = InputError::Undecodable(e.to_string());
-                    inputs.tracks[input.aircraft].refuse(input.kind != Kind::Range, now, why);
+        let mut m = Some(first);
+        while let Some(msg) = m.take() {
+            summary.messages += 1;
+            if msg.topic >= routes.len() {
+                route(bag.topics(), &wanted, &mut routes, &mut summary.ignored);
+            }
+            if let Some(input) = &routes[msg.topic] {
+                summary.inputs += 1;
+                match decode(input.kind, &msg.data) {
+                    Ok(decoded) => inputs.apply(input.aircraft, &decoded, now, config),
+                    Err(e) => {
+                        summary.undecodable += 1;
+                        let why = InputError::Undecodable(e.to_string());
+                        inputs.tracks[input.aircraft].refuse(input.kind != Kind::Range, now, why);
+                    }
                 }
             }
+            match bag.next().transpose()? {
+                Some(n) if n.log_time.max(clock) == t => m = Some(n),
+                later => next = later,
+            }
         }
-        progress(i);
+        clock = t;
+        progress(summary.messages);
         if ticker.due(t as i64, period) {
             let inline = cycle::Optimiser::Inline {
                 iterations: config.optimizer.iterations_per_cycle,
@@ -124,5 +143,7 @@ pub fn replay<E>(
             summary.cycles += 1;
         }
     }
+    route(bag.topics(), &wanted, &mut routes, &mut summary.ignored);
+    summary.late = bag.late();
     Ok(summary)
 }
