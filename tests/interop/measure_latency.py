@@ -27,16 +27,9 @@ import time
 import rclpy
 
 from interop_common import wait_until
-from node_common import GOOD, Advice, Feeder, Node, flight_to_world
+from node_common import GOOD, Advice, Feeder, Node, flight_to_world, ids_of, v_offset
 
 SETTLED = (0, 1, 2)  # ok, at_bound, trust_region
-
-
-def ids_of(count):
-    out = ['lead']
-    for n in range(1, count):
-        out.append(f"{'left' if n % 2 == 1 else 'right'}{(n + 1) // 2}")
-    return out
 
 
 def main():
@@ -61,11 +54,8 @@ def main():
             nonlocal k
             t = time.monotonic() - start
             for n, i in enumerate(IDS):
-                row = (n + 1) // 2
-                side = -1 if n % 2 == 1 else 1
-                drift = amplitude * math.sin(0.2 * t + n)
-                step = 1.0 if t >= seconds / 2 else 0.0
-                o = (11.0 * row, side * (8.0 * row + drift) + step, 0.2 * drift) if n else (0, 0, 0)
+                x, y, z = v_offset(n, amplitude * math.sin(0.2 * t + n))
+                o = (x, y + (1.0 if n and t >= seconds / 2 else 0.0), z)
                 feeder.pose(i, flight_to_world((50.0 * t, 0.0, 20.0), 0.0, o))
             feeder.height('lead', 20.0)
             k += 1

@@ -65,6 +65,22 @@ def stopped_after(fd, node):
     check(code == 0, f'the node exited with {code} on SIGINT:\n{fd.output()}')
 
 
+def ids_of(count):
+    """The ids of a V of `count` aircraft, as sim_formation.py names them:
+    lead, left1, right1, left2, ..."""
+    return ['lead'] + [f"{'left' if n % 2 == 1 else 'right'}{(n + 1) // 2}" for n in range(1, count)]
+
+
+def v_offset(n, drift=0.0, lateral=8.0):
+    """Aircraft n's offset behind the lead in a V (flight frame, m): 11 m
+    aft and `lateral` out per row, `drift` added outboard and a fifth of it
+    up."""
+    if n == 0:
+        return (0.0, 0.0, 0.0)
+    row, side = (n + 1) // 2, (-1 if n % 2 == 1 else 1)
+    return (11.0 * row, side * (lateral * row + drift), 0.2 * drift)
+
+
 def yaw_quaternion(yaw):
     from geometry_msgs.msg import Quaternion
     return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))

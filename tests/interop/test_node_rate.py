@@ -21,7 +21,7 @@ import rclpy
 from std_msgs.msg import Float64
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, STATUS, Advice, Feeder, Node, close, flight_to_world, library
+from node_common import GOOD, STATUS, Advice, Feeder, Node, close, flight_to_world, ids_of, library, v_offset
 
 LEAD = (0.0, 0.0, 60.0)
 HEIGHT = 20.0
@@ -38,17 +38,8 @@ def running(fd):
     check(code == 0, f'the node exited with {code} on SIGINT:\n{fd.output()}')
 
 
-def ids_of(count):
-    return ['lead'] + [f"{'left' if n % 2 == 1 else 'right'}{(n + 1) // 2}" for n in range(1, count)]
-
-
 def v_offsets(ids, lateral=8.0):
-    out = {}
-    for n, i in enumerate(ids):
-        row = (n + 1) // 2
-        side = -1 if n % 2 == 1 else 1
-        out[i] = (11.0 * row, side * lateral * row, 0.0)
-    return out
+    return {i: v_offset(n, lateral=lateral) for n, i in enumerate(ids)}
 
 
 def feed_all(feeder, offsets):
