@@ -9,10 +9,7 @@
 //! coefficient is dimensionless. Angles are in degrees at the API surface
 //! and radians inside.
 pub mod advice;
-pub mod bag;
-pub mod cli;
 pub mod geometry;
-pub mod node;
 pub mod paper;
 pub mod scene;
 pub mod solve;

@@ -27,5 +27,5 @@ fuzz_target!(|data: &[u8]| {
             std::fs::write(dir.join("data.db3"), rest).unwrap();
         }
     }
-    let _ = formation_drag::bag::BagReader::open(&dir).map(|b| b.count());
+    let _ = formation_drag_ros::bag::BagReader::open(&dir).map(|b| b.count());
 });

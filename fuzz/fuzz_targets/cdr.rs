@@ -1,8 +1,8 @@
 //! CDR decoding of every input type the node subscribes to.
 #![no_main]
 
-use formation_drag::bag::cdr::decode;
-use formation_drag::node::msgs::{Clock, Odometry, PoseStamped, Range};
+use formation_drag_ros::bag::cdr::decode;
+use formation_drag_ros::node::msgs::{Clock, Odometry, PoseStamped, Range};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

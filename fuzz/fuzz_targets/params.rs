@@ -2,7 +2,7 @@
 //! `-p` overrides, one per line.
 #![no_main]
 
-use formation_drag::node::params::Parameters;
+use formation_drag_ros::node::params::Parameters;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

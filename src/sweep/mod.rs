@@ -1,8 +1,6 @@
 //! One- and two-dimensional sweeps of a scene over Δx, Δy, Δz, h or α,
 //! solved on both cores: the data behind the paper's Figs 2–6 and 9–15.
 
-pub mod plot;
-
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -10,7 +8,7 @@ use crate::scene::Scene;
 use crate::solve::solve;
 
 /// What an axis varies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Param {
     /// Streamwise offset of the moved aircraft's root quarter chord from
@@ -25,6 +23,30 @@ pub enum Param {
     H,
     /// The leader's incidence α₁, degrees.
     Alpha,
+}
+
+impl Param {
+    /// Every parameter, in the order of [`Param::NAMES`].
+    pub const ALL: [Param; 5] = [Param::Dx, Param::Dy, Param::Dz, Param::H, Param::Alpha];
+    /// Their names, as scene files and the command line spell them.
+    pub const NAMES: [&'static str; 5] = ["dx", "dy", "dz", "h", "alpha"];
+
+    /// The name of this parameter.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[Self::ALL.iter().position(|p| *p == self).unwrap_or_default()]
+    }
+}
+
+impl std::str::FromStr for Param {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::NAMES
+            .iter()
+            .position(|n| *n == s)
+            .map(|i| Self::ALL[i])
+            .ok_or_else(|| format!("`{s}` is none of {}", Self::NAMES.join(", ")))
+    }
 }
 
 /// One axis of a sweep: `steps` values from `from` to `to` inclusive,
@@ -216,4 +238,20 @@ pub fn sweep(scene: &Scene, axes: &[Axis], tick: &(dyn Fn() + Sync)) -> Result<T
         rows,
         failures,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The command line's names are the scene format's (serde's).
+    #[test]
+    fn param_names_are_the_serde_names() {
+        for (p, name) in Param::ALL.iter().zip(Param::NAMES) {
+            assert_eq!(serde_norway::from_str::<Param>(name).unwrap(), *p);
+            assert_eq!(name.parse::<Param>(), Ok(*p));
+            assert_eq!(p.name(), name);
+        }
+        assert!("dq".parse::<Param>().unwrap_err().contains("dx, dy, dz, h, alpha"));
+    }
 }

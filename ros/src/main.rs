@@ -4,8 +4,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use formation_drag::cli;
 use formation_drag::sweep::{Axis, Param};
+use formation_drag_ros::cli;
 
 #[derive(Parser)]
 #[command(
@@ -118,7 +118,7 @@ enum Command {
     Sweep {
         /// Scene YAML file.
         scene: PathBuf,
-        #[arg(long, value_enum)]
+        #[arg(long, value_parser = param_parser())]
         param: Param,
         #[arg(long, allow_hyphen_values = true)]
         from: f64,
@@ -127,7 +127,7 @@ enum Command {
         #[arg(long, default_value_t = 41)]
         steps: usize,
         /// A second axis, for a contour plot.
-        #[arg(long, value_enum)]
+        #[arg(long, value_parser = param_parser())]
         param2: Option<Param>,
         #[arg(long, allow_hyphen_values = true)]
         from2: Option<f64>,
@@ -147,10 +147,16 @@ enum Command {
     },
 }
 
+/// A sweep parameter by its name, the names listed in `--help`.
+fn param_parser() -> impl clap::builder::TypedValueParser<Value = Param> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(Param::NAMES).try_map(|s| s.parse::<Param>())
+}
+
 fn main() -> ExitCode {
     // Our warnings; the DDS stack's noise off. `RUST_LOG=formation_drag::advice=debug`
     // shows the optimiser's iterations.
-    formation_drag::node::logging::init("warn");
+    formation_drag_ros::node::logging::init("warn");
     let args = Args::parse();
     let result = match args.command {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),
@@ -168,7 +174,7 @@ fn main() -> ExitCode {
             sim_time,
             namespace,
         } => cli::live::sim(cli::live::SimRun {
-            settings: formation_drag::node::sim::SimSettings {
+            settings: formation_drag_ros::node::sim::SimSettings {
                 count,
                 seed,
                 noise,

@@ -9,7 +9,7 @@ pub mod sweep;
 
 use std::path::Path;
 
-use crate::scene::{Scene, SceneError};
+use formation_drag::scene::{Scene, SceneError};
 
 /// A command-line failure, printed as one line naming the file.
 #[derive(Debug, thiserror::Error)]
@@ -23,12 +23,12 @@ pub enum CliError {
     #[error("`{path}`: {source}")]
     Solve {
         path: String,
-        source: crate::solve::SolveError,
+        source: formation_drag::solve::SolveError,
     },
     #[error("`{path}`: {source}")]
     Advice {
         path: String,
-        source: crate::advice::AdviceError,
+        source: formation_drag::advice::AdviceError,
     },
     #[error("sweep: {0}")]
     Sweep(String),

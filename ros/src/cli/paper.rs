@@ -5,9 +5,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::CliError;
-use crate::paper::{FIG16_ZERO_LIFT_DEG, Model, TABLE1, fig7, fig11, fig16, table1, three_wings};
-use crate::scene::Scene;
-use crate::sweep::{Axis, Param, sweep};
+use formation_drag::paper::{FIG16_ZERO_LIFT_DEG, Model, TABLE1, fig7, fig11, fig16, table1, three_wings};
+use formation_drag::scene::Scene;
+use formation_drag::sweep::{Axis, Param, sweep};
 
 /// Writes `name.svg` (and `name.csv`) of a sweep into `out`, linked from
 /// the report.
@@ -63,7 +63,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
         ];
         figure(out, md, name, &caption, &s, &axes)?;
     }
-    let five = crate::scene::Scene::from_yaml(FIVE).map_err(|source| CliError::Scene {
+    let five = formation_drag::scene::Scene::from_yaml(FIVE).map_err(|source| CliError::Scene {
         path: "five-wing V".into(),
         source,
     })?;
@@ -226,9 +226,11 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|");
     let free =
-        crate::paper::table1_free(60, crate::scene::TrimRotation::Normals).map_err(|source| CliError::Advice {
-            path: "paper".into(),
-            source,
+        formation_drag::paper::table1_free(60, formation_drag::scene::TrimRotation::Normals).map_err(|source| {
+            CliError::Advice {
+                path: "paper".into(),
+                source,
+            }
         })?;
     for r in &free {
         let _ = writeln!(
@@ -253,7 +255,7 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
     let paper_model = fig11(Model::paper(120), &heights).map_err(fail)?;
     let physical = fig11(
         Model {
-            wake: crate::geometry::lattice::Wake::Freestream,
+            wake: formation_drag::geometry::lattice::Wake::Freestream,
             ..Model::cored()
         },
         &heights,

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::{CliError, read_scene, render};
-use crate::advice::{Advice, advise};
+use formation_drag::advice::{Advice, advise};
 
 /// Optimises a scene file's trailers and renders the advice.
 pub fn run(path: &Path, json: bool) -> Result<String, CliError> {

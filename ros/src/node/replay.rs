@@ -12,8 +12,8 @@ use super::cycle::{self, CycleOutput, NODE_NAME, Ticker};
 use super::inputs::{InputError, InputMsg, Inputs};
 use super::msgs::{Odometry, PoseStamped, Range, Time};
 use super::topics::{self, InputTopic, Kind, type_name};
-use crate::advice::settings::AdviceSettings;
 use crate::bag::{BagError, BagReader, Topic, cdr};
+use formation_drag::advice::settings::AdviceSettings;
 
 /// What the replay made of a bag's topics and messages.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -54,11 +54,11 @@ const DEFINITIONS: &[(&str, &str)] = &[
     ("visualization_msgs/msg/MarkerArray", "Marker[] markers\n"),
     (
         "formation_drag_msgs/msg/WingAdvice",
-        include_str!("../../msg/msg/WingAdvice.msg"),
+        include_str!("../../../msg/msg/WingAdvice.msg"),
     ),
     (
         "formation_drag_msgs/msg/FormationAdvice",
-        include_str!("../../msg/msg/FormationAdvice.msg"),
+        include_str!("../../../msg/msg/FormationAdvice.msg"),
     ),
 ];
 

@@ -22,7 +22,7 @@ use super::msgs::{Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray,
 use super::optimizer::Background;
 use super::params::{ParamError, Parameters};
 use super::topics::{self, Kind, OutputTopics, RosType};
-use crate::advice::settings::AdviceSettings;
+use formation_drag::advice::settings::AdviceSettings;
 
 /// The node cannot start or run.
 #[derive(Debug, thiserror::Error)]

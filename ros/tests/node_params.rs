@@ -2,14 +2,14 @@
 //! default, files and `-p` are read as rcl reads them, and bad values are
 //! refused naming the parameter.
 
-use formation_drag::node::config::{NodeConfig, PoseSource};
-use formation_drag::node::params::{ParamError, Parameters, node_matches};
+use formation_drag_ros::node::config::{NodeConfig, PoseSource};
+use formation_drag_ros::node::params::{ParamError, Parameters, node_matches};
 use ros2_client::ParameterValue as P;
 
 const FQN: &str = "/formation_drag_node";
 
 fn shipped() -> String {
-    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/config/formation_drag.yaml")).unwrap()
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../config/formation_drag.yaml")).unwrap()
 }
 
 #[test]

@@ -2,13 +2,13 @@
 //! line: `formation_drag_node --ros-args --params-file F -p name:=value
 //! -r __ns:=/x -r __node:=name -r from:=to`, and `ROS_DOMAIN_ID`.
 
-use formation_drag::node::args::RosArgs;
-use formation_drag::node::cycle::NODE_NAME;
-use formation_drag::node::ros::{Launch, run};
+use formation_drag_ros::node::args::RosArgs;
+use formation_drag_ros::node::cycle::NODE_NAME;
+use formation_drag_ros::node::ros::{Launch, run};
 
 fn main() -> std::process::ExitCode {
     // Our own info; the DDS stack's noise off (`RUST_LOG` overrides).
-    formation_drag::node::logging::init("info");
+    formation_drag_ros::node::logging::init("info");
     let started = RosArgs::parse(std::env::args().skip(1), NODE_NAME)
         .map_err(Into::into)
         .and_then(|args| {

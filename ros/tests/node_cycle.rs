@@ -5,13 +5,13 @@
 //! age, and the inline budget that spreads an optimisation over cycles.
 
 use formation_drag::advice::advise;
-use formation_drag::node::config::{AltitudeSource, NodeConfig, PoseReference, PoseSource};
-use formation_drag::node::cycle::{CycleState, Optimiser, Recommendation, run};
-use formation_drag::node::inputs::Inputs;
-use formation_drag::node::msgs::{
+use formation_drag::scene::{Scene, Trim, TrimRotation};
+use formation_drag_ros::node::config::{AltitudeSource, NodeConfig, PoseReference, PoseSource};
+use formation_drag_ros::node::cycle::{CycleState, Optimiser, Recommendation, run};
+use formation_drag_ros::node::inputs::Inputs;
+use formation_drag_ros::node::msgs::{
     Header, Odometry, Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, Range, Time, WingAdvice,
 };
-use formation_drag::scene::{Scene, Trim, TrimRotation};
 
 const NOW: Time = Time { sec: 100, nanosec: 0 };
 
@@ -88,7 +88,7 @@ fn direct(c: &NodeConfig, ground: Option<f64>) -> formation_drag::advice::Advice
     advise(&scene, &scene.advice).unwrap()
 }
 
-fn assert_matches(out: &formation_drag::node::cycle::CycleOutput, truth: &formation_drag::advice::Advice) {
+fn assert_matches(out: &formation_drag_ros::node::cycle::CycleOutput, truth: &formation_drag::advice::Advice) {
     let w = &out.advice.wings;
     assert_eq!(w[0].status, WingAdvice::STATUS_LEADER, "{}", w[0].message);
     assert!((w[0].drag_ratio - truth.now.aircraft[0].cd_ratio.unwrap()).abs() < 1e-12);
@@ -549,7 +549,7 @@ fn out_of_order_and_negative_stamps_are_refused_and_flagged() {
     let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
     assert_matches(&out, &direct(&c, Some(HEIGHT)));
     let d = &out.diagnostics.status[2];
-    assert_eq!(d.level, formation_drag::node::msgs::DiagnosticStatus::WARN, "{d:?}");
+    assert_eq!(d.level, formation_drag_ros::node::msgs::DiagnosticStatus::WARN, "{d:?}");
     let refusal = d.values.iter().find(|kv| kv.key == "last_refusal").expect("a refusal");
     assert!(
         refusal.value.contains("older than the last accepted"),

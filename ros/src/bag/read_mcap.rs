@@ -306,12 +306,12 @@ mod tests {
     /// limit is refused before it is read; the golden bags pass whole.
     #[test]
     fn lengths_that_do_not_fit_are_refused_before_the_crate_reads_them() {
-        let found = include_bytes!("../../fuzz/regressions/bag_mcap_string_length_oom");
+        let found = include_bytes!("../../../fuzz/regressions/bag_mcap_string_length_oom");
         let e = checked(&found[1..]).unwrap_err();
         assert!(e.contains("claims"), "{e}");
-        let golden: &[u8] = include_bytes!("../../tests/data/formation3_2s/formation3_2s.mcap");
+        let golden: &[u8] = include_bytes!("../../../tests/data/formation3_2s/formation3_2s.mcap");
         assert_eq!(checked(golden), Ok(golden.len() as u64));
-        let written: &[u8] = include_bytes!("../../tests/data/formation3_2s_replay/formation3_2s_replay_0.mcap");
+        let written: &[u8] = include_bytes!("../../../tests/data/formation3_2s_replay/formation3_2s_replay_0.mcap");
         assert_eq!(checked(written), Ok(written.len() as u64));
         let mut huge = MAGIC.to_vec();
         huge.push(0x03);
@@ -326,7 +326,7 @@ mod tests {
     /// The golden bag's file streams its 240 messages on its six topics.
     #[test]
     fn the_golden_file_streams_every_message() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/formation3_2s/formation3_2s.mcap");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/formation3_2s/formation3_2s.mcap");
         let mut file = Messages::open(&path).unwrap();
         let mut topics = Vec::new();
         let mut n = 0;

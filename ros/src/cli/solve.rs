@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::{CliError, read_scene, render};
-use crate::solve::{Solution, solve};
+use formation_drag::solve::{Solution, solve};
 
 /// Solves a scene file and renders the report.
 pub fn run(path: &Path, json: bool) -> Result<String, CliError> {

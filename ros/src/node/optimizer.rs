@@ -10,8 +10,8 @@ use std::sync::{Arc, Mutex};
 use tokio::sync::watch;
 
 use super::cycle::{Job, Recommendation};
-use crate::advice::settings::AdviceSettings;
-use crate::advice::{WarmStart, advise_from};
+use formation_drag::advice::settings::AdviceSettings;
+use formation_drag::advice::{WarmStart, advise_from};
 
 /// One step to run: the formation, the settings, the iteration budget.
 #[derive(Clone)]

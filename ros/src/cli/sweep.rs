@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{CliError, read_scene, write_file};
-use crate::sweep::{Axis, Table, plot, sweep};
+use crate::plot;
+use formation_drag::sweep::{Axis, Table, sweep};
 
 /// Writes `dir/name.csv` and `dir/name.svg`: lines for one axis, filled
 /// contours of the formation total for two.

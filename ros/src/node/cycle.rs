@@ -22,10 +22,10 @@ use super::msgs::{
     ColorRgba, DiagnosticArray, DiagnosticStatus, Float64, FormationAdvice, Header, KeyValue, Marker, MarkerArray,
     Point, Pose, Quaternion, Time, Vector3Stamped, WingAdvice,
 };
-use crate::advice::settings::{AdviceSettings, Objective};
-use crate::advice::{Advice, AdviceStatus, WarmStart, advise_from, ratios_from};
-use crate::scene::{Scene, Trim};
-use crate::solve::Solution;
+use formation_drag::advice::settings::{AdviceSettings, Objective};
+use formation_drag::advice::{Advice, AdviceStatus, WarmStart, advise_from, ratios_from};
+use formation_drag::scene::{Scene, Trim};
+use formation_drag::solve::Solution;
 
 /// Where a cycle's recommendation comes from.
 #[derive(Clone, Copy, Debug)]
@@ -282,9 +282,9 @@ fn norm(v: [f64; 3]) -> f64 {
 
 /// The member (index into `members`, 0 the leader) a model's failure is
 /// due to, when it names one.
-fn culprit(e: &crate::advice::AdviceError, members: &[Member], ids: &[String]) -> Option<usize> {
-    use crate::advice::AdviceError;
-    use crate::solve::SolveError;
+fn culprit(e: &formation_drag::advice::AdviceError, members: &[Member], ids: &[String]) -> Option<usize> {
+    use formation_drag::advice::AdviceError;
+    use formation_drag::solve::SolveError;
     let name = match e {
         AdviceError::Solve(SolveError::BelowGround { surface, .. } | SolveError::AtTheGround { surface, .. }) => {
             surface

@@ -2,8 +2,12 @@
 
 use std::process::Command;
 
+/// The workspace's top, where `config/` is: paths below are relative to it.
+const TOP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
 fn run(args: &[&str]) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_formation-drag"))
+        .current_dir(TOP)
         .args(args)
         .output()
         .unwrap();
@@ -57,7 +61,7 @@ fn bad_scenes_fail_with_the_key_named() {
 /// trimmed aircraft at their targets.
 #[test]
 fn every_shipped_scene_solves() {
-    for entry in std::fs::read_dir("config/scenes").unwrap() {
+    for entry in std::fs::read_dir(format!("{TOP}/config/scenes")).unwrap() {
         let path = entry.unwrap().path();
         let (ok, out, err) = run(&["solve", path.to_str().unwrap(), "--json"]);
         assert!(ok, "{}: {err}", path.display());

@@ -2,7 +2,7 @@
 
 use plotters::prelude::*;
 
-use super::Table;
+use formation_drag::sweep::Table;
 
 /// Distinct colours for the lines.
 const COLOURS: [RGBColor; 6] = [

@@ -9,10 +9,10 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::advice::settings::{AdviceSettings, Objective};
-use crate::geometry::lattice::Wake;
-use crate::geometry::spec::{Planform, Spacing, SurfaceSpec};
-use crate::scene::TrimRotation;
+use formation_drag::advice::settings::{AdviceSettings, Objective};
+use formation_drag::geometry::lattice::Wake;
+use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
+use formation_drag::scene::TrimRotation;
 
 /// A configuration value that cannot be used.
 #[derive(Debug, thiserror::Error, PartialEq)]

@@ -1,0 +1,86 @@
+//! Hostile input gives a result or an error, never a panic: bounded
+//! property tests (proptest, a fixed number of cases, so that CI stays
+//! short; the fuzz targets in `fuzz/` run the same entry points for
+//! longer). Here the node's entry points: the parameter parser (files and
+//! `-p`), CDR decoding of every input type, the bag's metadata, and the
+//! node's cycle on poses anywhere (the scene's are in `tests/no_panic.rs`).
+
+#[path = "../../tests/common/hostile.rs"]
+mod hostile;
+
+use formation_drag_ros::bag::cdr::decode;
+use formation_drag_ros::node::config::NodeConfig;
+use formation_drag_ros::node::cycle::{Optimiser, run};
+use formation_drag_ros::node::inputs::{InputMsg, Inputs};
+use formation_drag_ros::node::msgs::{Clock, Header, Odometry, PoseStamped, Quaternion, Range, Time};
+use formation_drag_ros::node::params::Parameters;
+use hostile::{cases, number};
+use proptest::prelude::*;
+
+proptest! {
+    #![proptest_config(cases(48))]
+
+    #[test]
+    fn any_parameters_file_or_override_loads_or_is_refused(text in "\\PC{0,300}", arg in "\\PC{0,80}") {
+        let mut p = Parameters::default();
+        let _ = p.load_file("f.yaml", &text, "/formation_drag_node").and_then(|_| p.config());
+        let mut p = Parameters::default();
+        let _ = p.apply_override(&arg).and_then(|_| p.config());
+        let mut p = Parameters::default();
+        let _ = p.apply_override(&format!("model.panels:={arg}"));
+    }
+
+    #[test]
+    fn any_bytes_decode_or_are_refused(body in prop::collection::vec(any::<u8>(), 0..400), le in any::<bool>()) {
+        let mut data = vec![0, u8::from(le), 0, 0];
+        data.extend(body);
+        let _ = decode::<PoseStamped>(&data);
+        let _ = decode::<Odometry>(&data);
+        let _ = decode::<Range>(&data);
+        let _ = decode::<Clock>(&data);
+    }
+
+    #[test]
+    fn any_bag_metadata_reads_or_is_refused(text in "\\PC{0,400}") {
+        let dir = std::env::temp_dir().join(format!("fd_prop_bag_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("metadata.yaml"), &text).unwrap();
+        let _ = formation_drag_ros::bag::BagReader::open(&dir).map(|b| b.count());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+proptest! {
+    #![proptest_config(cases(24))]
+
+    /// Poses anywhere (the extremes, the non-finite, stamps at random) and
+    /// any height: every wing gets a status, and the cycle returns.
+    #[test]
+    fn the_cycle_takes_poses_anywhere(
+        poses in prop::collection::vec((number(), number(), number(), -5i32..200), 3),
+        height in number(),
+    ) {
+        let mut c = NodeConfig {
+            aircraft_ids: ["lead", "left1", "right1"].map(String::from).to_vec(),
+            ..NodeConfig::default()
+        };
+        c.model.panels = 8;
+        let now = Time { sec: 100, nanosec: 0 };
+        let mut inputs = Inputs::new(&c);
+        for (k, (x, y, z, sec)) in poses.into_iter().enumerate() {
+            let stamp = Time { sec, nanosec: 0 };
+            let p = PoseStamped::new("world", stamp, [x, y, z], Quaternion::from_yaw(0.0));
+            inputs.apply(k, &InputMsg::Pose(p), now, &c);
+        }
+        let range = Range {
+            header: Header { stamp: now, frame_id: "lead/altimeter".into() },
+            max_range: 100.0,
+            range: height as f32,
+            ..Range::default()
+        };
+        inputs.apply(0, &InputMsg::Range(range), now, &c);
+        let settings = c.advice.settings().unwrap();
+        let out = run(&c, &settings, &inputs, now, None, Optimiser::Inline { iterations: 3 });
+        prop_assert_eq!(out.advice.wings.len(), 3);
+    }
+}
