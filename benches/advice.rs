@@ -26,6 +26,7 @@
 
 use std::time::{Duration, Instant};
 
+use formation_drag::advice::settings::{AdviceSettings, ValidSettings};
 use formation_drag::advice::{advise, advise_from};
 use formation_drag::scene::{Scene, TrimRotation};
 use formation_drag::solve::sensitivity::{objective_gradient, sensitivities};
@@ -90,9 +91,10 @@ fn main() {
         .and_then(|n| n.parse().ok())
         .unwrap_or(if benching { 15 } else { 1 });
     let cold = scene();
+    let settings = ValidSettings::default();
     let lead_chord = cold.surfaces[0].root_chord;
     let cored = |rotation| Scene {
-        core_radius: cold.advice.core_radius * lead_chord,
+        core_radius: settings.core_radius * lead_chord,
         trim_rotation: rotation,
         ..cold.clone()
     };
@@ -150,7 +152,7 @@ fn main() {
     rows.push(("one gradient, geometric trim, direct (rotations differenced)", d, r));
 
     // The advice.
-    let (first, state) = advise_from(&cold, &cold.advice, None).unwrap();
+    let (first, state) = advise_from(&cold, &settings, None).unwrap();
     println!(
         "cold: {} trimmed solves; total {:.6} → {:.6}",
         first.evaluations, first.total_cd_ratio, first.total_cd_ratio_recommended
@@ -161,34 +163,40 @@ fn main() {
             tr.id, tr.recommended[0], tr.recommended[1], tr.cd_ratio_recommended, tr.status
         );
     }
-    let (d, r) = timed(runs.min(7), &mut unit, || advise(&cold, &cold.advice).unwrap());
+    let (d, r) = timed(runs.min(7), &mut unit, || {
+        advise(&cold, &ValidSettings::default()).unwrap()
+    });
     rows.push(("advice, cold (from the V)", d, r));
     let mut at_optimum = cold.clone();
     for (k, tr) in first.trailers.iter().enumerate() {
         at_optimum.surfaces[k + 1].position[1] = tr.recommended[0];
         at_optimum.surfaces[k + 1].position[2] = tr.recommended[1];
     }
-    let (d, r) = timed(runs, &mut unit, || advise(&at_optimum, &at_optimum.advice).unwrap());
+    let (d, r) = timed(runs, &mut unit, || {
+        advise(&at_optimum, &ValidSettings::default()).unwrap()
+    });
     rows.push(("advice at the optimum, no warm state", d, r));
     let next = drifted(&at_optimum, [0.02, 0.02, 0.01]);
-    let (again, _) = advise_from(&next, &next.advice, Some(&state)).unwrap();
+    let (again, _) = advise_from(&next, &settings, Some(&state)).unwrap();
     println!(
         "warm after a drift: {} trimmed solves, statuses {:?}",
         again.evaluations,
         again.trailers.iter().map(|t| t.status).collect::<Vec<_>>()
     );
-    let (d, r) = timed(runs, &mut unit, || {
-        advise_from(&next, &next.advice, Some(&state)).unwrap()
-    });
+    let (d, r) = timed(runs, &mut unit, || advise_from(&next, &settings, Some(&state)).unwrap());
     rows.push(("advice warm-started after one cycle's drift", d, r));
     let (d, r) = timed(runs, &mut unit, || {
-        advise_from(&at_optimum, &at_optimum.advice, Some(&state)).unwrap()
+        advise_from(&at_optimum, &settings, Some(&state)).unwrap()
     });
     rows.push(("advice warm-started, the formation where it was advised", d, r));
     // The previous method in the same run: the geometric trim, its
     // rotations differenced, the direct method.
-    let mut previous = cold.advice.clone();
-    previous.trim_rotation = TrimRotation::Geometry;
+    let previous = AdviceSettings {
+        trim_rotation: TrimRotation::Geometry,
+        ..AdviceSettings::default()
+    }
+    .validated()
+    .unwrap();
     let (d, r) = timed(runs.min(5), &mut unit, || advise(&cold, &previous).unwrap());
     rows.push(("advice, cold, geometric trim (the previous method)", d, r));
 

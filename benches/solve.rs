@@ -30,7 +30,6 @@ fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, ground_height: Option<f64>) -> 
         trim_rotation: Default::default(),
         leader: None,
         surfaces,
-        advice: Default::default(),
     }
 }
 

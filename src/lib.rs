@@ -9,9 +9,13 @@
 //! coefficient is dimensionless. Angles are in degrees at the API surface
 //! and radians inside.
 pub mod advice;
+mod error;
 pub mod geometry;
 pub mod paper;
 pub mod scene;
 pub mod solve;
 pub mod sweep;
+mod util;
 pub mod vortex;
+
+pub use error::InvalidValue;

@@ -1,9 +1,12 @@
 //! A scene: the surfaces of a formation and the modelling choices, as read
 //! from YAML. Unknown keys are rejected; [`Scene::validate`] checks values.
+//! A scene file may also say what the optimiser may do (an `advice`
+//! section, [`SceneFile`]); the scene itself knows nothing of advice.
 
 use serde::{Deserialize, Serialize};
 
-use crate::advice::settings::AdviceSettings;
+use crate::InvalidValue;
+use crate::advice::settings::{AdviceSettings, ValidSettings};
 use crate::geometry::GeometryError;
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::SurfaceSpec;
@@ -71,10 +74,55 @@ pub struct Scene {
     /// surface's aircraft).
     #[serde(default)]
     pub leader: Option<String>,
+    /// The lifting surfaces, the leader's first by default.
     pub surfaces: Vec<SurfaceSpec>,
-    /// What the optimiser of the recommended offsets may do.
-    #[serde(default)]
-    pub advice: AdviceSettings,
+}
+
+/// A scene file: the scene, and what the optimiser of the recommended
+/// offsets may do with it (its `advice` section, validated).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneFile {
+    /// The surfaces and the modelling choices.
+    pub scene: Scene,
+    /// The `advice` section (defaults where absent).
+    pub advice: ValidSettings,
+}
+
+impl SceneFile {
+    /// Parses and validates a YAML scene file. A value of the wrong type
+    /// or an unknown key is named by its path (`surfaces[1].span`).
+    pub fn from_yaml(text: &str) -> Result<Self, SceneError> {
+        let mut doc: serde_norway::Value =
+            serde_norway::from_str(text).map_err(|e| SceneError::Parse(e.to_string()))?;
+        let advice = match doc.as_mapping_mut().and_then(|m| m.remove("advice")) {
+            Some(section) => typed::<AdviceSettings>(section, "advice.")?,
+            None => AdviceSettings::default(),
+        };
+        let scene: Scene = typed(doc, "")?;
+        scene.validate()?;
+        Ok(SceneFile {
+            scene,
+            advice: advice.validated()?,
+        })
+    }
+}
+
+/// `value` as a `T`; an error names its path, after `prefix`.
+fn typed<T: serde::de::DeserializeOwned>(value: serde_norway::Value, prefix: &str) -> Result<T, SceneError> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        let at = if path == "." {
+            prefix.trim_end_matches('.').to_owned()
+        } else {
+            format!("{prefix}{path}")
+        };
+        let at = if at.is_empty() {
+            String::new()
+        } else {
+            format!("{at}: ")
+        };
+        SceneError::Parse(format!("{at}{}", e.inner()))
+    })
 }
 
 /// The most memory a scene's linear systems may take, bytes: beyond it a
@@ -91,20 +139,22 @@ const MATRICES: f64 = 12.0;
 /// A scene that cannot be solved as written.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SceneError {
+    /// Not YAML, or not the scene format.
     #[error("cannot parse the scene: {0}")]
     Parse(String),
+    /// A surface that cannot be built.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
-    #[error("`{key}` {why}")]
-    Invalid { key: String, why: String },
+    /// A value of the scene is not allowed.
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
 }
 
 impl Scene {
-    /// Parses and validates a YAML scene.
+    /// Parses and validates a YAML scene (its file's `advice` section
+    /// checked, and left out: see [`SceneFile`]).
     pub fn from_yaml(text: &str) -> Result<Self, SceneError> {
-        let scene: Scene = serde_norway::from_str(text).map_err(|e| SceneError::Parse(e.to_string()))?;
-        scene.validate()?;
-        Ok(scene)
+        SceneFile::from_yaml(text).map(|f| f.scene)
     }
 
     /// The leader's aircraft id.
@@ -129,15 +179,7 @@ impl Scene {
 
     /// Checks every value; the error names the key at fault.
     pub fn validate(&self) -> Result<(), SceneError> {
-        let bad = |key: &str, why: String| {
-            Err(SceneError::Invalid {
-                key: key.to_owned(),
-                why,
-            })
-        };
-        if let Err((key, why)) = self.advice.validate() {
-            return Err(SceneError::Invalid { key, why });
-        }
+        let bad = |key: &str, why: String| Err(SceneError::Invalid(InvalidValue::new(key, why)));
         if self.surfaces.is_empty() {
             return bad("surfaces", "must list at least one surface".into());
         }

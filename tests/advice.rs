@@ -4,7 +4,7 @@
 
 mod common;
 use common::*;
-use formation_drag::advice::settings::{AdviceSettings, Objective};
+use formation_drag::advice::settings::{AdviceSettings, Objective, ValidSettings};
 use formation_drag::advice::{AdviceStatus, advise};
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
@@ -33,7 +33,9 @@ fn optimum_matches_a_brute_force_scan() {
         objective: Objective::Own,
         trust_radius: 0.2,
         ..Default::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let s = formation(40, &[[11.0, 8.0, 0.3]], Wake::Freestream);
     let a = advise(&s, &settings).unwrap();
     let t = &a.trailers[0];
@@ -73,7 +75,7 @@ fn optimum_matches_a_brute_force_scan() {
 #[test]
 fn symmetric_v_gets_mirror_advice() {
     let s = formation(30, &[[11.0, -8.0, -0.3], [11.0, 8.0, -0.3]], Wake::Freestream);
-    let a = advise(&s, &AdviceSettings::default()).unwrap();
+    let a = advise(&s, &ValidSettings::default()).unwrap();
     let (l, r) = (&a.trailers[0], &a.trailers[1]);
     // To the optimiser's tolerance (1e-5 spans = 1e-4 here, on the step).
     assert!(
@@ -94,7 +96,9 @@ fn trust_region_bounds_the_move() {
     let settings = AdviceSettings {
         trust_radius: 0.002,
         ..Default::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let s = formation(30, &[[11.0, 9.5, 0.0]], Wake::Freestream);
     let a = advise(&s, &settings).unwrap();
     let t = &a.trailers[0];
@@ -115,7 +119,9 @@ fn separation_and_roll_limits_hold() {
         max_roll: Some(0.004),
         trust_radius: 0.3,
         ..Default::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let s = formation(30, &[[1.5, 10.5, 0.0]], Wake::Freestream);
     let a = advise(&s, &settings).unwrap();
     let t = &a.trailers[0];
@@ -139,7 +145,9 @@ fn recommendation_is_mesh_converged_in_the_wake_plane() {
         objective: Objective::Own,
         trust_radius: 0.3,
         ..Default::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let dz = |n: usize| {
         let s = formation(n, &[[31.0, 7.85, 0.0]], Wake::Freestream);
         advise(&s, &settings).unwrap().trailers[0].recommended[1]
@@ -152,7 +160,10 @@ fn recommendation_is_mesh_converged_in_the_wake_plane() {
 #[test]
 fn same_input_same_output_bit_for_bit() {
     let s = formation(30, &[[11.0, 8.0, -0.3], [22.0, 16.0, -0.5]], Wake::Chord);
-    let (a, b) = (advise(&s, &s.advice).unwrap(), advise(&s, &s.advice).unwrap());
+    let (a, b) = (
+        advise(&s, &ValidSettings::default()).unwrap(),
+        advise(&s, &ValidSettings::default()).unwrap(),
+    );
     assert_eq!(a, b);
 }
 
@@ -170,13 +181,17 @@ fn robust_and_nominal_optima_each_win_their_objective() {
         trust_radius: 0.8,
         dz_range: [-0.6, 0.3],
         ..Default::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let robust = AdviceSettings {
         robust_sigma: Some(sigma),
-        ..base.clone()
-    };
+        ..(*base).clone()
+    }
+    .validated()
+    .unwrap();
     let s = formation(40, &[[31.0, -5.0, -2.7], [31.0, 5.0, -2.7]], Wake::Chord);
-    let at = |settings: &AdviceSettings| {
+    let at = |settings: &ValidSettings| {
         let t = &advise(&s, settings).unwrap().trailers[1];
         assert_eq!(t.status, AdviceStatus::Converged, "{t:?}");
         t.recommended
@@ -220,14 +235,16 @@ fn robust_and_nominal_optima_each_win_their_objective() {
 #[test]
 fn nothing_to_advise_is_an_empty_answer() {
     let s = formation(20, &[], Wake::Freestream);
-    let a = advise(&s, &AdviceSettings::default()).unwrap();
+    let a = advise(&s, &ValidSettings::default()).unwrap();
     assert!(a.trailers.is_empty());
     assert!((a.total_cd_ratio - 1.0).abs() < 1e-9 && (a.total_cd_ratio_recommended - 1.0).abs() < 1e-9);
     let held = AdviceSettings {
         hold_dy: true,
         dz_range: [0.0, 1e-12],
         ..Default::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let s = formation(20, &[[11.0, 8.0, 0.0]], Wake::Freestream);
     let t = &advise(&s, &held).unwrap().trailers[0];
     assert_eq!(t.correction, [0.0, 0.0]);
@@ -294,8 +311,10 @@ fn optimum_is_the_previous_optimisers() {
     let at = |scene: &Scene, rotation| {
         let settings = AdviceSettings {
             trim_rotation: rotation,
-            ..scene.advice.clone()
-        };
+            ..Default::default()
+        }
+        .validated()
+        .unwrap();
         advise(scene, &settings).unwrap()
     };
     let geometric = at(&five, TrimRotation::Geometry);
@@ -335,7 +354,7 @@ fn optimum_is_the_previous_optimisers() {
 #[test]
 fn a_trailer_outside_its_range_is_advised_back_and_the_others_still_advised() {
     let s = formation(20, &[[31.0, -30.0, 0.0], [11.0, 9.0, 0.0]], Wake::Freestream);
-    let a = advise(&s, &s.advice).unwrap();
+    let a = advise(&s, &ValidSettings::default()).unwrap();
     let far = &a.trailers[0];
     assert_eq!(far.status, AdviceStatus::TrustRegion, "{far:?}");
     assert!((far.recommended[0] - (-27.5)).abs() < 1e-12, "{far:?}");
@@ -345,7 +364,7 @@ fn a_trailer_outside_its_range_is_advised_back_and_the_others_still_advised() {
     assert!(near.cd_ratio_recommended < near.cd_ratio, "{near:?}");
     // And above its range in Δz, by more than a trust radius: moved down.
     let high = formation(20, &[[11.0, 9.0, 12.0]], Wake::Freestream);
-    let t = &advise(&high, &high.advice).unwrap().trailers[0];
+    let t = &advise(&high, &ValidSettings::default()).unwrap().trailers[0];
     assert_eq!(t.status, AdviceStatus::TrustRegion, "{t:?}");
     assert!((t.recommended[1] - 9.5).abs() < 1e-12, "{t:?}");
 }

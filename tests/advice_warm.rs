@@ -5,7 +5,7 @@
 
 mod common;
 use common::*;
-use formation_drag::advice::settings::AdviceSettings;
+use formation_drag::advice::settings::ValidSettings;
 use formation_drag::advice::{Advice, advise, advise_from};
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
@@ -33,7 +33,7 @@ fn flown(s: &Scene, advice: &Advice, jitter: f64) -> Scene {
     next
 }
 
-fn assert_same_optimum(warm: &Advice, cold: &Advice, settings: &AdviceSettings) {
+fn assert_same_optimum(warm: &Advice, cold: &Advice, settings: &ValidSettings) {
     // Ten times the optimiser's step tolerance (leader spans of 10).
     let tol = 10.0 * settings.tolerance * 10.0;
     for (w, c) in warm.trailers.iter().zip(&cold.trailers) {
@@ -65,7 +65,7 @@ fn assert_same_optimum(warm: &Advice, cold: &Advice, settings: &AdviceSettings) 
 #[test]
 fn warm_advice_is_the_cold_advice() {
     let s = v(30);
-    let settings = AdviceSettings::default();
+    let settings = ValidSettings::default();
     let (first, state) = advise_from(&s, &settings, None).unwrap();
     assert!(
         first.total_cd_ratio_recommended < first.total_cd_ratio - 0.01,
@@ -89,7 +89,7 @@ fn warm_advice_is_the_cold_advice() {
 #[test]
 fn warm_advice_is_deterministic() {
     let s = v(20);
-    let settings = AdviceSettings::default();
+    let settings = ValidSettings::default();
     let (first, state) = advise_from(&s, &settings, None).unwrap();
     let next = flown(&s, &first, 0.03);
     let a = advise_from(&next, &settings, Some(&state)).unwrap();
@@ -101,7 +101,7 @@ fn warm_advice_is_deterministic() {
 /// the cold one, to the bit.
 #[test]
 fn a_warm_start_of_another_formation_is_ignored() {
-    let settings = AdviceSettings::default();
+    let settings = ValidSettings::default();
     let (_, other) = advise_from(&v(20), &settings, None).unwrap();
     let s = v(24);
     let cold = advise(&s, &settings).unwrap();

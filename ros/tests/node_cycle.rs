@@ -85,7 +85,7 @@ fn direct(c: &NodeConfig, ground: Option<f64>) -> formation_drag::advice::Advice
         surfaces,
         ..scene(c)
     };
-    advise(&scene, &scene.advice).unwrap()
+    advise(&scene, &c.advice.settings().unwrap()).unwrap()
 }
 
 fn assert_matches(out: &formation_drag_ros::node::cycle::CycleOutput, truth: &formation_drag::advice::Advice) {
@@ -349,7 +349,6 @@ fn scene(c: &NodeConfig) -> Scene {
         trim_rotation: Default::default(),
         leader: Some("lead".into()),
         surfaces: vec![],
-        advice: c.advice.settings().unwrap(),
     }
 }
 

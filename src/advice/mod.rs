@@ -26,13 +26,14 @@ pub mod sqp;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
+use crate::InvalidValue;
 use crate::geometry::lattice::Wake;
 use crate::scene::Scene;
 use crate::solve::model::Formation;
 use crate::solve::sensitivity::{objective_gradient, sensitivities};
 use crate::solve::trim::{Start, TRIM_TOLERANCE, Target, Trimmed, trim, trim_from};
 use crate::solve::{Solution, SolveError, solution, targets};
-use settings::{AdviceSettings, Objective};
+use settings::{AdviceSettings, Objective, ValidSettings};
 use sqp::{Derivatives, Problem, SqpResult, SqpSettings, SqpStatus, minimize};
 
 /// Lift-coefficient error of the optimiser's trims: it moves the drag by
@@ -52,8 +53,8 @@ const SENSITIVITY_STEP: f64 = 1e-5;
 pub enum AdviceError {
     #[error(transparent)]
     Solve(#[from] SolveError),
-    #[error("`{key}` {why}")]
-    Invalid { key: String, why: String },
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
 }
 
 /// Where a trailer's recommendation stands.
@@ -492,14 +493,6 @@ impl Problem for Sub<'_, '_> {
     fn dim(&self) -> usize {
         2 * self.movers.len()
     }
-    fn constraints(&self) -> usize {
-        self.model.pairs().0.len()
-            + if self.model.settings.max_roll.is_some() {
-                2 * self.movers.len()
-            } else {
-                0
-            }
-    }
     fn evaluate(&mut self, v: &[f64]) -> Result<(f64, Vec<f64>), SolveError> {
         let x = self.full(v);
         let st = self.model.state(&x)?;
@@ -549,10 +542,7 @@ struct Present {
 }
 
 /// [`Present`] for a scene, its trim started from `warm` when that fits.
-fn present(scene: &Scene, settings: &AdviceSettings, warm: Option<&WarmStart>) -> Result<Present, AdviceError> {
-    settings
-        .validate()
-        .map_err(|(key, why)| AdviceError::Invalid { key, why })?;
+fn present(scene: &Scene, settings: &ValidSettings, warm: Option<&WarmStart>) -> Result<Present, AdviceError> {
     let lead_chord = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.root_chord);
     let cored = Scene {
         core_radius: settings.core_radius * lead_chord,
@@ -598,7 +588,7 @@ fn present(scene: &Scene, settings: &AdviceSettings, warm: Option<&WarmStart>) -
 /// next call; it carries `warm`'s optimiser state on.
 pub fn ratios_from(
     scene: &Scene,
-    settings: &AdviceSettings,
+    settings: &ValidSettings,
     warm: Option<&WarmStart>,
 ) -> Result<(Solution, WarmStart), AdviceError> {
     let p = present(scene, settings, warm)?;
@@ -616,9 +606,9 @@ pub fn ratios_from(
     Ok((p.now, next))
 }
 
-/// Advice for a scene: its surfaces where they are now, and its
-/// `advice` settings.
-pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, AdviceError> {
+/// Advice for a scene: its surfaces where they are now, optimised as
+/// `settings` allow.
+pub fn advise(scene: &Scene, settings: &ValidSettings) -> Result<Advice, AdviceError> {
     advise_from(scene, settings, None).map(|(advice, _)| advice)
 }
 
@@ -629,7 +619,7 @@ pub fn advise(scene: &Scene, settings: &AdviceSettings) -> Result<Advice, Advice
 /// settings and warm start give the same answer to the bit.
 pub fn advise_from(
     scene: &Scene,
-    settings: &AdviceSettings,
+    settings: &ValidSettings,
     warm: Option<&WarmStart>,
 ) -> Result<(Advice, WarmStart), AdviceError> {
     let Present {
@@ -653,10 +643,10 @@ pub fn advise_from(
         .map(|(a, r)| r.cd_solo.unwrap_or(f64::NAN) * base.area(base.aircraft_main[a]) / 2.0)
         .collect();
     if solo_drag.iter().any(|d| !d.is_finite() || *d <= 0.0) {
-        return Err(AdviceError::Invalid {
-            key: "surfaces".into(),
-            why: "every aircraft must carry lift for a drag ratio to be minimised".into(),
-        });
+        return Err(AdviceError::Invalid(InvalidValue::new(
+            "surfaces",
+            "every aircraft must carry lift for a drag ratio to be minimised",
+        )));
     }
     let here = Here {
         x: x0.clone(),
@@ -820,7 +810,7 @@ fn wake_start(model: &Model, overlap: f64) -> Vec<f64> {
 /// trailer further than one trust radius outside its range is bounded to
 /// the one move of a trust radius towards it, so that it is advised back
 /// (and the others are advised as usual).
-fn bounds(x0: &[f64], settings: &AdviceSettings, span: f64) -> (Vec<f64>, Vec<f64>) {
+fn bounds(x0: &[f64], settings: &ValidSettings, span: f64) -> (Vec<f64>, Vec<f64>) {
     let reach = settings.trust_radius * span;
     (0..x0.len())
         .map(|i| {

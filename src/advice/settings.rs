@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::InvalidValue;
 use crate::scene::TrimRotation;
 
 /// What the recommended offsets minimise.
@@ -59,7 +60,9 @@ pub struct AdviceSettings {
     /// the trim's derivatives are exact; `geometry` pitches the lattices,
     /// as the scene's default trim does.
     pub trim_rotation: TrimRotation,
-    /// SQP iterations per optimisation.
+    /// SQP iterations per optimisation; with the `own` objective also the
+    /// most rounds of the trailers' turns (each turn one optimisation of
+    /// one trailer's offsets, the others held).
     pub max_iterations: usize,
     /// Converged when no offset changes by more than this, leader spans.
     pub tolerance: f64,
@@ -84,20 +87,43 @@ impl Default for AdviceSettings {
     }
 }
 
-impl AdviceSettings {
+/// Advice settings that passed [`AdviceSettings::validate`]: what the
+/// optimiser takes, so that it never checks them again. Read them through
+/// `Deref`. Every setting may change at run time (a node's parameter set):
+/// the new settings are validated as any are, by [`AdviceSettings::validated`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ValidSettings(AdviceSettings);
+
+impl std::ops::Deref for ValidSettings {
+    type Target = AdviceSettings;
+
+    fn deref(&self) -> &AdviceSettings {
+        &self.0
+    }
+}
+
+impl ValidSettings {
     /// The same settings for one step of an optimisation spread over
     /// cycles: at most `iterations` SQP iterations (at least one, and no
     /// more than `max_iterations`).
-    pub fn step(&self, iterations: usize) -> AdviceSettings {
-        AdviceSettings {
+    pub fn step(&self, iterations: usize) -> ValidSettings {
+        ValidSettings(AdviceSettings {
             max_iterations: iterations.clamp(1, self.max_iterations),
-            ..self.clone()
-        }
+            ..self.0.clone()
+        })
+    }
+}
+
+impl AdviceSettings {
+    /// These settings, validated ([`AdviceSettings::validate`]).
+    pub fn validated(self) -> Result<ValidSettings, InvalidValue> {
+        self.validate()?;
+        Ok(ValidSettings(self))
     }
 
     /// Checks every value; the error names the key.
-    pub fn validate(&self) -> Result<(), (String, String)> {
-        let bad = |k: &str, why: String| Err((format!("advice.{k}"), why));
+    pub fn validate(&self) -> Result<(), InvalidValue> {
+        let bad = |k: &str, why: String| Err(InvalidValue::new(format!("advice.{k}"), why));
         for (k, r) in [("dy_range", self.dy_range), ("dz_range", self.dz_range)] {
             if !(r[0].is_finite() && r[1].is_finite() && r[0] < r[1]) {
                 return bad(k, format!("must be [min, max] with min < max, got {r:?}"));
@@ -127,5 +153,22 @@ impl AdviceSettings {
             return bad("max_iterations", "must be at least 1".into());
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`ValidSettings::default`] holds the defaults unchecked: they must
+    /// pass; a bad value is refused with its key.
+    #[test]
+    fn the_defaults_are_valid_and_a_bad_value_names_its_key() {
+        assert_eq!(AdviceSettings::default().validate(), Ok(()));
+        let bad = AdviceSettings {
+            trust_radius: -1.0,
+            ..AdviceSettings::default()
+        };
+        assert_eq!(bad.validated().unwrap_err().key, "advice.trust_radius");
     }
 }

@@ -13,11 +13,12 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 
-/// A problem: `dim` variables, `constraints` inequality constraints.
+/// A problem of `dim` variables, with inequality constraints `g(x) ≤ 0`.
 pub trait Problem {
+    /// What a failed evaluation returns.
     type Error;
+    /// The number of variables.
     fn dim(&self) -> usize;
-    fn constraints(&self) -> usize;
     /// `f(x)` and `g(x)` (`g ≤ 0` is feasible).
     fn evaluate(&mut self, x: &[f64]) -> Result<(f64, Vec<f64>), Self::Error>;
     /// `∇f(x)` and the Jacobian of `g` (row `i` = `∇gᵢ`), at a point that
@@ -183,86 +184,82 @@ pub fn minimize<P: Problem>(
 ) -> Result<SqpResult, P::Error> {
     let n = p.dim();
     let mut c = Counted { p, count: 0 };
-    let mut x: Vec<f64> = (0..n).map(|i| clip(x0[i], lower[i], upper[i])).collect();
-    let (mut f, mut g) = c.eval(&x)?;
+    let x: Vec<f64> = (0..n).map(|i| clip(x0[i], lower[i], upper[i])).collect();
+    let (f, g) = c.eval(&x)?;
     let start = hessian.filter(|h| h.len() == n && h.iter().all(|r| r.len() == n));
-    let mut b: Vec<Vec<f64>> = match start {
+    let b: Vec<Vec<f64>> = match start {
         Some(h) => h.to_vec(),
         None => (0..n)
             .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
             .collect(),
     };
-    let mut scaled = start.is_some();
+    let mut it = Iterate { x, f, g, b };
+    let (status, iterations) = iterate(&mut c, &mut it, (lower, upper), start.is_some(), s)?;
+    Ok(SqpResult {
+        x: it.x,
+        f: it.f,
+        g: it.g,
+        iterations,
+        evaluations: c.count,
+        status,
+        hessian: it.b,
+    })
+}
+
+/// Where the iteration stands: the point, its objective and constraints,
+/// and the quasi-Newton matrix.
+struct Iterate {
+    x: Vec<f64>,
+    f: f64,
+    g: Vec<f64>,
+    b: Vec<Vec<f64>>,
+}
+
+/// The SQP iterations from `it`, which they leave at the best point; how
+/// they ended, and after how many. `scaled`: `B` needs no first scaling
+/// (it was given).
+fn iterate<P: Problem>(
+    c: &mut Counted<'_, P>,
+    it: &mut Iterate,
+    (lower, upper): (&[f64], &[f64]),
+    mut scaled: bool,
+    s: &SqpSettings,
+) -> Result<(SqpStatus, usize), P::Error> {
+    let n = it.x.len();
+    let Iterate { x, f, g, b } = it;
     if n == 0 || (0..n).all(|i| lower[i] >= upper[i]) {
         // Nothing can move: the start is the answer.
-        let status = if violation(&g) <= s.feasibility_tolerance {
+        let status = if violation(g) <= s.feasibility_tolerance {
             SqpStatus::Converged
         } else {
             SqpStatus::Infeasible
         };
-        return Ok(SqpResult {
-            x,
-            f,
-            g,
-            iterations: 0,
-            evaluations: c.count,
-            status,
-            hessian: b,
-        });
+        return Ok((status, 0));
     }
-    let (mut grad, mut jac) = c.p.derivatives(&x)?;
+    let (mut grad, mut jac) = c.p.derivatives(x)?;
     let mut mu = 1.0;
     for iteration in 1..=s.max_iterations {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if !(finite(&grad) && jac.iter().all(|r| finite(r)) && finite(&g) && f.is_finite()) {
+        if !(finite(&grad) && jac.iter().all(|r| finite(r)) && finite(g) && f.is_finite()) {
             // A derivative the model cannot give (a failed or singular
             // evaluation nearby): stop at the best point so far.
-            return Ok(SqpResult {
-                x,
-                f,
-                g,
-                iterations: iteration,
-                evaluations: c.count,
-                status: SqpStatus::NumericalFailure,
-                hessian: b,
-            });
+            return Ok((SqpStatus::NumericalFailure, iteration));
         }
         let lo: Vec<f64> = (0..n).map(|i| lower[i] - x[i]).collect();
         let hi: Vec<f64> = (0..n).map(|i| upper[i] - x[i]).collect();
-        let (step, lambda) = match qp_step(&b, &grad, &g, &jac, &lo, &hi) {
+        let (step, lambda) = match qp_step(b, &grad, g, &jac, &lo, &hi) {
             Ok(step) => step,
-            Err(failure) => {
-                let status = match failure {
-                    QpFailure::Infeasible => SqpStatus::Infeasible,
-                    QpFailure::Numerical => SqpStatus::NumericalFailure,
-                };
-                return Ok(SqpResult {
-                    x,
-                    f,
-                    g,
-                    iterations: iteration,
-                    evaluations: c.count,
-                    status,
-                    hessian: b,
-                });
-            }
+            Err(QpFailure::Infeasible) => return Ok((SqpStatus::Infeasible, iteration)),
+            Err(QpFailure::Numerical) => return Ok((SqpStatus::NumericalFailure, iteration)),
         };
         let small = step.iter().all(|v| v.abs() < s.step_tolerance);
-        tracing::debug!(iteration, f, evaluations = c.count, ?step, "sqp");
-        if small && violation(&g) <= s.feasibility_tolerance {
-            return Ok(SqpResult {
-                x,
-                f,
-                g,
-                iterations: iteration,
-                evaluations: c.count,
-                status: SqpStatus::Converged,
-                hessian: b,
-            });
+        tracing::debug!(iteration, f = *f, evaluations = c.count, ?step, "sqp");
+        if small && violation(g) <= s.feasibility_tolerance {
+            return Ok((SqpStatus::Converged, iteration));
         }
         mu = f64::max(mu, 1.5 * lambda.iter().fold(0.0, |a: f64, l| a.max(l.abs())));
-        let merit = f + mu * violation(&g);
-        let slope: f64 = grad.iter().zip(&step).map(|(a, b)| a * b).sum::<f64>() - mu * violation(&g);
+        let merit = *f + mu * violation(g);
+        let slope: f64 = grad.iter().zip(&step).map(|(a, b)| a * b).sum::<f64>() - mu * violation(g);
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..12 {
@@ -280,22 +277,14 @@ pub fn minimize<P: Problem>(
         }
         let Some((xn, fn_, gn)) = accepted else {
             // No decrease to be had any more: the predicted one is at the
-            // level of the differences' error.
-            let exhausted = slope.abs() <= 1e-9 * (1.0 + f.abs()) && violation(&g) <= s.feasibility_tolerance;
+            // level of round-off.
+            let exhausted = slope.abs() <= 1e-9 * (1.0 + f.abs()) && violation(g) <= s.feasibility_tolerance;
             let status = if small || exhausted {
                 SqpStatus::Converged
             } else {
                 SqpStatus::Stalled
             };
-            return Ok(SqpResult {
-                x,
-                f,
-                g,
-                iterations: iteration,
-                evaluations: c.count,
-                status,
-                hessian: b,
-            });
+            return Ok((status, iteration));
         };
         let (grad_n, jac_n) = c.p.derivatives(&xn)?;
         // Damped BFGS on the Lagrangian gradient.
@@ -327,17 +316,9 @@ pub fn minimize<P: Problem>(
                 }
             }
         }
-        (x, f, g, grad, jac) = (xn, fn_, gn, grad_n, jac_n);
+        (*x, *f, *g, grad, jac) = (xn, fn_, gn, grad_n, jac_n);
     }
-    Ok(SqpResult {
-        x,
-        f,
-        g,
-        iterations: s.max_iterations,
-        evaluations: c.count,
-        status: SqpStatus::MaxIterations,
-        hessian: b,
-    })
+    Ok((SqpStatus::MaxIterations, s.max_iterations))
 }
 
 #[cfg(test)]
@@ -351,9 +332,6 @@ mod tests {
         type Error = ();
         fn dim(&self) -> usize {
             2
-        }
-        fn constraints(&self) -> usize {
-            1
         }
         fn evaluate(&mut self, x: &[f64]) -> Result<(f64, Vec<f64>), ()> {
             let f = (1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2);
@@ -383,9 +361,6 @@ mod tests {
         type Error = ();
         fn dim(&self) -> usize {
             2
-        }
-        fn constraints(&self) -> usize {
-            0
         }
         fn evaluate(&mut self, x: &[f64]) -> Result<(f64, Vec<f64>), ()> {
             Ok(((x[0] - 3.0).powi(2) + 2.0 * (x[1] + 1.0).powi(2), vec![]))

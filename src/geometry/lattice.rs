@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::planform::BodyStrips;
+use crate::util::cross;
 use crate::vortex::sheet::{Legs, Points, Sheet};
 
 /// Where the trailing legs of the horseshoes run.
@@ -89,14 +90,6 @@ pub struct Lattice {
 fn normalize(v: [f64; 3]) -> [f64; 3] {
     let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     [v[0] / n, v[1] / n, v[2] / n]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// Rodrigues rotation of `v` by `theta` about the unit axis `k`.

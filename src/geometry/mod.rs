@@ -5,9 +5,17 @@ pub mod lattice;
 pub mod planform;
 pub mod spec;
 
+use crate::InvalidValue;
+
 /// A surface description that cannot be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum GeometryError {
-    #[error("surface `{surface}`: `{key}` {why}")]
-    Invalid { surface: String, key: String, why: String },
+    /// A value of surface `surface` is not allowed.
+    #[error("surface `{surface}`: {value}")]
+    Invalid {
+        /// The surface's id.
+        surface: String,
+        /// The value at fault.
+        value: InvalidValue,
+    },
 }

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::GeometryError;
+use crate::InvalidValue;
 
 /// How the spanwise nodes of a section are distributed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -188,8 +189,7 @@ impl SurfaceSpec {
         let bad = |key: &str, why: &str| {
             Err(GeometryError::Invalid {
                 surface: self.id.clone(),
-                key: key.to_owned(),
-                why: why.to_owned(),
+                value: InvalidValue::new(key, why),
             })
         };
         if self.id.trim().is_empty() {

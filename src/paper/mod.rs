@@ -85,7 +85,6 @@ pub fn three_wings(m: Model, alpha_deg: f64, dx: f64, dy: f64, dz: f64, ground: 
             wing("left", [dx + 1.0, -dy, dz]),
             wing("right", [dx + 1.0, dy, dz]),
         ],
-        advice: Default::default(),
     }
 }
 
@@ -193,7 +192,8 @@ pub fn table1_free(panels: usize, trim_rotation: TrimRotation) -> Result<Vec<Fre
         dz_range: [-0.6, 0.3],
         trim_rotation,
         ..Default::default()
-    };
+    }
+    .validated()?;
     let m = Model {
         panels,
         spacing: Spacing::Cosine,
@@ -263,7 +263,6 @@ fn alone(w: SurfaceSpec, ground_height: Option<f64>) -> Scene {
         trim_rotation: Default::default(),
         leader: None,
         surfaces: vec![w],
-        advice: Default::default(),
     }
 }
 

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use super::self_block::SelfBlock;
 use crate::geometry::lattice::Lattice;
-use crate::solve::linear::dot;
+use crate::util::dot;
 use crate::vortex::core::Core;
 use crate::vortex::sheet::{Points, Scratch, Sheet};
 

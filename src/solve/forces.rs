@@ -7,6 +7,7 @@
 //! length² and a coefficient is `2F/S`.
 
 use crate::geometry::lattice::Lattice;
+use crate::util::cross;
 
 use super::assembly::VortexSystem;
 
@@ -19,14 +20,6 @@ pub struct SurfaceLoads {
     pub force: [f64; 3],
     /// Moment about the reference point given to [`loads`].
     pub moment: [f64; 3],
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// The loads of every surface, moments about `moment_points[t]`.

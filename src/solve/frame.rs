@@ -25,8 +25,8 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use super::assembly::{Site, VortexSystem};
-use super::linear::dot;
 use crate::geometry::lattice::Lattice;
+use crate::util::dot;
 
 /// Matrix–vector products of at least this many multiply-adds run on both
 /// cores.

@@ -283,7 +283,7 @@ fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo
             cl: 2.0 * l.force[2] / area,
             cdi,
             cy: 2.0 * l.force[1] / area,
-            cl_roll: -2.0 * l.moment[0] / (area * span),
+            cl_roll: f.roll_coefficient(s, l.moment[0]),
             cd_solo,
             cd_ratio: cd_solo.and_then(|ds| ratio(cdi, ds)),
             station_y: lat.stations.y.clone(),

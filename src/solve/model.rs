@@ -401,11 +401,17 @@ impl Formation {
     pub fn aircraft_roll(&self, e: &Evaluation) -> Vec<f64> {
         (0..self.aircraft_count())
             .map(|a| {
-                let main = self.aircraft_main[a];
                 let m: f64 = self.surfaces_of(a).map(|s| e.loads[s].moment[0]).sum();
-                -2.0 * m / (self.area(main) * self.span(main))
+                self.roll_coefficient(self.aircraft_main[a], m)
             })
             .collect()
+    }
+
+    /// The rolling-moment coefficient of the moment `moment_x` about `x`
+    /// (`M/(ρV∞²)`), on surface `s`'s area and span: positive starboard
+    /// wing down, so the sign is the opposite of `M_x`'s.
+    pub fn roll_coefficient(&self, s: usize, moment_x: f64) -> f64 {
+        -2.0 * moment_x / (self.area(s) * self.span(s))
     }
 
     /// Induced drag `D/(ρV∞²)` of each aircraft.

@@ -37,11 +37,11 @@ use rayon::prelude::*;
 use super::SolveError;
 use super::assembly::{Site, VortexSystem};
 use super::frame::Frame;
-use super::linear::dot;
 use super::model::{Evaluation, Formation};
 use super::self_block::SelfBlock;
 use super::trim::{Target, Trimmed};
 use crate::geometry::lattice::Lattice;
+use crate::util::{cross, dot};
 use crate::vortex::core::Core;
 use crate::vortex::sheet::Scratch;
 
@@ -68,14 +68,6 @@ pub struct Sensitivity {
 struct Partial {
     r: DVector<f64>,
     j: DVector<f64>,
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// The weights `c` of a strip's force `F` in its aircraft's functionals
@@ -270,10 +262,7 @@ fn trim_part(f: &Formation, targets: &[Target], unknowns: &[usize], j: &DVector<
     let cl = |a: usize| 2.0 * j[na + a] / f.area(f.aircraft_main[a]);
     DVector::from_iterator(
         unknowns.len(),
-        unknowns.iter().map(|&a| match targets[a] {
-            Target::Leader => cl(a) - cl(f.leader),
-            _ => cl(a),
-        }),
+        unknowns.iter().map(|&a| targets[a].residual(a, f.leader, cl, true)),
     )
 }
 
@@ -414,9 +403,8 @@ pub fn sensitivities(
             .zip(d_delta.iter())
             .fold(pk.clone(), |acc, (tu, du)| acc + tu * *du);
         for a in 0..na {
-            let main = f.aircraft_main[a];
             out.drag[(a, col)] = total[a];
-            out.roll[(a, col)] = -2.0 * total[2 * na + a] / (f.area(main) * f.span(main));
+            out.roll[(a, col)] = f.roll_coefficient(f.aircraft_main[a], total[2 * na + a]);
         }
         for (u, &a) in unknowns.iter().enumerate() {
             out.delta[(a, col)] = d_delta[u];

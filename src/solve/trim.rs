@@ -34,6 +34,20 @@ pub enum Target {
     Leader,
 }
 
+impl Target {
+    /// The trim residual `C_L − target` of aircraft `a`, from `cl` of every
+    /// aircraft (`leader` the leader's index). For a change of the lifts
+    /// (`change`), a fixed target's constant drops out.
+    pub(crate) fn residual(self, a: usize, leader: usize, cl: impl Fn(usize) -> f64, change: bool) -> f64 {
+        match self {
+            Target::Fixed(t) if !change => cl(a) - t,
+            Target::Fixed(_) => cl(a),
+            Target::Leader => cl(a) - cl(leader),
+            Target::Free => 0.0,
+        }
+    }
+}
+
 /// A trimmed evaluation.
 pub struct Trimmed {
     /// Trim rotation of each aircraft, radians.
@@ -52,11 +66,9 @@ fn residuals(f: &Formation, e: &Evaluation, targets: &[Target], unknowns: &[usiz
     let cl = f.aircraft_cl(e);
     DVector::from_iterator(
         unknowns.len(),
-        unknowns.iter().map(|&a| match targets[a] {
-            Target::Fixed(t) => cl[a] - t,
-            Target::Leader => cl[a] - cl[f.leader],
-            Target::Free => 0.0,
-        }),
+        unknowns
+            .iter()
+            .map(|&a| targets[a].residual(a, f.leader, |b| cl[b], false)),
     )
 }
 
@@ -118,9 +130,9 @@ pub struct Start<'a> {
 }
 
 /// As [`trim`], starting from a nearby formation's trim (a warm start: the
-/// optimiser's finite differences and the node's next cycle).
-/// `tolerance` is the lift-coefficient error to stop at ([`TRIM_TOLERANCE`]
-/// for results; an optimiser's finite differences need less).
+/// optimiser's line search, and the node's next cycle). `tolerance` is the
+/// lift-coefficient error to stop at ([`TRIM_TOLERANCE`] for results; the
+/// optimiser's trims stop earlier, at its `INNER_TRIM_TOLERANCE`).
 pub fn trim_from(
     f: &Formation,
     targets: &[Target],

@@ -11,7 +11,7 @@
 use super::core::Core;
 use super::kernel::{CoreFn, Dual, Real, SegLen, finish, seg_parts, semi_parts};
 use crate::dispatch_core;
-use crate::solve::linear::dot;
+use crate::util::dot;
 
 /// Points in structure-of-arrays form.
 #[derive(Clone, Debug, Default, PartialEq)]

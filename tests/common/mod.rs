@@ -24,7 +24,6 @@ pub fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, trim: Trim, ground_height: 
         trim_rotation: Default::default(),
         leader: None,
         surfaces,
-        advice: Default::default(),
     }
 }
 

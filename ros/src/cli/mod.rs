@@ -9,7 +9,7 @@ pub mod sweep;
 
 use std::path::Path;
 
-use formation_drag::scene::{Scene, SceneError};
+use formation_drag::scene::{Scene, SceneError, SceneFile};
 
 /// A command-line failure, printed as one line naming the file.
 #[derive(Debug, thiserror::Error)]
@@ -61,10 +61,15 @@ pub fn write_file(dir: &std::path::Path, name: &str, text: &str) -> Result<std::
 
 /// Reads and validates a scene file.
 pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
+    read_scene_file(path).map(|f| f.scene)
+}
+
+/// Reads and validates a scene file with its `advice` section.
+pub fn read_scene_file(path: &Path) -> Result<SceneFile, CliError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
         path: name.clone(),
         source,
     })?;
-    Scene::from_yaml(&text).map_err(|source| CliError::Scene { path: name, source })
+    SceneFile::from_yaml(&text).map_err(|source| CliError::Scene { path: name, source })
 }

@@ -3,13 +3,13 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::{CliError, read_scene, render};
+use super::{CliError, read_scene_file, render};
 use formation_drag::advice::{Advice, advise};
 
 /// Optimises a scene file's trailers and renders the advice.
 pub fn run(path: &Path, json: bool) -> Result<String, CliError> {
-    let scene = read_scene(path)?;
-    let advice = advise(&scene, &scene.advice).map_err(|source| CliError::Advice {
+    let file = read_scene_file(path)?;
+    let advice = advise(&file.scene, &file.advice).map_err(|source| CliError::Advice {
         path: path.display().to_string(),
         source,
     })?;

@@ -9,24 +9,27 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use formation_drag::advice::settings::{AdviceSettings, Objective};
+use formation_drag::InvalidValue;
+use formation_drag::advice::settings::{AdviceSettings, Objective, ValidSettings};
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
 use formation_drag::scene::TrimRotation;
 
-/// A configuration value that cannot be used.
+/// A configuration value that cannot be used: the model's
+/// [`InvalidValue`], its key a parameter's name.
 #[derive(Debug, thiserror::Error, PartialEq)]
-#[error("parameter `{key}` {why}")]
-pub struct ConfigError {
-    pub key: String,
-    pub why: String,
+#[error("parameter {0}")]
+pub struct ConfigError(#[from] pub InvalidValue);
+
+impl ConfigError {
+    /// Parameter `key`'s value is wrong because `why`.
+    pub fn new(key: impl Into<String>, why: impl Into<String>) -> Self {
+        ConfigError(InvalidValue::new(key, why))
+    }
 }
 
 fn bad<T>(key: impl Into<String>, why: impl Into<String>) -> Result<T, ConfigError> {
-    Err(ConfigError {
-        key: key.into(),
-        why: why.into(),
-    })
+    Err(ConfigError::new(key, why))
 }
 
 /// Which message carries each aircraft's pose.
@@ -219,7 +222,7 @@ impl Default for Advice {
 
 impl Advice {
     /// The library's settings, checked.
-    pub fn settings(&self) -> Result<AdviceSettings, ConfigError> {
+    pub fn settings(&self) -> Result<ValidSettings, ConfigError> {
         let pair = |k: &str, v: &[f64]| -> Result<[f64; 2], ConfigError> {
             <[f64; 2]>::try_from(v).or_else(|_| bad(format!("advice.{k}"), format!("must be [min, max], got {v:?}")))
         };
@@ -238,8 +241,7 @@ impl Advice {
             max_iterations: self.max_iterations,
             tolerance: self.tolerance,
         };
-        s.validate().map_err(|(key, why)| ConfigError { key, why })?;
-        Ok(s)
+        Ok(s.validated()?)
     }
 }
 
@@ -467,10 +469,8 @@ impl NodeConfig {
         }
         for id in &self.aircraft_ids {
             let spec = self.surface(id, [0.0; 3]);
-            spec.validate().map_err(|e| ConfigError {
-                key: format!("aircraft.{id}"),
-                why: e.to_string(),
-            })?;
+            spec.validate()
+                .map_err(|e| ConfigError::new(format!("aircraft.{id}"), e.to_string()))?;
             let w = self.wing_of(id);
             if !(w.cl_target.is_finite()) {
                 return bad(format!("aircraft.{id}.cl_target"), "must be finite");

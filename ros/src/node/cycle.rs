@@ -22,7 +22,7 @@ use super::msgs::{
     ColorRgba, DiagnosticArray, DiagnosticStatus, Float64, FormationAdvice, Header, KeyValue, Marker, MarkerArray,
     Point, Pose, Quaternion, Time, Vector3Stamped, WingAdvice,
 };
-use formation_drag::advice::settings::{AdviceSettings, Objective};
+use formation_drag::advice::settings::{Objective, ValidSettings};
 use formation_drag::advice::{Advice, AdviceStatus, WarmStart, advise_from, ratios_from};
 use formation_drag::scene::{Scene, Trim};
 use formation_drag::solve::Solution;
@@ -302,8 +302,10 @@ struct Member {
     offset: [f64; 3],
 }
 
-/// The scene of the members, leader first.
-fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>, settings: &AdviceSettings) -> Scene {
+/// The scene of the members, leader first: the paper's singular model
+/// (the advice flies it with its own core, `advice.core_radius`, and its own
+/// trim rotation).
+fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>) -> Scene {
     Scene {
         wake: config.model.wake,
         core_radius: 0.0,
@@ -316,7 +318,6 @@ fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>, settin
             .iter()
             .map(|m| config.surface(&config.aircraft_ids[m.index], m.offset))
             .collect(),
-        advice: settings.clone(),
     }
 }
 
@@ -324,7 +325,7 @@ fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>, settin
 /// previous cycle's state, the recommendation from `optimiser`.
 pub fn run(
     config: &NodeConfig,
-    settings: &AdviceSettings,
+    settings: &ValidSettings,
     inputs: &Inputs,
     now: Time,
     previous: Option<&CycleState>,
@@ -435,7 +436,7 @@ pub fn run(
             // is left out and flagged, the leader's height at fault leaves
             // ground effect out, and the others are modelled without them.
             loop {
-                let scene = scene_of(config, &members, height, settings);
+                let scene = scene_of(config, &members, height);
                 let modelled = match optimiser {
                     Optimiser::Inline { iterations } => {
                         advise_from(&scene, &settings.step(iterations), warm).map(|(a, w)| {

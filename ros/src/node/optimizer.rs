@@ -10,14 +10,14 @@ use std::sync::{Arc, Mutex};
 use tokio::sync::watch;
 
 use super::cycle::{Job, Recommendation};
-use formation_drag::advice::settings::AdviceSettings;
+use formation_drag::advice::settings::ValidSettings;
 use formation_drag::advice::{WarmStart, advise_from};
 
 /// One step to run: the formation, the settings, the iteration budget.
 #[derive(Clone)]
 struct Step {
     job: Job,
-    settings: AdviceSettings,
+    settings: ValidSettings,
     iterations: usize,
 }
 
@@ -60,7 +60,7 @@ impl Background {
 
     /// Hands the optimiser the newest formation, in place of any it has
     /// not started yet.
-    pub fn submit(&self, job: Job, settings: &AdviceSettings, iterations: usize) {
+    pub fn submit(&self, job: Job, settings: &ValidSettings, iterations: usize) {
         self.steps.send_replace(Some(Step {
             job,
             settings: settings.clone(),

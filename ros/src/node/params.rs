@@ -449,17 +449,10 @@ impl Parameters {
             ParameterValue::DoubleArray(a) => a.iter().any(|d| !d.is_finite()),
             _ => false,
         }) {
-            return Err(ParamError::Config(ConfigError {
-                key: name.clone(),
-                why: "must be finite".into(),
-            }));
+            return Err(ParamError::Config(ConfigError::new(name.clone(), "must be finite")));
         }
-        let config: NodeConfig = serde_path_to_error::deserialize(Json::Object(root)).map_err(|e| {
-            ParamError::Config(ConfigError {
-                key: e.path().to_string(),
-                why: e.inner().to_string(),
-            })
-        })?;
+        let config: NodeConfig = serde_path_to_error::deserialize(Json::Object(root))
+            .map_err(|e| ParamError::Config(ConfigError::new(e.path().to_string(), e.inner().to_string())))?;
         config.validate()?;
         Ok(config)
     }

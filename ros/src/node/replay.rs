@@ -13,7 +13,7 @@ use super::inputs::{InputError, InputMsg, Inputs};
 use super::msgs::{Odometry, PoseStamped, Range, Time};
 use super::topics::{self, InputTopic, Kind, type_name};
 use crate::bag::{BagError, BagReader, Topic, cdr};
-use formation_drag::advice::settings::AdviceSettings;
+use formation_drag::advice::settings::ValidSettings;
 
 /// What the replay made of a bag's topics and messages.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -90,7 +90,7 @@ fn decode(kind: Kind, data: &[u8]) -> Result<InputMsg, cdr::CdrError> {
 pub fn replay<E: From<BagError>>(
     bag: &mut BagReader,
     config: &NodeConfig,
-    settings: &AdviceSettings,
+    settings: &ValidSettings,
     mut sink: impl FnMut(u64, &CycleOutput) -> Result<(), E>,
     mut progress: impl FnMut(usize),
 ) -> Result<Summary, E> {

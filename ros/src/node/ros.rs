@@ -22,7 +22,7 @@ use super::msgs::{Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray,
 use super::optimizer::Background;
 use super::params::{ParamError, Parameters};
 use super::topics::{self, Kind, OutputTopics, RosType};
-use formation_drag::advice::settings::AdviceSettings;
+use formation_drag::advice::settings::ValidSettings;
 
 /// The node cannot start or run.
 #[derive(Debug, thiserror::Error)]
@@ -93,7 +93,7 @@ struct Shared {
     params: Parameters,
     /// Shared, not copied: every input message reads it.
     config: Arc<NodeConfig>,
-    settings: AdviceSettings,
+    settings: ValidSettings,
     /// Before the node runs, ros2-client replays every declared value
     /// through the callbacks; those are accepted as loaded.
     running: bool,
