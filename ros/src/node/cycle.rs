@@ -321,8 +321,28 @@ fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>) -> Sce
     }
 }
 
+/// What the inputs say this cycle (the `observe` stage): the aircraft
+/// that can be modelled, leader first, their offsets in the flight-path
+/// frame, the leader's height, and the newest stamp among what was used.
+struct Observed {
+    members: Vec<Member>,
+    height: Option<f64>,
+    newest: Time,
+}
+
+/// What the model made of the members (the `model` stage): the ratios now
+/// in the optimiser's model, and what the members and the height became
+/// when an aircraft had to be left out.
+struct Modelled {
+    observed: Observed,
+    present: Option<Solution>,
+    job: Option<Job>,
+}
+
 /// Runs one cycle at `now` (the node's clock: wall or simulated) from the
-/// previous cycle's state, the recommendation from `optimiser`.
+/// previous cycle's state, the recommendation from `optimiser`: `observe`
+/// (inputs → members, with refusals), `model` (scene → ratios and advice),
+/// then the messages.
 pub fn run(
     config: &NodeConfig,
     settings: &ValidSettings,
@@ -331,200 +351,28 @@ pub fn run(
     previous: Option<&CycleState>,
     optimiser: Optimiser,
 ) -> CycleOutput {
-    let warm = previous.and_then(|p| p.warm.as_ref());
     let ids = &config.aircraft_ids;
     let lead = ids.iter().position(|id| *id == config.leader).unwrap_or(0);
     let mut wings: Vec<WingAdvice> = ids
         .iter()
         .map(|id| nan_wing(id, WingAdvice::STATUS_NO_DATA, String::new()))
         .collect();
-    let mut newest = Time::default();
-    let mut present: Option<Solution> = None;
     let mut state = CycleState {
         warm: None,
         latest: previous.and_then(|p| p.latest.clone()),
     };
-    let mut job = None;
-    let mut members: Vec<Member> = Vec::new();
-    let mut height = None;
-    let relative = config.pose_reference == PoseReference::Leader;
-
-    // The leader: its pose (world poses), its height, its heading.
-    let leader_state = if relative {
-        Ok(PoseState {
-            stamp: now,
-            position: [0.0; 3],
-            forward: [1.0, 0.0, 0.0],
-            velocity: None,
-            track_velocity: None,
-        })
-    } else {
-        let t = &inputs.tracks[lead];
-        match exclusion(t, now, config) {
-            Some((code, why)) => Err((code, why)),
-            None => t.pose.ok_or((WingAdvice::STATUS_NO_DATA, "no pose received".into())),
-        }
-    };
-    let leader_state = leader_state.and_then(|p| {
-        let axes = flight_path_axes(&p, config).map_err(|why| (WingAdvice::STATUS_INVALID_INPUT, why))?;
-        let h =
-            leader_height(&inputs.tracks[lead], now, config).map_err(|why| (WingAdvice::STATUS_INVALID_INPUT, why))?;
-        Ok((p, axes, h))
-    });
-    match leader_state {
-        Err((code, why)) => {
-            wings[lead] = nan_wing(&config.leader, code, why.clone());
-            for (i, w) in wings.iter_mut().enumerate() {
-                if i != lead {
-                    *w = nan_wing(
-                        &ids[i],
-                        WingAdvice::STATUS_MODEL_FAILED,
-                        format!("leader {}: {why}", config.leader),
-                    );
-                }
-            }
-        }
-        Ok((lp, axes, (h, note))) => {
-            height = h;
-            if !relative {
-                newest = newest.max(lp.stamp);
-            }
-            if let Some(hs) = inputs.tracks[lead].height.filter(|_| note.is_none() && h.is_some()) {
-                newest = newest.max(hs.stamp);
-            }
-            members.push(Member {
-                index: lead,
-                offset: [0.0; 3],
-            });
-            wings[lead].status = WingAdvice::STATUS_LEADER;
-            wings[lead].message = note.unwrap_or_default();
-            if !relative {
-                wings[lead].input_age = age(now, lp.stamp);
-            }
-            let mut trailers = Vec::new();
-            for (i, t) in inputs.tracks.iter().enumerate() {
-                if i == lead {
-                    continue;
-                }
-                if let Some((code, why)) = exclusion(t, now, config) {
-                    wings[i] = nan_wing(&ids[i], code, why);
-                    continue;
-                }
-                let Some(p) = t.pose else { continue };
-                wings[i].input_age = age(now, p.stamp);
-                trailers.push((i, p));
-            }
-            // Every position at the newest pose's instant (the leader's
-            // counts with world poses; a relative one is made up, at `now`).
-            let first = if relative { Time::default() } else { lp.stamp };
-            let instant = trailers.iter().map(|(_, p)| p.stamp).fold(first, Time::max);
-            let lp = aligned(&lp, instant, config);
-            let reach = MAX_OFFSET_SPANS * config.wing_of(&config.leader).span;
-            for (i, p) in trailers {
-                let o = offset(&aligned(&p, instant, config), &lp, axes, config);
-                if !o.iter().all(|v| v.abs() <= reach) {
-                    // Beyond any formation: left out, and says where it is.
-                    let why = format!("{:.3e} m from the leader, beyond {MAX_OFFSET_SPANS} spans", norm(o));
-                    wings[i] = nan_wing(&ids[i], WingAdvice::STATUS_INVALID_INPUT, why);
-                    continue;
-                }
-                newest = newest.max(p.stamp);
-                members.push(Member { index: i, offset: o });
-            }
-            // The model of the members; an aircraft the model cannot take
-            // (a trailer below the ground, or one that no incidence trims)
-            // is left out and flagged, the leader's height at fault leaves
-            // ground effect out, and the others are modelled without them.
-            loop {
-                let scene = scene_of(config, &members, height);
-                let modelled = match optimiser {
-                    Optimiser::Inline { iterations } => {
-                        advise_from(&scene, &settings.step(iterations), warm).map(|(a, w)| {
-                            state.latest = Some(Recommendation {
-                                stamp: newest,
-                                advice: a.clone(),
-                            });
-                            (a.now, w)
-                        })
-                    }
-                    Optimiser::Beside(_) => ratios_from(&scene, settings, warm),
-                };
-                let e = match modelled {
-                    Ok((now_solution, w)) => {
-                        present = Some(now_solution);
-                        state.warm = Some(w);
-                        job = Some(Job { scene, stamp: newest });
-                        break;
-                    }
-                    Err(e) => e,
-                };
-                match culprit(&e, &members, ids) {
-                    Some(k) if k > 0 => {
-                        let m = members.remove(k);
-                        wings[m.index] =
-                            nan_wing(&ids[m.index], WingAdvice::STATUS_MODEL_FAILED, format!("left out: {e}"));
-                    }
-                    Some(_) if height.is_some() => {
-                        height = None;
-                        let note = format!("ground effect left out: {e}");
-                        let w = &mut wings[lead];
-                        w.message = if w.message.is_empty() {
-                            note
-                        } else {
-                            format!("{}; {note}", w.message)
-                        };
-                    }
-                    _ => {
-                        for m in &members {
-                            let w = &mut wings[m.index];
-                            w.status = WingAdvice::STATUS_MODEL_FAILED;
-                            w.message = format!("the model failed: {e}");
-                        }
-                        break;
-                    }
-                }
-            }
-        }
-    }
+    let warm = previous.and_then(|p| p.warm.as_ref());
+    let modelled = observe(config, inputs, now, lead, &mut wings)
+        .map(|o| model(config, settings, o, warm, optimiser, lead, &mut wings, &mut state));
     let recommendation = match optimiser {
         Optimiser::Inline { .. } => state.latest.as_ref(),
         Optimiser::Beside(r) => r,
     };
-
-    // Fill in the members' numbers: the ratios now, and the latest
-    // recommendation for each trailer it has.
-    let mut total = (f64::NAN, f64::NAN, 0u32);
-    if let Some(now_solution) = &present {
-        total.0 = now_solution.total_cd_ratio.unwrap_or(f64::NAN);
-        if let Some(r) = recommendation {
-            total.1 = r.advice.total_cd_ratio_recommended;
-            total.2 = r.advice.evaluations as u32;
-        }
-        for (k, m) in members.iter().enumerate() {
-            let w = &mut wings[m.index];
-            let (now_a, now_s) = (&now_solution.aircraft[k], &now_solution.surfaces[k]);
-            w.drag_ratio = now_a.cd_ratio.unwrap_or(f64::NAN);
-            w.cl = now_a.cl;
-            w.alpha_deg = now_s.alpha_deg;
-            w.roll_moment = now_a.cl_roll;
-            w.height = height.map_or(f64::NAN, |h| h + m.offset[2]);
-            [w.dx, w.dy, w.dz] = m.offset;
-            if m.index == lead {
-                [w.recommended_dy, w.recommended_dz, w.correction_dy, w.correction_dz] = [0.0; 4];
-                w.predicted_drag_ratio = w.drag_ratio;
-            } else if let Some(t) = recommendation.and_then(|r| r.advice.trailers.iter().find(|t| t.id == w.id)) {
-                [w.recommended_dy, w.recommended_dz] = t.recommended;
-                [w.correction_dy, w.correction_dz] = [t.recommended[0] - m.offset[1], t.recommended[1] - m.offset[2]];
-                w.predicted_drag_ratio = t.cd_ratio_recommended;
-                w.status = status_code(t.status);
-                w.message = t.status.describe().into();
-            } else {
-                w.status = WingAdvice::STATUS_NOT_CONVERGED;
-                w.message = "no recommendation yet: the optimiser is still at work".into();
-            }
-        }
-    }
-
+    let total = fill(&mut wings, modelled.as_ref(), recommendation, lead);
+    let (newest, present, job) = match modelled {
+        Some(m) => (m.observed.newest, m.present.is_some(), m.job),
+        None => (Time::default(), false, None),
+    };
     let frame = flight_path_frame(config);
     let header = Header {
         stamp: newest,
@@ -545,7 +393,7 @@ pub fn run(
     let rec_stamp = recommendation.map_or(Time::default(), |r| r.stamp);
     let rec_age = recommendation.map_or(f64::NAN, |r| age(header.stamp, r.stamp));
     let summary = Summary {
-        model: present.is_some(),
+        model: present,
         ratio: total.0,
         evaluations: total.2,
         recommendation_age: rec_age,
@@ -576,6 +424,234 @@ pub fn run(
         state,
         job,
     }
+}
+
+/// The `observe` stage: the leader's pose, heading and height, and every
+/// trailer's offset from it at one instant. An aircraft whose inputs are
+/// refused, stale or beyond any formation is marked on `wings` and left
+/// out; `None` when the leader itself cannot be placed (every wing then
+/// says why).
+fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: &mut [WingAdvice]) -> Option<Observed> {
+    let ids = &config.aircraft_ids;
+    let relative = config.pose_reference == PoseReference::Leader;
+    let leader_state = if relative {
+        Ok(PoseState {
+            stamp: now,
+            position: [0.0; 3],
+            forward: [1.0, 0.0, 0.0],
+            velocity: None,
+            track_velocity: None,
+        })
+    } else {
+        let t = &inputs.tracks[lead];
+        match exclusion(t, now, config) {
+            Some((code, why)) => Err((code, why)),
+            None => t.pose.ok_or((WingAdvice::STATUS_NO_DATA, "no pose received".into())),
+        }
+    };
+    let leader_state = leader_state.and_then(|p| {
+        let axes = flight_path_axes(&p, config).map_err(|why| (WingAdvice::STATUS_INVALID_INPUT, why))?;
+        let h =
+            leader_height(&inputs.tracks[lead], now, config).map_err(|why| (WingAdvice::STATUS_INVALID_INPUT, why))?;
+        Ok((p, axes, h))
+    });
+    let (lp, axes, (height, note)) = match leader_state {
+        Ok(l) => l,
+        Err((code, why)) => {
+            for (i, w) in wings.iter_mut().enumerate() {
+                *w = if i == lead {
+                    nan_wing(&config.leader, code, why.clone())
+                } else {
+                    let why = format!("leader {}: {why}", config.leader);
+                    nan_wing(&ids[i], WingAdvice::STATUS_MODEL_FAILED, why)
+                };
+            }
+            return None;
+        }
+    };
+    let mut newest = Time::default();
+    if !relative {
+        newest = newest.max(lp.stamp);
+    }
+    if let Some(hs) = inputs.tracks[lead]
+        .height
+        .filter(|_| note.is_none() && height.is_some())
+    {
+        newest = newest.max(hs.stamp);
+    }
+    let mut members = vec![Member {
+        index: lead,
+        offset: [0.0; 3],
+    }];
+    wings[lead].status = WingAdvice::STATUS_LEADER;
+    wings[lead].message = note.unwrap_or_default();
+    if !relative {
+        wings[lead].input_age = age(now, lp.stamp);
+    }
+    let mut trailers = Vec::new();
+    for (i, t) in inputs.tracks.iter().enumerate() {
+        if i == lead {
+            continue;
+        }
+        if let Some((code, why)) = exclusion(t, now, config) {
+            wings[i] = nan_wing(&ids[i], code, why);
+            continue;
+        }
+        let Some(p) = t.pose else { continue };
+        wings[i].input_age = age(now, p.stamp);
+        trailers.push((i, p));
+    }
+    // Every position at the newest pose's instant (the leader's counts
+    // with world poses; a relative one is made up, at `now`).
+    let first = if relative { Time::default() } else { lp.stamp };
+    let instant = trailers.iter().map(|(_, p)| p.stamp).fold(first, Time::max);
+    let lp = aligned(&lp, instant, config);
+    let reach = MAX_OFFSET_SPANS * config.wing_of(&config.leader).span;
+    for (i, p) in trailers {
+        let o = offset(&aligned(&p, instant, config), &lp, axes, config);
+        if !o.iter().all(|v| v.abs() <= reach) {
+            // Beyond any formation: left out, and says where it is.
+            let why = format!("{:.3e} m from the leader, beyond {MAX_OFFSET_SPANS} spans", norm(o));
+            wings[i] = nan_wing(&ids[i], WingAdvice::STATUS_INVALID_INPUT, why);
+            continue;
+        }
+        newest = newest.max(p.stamp);
+        members.push(Member { index: i, offset: o });
+    }
+    Some(Observed {
+        members,
+        height,
+        newest,
+    })
+}
+
+/// The `model` stage: the scene of the members, its ratios now in the
+/// optimiser's model and, inline, the optimiser's step (its advice into
+/// `state`). An aircraft the model cannot take (a trailer below the
+/// ground, or one that no incidence trims) is left out and flagged; the
+/// leader's height at fault leaves ground effect out; the others are
+/// modelled without them.
+#[allow(clippy::too_many_arguments)] // the stage's inputs, each once
+fn model(
+    config: &NodeConfig,
+    settings: &ValidSettings,
+    mut observed: Observed,
+    warm: Option<&WarmStart>,
+    optimiser: Optimiser,
+    lead: usize,
+    wings: &mut [WingAdvice],
+    state: &mut CycleState,
+) -> Modelled {
+    let ids = &config.aircraft_ids;
+    loop {
+        let Observed {
+            members,
+            height,
+            newest,
+        } = &mut observed;
+        let scene = scene_of(config, members, *height);
+        let modelled = match optimiser {
+            Optimiser::Inline { iterations } => advise_from(&scene, &settings.step(iterations), warm).map(|(a, w)| {
+                state.latest = Some(Recommendation {
+                    stamp: *newest,
+                    advice: a.clone(),
+                });
+                (a.now, w)
+            }),
+            Optimiser::Beside(_) => ratios_from(&scene, settings, warm),
+        };
+        let e = match modelled {
+            Ok((now_solution, w)) => {
+                state.warm = Some(w);
+                let job = Some(Job { scene, stamp: *newest });
+                return Modelled {
+                    observed,
+                    present: Some(now_solution),
+                    job,
+                };
+            }
+            Err(e) => e,
+        };
+        match culprit(&e, members, ids) {
+            Some(k) if k > 0 => {
+                let m = members.remove(k);
+                wings[m.index] = nan_wing(&ids[m.index], WingAdvice::STATUS_MODEL_FAILED, format!("left out: {e}"));
+            }
+            Some(_) if height.is_some() => {
+                *height = None;
+                let note = format!("ground effect left out: {e}");
+                let w = &mut wings[lead];
+                w.message = if w.message.is_empty() {
+                    note
+                } else {
+                    format!("{}; {note}", w.message)
+                };
+            }
+            _ => {
+                for m in members.iter() {
+                    let w = &mut wings[m.index];
+                    w.status = WingAdvice::STATUS_MODEL_FAILED;
+                    w.message = format!("the model failed: {e}");
+                }
+                return Modelled {
+                    observed,
+                    present: None,
+                    job: None,
+                };
+            }
+        }
+    }
+}
+
+/// Fills in the members' numbers: the ratios now, and the latest
+/// recommendation for each trailer it has, matched by aircraft id. Returns
+/// the formation's ratio now, its recommended ratio and the optimiser's
+/// trimmed solves.
+fn fill(
+    wings: &mut [WingAdvice],
+    modelled: Option<&Modelled>,
+    recommendation: Option<&Recommendation>,
+    lead: usize,
+) -> (f64, f64, u32) {
+    let mut total = (f64::NAN, f64::NAN, 0u32);
+    let Some((m, now_solution)) = modelled.and_then(|m| Some((m, m.present.as_ref()?))) else {
+        return total;
+    };
+    total.0 = now_solution.total_cd_ratio.unwrap_or(f64::NAN);
+    if let Some(r) = recommendation {
+        total.1 = r.advice.total_cd_ratio_recommended;
+        total.2 = r.advice.evaluations as u32;
+    }
+    let height = m.observed.height;
+    for member in &m.observed.members {
+        let w = &mut wings[member.index];
+        let found = now_solution.aircraft.iter().find(|a| a.id == w.id);
+        let main = now_solution.surfaces.iter().find(|s| s.aircraft == w.id);
+        let (Some(now_a), Some(now_s)) = (found, main) else {
+            continue;
+        };
+        w.drag_ratio = now_a.cd_ratio.unwrap_or(f64::NAN);
+        w.cl = now_a.cl;
+        w.alpha_deg = now_s.alpha_deg;
+        w.roll_moment = now_a.cl_roll;
+        w.height = height.map_or(f64::NAN, |h| h + member.offset[2]);
+        [w.dx, w.dy, w.dz] = member.offset;
+        if member.index == lead {
+            [w.recommended_dy, w.recommended_dz, w.correction_dy, w.correction_dz] = [0.0; 4];
+            w.predicted_drag_ratio = w.drag_ratio;
+        } else if let Some(t) = recommendation.and_then(|r| r.advice.trailers.iter().find(|t| t.id == w.id)) {
+            [w.recommended_dy, w.recommended_dz] = t.recommended;
+            [w.correction_dy, w.correction_dz] =
+                [t.recommended[0] - member.offset[1], t.recommended[1] - member.offset[2]];
+            w.predicted_drag_ratio = t.cd_ratio_recommended;
+            w.status = status_code(t.status);
+            w.message = t.status.describe().into();
+        } else {
+            w.status = WingAdvice::STATUS_NOT_CONVERGED;
+            w.message = "no recommendation yet: the optimiser is still at work".into();
+        }
+    }
+    total
 }
 
 fn kv(key: &str, value: impl std::fmt::Display) -> KeyValue {
