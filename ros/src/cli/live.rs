@@ -14,7 +14,7 @@ use crate::node::sim::{Formation, SimSettings};
 use crate::node::topics;
 
 fn ros<E: std::fmt::Display>(e: E) -> CliError {
-    CliError::Usage(format!("ROS 2: {e}"))
+    CliError::Ros(e.to_string())
 }
 
 /// A plain node on `ROS_DOMAIN_ID`, its spinner running on `rt`.

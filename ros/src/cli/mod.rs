@@ -9,6 +9,8 @@ pub mod sweep;
 
 use std::path::Path;
 
+use crate::bag::BagError;
+use crate::node::params::LoadError;
 use formation_drag::scene::{Scene, SceneError, SceneFile};
 
 /// A command-line failure, printed as one line naming the file.
@@ -32,6 +34,19 @@ pub enum CliError {
     },
     #[error("sweep: {0}")]
     Sweep(String),
+    /// The node's parameters (files, `-p`) are refused.
+    #[error(transparent)]
+    Params(#[from] LoadError),
+    /// A bag cannot be read or written.
+    #[error(transparent)]
+    Bag(#[from] BagError),
+    /// A replay failed part-way: what was written is removed.
+    #[error("{0}; no output bag was written")]
+    Replay(BagError),
+    /// The DDS stack refused (a node, a topic, the domain).
+    #[error("ROS 2: {0}")]
+    Ros(String),
+    /// An argument out of its range, or a wait that timed out.
     #[error("{0}")]
     Usage(String),
     #[error("cannot write JSON: {0}")]

@@ -10,13 +10,9 @@ use super::CliError;
 use crate::bag::writer::BagWriter;
 use crate::bag::{BagError, BagReader};
 use crate::node::cycle::{CycleOutput, NODE_NAME};
-use crate::node::params::Parameters;
+use crate::node::params::{LoadError, ParamError, Parameters};
 use crate::node::replay::{naming, replay};
 use crate::node::topics::{self, OutputTopics, type_name};
-
-fn bag_err(e: BagError) -> CliError {
-    CliError::Usage(e.to_string())
-}
 
 /// The CSV columns, one row per aircraft per cycle.
 const CSV_HEADER: &str = "t_s,id,status,drag_ratio,cl,alpha_deg,roll_moment,height,dx,dy,dz,recommended_dy,\
@@ -70,23 +66,16 @@ pub fn run(
     overrides: &[String],
     csv: Option<&Path>,
 ) -> Result<String, CliError> {
-    let mut p = Parameters::default();
-    if let Some(f) = params {
-        let text = std::fs::read_to_string(f).map_err(|source| CliError::Read {
-            path: f.display().to_string(),
-            source,
-        })?;
-        p.load_file(&f.display().to_string(), &text, &format!("/{NODE_NAME}"))
-            .map_err(|e| CliError::Usage(e.to_string()))?;
-    }
-    for o in overrides {
-        p.apply_override(o).map_err(|e| CliError::Usage(e.to_string()))?;
-    }
-    let config = p.config().map_err(|e| CliError::Usage(e.to_string()))?;
-    let settings = config.advice.settings().map_err(|e| CliError::Usage(e.to_string()))?;
-    let mut bag = BagReader::open(input).map_err(bag_err)?;
+    let files: Vec<String> = params.iter().map(|f| f.display().to_string()).collect();
+    let p = Parameters::load(&files, overrides, &format!("/{NODE_NAME}"))?;
+    let config = p.config().map_err(LoadError::from)?;
+    let settings = config
+        .advice
+        .settings()
+        .map_err(|e| LoadError::from(ParamError::from(e)))?;
+    let mut bag = BagReader::open(input)?;
     let topics = OutputTopics::new(&config, &naming());
-    let mut writer = BagWriter::create(out).map_err(bag_err)?;
+    let mut writer = BagWriter::create(out)?;
     let mut table = csv.map(|_| CSV_HEADER.to_string());
     let bar = indicatif::ProgressBar::new(bag.declared_messages());
     bar.set_style(
@@ -111,13 +100,11 @@ pub fn run(
         Ok(s) => s,
         Err(e) => {
             writer.abandon();
-            return Err(CliError::Usage(format!("{e}; no output bag was written")));
+            return Err(CliError::Replay(e));
         }
     };
     let seconds = started.elapsed().as_secs_f64();
-    let written = writer
-        .finish()
-        .map_err(|e| CliError::Usage(format!("{e}; no output bag was written")))?;
+    let written = writer.finish().map_err(CliError::Replay)?;
     if let (Some(path), Some(text)) = (csv, table) {
         std::fs::write(path, text).map_err(|source| CliError::Write {
             path: path.display().to_string(),

@@ -16,6 +16,23 @@ use serde_norway::Value as Yaml;
 
 use super::config::{ConfigError, NodeConfig};
 
+/// A parameters file that cannot be read, or parameters that cannot be
+/// loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("cannot read the parameters file {path}: {source}")]
+    Read {
+        /// The file as given.
+        path: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A file, an override or the configuration they make is refused.
+    #[error(transparent)]
+    Params(#[from] ParamError),
+}
+
 /// Parameters that cannot be loaded.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ParamError {
@@ -329,6 +346,24 @@ impl Parameters {
                     .or_insert_with(|| v.clone());
             }
         }
+    }
+
+    /// The parameters of the node `fqn` from `files` in order, then the
+    /// `-p` `overrides`, as rcl loads them (the node and the replay both).
+    pub fn load(files: &[impl AsRef<str>], overrides: &[String], fqn: &str) -> Result<Self, LoadError> {
+        let mut params = Parameters::default();
+        for path in files {
+            let path = path.as_ref();
+            let text = std::fs::read_to_string(path).map_err(|source| LoadError::Read {
+                path: path.to_owned(),
+                source,
+            })?;
+            params.load_file(path, &text, fqn)?;
+        }
+        for o in overrides {
+            params.apply_override(o)?;
+        }
+        Ok(params)
     }
 
     /// Reads a parameters file for the node `fqn`: every top-level key

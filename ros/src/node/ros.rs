@@ -20,7 +20,7 @@ use super::cycle::{self, CycleOutput, NODE_NAME};
 use super::inputs::{InputError, InputMsg, Inputs};
 use super::msgs::{Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray, Time, Vector3Stamped};
 use super::optimizer::Background;
-use super::params::{ParamError, Parameters};
+use super::params::{LoadError, ParamError, Parameters};
 use super::topics::{self, Kind, OutputTopics, RosType};
 use formation_drag::advice::settings::ValidSettings;
 
@@ -31,8 +31,8 @@ pub enum NodeError {
     Args(#[from] ArgsError),
     #[error(transparent)]
     Params(#[from] ParamError),
-    #[error("cannot read the parameters file {path}: {source}")]
-    Read { path: String, source: std::io::Error },
+    #[error(transparent)]
+    Load(#[from] LoadError),
     #[error("ROS_DOMAIN_ID `{0}` is not a domain id (0–232)")]
     DomainId(String),
     #[error("ROS 2: {0}")]
@@ -67,17 +67,7 @@ impl Launch {
     /// `ROS_DOMAIN_ID`.
     pub fn from_args(args: RosArgs) -> Result<Self, NodeError> {
         let naming = Naming::new(&args, NODE_NAME);
-        let mut params = Parameters::default();
-        for path in &args.params_files {
-            let text = std::fs::read_to_string(path).map_err(|source| NodeError::Read {
-                path: path.clone(),
-                source,
-            })?;
-            params.load_file(path, &text, &naming.fqn())?;
-        }
-        for o in &args.overrides {
-            params.apply_override(o)?;
-        }
+        let params = Parameters::load(&args.params_files, &args.overrides, &naming.fqn())?;
         let config = params.config()?;
         Ok(Launch {
             params,
