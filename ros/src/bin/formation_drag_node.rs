@@ -8,7 +8,7 @@ use formation_drag_ros::node::ros::{Launch, run};
 
 fn main() -> std::process::ExitCode {
     // Our own info; the DDS stack's noise off (`RUST_LOG` overrides).
-    formation_drag_ros::node::logging::init("info");
+    let rosout = formation_drag_ros::node::logging::init("info");
     let started = RosArgs::parse(std::env::args().skip(1), NODE_NAME)
         .map_err(Into::into)
         .and_then(|args| {
@@ -17,7 +17,7 @@ fn main() -> std::process::ExitCode {
             }
             Launch::from_args(args)
         })
-        .and_then(run);
+        .and_then(|launch| run(launch, &rosout));
     match started {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {

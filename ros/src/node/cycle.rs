@@ -339,6 +339,12 @@ struct Modelled {
     job: Option<Job>,
 }
 
+/// The period of cycles at `rate_hz`, ns (the rate is validated to
+/// 0.01–1000 Hz).
+pub fn period_ns(rate_hz: f64) -> i64 {
+    (1e9 / rate_hz) as i64
+}
+
 /// Runs one cycle at `now` (the node's clock: wall or simulated) from the
 /// previous cycle's state, the recommendation from `optimiser`: `observe`
 /// (inputs → members, with refusals), `model` (scene → ratios and advice),

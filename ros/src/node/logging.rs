@@ -17,18 +17,102 @@
 //!
 //! Every other RustDDS message at ERROR, and ros2-client's at WARN, still
 //! shows.
+//!
+//! The node's own messages also go to `/rosout` (`rcl_interfaces/msg/Log`,
+//! named after the node), as rclcpp's and rclpy's do, once the node exists
+//! ([`Rosout::attach`]): `ros2 topic echo /rosout` and rqt_console show
+//! them. Only this project's messages go there, at the level the filter
+//! lets through, so that the DDS stack's own logging never loops back
+//! through its writer.
 
-/// The DDS stack's filter directives.
+use std::sync::{Arc, OnceLock};
+
+use ros2_client::{NodeLoggingHandle, RosoutRaw};
+use tracing_subscriber::layer::SubscriberExt as _;
+use tracing_subscriber::util::SubscriberInitExt as _;
+
+/// The DDS stack's filter directives. `ros2_client::rosout` is the echo,
+/// on stderr, of what is written to `/rosout`: already printed once.
 pub const DEPENDENCIES: &str = "rustdds=error,rustdds::discovery::discovery_db=off,rustdds::network::udp_sender=off,\
-ros2_client=warn,ros2_client::distributions=off,ros2_client::node=off";
+ros2_client=warn,ros2_client::distributions=off,ros2_client::node=off,ros2_client::rosout=off";
+
+/// This project's log targets (both crates' modules).
+const OURS: &str = "formation_drag";
 
 /// Logs to stderr at `ours` (`info`, `warn`, …) for this project, the
-/// DDS stack filtered as [`DEPENDENCIES`] says, unless `RUST_LOG` is set.
-pub fn init(ours: &str) {
+/// DDS stack filtered as [`DEPENDENCIES`] says, unless `RUST_LOG` is set;
+/// returns the `/rosout` sink, for a node to attach.
+pub fn init(ours: &str) -> Rosout {
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(format!("{ours},{DEPENDENCIES}")));
-    tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
+    let rosout = Rosout::default();
+    tracing_subscriber::registry()
+        .with(filter)
+        .with(tracing_subscriber::fmt::layer().with_writer(std::io::stderr))
+        .with(rosout.clone())
         .init();
+    rosout
+}
+
+/// The log's `/rosout` output: nothing until a node is attached.
+#[derive(Clone, Default)]
+pub struct Rosout(Arc<OnceLock<NodeLoggingHandle>>);
+
+impl Rosout {
+    /// Sends this project's messages to `node`'s `/rosout` writer from now
+    /// on (the first node attached keeps it).
+    pub fn attach(&self, node: NodeLoggingHandle) {
+        let _ = self.0.set(node);
+    }
+}
+
+/// A message's text: its `message` field, then the others as `name=value`.
+#[derive(Default)]
+struct Text(String);
+
+impl tracing::field::Visit for Text {
+    fn record_debug(&mut self, field: &tracing::field::Field, value: &dyn std::fmt::Debug) {
+        use std::fmt::Write as _;
+        let sep = if self.0.is_empty() { "" } else { " " };
+        let _ = if field.name() == "message" {
+            write!(self.0, "{sep}{value:?}")
+        } else {
+            write!(self.0, "{sep}{}={value:?}", field.name())
+        };
+    }
+
+    fn record_str(&mut self, field: &tracing::field::Field, value: &str) {
+        if field.name() == "message" {
+            let sep = if self.0.is_empty() { "" } else { " " };
+            self.0 = format!("{}{sep}{value}", self.0);
+        } else {
+            self.record_debug(field, &value);
+        }
+    }
+}
+
+impl<S: tracing::Subscriber> tracing_subscriber::Layer<S> for Rosout {
+    fn on_event(&self, event: &tracing::Event<'_>, _: tracing_subscriber::layer::Context<'_, S>) {
+        let meta = event.metadata();
+        let Some(node) = self.0.get().filter(|_| meta.target().starts_with(OURS)) else {
+            return;
+        };
+        let mut text = Text::default();
+        event.record(&mut text);
+        let level = match *meta.level() {
+            tracing::Level::ERROR => ros2_client::log::LogLevel::Error,
+            tracing::Level::WARN => ros2_client::log::LogLevel::Warn,
+            tracing::Level::INFO => ros2_client::log::LogLevel::Info,
+            _ => ros2_client::log::LogLevel::Debug,
+        };
+        node.rosout_raw(
+            ros2_client::builtin_interfaces::Time::now(),
+            level,
+            node.base_name(),
+            &text.0,
+            meta.file().unwrap_or(""),
+            meta.module_path().unwrap_or(""),
+            meta.line().unwrap_or(0),
+        );
+    }
 }

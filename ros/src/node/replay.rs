@@ -100,7 +100,7 @@ pub fn replay<E: From<BagError>>(
     route(bag.topics(), &wanted, &mut routes, &mut summary.ignored);
     let mut inputs = Inputs::new(config);
     let mut ticker = Ticker::default();
-    let period = (1e9 / config.rate_hz) as i64;
+    let period = cycle::period_ns(config.rate_hz);
     let mut state = None;
     // The clock: the log time of the messages last applied. A late
     // message is applied at it, never before it.

@@ -18,6 +18,7 @@ use super::args::{ArgsError, Naming, RosArgs};
 use super::config::{InputReliability, NodeConfig};
 use super::cycle::{self, CycleOutput, NODE_NAME};
 use super::inputs::{InputError, InputMsg, Inputs};
+use super::logging::Rosout;
 use super::msgs::{Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray, Time, Vector3Stamped};
 use super::optimizer::Background;
 use super::params::{LoadError, ParamError, Parameters};
@@ -225,6 +226,30 @@ struct Outputs {
 }
 
 impl Outputs {
+    /// The publishers of every output topic of `config`.
+    fn new(node: &mut Node, config: &NodeConfig, naming: &Naming) -> Result<Self, NodeError> {
+        let q = qos_outputs();
+        let names = OutputTopics::new(config, naming);
+        Ok(Outputs {
+            advice: publisher(node, &names.advice, topics::ADVICE, &q)?,
+            drag_ratio: names
+                .drag_ratio
+                .iter()
+                .map(|n| publisher(node, n, topics::FLOAT64, &q))
+                .collect::<Result<_, _>>()?,
+            offset: names
+                .offset
+                .iter()
+                .map(|n| publisher(node, n, topics::VECTOR3_STAMPED, &q))
+                .collect::<Result<_, _>>()?,
+            diagnostics: publisher(node, &names.diagnostics, topics::DIAGNOSTICS, &q)?,
+            markers: match &names.markers {
+                Some(n) => Some(publisher(node, n, topics::MARKERS, &q)?),
+                None => None,
+            },
+        })
+    }
+
     fn publish(&self, out: CycleOutput) {
         fn send<M: Serialize + std::fmt::Debug>(p: &Publisher<M>, m: M, what: &str) {
             if let Err(e) = p.publish(m) {
@@ -245,38 +270,22 @@ impl Outputs {
     }
 }
 
-/// Runs the node until Ctrl-C (SIGINT) or SIGTERM.
-pub fn run(launch: Launch) -> Result<(), NodeError> {
-    let rt = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(2)
-        .enable_all()
-        .build()
-        .map_err(|e| NodeError::Ros(format!("tokio: {e}")))?;
-    let Launch {
-        params,
-        config,
-        naming,
-        domain_id,
-    } = launch;
-    let settings = config.advice.settings().map_err(ParamError::from)?;
-    let shared = Arc::new(Mutex::new(Shared {
-        params: params.clone(),
-        config: Arc::new(config.clone()),
-        settings,
-        running: false,
-    }));
+/// Locks `m`, a poisoned lock taken as it is (a panicked cycle leaves the
+/// inputs and the configuration whole: each is replaced at once).
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
 
-    let context = Context::with_options(ContextOptions::new().domain_id(domain_id)).map_err(ros("DDS participant"))?;
+/// The node's options: its parameters declared, and the callbacks that
+/// validate a change (`validator`) and apply it, waking the cycle loop
+/// (`changed`) so that a new rate applies at once.
+fn node_options(params: &Parameters, shared: &Arc<Mutex<Shared>>, changed: &Arc<tokio::sync::Notify>) -> NodeOptions {
     let mut options = NodeOptions::new().enable_rosout(true);
     for (name, value) in params.iter() {
         options = options.declare_parameter(name, value.clone());
     }
-    let (v, a) = (shared.clone(), shared.clone());
-    // Wakes the cycle loop when a parameter changes, so that a new rate
-    // applies at once rather than after the old period.
-    let changed = Arc::new(tokio::sync::Notify::new());
-    let notify = changed.clone();
-    options = options
+    let (v, a, notify) = (shared.clone(), shared.clone(), changed.clone());
+    options
         .parameter_validator(Box::new(move |name, value| {
             let s = v.lock().map_err(|_| "state poisoned".to_string())?;
             if !s.running || name == "use_sim_time" {
@@ -299,41 +308,34 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             notify.notify_one();
             tracing::info!("parameter {name} set to {value:?}");
             Ok(())
-        }));
-    let ns = naming.namespace.clone();
-    let mut node = context
-        .new_node(NodeName::new(&ns, &naming.node).map_err(ros("node name"))?, options)
-        .map_err(ros("node"))?;
-    if config.use_sim_time {
-        node.set_parameter("use_sim_time", ParameterValue::Boolean(true))
-            .map_err(NodeError::Ros)?;
-    }
+        }))
+}
 
-    let handle = rt.handle().clone();
-    let inputs = Arc::new(Mutex::new(Inputs::new(&config)));
-    let sim_clock: Arc<Mutex<Option<Time>>> = Arc::new(Mutex::new(None));
-    let node_time = {
-        let sim_clock = sim_clock.clone();
-        move |use_sim: bool| {
-            if use_sim {
-                *sim_clock.lock().unwrap_or_else(|e| e.into_inner())
-            } else {
-                Some(wall_now())
-            }
-        }
-    };
-
-    // Inputs.
-    let qos_in = qos_inputs(&config);
-    for input in topics::inputs(&config, &naming) {
-        let (inp, sh, now) = (inputs.clone(), shared.clone(), node_time.clone());
+/// Subscribes to every aircraft's inputs: each message is applied to
+/// `inputs` at the node's time (`sim_clock`'s with `use_sim_time`), an
+/// undecodable one refused and flagged.
+fn subscribe_inputs(
+    rt: &tokio::runtime::Handle,
+    node: &mut Node,
+    (config, naming): (&NodeConfig, &Naming),
+    inputs: &Arc<Mutex<Inputs>>,
+    shared: &Arc<Mutex<Shared>>,
+    sim_clock: &Arc<Mutex<Option<Time>>>,
+) -> Result<(), NodeError> {
+    let qos_in = qos_inputs(config);
+    for input in topics::inputs(config, naming) {
+        let (inp, sh, clock) = (inputs.clone(), shared.clone(), sim_clock.clone());
         let a = input.aircraft;
         // Runs `f` on the inputs at the node's time now, with the
         // configuration as it is now.
         let with_inputs = Arc::new(move |f: &dyn Fn(&mut Inputs, Time, &NodeConfig)| {
-            let config = sh.lock().unwrap_or_else(|e| e.into_inner()).config.clone();
-            let t = now(config.use_sim_time).unwrap_or_default();
-            f(&mut inp.lock().unwrap_or_else(|e| e.into_inner()), t, &config);
+            let config = lock(&sh).config.clone();
+            let t = if config.use_sim_time {
+                *lock(&clock)
+            } else {
+                Some(wall_now())
+            };
+            f(&mut lock(&inp), t.unwrap_or_default(), &config);
         });
         let apply = with_inputs.clone();
         let feed = move |m: InputMsg| apply(&|i, t, c| i.apply(a, &m, t, c));
@@ -343,67 +345,83 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
         };
         let (name, ty) = (&input.name, input.kind.ros_type());
         match input.kind {
-            Kind::Pose => subscribe(
-                &handle,
-                &mut node,
-                name,
-                ty,
-                &qos_in,
-                (move |m| feed(InputMsg::Pose(m)), refuse),
-            )?,
+            Kind::Pose => subscribe(rt, node, name, ty, &qos_in, (move |m| feed(InputMsg::Pose(m)), refuse))?,
             Kind::Odometry => subscribe(
-                &handle,
-                &mut node,
+                rt,
+                node,
                 name,
                 ty,
                 &qos_in,
                 (move |m| feed(InputMsg::Odometry(m)), refuse),
             )?,
-            Kind::Range => subscribe(
-                &handle,
-                &mut node,
-                name,
-                ty,
-                &qos_in,
-                (move |m| feed(InputMsg::Range(m)), refuse),
-            )?,
+            Kind::Range => subscribe(rt, node, name, ty, &qos_in, (move |m| feed(InputMsg::Range(m)), refuse))?,
         }
     }
-    // `/clock`, as rosbag2 and simulators publish it.
-    let (clock_tx, mut clock_rx) = tokio::sync::watch::channel(None::<Time>);
-    {
-        let sim_clock = sim_clock.clone();
-        let qos = QosProfile::subscription_default()
-            .reliability(Reliability::BestEffort)
-            .history(History::KeepLast { depth: 1 });
-        let tick = move |m: Clock| {
-            *sim_clock.lock().unwrap_or_else(|e| e.into_inner()) = Some(m.clock);
-            clock_tx.send_replace(Some(m.clock));
-        };
-        subscribe::<Clock, _, _>(&handle, &mut node, "/clock", topics::CLOCK, &qos, (tick, |_| ()))?;
-    }
+    Ok(())
+}
 
-    // Outputs.
-    let q = qos_outputs();
-    let names = OutputTopics::new(&config, &naming);
-    let outputs = Outputs {
-        advice: publisher(&mut node, &names.advice, topics::ADVICE, &q)?,
-        drag_ratio: names
-            .drag_ratio
-            .iter()
-            .map(|n| publisher(&mut node, n, topics::FLOAT64, &q))
-            .collect::<Result<_, _>>()?,
-        offset: names
-            .offset
-            .iter()
-            .map(|n| publisher(&mut node, n, topics::VECTOR3_STAMPED, &q))
-            .collect::<Result<_, _>>()?,
-        diagnostics: publisher(&mut node, &names.diagnostics, topics::DIAGNOSTICS, &q)?,
-        markers: match &names.markers {
-            Some(n) => Some(publisher(&mut node, n, topics::MARKERS, &q)?),
-            None => None,
-        },
+/// Subscribes to `/clock`, as rosbag2 and simulators publish it: each tick
+/// sets `sim_clock` and goes to the returned receiver.
+fn subscribe_clock(
+    rt: &tokio::runtime::Handle,
+    node: &mut Node,
+    sim_clock: &Arc<Mutex<Option<Time>>>,
+) -> Result<tokio::sync::watch::Receiver<Option<Time>>, NodeError> {
+    let (clock_tx, clock_rx) = tokio::sync::watch::channel(None::<Time>);
+    let sim_clock = sim_clock.clone();
+    let qos = QosProfile::subscription_default()
+        .reliability(Reliability::BestEffort)
+        .history(History::KeepLast { depth: 1 });
+    let tick = move |m: Clock| {
+        *lock(&sim_clock) = Some(m.clock);
+        clock_tx.send_replace(Some(m.clock));
     };
+    subscribe::<Clock, _, _>(rt, node, "/clock", topics::CLOCK, &qos, (tick, |_| ()))?;
+    Ok(clock_rx)
+}
+
+/// Runs the node until Ctrl-C (SIGINT) or SIGTERM: sets up its entities
+/// (its log then also on `/rosout`), then runs the tick loop.
+pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .map_err(|e| NodeError::Ros(format!("tokio: {e}")))?;
+    let Launch {
+        params,
+        config,
+        naming,
+        domain_id,
+    } = launch;
+    let settings = config.advice.settings().map_err(ParamError::from)?;
+    let shared = Arc::new(Mutex::new(Shared {
+        params: params.clone(),
+        config: Arc::new(config.clone()),
+        settings,
+        running: false,
+    }));
+    let changed = Arc::new(tokio::sync::Notify::new());
+
+    let context = Context::with_options(ContextOptions::new().domain_id(domain_id)).map_err(ros("DDS participant"))?;
+    let options = node_options(&params, &shared, &changed);
+    let mut node = context
+        .new_node(
+            NodeName::new(&naming.namespace, &naming.node).map_err(ros("node name"))?,
+            options,
+        )
+        .map_err(ros("node"))?;
+    rosout.attach(node.logging_handle());
+    if config.use_sim_time {
+        node.set_parameter("use_sim_time", ParameterValue::Boolean(true))
+            .map_err(NodeError::Ros)?;
+    }
+    let handle = rt.handle().clone();
+    let inputs = Arc::new(Mutex::new(Inputs::new(&config)));
+    let sim_clock: Arc<Mutex<Option<Time>>> = Arc::new(Mutex::new(None));
+    subscribe_inputs(&handle, &mut node, (&config, &naming), &inputs, &shared, &sim_clock)?;
+    let clock = subscribe_clock(&handle, &mut node, &sim_clock)?;
+    let outputs = Outputs::new(&mut node, &config, &naming)?;
 
     let spinner = node.spinner().map_err(ros("spinner"))?;
     rt.spawn(async move {
@@ -411,7 +429,7 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
             tracing::error!("the ROS spinner stopped: {e:?}");
         }
     });
-    shared.lock().unwrap_or_else(|e| e.into_inner()).running = true;
+    lock(&shared).running = true;
     tracing::info!(
         "{} on domain {domain_id}: {} aircraft, leader {}, {} Hz{}",
         naming.fqn(),
@@ -420,10 +438,41 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
         config.rate_hz,
         if config.use_sim_time { ", sim time" } else { "" }
     );
+    let ticks = Ticks {
+        shared,
+        inputs,
+        changed,
+        clock,
+        outputs,
+        background: Background::spawn(&rt),
+    };
+    rt.block_on(ticks.run(&node))?;
+    // Readers and writers first (they live in the runtime's tasks), then the
+    // node, then the participant: so that RustDDS can retire each in turn.
+    node.stop_spinner();
+    rt.shutdown_timeout(std::time::Duration::from_secs(2));
+    drop(node);
+    drop(context);
+    Ok(())
+}
 
-    let node_ref = &node;
-    let background = Background::spawn(&rt);
-    rt.block_on(async move {
+/// The tick loop's state: what it shares with the callbacks, its wake-ups
+/// and its publishers.
+struct Ticks {
+    shared: Arc<Mutex<Shared>>,
+    inputs: Arc<Mutex<Inputs>>,
+    /// A parameter changed.
+    changed: Arc<tokio::sync::Notify>,
+    /// `/clock`'s ticks.
+    clock: tokio::sync::watch::Receiver<Option<Time>>,
+    outputs: Outputs,
+    background: Background,
+}
+
+impl Ticks {
+    /// Runs a cycle on every tick of the rate's timer (or of `/clock` with
+    /// `use_sim_time`) until a signal.
+    async fn run(mut self, node: &Node) -> Result<(), NodeError> {
         let mut ticker = cycle::Ticker::default();
         let mut state = None;
         let mut last_tick: Option<Time> = None;
@@ -434,37 +483,26 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
         let mut sigterm = listen(tokio::signal::unix::SignalKind::terminate())?;
         let mut sigint = listen(tokio::signal::unix::SignalKind::interrupt())?;
         loop {
-            let rate_hz = shared.lock().unwrap_or_else(|e| e.into_inner()).config.rate_hz;
-            let use_sim = matches!(
-                node_ref.get_parameter("use_sim_time"),
-                Some(ParameterValue::Boolean(true))
-            );
+            let rate_hz = lock(&self.shared).config.rate_hz;
+            let use_sim = matches!(node.get_parameter("use_sim_time"), Some(ParameterValue::Boolean(true)));
             if rate_hz != interval_rate {
                 interval_rate = rate_hz;
                 interval = tokio::time::interval(std::time::Duration::from_secs_f64(1.0 / rate_hz));
                 interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
             }
-            let period = (1e9 / rate_hz) as i64;
+            let period = cycle::period_ns(rate_hz);
             let now = tokio::select! {
                 _ = sigint.recv() => break,
                 _ = sigterm.recv() => break,
-                _ = changed.notified() => continue,
+                _ = self.changed.notified() => continue,
                 _ = interval.tick(), if !use_sim => wall_now(),
-                changed = clock_rx.changed(), if use_sim => {
+                changed = self.clock.changed(), if use_sim => {
                     if changed.is_err() { break; }
-                    let Some(t) = *clock_rx.borrow_and_update() else { continue };
+                    let Some(t) = *self.clock.borrow_and_update() else { continue };
                     if !ticker.due(t.to_nanos(), period) { continue; }
                     t
                 }
             };
-            // The configuration as of this tick, not as of the wait's start.
-            let (config, settings) = {
-                let s = shared.lock().unwrap_or_else(|e| e.into_inner());
-                (s.config.clone(), s.settings.clone())
-            };
-            let snapshot = inputs.lock().unwrap_or_else(|e| e.into_inner()).clone();
-            let started = Instant::now();
-            let previous: Option<cycle::CycleState> = state.take();
             // Ticks that passed since the last cycle without one: a cycle
             // overran, and the timer skipped them rather than queue them.
             let skipped = last_tick.map_or(0, |l| {
@@ -472,46 +510,63 @@ pub fn run(launch: Launch) -> Result<(), NodeError> {
                 (periods.round() as i64 - 1).clamp(0, u32::MAX as i64) as u32
             });
             last_tick = Some(now);
-            let iterations = config.optimizer.iterations_per_cycle;
-            let beside = config.optimizer.background && !use_sim;
-            let latest = if beside { background.latest() } else { None };
-            let step_settings = settings.clone();
-            let out = tokio::task::spawn_blocking(move || {
-                let optimiser = if beside {
-                    cycle::Optimiser::Beside(latest.as_ref())
-                } else {
-                    cycle::Optimiser::Inline { iterations }
-                };
-                cycle::run(&config, &settings, &snapshot, now, previous.as_ref(), optimiser)
-            })
-            .await;
-            match out {
-                Ok(mut out) => {
-                    state = Some(std::mem::take(&mut out.state));
-                    if let Some(job) = out.job.take().filter(|_| beside) {
-                        background.submit(job, &step_settings, iterations);
-                    }
-                    out.set_timing(started.elapsed().as_secs_f64(), skipped);
-                    tracing::debug!(
-                        "cycle at {:.3} s took {:.3} s",
-                        now.to_nanos() as f64 * 1e-9,
-                        out.advice.cycle_time
-                    );
-                    outputs.publish(out);
-                }
-                Err(e) => tracing::error!("the cycle failed: {e}"),
-            }
+            state = self.cycle(now, state.take(), skipped, use_sim).await;
         }
         tracing::info!("shutting down");
-        Ok::<(), NodeError>(())
-    })?;
-    // Readers and writers first (they live in the runtime's tasks), then the
-    // node, then the participant: so that RustDDS can retire each in turn.
-    node.stop_spinner();
-    rt.shutdown_timeout(std::time::Duration::from_secs(2));
-    drop(node);
-    drop(context);
-    Ok(())
+        Ok(())
+    }
+
+    /// One cycle at `now`, off the runtime's threads, on the inputs and
+    /// the configuration as of this tick; publishes its messages and hands
+    /// its formation to the background optimiser. Returns the state for
+    /// the next.
+    async fn cycle(
+        &self,
+        now: Time,
+        previous: Option<cycle::CycleState>,
+        skipped: u32,
+        use_sim: bool,
+    ) -> Option<cycle::CycleState> {
+        let (config, settings) = {
+            let s = lock(&self.shared);
+            (s.config.clone(), s.settings.clone())
+        };
+        let snapshot = lock(&self.inputs).clone();
+        let started = Instant::now();
+        let iterations = config.optimizer.iterations_per_cycle;
+        let beside = config.optimizer.background && !use_sim;
+        let latest = if beside { self.background.latest() } else { None };
+        let step_settings = settings.clone();
+        let out = tokio::task::spawn_blocking(move || {
+            let optimiser = if beside {
+                cycle::Optimiser::Beside(latest.as_ref())
+            } else {
+                cycle::Optimiser::Inline { iterations }
+            };
+            cycle::run(&config, &settings, &snapshot, now, previous.as_ref(), optimiser)
+        })
+        .await;
+        match out {
+            Ok(mut out) => {
+                let state = std::mem::take(&mut out.state);
+                if let Some(job) = out.job.take().filter(|_| beside) {
+                    self.background.submit(job, &step_settings, iterations);
+                }
+                out.set_timing(started.elapsed().as_secs_f64(), skipped);
+                tracing::debug!(
+                    "cycle at {:.3} s took {:.3} s",
+                    now.to_nanos() as f64 * 1e-9,
+                    out.advice.cycle_time
+                );
+                self.outputs.publish(out);
+                Some(state)
+            }
+            Err(e) => {
+                tracing::error!("the cycle failed: {e}");
+                None
+            }
+        }
+    }
 }
 
 #[cfg(test)]
