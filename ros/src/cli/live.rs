@@ -17,26 +17,64 @@ fn ros<E: std::fmt::Display>(e: E) -> CliError {
     CliError::Ros(e.to_string())
 }
 
-/// A plain node on `ROS_DOMAIN_ID`, its spinner running on `rt`.
-fn node(name: &str, rt: &tokio::runtime::Runtime) -> Result<(Context, Node), CliError> {
-    let ctx = Context::with_options(ContextOptions::new().domain_id(domain_id().map_err(ros)?))
-        .map_err(|e| ros(format!("{e:?}")))?;
-    let mut node = ctx
-        .new_node(
-            NodeName::new("/", name).map_err(|e| ros(format!("{e:?}")))?,
-            NodeOptions::new().enable_rosout(false).start_parameter_services(false),
-        )
-        .map_err(|e| ros(format!("{e:?}")))?;
-    let spinner = node.spinner().map_err(|e| ros(format!("{e:?}")))?;
-    rt.spawn(async move { spinner.spin().await });
-    Ok((ctx, node))
+/// A plain node on `ROS_DOMAIN_ID` with its spinner running on a runtime
+/// of its own, taken down in the order RustDDS retires entities (as the
+/// node does): the spinner stopped and the runtime's tasks ended, then the
+/// node, then the participant. Publishers and subscriptions made from it
+/// must be dropped first (declared after it).
+struct Live {
+    rt: Option<tokio::runtime::Runtime>,
+    node: Option<Node>,
+    ctx: Option<Context>,
 }
 
-fn runtime() -> Result<tokio::runtime::Runtime, CliError> {
-    tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .map_err(ros)
+impl Live {
+    fn new(name: &str) -> Result<Self, CliError> {
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
+            .enable_all()
+            .build()
+            .map_err(ros)?;
+        let ctx = Context::with_options(ContextOptions::new().domain_id(domain_id().map_err(ros)?))
+            .map_err(|e| ros(format!("{e:?}")))?;
+        let mut node = ctx
+            .new_node(
+                NodeName::new("/", name).map_err(|e| ros(format!("{e:?}")))?,
+                NodeOptions::new().enable_rosout(false).start_parameter_services(false),
+            )
+            .map_err(|e| ros(format!("{e:?}")))?;
+        let spinner = node.spinner().map_err(|e| ros(format!("{e:?}")))?;
+        rt.spawn(async move { spinner.spin().await });
+        Ok(Live {
+            rt: Some(rt),
+            node: Some(node),
+            ctx: Some(ctx),
+        })
+    }
+
+    fn node(&mut self) -> &mut Node {
+        self.node.as_mut().unwrap_or_else(|| unreachable!("the node lives until drop"))
+    }
+
+    fn block_on<F: std::future::Future>(&self, f: F) -> F::Output {
+        self.rt
+            .as_ref()
+            .unwrap_or_else(|| unreachable!("the runtime lives until drop"))
+            .block_on(f)
+    }
+}
+
+impl Drop for Live {
+    fn drop(&mut self) {
+        if let Some(node) = &self.node {
+            node.stop_spinner();
+        }
+        if let Some(rt) = self.rt.take() {
+            rt.shutdown_timeout(Duration::from_secs(2));
+        }
+        drop(self.node.take());
+        drop(self.ctx.take());
+    }
 }
 
 /// `namespace` + `/` + `name`.
@@ -60,8 +98,8 @@ pub struct SimRun {
 pub fn sim(run: SimRun) -> Result<String, CliError> {
     crate::node::config::within("--rate", run.rate_hz, crate::node::config::RATE_HZ_RANGE)
         .map_err(|e| CliError::Usage(e.to_string()))?;
-    let rt = runtime()?;
-    let (_ctx, mut node) = node("formation_sim", &rt)?;
+    let mut live = Live::new("formation_sim")?;
+    let node = live.node();
     let sensor = QosProfile::subscription_default().history(History::KeepLast { depth: 5 });
     let mut formation = Formation::new(run.settings.clone());
     let mut poses = Vec::new();
@@ -69,7 +107,7 @@ pub fn sim(run: SimRun) -> Result<String, CliError> {
     for id in &formation.ids {
         poses.push(
             publisher::<PoseStamped>(
-                &mut node,
+                node,
                 &under(&run.namespace, &format!("{id}/pose")),
                 topics::POSE,
                 &sensor,
@@ -78,7 +116,7 @@ pub fn sim(run: SimRun) -> Result<String, CliError> {
         );
         ranges.push(
             publisher::<Range>(
-                &mut node,
+                node,
                 &under(&run.namespace, &format!("{id}/altitude")),
                 topics::RANGE,
                 &sensor,
@@ -87,7 +125,7 @@ pub fn sim(run: SimRun) -> Result<String, CliError> {
         );
     }
     let clock = if run.sim_time {
-        Some(publisher::<Clock>(&mut node, "/clock", topics::CLOCK, &qos_outputs()).map_err(ros)?)
+        Some(publisher::<Clock>(node, "/clock", topics::CLOCK, &qos_outputs()).map_err(ros)?)
     } else {
         None
     };
@@ -175,14 +213,14 @@ pub fn table(a: &FormationAdvice) -> String {
 /// Prints `count` advice messages from `topic_name` (all: `None`), as a
 /// table or as YAML like `ros2 topic echo`.
 pub fn echo(topic_name: &str, count: Option<usize>, yaml: bool, timeout: Option<f64>) -> Result<String, CliError> {
-    let rt = runtime()?;
-    let (_ctx, mut node) = node("formation_drag_echo", &rt)?;
+    let mut live = Live::new("formation_drag_echo")?;
+    let node = live.node();
     let q = qos_outputs();
-    let t = topic(&mut node, topic_name, topics::ADVICE, &q).map_err(ros)?;
+    let t = topic(node, topic_name, topics::ADVICE, &q).map_err(ros)?;
     let sub = node
         .create_subscription::<FormationAdvice>(&t, Some(q))
         .map_err(|e| ros(format!("{e:?}")))?;
-    rt.block_on(async {
+    live.block_on(async {
         let stream = sub.async_stream();
         futures::pin_mut!(stream);
         let mut seen = 0;
