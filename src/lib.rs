@@ -8,6 +8,17 @@
 //! free-stream speed is 1, so circulations are in length units and every
 //! coefficient is dimensionless. Angles are in degrees at the API surface
 //! and radians inside.
+//!
+//! The entry points are re-exported here: read a [`SceneFile`] (or a
+//! [`Scene`]) from YAML, [`solve()`] it for every surface's and aircraft's
+//! loads and drag ratio ([`Solution`]), and [`advise`] the trailers where
+//! to fly ([`Advice`]), cycle after cycle with [`advise_from`] and its
+//! [`WarmStart`]. Sweeps ([`sweep`]) and the paper's cases ([`paper`])
+//! are built on them; [`solve::model`], [`solve::trim`] and
+//! [`solve::sensitivity`] give the formation, its trim and its exact
+//! derivatives for callers that want more than a [`Solution`].
+#![warn(missing_docs)]
+
 pub mod advice;
 mod error;
 pub mod geometry;
@@ -18,4 +29,8 @@ pub mod sweep;
 mod util;
 pub mod vortex;
 
+pub use advice::settings::{AdviceSettings, ValidSettings};
+pub use advice::{Advice, AdviceError, WarmStart, advise, advise_from};
 pub use error::InvalidValue;
+pub use scene::{Scene, SceneError, SceneFile};
+pub use solve::{Solution, SolveError, solve};

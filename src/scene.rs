@@ -47,7 +47,8 @@ pub enum TrimRotation {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
-    /// Trailing-leg convention.
+    /// Where the horseshoes' trailing legs run (default: along the chord
+    /// to the trailing edge, then along the free stream).
     #[serde(default)]
     pub wake: Wake,
     /// Vortex core radius, in the scene's length unit (0: singular vortex,
@@ -65,6 +66,8 @@ pub struct Scene {
     /// ground plane (the paper's `h₁`); absent: no ground.
     #[serde(default)]
     pub ground_height: Option<f64>,
+    /// Whether the aircraft are trimmed before the forces (default: the
+    /// paper's constant lift).
     #[serde(default)]
     pub trim: Trim,
     /// What a trim rotation turns: the lattice, or its normals only.

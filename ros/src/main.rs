@@ -141,6 +141,11 @@ enum Command {
         /// Aircraft the second axis moves (repeatable; default: every trailer).
         #[arg(long)]
         aircraft2: Vec<String>,
+        /// The scene's length unit, for the axes: `c` (the default: lengths
+        /// are in the leader's root chord, as in the paper's cases) labels
+        /// them Δy/c; any other (`m`) labels them Δy (m).
+        #[arg(long, default_value = "c")]
+        unit: String,
         /// Output directory.
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
@@ -214,6 +219,7 @@ fn main() -> ExitCode {
             steps2,
             aircraft,
             aircraft2,
+            unit,
             out,
         } => {
             let mut axes = vec![Axis {
@@ -237,7 +243,7 @@ fn main() -> ExitCode {
                     return ExitCode::FAILURE;
                 }
             }
-            cli::sweep::run(&scene, &axes, &out)
+            cli::sweep::run(&scene, &axes, &unit, &out)
         }
     };
     match result {

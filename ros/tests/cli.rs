@@ -73,7 +73,7 @@ fn every_shipped_scene_solves() {
 }
 
 #[test]
-fn sweep_writes_csv_and_svg() {
+fn sweep_writes_csv_svg_and_png() {
     let dir = std::env::temp_dir().join(format!("fd-sweep-{}", std::process::id()));
     let (ok, out, err) = run(&[
         "sweep",
@@ -95,6 +95,8 @@ fn sweep_writes_csv_and_svg() {
     assert_eq!(csv.lines().count(), 5);
     assert!(csv.starts_with("dz,lead_cd_ratio,"));
     let svg = std::fs::read_to_string(dir.join("sweep.svg")).unwrap();
-    assert!(svg.starts_with("<svg") && svg.contains("total_cd_ratio"));
+    assert!(svg.starts_with("<svg") && svg.contains("formation C_D/C_D,s") && svg.contains("Δz/c"));
+    let png = std::fs::read(dir.join("sweep.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG\r\n"));
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,6 +1,6 @@
 //! Formation advice: for the current geometry, each aircraft's trimmed
 //! drag ratio, and for every trailer the offset (Δy, Δz) to the leader that
-//! minimises the chosen objective, found by SQP ([`sqp`]) within the
+//! minimises the chosen objective, found by SQP (`sqp`) within the
 //! bounds, the trust region around the current position, the minimum
 //! separation and the roll limit.
 //!
@@ -13,7 +13,7 @@
 //! By default the model's trim turns the normals, not the lattices
 //! ([`crate::scene::TrimRotation::Normals`]): each placement of the
 //! formation computes its influence coefficients once
-//! ([`crate::solve::frame`]) and every trim iteration on it is linear
+//! (`solve::frame`) and every trim iteration on it is linear
 //! algebra. The optimiser's gradients are exact derivatives of the trimmed
 //! model ([`crate::solve::sensitivity`]): by the adjoint method (one solve
 //! for the objective, one per trim rotation) unless a roll limit needs the
@@ -21,7 +21,7 @@
 //! [`advise_from`] starts from the previous cycle's [`WarmStart`].
 
 pub mod settings;
-pub mod sqp;
+pub(crate) mod sqp;
 
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
@@ -51,8 +51,13 @@ const SENSITIVITY_STEP: f64 = 1e-5;
 /// Advice could not be given.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum AdviceError {
+    /// The optimiser's (cored) model of the scene could not be solved,
+    /// where the aircraft are or at a point the optimiser needed.
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// A value does not allow advice: settings that are not valid, or an
+    /// aircraft without lift, whose drag ratio cannot be minimised (key
+    /// `surfaces`).
     #[error(transparent)]
     Invalid(#[from] InvalidValue),
 }
@@ -96,32 +101,46 @@ impl AdviceStatus {
     }
 }
 
-/// The advice for one trailing aircraft. Offsets are to the leader's root
-/// quarter chord, in the formation frame and the scene's length unit.
+/// The advice for one trailing aircraft. Offsets are of its pivot (its
+/// main surface's root quarter chord) from the leader's, in the formation
+/// frame and the scene's length unit; ratios and moments are of the
+/// optimiser's cored model.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TrailerAdvice {
+    /// The trailer's aircraft id.
     pub id: String,
     /// Current (Δx, Δy, Δz).
     pub offset: [f64; 3],
+    /// Its drag ratio `C_D/C_D,s` where it is now (NaN without one).
     pub cd_ratio: f64,
+    /// Its rolling-moment coefficient where it is now, positive starboard
+    /// wing down.
     pub cl_roll: f64,
     /// Recommended (Δy, Δz); Δx is held.
     pub recommended: [f64; 2],
     /// Recommended minus current (Δy, Δz): the correction to fly.
     pub correction: [f64; 2],
-    /// Predicted drag ratio and rolling moment at the recommendation.
+    /// Predicted drag ratio at the recommendation (NaN without one).
     pub cd_ratio_recommended: f64,
+    /// Predicted rolling-moment coefficient at the recommendation.
     pub cl_roll_recommended: f64,
+    /// Whether the recommendation is an optimum, and if not why.
     pub status: AdviceStatus,
 }
 
 /// Advice for the whole formation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Advice {
+    /// The leader's aircraft id.
     pub leader: String,
+    /// What the recommendations minimise.
     pub objective: Objective,
+    /// Every aircraft but the leader, in the scene's order.
     pub trailers: Vec<TrailerAdvice>,
+    /// The formation's `Σ D / Σ D_s` where the aircraft are now (NaN
+    /// without one).
     pub total_cd_ratio: f64,
+    /// The same with every trailer at its recommendation.
     pub total_cd_ratio_recommended: f64,
     /// Trimmed solves the optimiser used.
     pub evaluations: usize,

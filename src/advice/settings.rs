@@ -23,6 +23,8 @@ pub enum Objective {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AdviceSettings {
+    /// What the recommended offsets minimise (default: the formation's
+    /// total).
     pub objective: Objective,
     /// Allowed Δy of a trailer relative to the leader, leader spans.
     pub dy_range: [f64; 2],

@@ -30,7 +30,7 @@ pub enum Wake {
 /// The placement of a surface: its incidence about its own root quarter
 /// chord, then the trim rotation of its aircraft about the aircraft's pivot.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pose {
+pub(crate) struct Pose {
     /// Root quarter-chord point in the formation frame.
     pub position: [f64; 3],
     /// Incidence, radians, positive nose up.
@@ -68,7 +68,7 @@ impl Pose {
 
 /// A surface's lattice in the formation frame.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Lattice {
+pub(crate) struct Lattice {
     /// Quarter-chord nodes, `N + 1`.
     pub nodes: Points,
     /// Trailing-edge points behind the nodes, `N + 1`.
@@ -150,9 +150,6 @@ impl Lattice {
     /// Number of strips.
     pub fn len(&self) -> usize {
         self.normals.len()
-    }
-    pub fn is_empty(&self) -> bool {
-        self.normals.is_empty()
     }
 
     /// The horseshoe sheet of this lattice for a wake convention.

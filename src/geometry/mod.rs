@@ -1,8 +1,8 @@
 //! Geometry of lifting surfaces: what the user describes ([`spec`]), its
-//! spanwise discretisation in the body frame ([`planform`]) and its lattice
+//! spanwise discretisation in the body frame (`planform`) and its lattice
 //! placed in the formation frame ([`lattice`]).
 pub mod lattice;
-pub mod planform;
+pub(crate) mod planform;
 pub mod spec;
 
 use crate::InvalidValue;

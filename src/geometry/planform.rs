@@ -225,9 +225,6 @@ impl BodyStrips {
     pub fn len(&self) -> usize {
         self.stations.len()
     }
-    pub fn is_empty(&self) -> bool {
-        self.stations.is_empty()
-    }
 }
 
 #[cfg(test)]

@@ -66,6 +66,8 @@ pub struct SectionSpec {
     pub twist_deg: f64,
     /// Strips on one side of the surface.
     pub panels: usize,
+    /// How this section's nodes are spaced across it (default: cosine,
+    /// dense at both of its ends).
     #[serde(default)]
     pub spacing: Spacing,
 }
@@ -108,8 +110,11 @@ pub struct SurfaceSpec {
     pub zero_lift_alpha_deg: f64,
     /// Strips across the main section, both sides together.
     pub panels: usize,
+    /// How the main section's nodes are spaced along the span (default:
+    /// cosine, dense at the tips).
     #[serde(default)]
     pub spacing: Spacing,
+    /// The main section's chord distribution (default: trapezoidal).
     #[serde(default)]
     pub planform: Planform,
     /// Outboard sections, from the main section's tip outwards.
@@ -148,7 +153,9 @@ impl SurfaceSpec {
         self.panels + sides * self.sections.iter().map(|s| s.panels).sum::<usize>()
     }
 
-    /// A flat rectangular wing of the given span and chord at the origin.
+    /// A flat, untwisted, symmetric rectangular wing of the given span and
+    /// chord at zero incidence, its root quarter chord at the origin, with
+    /// `panels` uniform strips (not the scene format's default cosine).
     pub fn rectangular(id: &str, span: f64, chord: f64, panels: usize) -> Self {
         SurfaceSpec {
             id: id.to_owned(),

@@ -19,14 +19,19 @@ use crate::solve::{SolveError, solve};
 /// A lattice-and-core choice of the comparison.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Model {
+    /// Strips per wing.
     pub panels: usize,
+    /// How they are spaced along the span.
     pub spacing: Spacing,
     /// Core radius, root chords.
     pub core: f64,
+    /// Where the trailing legs run.
     pub wake: Wake,
 }
 
 impl Model {
+    /// The paper's model: `panels` uniform strips, singular vortices, the
+    /// wake along the chord.
     pub fn paper(panels: usize) -> Self {
         Model {
             panels,
@@ -35,6 +40,8 @@ impl Model {
             wake: Wake::Chord,
         }
     }
+    /// The cored model of the comparison: 120 cosine strips, a core of
+    /// 0.1 chord, the wake along the chord.
     pub fn cored() -> Self {
         Model {
             panels: 120,
@@ -43,6 +50,7 @@ impl Model {
             wake: Wake::Chord,
         }
     }
+    /// A one-line description for tables: wake, core and strips.
     pub fn label(&self) -> String {
         let spacing = match self.spacing {
             Spacing::Uniform => "uniform",
@@ -91,13 +99,22 @@ pub fn three_wings(m: Model, alpha_deg: f64, dx: f64, dy: f64, dz: f64, ground: 
 /// One row of Table 1 for one model.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table1Row {
+    /// The leader's incidence α₁, degrees.
     pub alpha_deg: f64,
+    /// Gap from the leader's trailing edge to the trailers' leading edges,
+    /// root chords.
     pub dx: f64,
+    /// The model's [`Model::label`].
     pub model: String,
+    /// The trailers' Δz of least trailer drag, root chords.
     pub dz_opt: f64,
+    /// A trailer's drag ratio `C_D/C_D,s` there.
     pub trailer_ratio: f64,
+    /// The formation's `Σ D / Σ D_s` there.
     pub total_ratio: f64,
+    /// The paper's Δz_opt.
     pub paper_dz_opt: f64,
+    /// The paper's least trailer ratio.
     pub paper_ratio: f64,
     /// `−(Δx + 1) tan α₁`: where the leader's chord-wake legs are at the
     /// trailers' quarter chord.
@@ -173,11 +190,18 @@ pub fn table1(models: &[Model], step: f64) -> Result<Vec<Table1Row>, SolveError>
 /// the wake plane.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FreeOptimum {
+    /// The leader's incidence α₁, degrees.
     pub alpha_deg: f64,
+    /// Gap from the leader's trailing edge to the trailers' leading edges,
+    /// root chords.
     pub dx: f64,
+    /// The starboard trailer's recommended Δy, root chords.
     pub dy: f64,
+    /// Its recommended Δz, root chords.
     pub dz: f64,
+    /// Its drag ratio `C_D/C_D,s` there, in the advice's cored model.
     pub ratio: f64,
+    /// The paper's least trailer ratio (with Δy = 5 held).
     pub paper_ratio: f64,
 }
 

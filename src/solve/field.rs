@@ -10,6 +10,7 @@ use crate::vortex::sheet::Points;
 /// The flow at one point, formation frame, free-stream speed 1.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct FlowSample {
+    /// Where the flow is sampled, formation frame.
     pub point: [f64; 3],
     /// Total velocity `V∞ x̂ + v_induced` (u downstream, v starboard, w up).
     pub velocity: [f64; 3],

@@ -14,16 +14,19 @@ use super::assembly::VortexSystem;
 /// Forces and moments on one surface (formation frame, ρ = V∞ = 1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SurfaceLoads {
-    /// Force of each strip.
+    /// Kutta–Joukowski force `Γ (V∞ x̂ + w) × b` on each strip's bound
+    /// vortex, in the surface's strip order.
     pub strips: Vec<[f64; 3]>,
     /// Total force: `x` drag, `y` side force, `z` lift.
     pub force: [f64; 3],
-    /// Moment about the reference point given to [`loads`].
+    /// Moment of the strips' forces about a reference point (in a
+    /// [`crate::solve::model::Evaluation`], the aircraft's pivot: its main
+    /// surface's root quarter chord).
     pub moment: [f64; 3],
 }
 
 /// The loads of every surface, moments about `moment_points[t]`.
-pub fn loads(
+pub(crate) fn loads(
     system: &VortexSystem,
     lattices: &[Lattice],
     gamma: &[f64],
@@ -35,7 +38,7 @@ pub fn loads(
 
 /// The loads of every surface from the induced velocity `v` at every
 /// station (concatenated per surface, first unknown of each at `offsets`).
-pub fn loads_at(
+pub(crate) fn loads_at(
     offsets: &[usize],
     lattices: &[Lattice],
     gamma: &[f64],

@@ -29,15 +29,22 @@ const MAX_SWEEPS: usize = 60;
 /// The system has no unique solution.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum LinearError {
+    /// Neither block Gauss–Seidel nor an LU of the whole system gives an
+    /// answer to the residual required: two surfaces coincide, or a
+    /// control point lies on a vortex line.
     #[error(
         "the boundary-condition system is singular (relative residual {residual:.1e}): two surfaces coincide, or a control point lies on a vortex line"
     )]
-    Singular { residual: f64 },
+    Singular {
+        /// The LU's relative residual `‖AΓ − b‖∞ / ‖b‖∞` (of `Aᵀ` for
+        /// the adjoint system), above the 1e-9 required.
+        residual: f64,
+    },
 }
 
 /// How the last solve was done.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
+pub(crate) enum Method {
     /// One surface: one LU.
     Single,
     /// Block Gauss–Seidel, with the number of sweeps of the last solve.
@@ -47,7 +54,7 @@ pub enum Method {
 }
 
 /// A factored system, reusable for several right-hand sides.
-pub struct BlockSolver {
+pub(crate) struct BlockSolver {
     n: usize,
     /// Row-major `n × n`.
     a: Vec<f64>,

@@ -7,15 +7,15 @@
 //! for that lift). A surface's ratio compares it with itself in that solo
 //! flight. The formation total is `Σ D / Σ D_s` over the aircraft.
 
-pub mod assembly;
+pub(crate) mod assembly;
 pub mod field;
 pub mod forces;
-pub mod frame;
+pub(crate) mod frame;
 pub mod linear;
 pub mod model;
-pub mod self_block;
+pub(crate) mod self_block;
 pub mod sensitivity;
-pub mod trefftz;
+pub(crate) mod trefftz;
 pub mod trim;
 
 use std::collections::HashMap;
@@ -32,29 +32,69 @@ use trim::{Target, Trimmed, trim};
 /// A scene that could not be solved.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SolveError {
+    /// The scene is not valid (checked again before every solve).
     #[error(transparent)]
     Scene(#[from] SceneError),
+    /// The boundary conditions have no unique solution.
     #[error(transparent)]
     Linear(#[from] LinearError),
+    /// A surface's lattice, placed for the trim rotations evaluated, has a
+    /// node, trailing-edge point or control point at or below the ground
+    /// plane.
     #[error("surface `{surface}` reaches {depth:.3e} below the ground plane")]
-    BelowGround { surface: String, depth: f64 },
+    BelowGround {
+        /// The surface's id.
+        surface: String,
+        /// How far its lowest point is below the ground, scene length unit.
+        depth: f64,
+    },
+    /// A surface's lowest point comes closer to the ground than a
+    /// thousandth of its root chord: closer, its images' influence nearly
+    /// cancels its own and the system loses its condition.
     #[error("surface `{surface}` comes within {gap:.3e} of the ground plane, closer than a thousandth of its chord")]
-    AtTheGround { surface: String, gap: f64 },
+    AtTheGround {
+        /// The surface's id.
+        surface: String,
+        /// Height of its lowest point above the ground, scene length unit.
+        gap: f64,
+    },
+    /// The Jacobian of the trimmed aircraft's lift coefficients in their
+    /// trim rotations is singular: the trim's Newton step (or the
+    /// derivatives through the trim) cannot be solved for.
     #[error("the trim Jacobian is singular: some aircraft's lift does not depend on its incidence")]
     TrimSingular,
+    /// A trimmed aircraft's main surface would pass ±45° of incidence on
+    /// the way to its lift coefficient.
     #[error("aircraft `{aircraft}` would need an incidence of {alpha_deg:.1}° to reach its lift coefficient")]
-    TrimOutOfRange { aircraft: String, alpha_deg: f64 },
+    TrimOutOfRange {
+        /// The aircraft's id.
+        aircraft: String,
+        /// The incidence its main surface's root chord would reach at the
+        /// trim's next step, degrees.
+        alpha_deg: f64,
+    },
+    /// The trim reached its limit of evaluations before every lift
+    /// coefficient met its target within the tolerance.
     #[error("trim did not converge in {iterations} evaluations (lift-coefficient error {residual:.2e})")]
-    TrimNotConverged { iterations: usize, residual: f64 },
+    TrimNotConverged {
+        /// Full evaluations used.
+        iterations: usize,
+        /// Largest lift-coefficient error left.
+        residual: f64,
+    },
 }
 
-/// Results for one surface. Coefficients on the surface's reference area.
+/// Results for one surface. Coefficients on the surface's reference area;
+/// forces in the formation frame (drag along `x`, lift along `z`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SurfaceResult {
+    /// The surface's id.
     pub id: String,
+    /// The id of the aircraft it belongs to.
     pub aircraft: String,
     /// Incidence after trim, degrees.
     pub alpha_deg: f64,
+    /// Lift coefficient (the force along `z`, normal to the free stream).
     pub cl: f64,
     /// Near-field induced drag coefficient.
     pub cdi: f64,
@@ -66,9 +106,10 @@ pub struct SurfaceResult {
     /// Induced drag coefficient of this surface in its aircraft's solo
     /// flight (alone, out of ground effect, same lift coefficient).
     pub cd_solo: Option<f64>,
-    /// `cdi / cd_solo` (absent when the aircraft carries no lift).
+    /// `cdi / cd_solo`; absent without a solo flight (the aircraft carries
+    /// no lift, or cannot reach its lift alone: a warning says which).
     pub cd_ratio: Option<f64>,
-    /// `y` of each strip's station.
+    /// `y` of each strip's station (its force point), formation frame.
     #[serde(skip)]
     pub station_y: Vec<f64>,
     /// Circulation of each strip (length units, V∞ = 1).
@@ -83,20 +124,32 @@ pub struct SurfaceResult {
 /// surface's reference area and span.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AircraftResult {
+    /// The aircraft's id.
     pub id: String,
+    /// Lift coefficient, its surfaces' lift summed.
     pub cl: f64,
+    /// Near-field induced drag coefficient, its surfaces' drag summed.
     pub cdi: f64,
+    /// Rolling-moment coefficient about its pivot, positive starboard wing
+    /// down.
     pub cl_roll: f64,
+    /// Induced drag coefficient of the aircraft alone, out of ground
+    /// effect, at the same lift coefficient (absent as [`Self::cd_ratio`]).
     pub cd_solo: Option<f64>,
+    /// The paper's drag ratio `C_D/C_D,s`, `cdi / cd_solo`; absent without
+    /// a solo flight (no lift, or a lift it cannot reach alone).
     pub cd_ratio: Option<f64>,
 }
 
 /// The answer for a scene.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Solution {
+    /// Every surface, in the scene's order.
     pub surfaces: Vec<SurfaceResult>,
+    /// Every aircraft, in the order of their first surfaces in the scene.
     pub aircraft: Vec<AircraftResult>,
-    /// `Σ D / Σ D_s` over the aircraft.
+    /// `Σ D / Σ D_s` over the aircraft (absent when one has no solo
+    /// flight).
     pub total_cd_ratio: Option<f64>,
     /// Near-field induced drag of the formation, `D/(q S_lead)`.
     pub total_cdi: f64,
@@ -104,9 +157,12 @@ pub struct Solution {
     pub total_cdi_trefftz: f64,
     /// Full evaluations the trim needed.
     pub trim_iterations: usize,
-    /// How the linear system was solved.
+    /// How the linear system was solved: `single LU`, `block
+    /// Gauss-Seidel, N sweeps` or `dense LU`.
     pub solver: String,
-    /// Things the user should know about this result.
+    /// Things the user should know about this result: aircraft without a
+    /// drag ratio and why, a `chord` wake that crosses the ground upstream
+    /// of another surface.
     pub warnings: Vec<String>,
 }
 
@@ -121,7 +177,10 @@ pub fn trimmed(scene: &Scene) -> Result<(Formation, Trimmed), SolveError> {
     Ok((f, t))
 }
 
-/// Solves a scene.
+/// Solves a scene: validates it, trims it as [`Scene::trim`] says, and
+/// gives every surface's and aircraft's coefficients with its drag ratio to
+/// its solo flight (see the module's head), the formation's totals and the
+/// warnings.
 pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
     let (f, t) = trimmed(scene)?;
     solution(scene, &f, &t)
@@ -130,7 +189,7 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
 /// The solution of a scene from its formation `f` trimmed to `t` (as
 /// [`trimmed`] gives, or a trim warm-started from a nearby one): the
 /// results of [`solve`], with the solo flights for the drag ratios.
-pub fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solution, SolveError> {
+pub(crate) fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solution, SolveError> {
     let mut solo = SoloCache::default();
     let cl = f.aircraft_cl(&t.eval);
     // A trimmed aircraft flies alone at its target, which its trim met to

@@ -18,10 +18,16 @@ use super::frame::Frame;
 use super::linear::BlockSolver;
 use super::self_block::SelfBlockCache;
 
-/// The surfaces of a scene, discretised, grouped into aircraft.
+/// The surfaces of a scene, discretised, grouped into aircraft. Surfaces
+/// are indexed in the scene's order, aircraft in the order of their first
+/// surfaces; every per-aircraft vector below and every one its methods
+/// return is in that order.
 pub struct Formation {
+    /// The scene's surfaces, positions included (the only thing
+    /// [`Formation::with_positions`] changes).
     pub specs: Vec<SurfaceSpec>,
-    pub bodies: Vec<BodyStrips>,
+    /// Each surface's strips in its body frame.
+    pub(crate) bodies: Vec<BodyStrips>,
     /// Aircraft index of each surface.
     pub aircraft_of: Vec<usize>,
     /// Aircraft ids, in order of first appearance.
@@ -31,11 +37,16 @@ pub struct Formation {
     pub aircraft_main: Vec<usize>,
     /// Index of the leading aircraft.
     pub leader: usize,
-    pub wake: Wake,
-    pub core: Core,
-    pub ground_z: Option<f64>,
+    /// Where the trailing legs run (the scene's `wake`).
+    pub(crate) wake: Wake,
+    /// The vortex core of every sheet seen from the other surfaces and of
+    /// every ground image (a surface's own lattice on itself stays
+    /// singular).
+    pub(crate) core: Core,
+    /// `z` of the ground plane, if any.
+    pub(crate) ground_z: Option<f64>,
     /// What a trim rotation turns.
-    pub trim_rotation: TrimRotation,
+    pub(crate) trim_rotation: TrimRotation,
     /// Self-influence blocks, shared with formations made by
     /// [`Formation::with_positions`].
     self_cache: Arc<SelfBlockCache>,
@@ -46,15 +57,23 @@ pub struct Formation {
 
 /// One evaluation: geometry at the trim rotations, circulations, loads.
 pub struct Evaluation {
-    pub lattices: Vec<Lattice>,
-    pub system: Arc<VortexSystem>,
-    pub solver: BlockSolver,
-    /// Circulation of every horseshoe, concatenated per surface.
+    /// Each surface's lattice as placed (at rest, normals turned, with
+    /// [`TrimRotation::Normals`]).
+    pub(crate) lattices: Vec<Lattice>,
+    /// Their sheets, images and self blocks.
+    pub(crate) system: Arc<VortexSystem>,
+    /// The factored boundary-condition system, for more right-hand sides.
+    pub(crate) solver: BlockSolver,
+    /// Circulation of every horseshoe (length units, V∞ = 1), concatenated
+    /// per surface in the scene's order, each in its strips' order (port
+    /// tip to starboard tip; root to tip for an unsymmetric surface).
     pub gamma: Vec<f64>,
+    /// Each surface's forces and moment, in the scene's order (moments
+    /// about its aircraft's pivot).
     pub loads: Vec<SurfaceLoads>,
     /// The fixed-geometry influence it was computed from
     /// ([`TrimRotation::Normals`]); `None` when the lattices turn.
-    pub frame: Option<Arc<Frame>>,
+    pub(crate) frame: Option<Arc<Frame>>,
 }
 
 /// Surfaces grouped for the block solver, upstream group first. Two
@@ -206,12 +225,14 @@ impl Formation {
         (0..self.specs.len()).filter(move |&s| self.aircraft_of[s] == a)
     }
 
-    /// Reference area of a surface.
+    /// Reference area of surface `s`: its `reference_area`, or its
+    /// planform area (scene length unit squared).
     pub fn area(&self, s: usize) -> f64 {
         self.specs[s].reference_area.unwrap_or(self.bodies[s].area)
     }
 
-    /// Reference span of a surface.
+    /// Reference span of surface `s`: its `reference_span`, or the `y`
+    /// extent of its nodes.
     pub fn span(&self, s: usize) -> f64 {
         self.specs[s].reference_span.unwrap_or(self.bodies[s].y_extent)
     }
@@ -224,7 +245,7 @@ impl Formation {
     /// Pose of every surface's lattice for per-aircraft trim rotations
     /// `delta` (rad): with [`TrimRotation::Normals`] the lattices stay at
     /// zero rotation.
-    pub fn poses(&self, delta: &[f64]) -> Vec<Pose> {
+    pub(crate) fn poses(&self, delta: &[f64]) -> Vec<Pose> {
         self.specs
             .iter()
             .enumerate()
@@ -246,7 +267,7 @@ impl Formation {
     /// The lattices and vortex system at trim rotations `delta`, checked
     /// against the ground; with [`TrimRotation::Normals`], the lattices at
     /// rest with their normals turned.
-    pub fn geometry(&self, delta: &[f64]) -> Result<(Vec<Lattice>, VortexSystem), SolveError> {
+    pub(crate) fn geometry(&self, delta: &[f64]) -> Result<(Vec<Lattice>, VortexSystem), SolveError> {
         let poses = self.poses(delta);
         let lattices: Vec<Lattice> = self
             .bodies
@@ -303,7 +324,7 @@ impl Formation {
     }
 
     /// The fixed-geometry influence of this placement, built once.
-    pub fn frame(&self) -> Result<Arc<Frame>, SolveError> {
+    pub(crate) fn frame(&self) -> Result<Arc<Frame>, SolveError> {
         if let Some(f) = self.frame.get() {
             return Ok(f.clone());
         }
@@ -338,15 +359,18 @@ impl Formation {
         Ok(loads(&system, &lattices, gamma, &self.moment_points()))
     }
 
-    /// Solves the boundary conditions and the loads at trim rotations `delta`.
+    /// Solves the boundary conditions and the loads at trim rotations
+    /// `delta` (radians, nose up, one per aircraft).
     pub fn evaluate(&self, delta: &[f64]) -> Result<Evaluation, SolveError> {
         self.evaluate_from(delta, None)
     }
 
     /// As [`Formation::evaluate`], the iterative solver starting from the
     /// circulations `guess` of a nearby evaluation. With
-    /// [`TrimRotation::Normals`] the kernels run once per placement (the
-    /// [`Frame`]), and an evaluation is linear algebra on their values.
+    /// [`TrimRotation::Normals`] the kernels run once per placement (its
+    /// frame of velocity matrices, shared by the formations of
+    /// [`Formation::with_positions`] at the same positions), and an
+    /// evaluation is linear algebra on their values.
     pub fn evaluate_from(&self, delta: &[f64], guess: Option<&[f64]>) -> Result<Evaluation, SolveError> {
         let (lattices, system, a, blocks, frame) = match self.trim_rotation {
             TrimRotation::Geometry => {

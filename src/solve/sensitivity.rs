@@ -57,8 +57,8 @@ pub struct Sensitivity {
     /// Of each aircraft's trim rotation, radians (zero for an untrimmed one).
     pub delta: DMatrix<f64>,
     /// `∂(C_L − target)/∂δ` of the trimmed aircraft, with the geometry's
-    /// motion, in [`Trimmed::jacobian`]'s layout (`None` when nothing is
-    /// trimmed).
+    /// motion: row and column `k` for the `k`-th trimmed aircraft, in
+    /// aircraft order (`None` when nothing is trimmed).
     pub trim_jacobian: Option<DMatrix<f64>>,
 }
 

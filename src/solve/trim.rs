@@ -50,8 +50,10 @@ impl Target {
 
 /// A trimmed evaluation.
 pub struct Trimmed {
-    /// Trim rotation of each aircraft, radians.
+    /// Trim rotation of each aircraft about its pivot, radians, positive
+    /// nose up (zero for an untrimmed one).
     pub delta: Vec<f64>,
+    /// The evaluation at those rotations: circulations and loads.
     pub eval: Evaluation,
     /// Full evaluations used.
     pub iterations: usize,
@@ -59,7 +61,7 @@ pub struct Trimmed {
     pub residual: f64,
     /// The (Broyden-updated) Jacobian of the residuals in the trim
     /// rotations, for a warm start of a nearby trim.
-    pub jacobian: Option<DMatrix<f64>>,
+    pub(crate) jacobian: Option<DMatrix<f64>>,
 }
 
 fn residuals(f: &Formation, e: &Evaluation, targets: &[Target], unknowns: &[usize]) -> DVector<f64> {
@@ -114,7 +116,9 @@ fn frozen_jacobian(
     Ok(j)
 }
 
-/// Trims the formation to the targets (one per aircraft).
+/// Trims the formation to the targets (one per aircraft, as
+/// [`crate::solve::targets`] gives them) until every trimmed aircraft's
+/// lift coefficient is within [`TRIM_TOLERANCE`] of its target.
 pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
     trim_from(f, targets, None, TRIM_TOLERANCE)
 }
@@ -122,7 +126,7 @@ pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
 /// A previous trim of a nearby formation to start from: its trim rotations
 /// and circulations.
 #[derive(Clone, Copy, Debug)]
-pub struct Start<'a> {
+pub(crate) struct Start<'a> {
     pub delta: &'a [f64],
     pub gamma: &'a [f64],
     /// The previous trim's Jacobian, if any.
@@ -133,7 +137,7 @@ pub struct Start<'a> {
 /// optimiser's line search, and the node's next cycle). `tolerance` is the
 /// lift-coefficient error to stop at ([`TRIM_TOLERANCE`] for results; the
 /// optimiser's trims stop earlier, at its `INNER_TRIM_TOLERANCE`).
-pub fn trim_from(
+pub(crate) fn trim_from(
     f: &Formation,
     targets: &[Target],
     start: Option<Start>,

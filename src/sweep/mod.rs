@@ -31,7 +31,7 @@ impl Param {
     /// Their names, as scene files and the command line spell them.
     pub const NAMES: [&'static str; 5] = ["dx", "dy", "dz", "h", "alpha"];
 
-    /// The name of this parameter.
+    /// This parameter's name in [`Param::NAMES`] (`dx`, …, `alpha`).
     pub fn name(self) -> &'static str {
         Self::NAMES[Self::ALL.iter().position(|p| *p == self).unwrap_or_default()]
     }
@@ -54,10 +54,15 @@ impl std::str::FromStr for Param {
 /// for `h` and `alpha`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Axis {
+    /// What the axis varies.
     pub param: Param,
+    /// First value: a length in the scene's unit, or degrees for `alpha`.
     pub from: f64,
+    /// Last value, in the same unit.
     pub to: f64,
+    /// Number of values, at least 1 (1: `from` alone).
     pub steps: usize,
+    /// Ids of the aircraft moved (empty: every trailer).
     pub aircraft: Vec<String>,
 }
 
@@ -73,6 +78,7 @@ impl Axis {
         }
     }
 
+    /// The axis's values, evenly spaced from `from` to `to` inclusive.
     pub fn values(&self) -> Vec<f64> {
         if self.steps <= 1 {
             return vec![self.from];
@@ -87,7 +93,12 @@ impl Axis {
 /// each aircraft's drag ratio, then the formation total.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table {
+    /// Column names: each axis's parameter (`dx`, or `dx_<ids>` joined by
+    /// `+` when it moves named aircraft), `<id>_cd_ratio` of each aircraft,
+    /// `total_cd_ratio`.
     pub columns: Vec<String>,
+    /// The values, one row per grid point (the second axis varying
+    /// fastest), as many as the columns.
     pub rows: Vec<Vec<f64>>,
     /// Points that could not be solved (their ratios are NaN), with why.
     pub failures: Vec<String>,
@@ -108,6 +119,8 @@ impl Table {
 /// A sweep that cannot run as asked.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SweepError {
+    /// Not one or two axes, an axis without finite bounds or steps, or an
+    /// aircraft the scene does not have; the message says which.
     #[error("{0}")]
     Invalid(String),
 }

@@ -29,17 +29,23 @@ pub enum CoreKind {
 }
 
 /// The constant of the Lamb–Oseen profile that puts its peak at `h = r_c`.
-pub const LAMB_OSEEN_ALPHA: f64 = 1.256_43;
+pub(crate) const LAMB_OSEEN_ALPHA: f64 = 1.256_43;
 
 /// A core model with its radius, ready for the kernels.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Core {
     /// The paper's singular line vortex (core radius 0).
     Singular,
-    /// Vatistas n = 2 with `r_c⁴` stored.
-    Vatistas { rc4: f64 },
-    /// Lamb–Oseen with `α / r_c²` stored.
-    LambOseen { a_over_rc2: f64 },
+    /// Vatistas n = 2 ([`CoreKind::Vatistas`]).
+    Vatistas {
+        /// `r_c⁴`, length⁴ in the scene's unit.
+        rc4: f64,
+    },
+    /// Lamb–Oseen ([`CoreKind::LambOseen`]).
+    LambOseen {
+        /// `α / r_c²` with α = 1.25643, per length² in the scene's unit.
+        a_over_rc2: f64,
+    },
 }
 
 impl Core {

@@ -17,7 +17,7 @@
 //! segment's extension, where every station of a swept wing lies for its
 //! neighbours' bound vortices, and AVL's form alone loses them near the
 //! segment. A core multiplies the result by `K(h²)`, see [`Core::ratio`].
-//! Evaluated on [`Dual`] numbers, the same kernels give the velocity's
+//! Evaluated on dual numbers (`Dual`), the same kernels give the velocity's
 //! derivatives in the field point.
 
 use super::core::{Core, ON_LINE_TOLERANCE};
@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// `1/(4π)`.
-pub const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;
+pub(crate) const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;
 
 /// Velocity at `p` of the finite segment `a → b` (unit circulation).
 pub fn segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, core: Core) -> Vector3<f64> {

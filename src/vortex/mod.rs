@@ -1,4 +1,4 @@
 //! Vortex elements: core models, Biot–Savart kernels and horseshoe sheets.
 pub mod core;
 pub mod kernel;
-pub mod sheet;
+pub(crate) mod sheet;

@@ -37,9 +37,6 @@ impl Points {
     pub fn len(&self) -> usize {
         self.x.len()
     }
-    pub fn is_empty(&self) -> bool {
-        self.x.is_empty()
-    }
     pub fn get(&self, i: usize) -> [f64; 3] {
         [self.x[i], self.y[i], self.z[i]]
     }
@@ -178,9 +175,6 @@ impl Sheet {
     /// Number of horseshoes (strips).
     pub fn len(&self) -> usize {
         self.nodes.len().saturating_sub(1)
-    }
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 
     /// The ground image of this sheet in the plane `z = z_ground`, with

@@ -53,7 +53,9 @@ impl Live {
     }
 
     fn node(&mut self) -> &mut Node {
-        self.node.as_mut().unwrap_or_else(|| unreachable!("the node lives until drop"))
+        self.node
+            .as_mut()
+            .unwrap_or_else(|| unreachable!("the node lives until drop"))
     }
 
     fn block_on<F: std::future::Future>(&self, f: F) -> F::Output {

@@ -62,15 +62,15 @@ pub fn render<T: serde::Serialize>(value: &T, json: bool, table: fn(&T) -> Strin
     })
 }
 
-/// Creates `dir` and writes `text` to `dir/name`.
-pub fn write_file(dir: &std::path::Path, name: &str, text: &str) -> Result<std::path::PathBuf, CliError> {
+/// Creates `dir` and writes `bytes` to `dir/name`.
+pub fn write_file(dir: &std::path::Path, name: &str, bytes: impl AsRef<[u8]>) -> Result<std::path::PathBuf, CliError> {
     let write = |path: &std::path::Path, source| CliError::Write {
         path: path.display().to_string(),
         source,
     };
     std::fs::create_dir_all(dir).map_err(|e| write(dir, e))?;
     let path = dir.join(name);
-    std::fs::write(&path, text).map_err(|e| write(&path, e))?;
+    std::fs::write(&path, bytes).map_err(|e| write(&path, e))?;
     Ok(path)
 }
 

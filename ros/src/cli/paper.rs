@@ -20,7 +20,13 @@ fn figure(
     axes: &[Axis],
 ) -> Result<(), CliError> {
     let t = sweep(scene, axes, &|| {}).map_err(|e| CliError::Sweep(e.to_string()))?;
-    super::sweep::write_outputs(&t, axes.len(), caption, out, name)?;
+    // The paper's cases are in root chords; the F/A-18 pair in metres.
+    let figure = super::sweep::Figure {
+        title: caption,
+        unit: if name == "fig8" { "m" } else { "c" },
+        now: super::sweep::current(scene, axes),
+    };
+    super::sweep::write_outputs(&t, axes.len(), &figure, out, name)?;
     let _ = writeln!(md, "![{caption}]({name}.svg)\n");
     Ok(())
 }

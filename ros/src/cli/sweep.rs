@@ -8,30 +8,77 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{CliError, read_scene, write_file};
 use crate::plot;
-use formation_drag::sweep::{Axis, Table, sweep};
+use formation_drag::scene::Scene;
+use formation_drag::sweep::{Axis, Param, Table, sweep};
 
-/// Writes `dir/name.csv` and `dir/name.svg`: lines for one axis, filled
-/// contours of the formation total for two.
+/// How a sweep's plot is drawn: its title, the scene's length unit (`c`:
+/// lengths over the leader's root chord), and the point it is at now.
+pub struct Figure<'a> {
+    pub title: &'a str,
+    pub unit: &'a str,
+    /// The scene's own values of the axes ([`current`]).
+    pub now: Option<Vec<f64>>,
+}
+
+/// The scene's own value of each axis: the first moved aircraft's offset
+/// from the leader (|Δy| on its side), the ground height, the leader's
+/// incidence; `None` when one is not defined (no ground).
+pub fn current(scene: &Scene, axes: &[Axis]) -> Option<Vec<f64>> {
+    let pivot = |id: &str| scene.main_surface(id).map(|s| s.position);
+    let lead = pivot(scene.leader_id())?;
+    axes.iter()
+        .map(|a| {
+            let first = a.aircraft.first().map(String::as_str).or_else(|| {
+                scene
+                    .surfaces
+                    .iter()
+                    .map(|s| s.aircraft_id())
+                    .find(|id| *id != scene.leader_id())
+            });
+            let moved = || first.and_then(pivot);
+            match a.param {
+                Param::Dx => moved().map(|p| p[0] - lead[0]),
+                Param::Dy => moved().map(|p| (p[1] - lead[1]).abs()),
+                Param::Dz => moved().map(|p| p[2] - lead[2]),
+                Param::H => scene.ground_height,
+                Param::Alpha => scene.main_surface(scene.leader_id()).map(|s| s.alpha_deg),
+            }
+        })
+        .collect()
+}
+
+/// Writes `dir/name.csv`, `dir/name.svg` and `dir/name.png` (the same
+/// figure): lines for one axis, filled contours of the formation total for
+/// two, the current point marked.
 pub fn write_outputs(
     table: &Table,
     axes: usize,
-    title: &str,
+    figure: &Figure,
     dir: &Path,
     name: &str,
 ) -> Result<(PathBuf, PathBuf), CliError> {
+    let marks: Vec<plot::Mark> = match &figure.now {
+        Some(v) if axes == 2 => vec![plot::Mark {
+            label: "now".into(),
+            at: (v[0], v[1]),
+        }],
+        _ => Vec::new(),
+    };
     let svg = if axes == 1 {
-        plot::lines(table, title)
+        plot::lines(table, figure.title, figure.unit, &marks)
     } else {
-        plot::contours(table, table.columns.len() - 1, title)
+        plot::contours(table, table.columns.len() - 1, figure.title, figure.unit, &marks)
     }
     .map_err(CliError::Sweep)?;
-    let csv = write_file(dir, &format!("{name}.csv"), &table.csv())?;
+    let png = plot::png(&svg, 1.5).map_err(CliError::Sweep)?;
+    let csv = write_file(dir, &format!("{name}.csv"), table.csv())?;
+    write_file(dir, &format!("{name}.png"), &png)?;
     let svg = write_file(dir, &format!("{name}.svg"), &svg)?;
     Ok((csv, svg))
 }
 
 /// Runs the sweep, writes `DIR/sweep.csv` and `DIR/sweep.svg`.
-pub fn run(path: &Path, axes: &[Axis], out: &Path) -> Result<String, CliError> {
+pub fn run(path: &Path, axes: &[Axis], unit: &str, out: &Path) -> Result<String, CliError> {
     let scene = read_scene(path)?;
     let points: usize = axes.iter().map(|a| a.steps.max(1)).product();
     let bar = ProgressBar::new(points as u64);
@@ -42,7 +89,12 @@ pub fn run(path: &Path, axes: &[Axis], out: &Path) -> Result<String, CliError> {
     let table = sweep(&scene, axes, &|| bar.inc(1)).map_err(|e| CliError::Sweep(e.to_string()))?;
     bar.finish_and_clear();
     let title = format!("{} — C_D/C_D,s", path.display());
-    let (csv, svg_path) = write_outputs(&table, axes.len(), &title, out, "sweep")?;
+    let figure = Figure {
+        title: &title,
+        unit,
+        now: current(&scene, axes),
+    };
+    let (csv, svg_path) = write_outputs(&table, axes.len(), &figure, out, "sweep")?;
     let mut report = format!("{points} points: wrote {} and {}\n", csv.display(), svg_path.display());
     if let Some(first) = table.failures.first() {
         report += &format!(
