@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of formation_drag: the Rust unit and integration tests
-# (release build: the validation cases solve 120-panel lattices), then the
+# (release build: the validation cases solve 120-panel lattices), the
+# model's again on its generic kernels, a check of the aarch64 build, then the
 # interop tests, which drive the release binaries against real rclpy peers
 # (tests/interop/run.sh sets up their Python venv on first use), first ROS 2
 # Jazzy (Fast DDS 2.14), then Kilted (Fast DDS 3.2).
@@ -8,5 +9,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --bins
 cargo test --release --all-targets
+# The portable path: the model's tests on its generic kernels (no AVX2 or
+# AVX-512 versions), what an aarch64 flight computer runs; and the whole
+# workspace compiles for aarch64 (.ci/run installs the target).
+cargo test --release -p formation_drag --features generic-kernels --lib --tests
+if rustup target list --installed 2>/dev/null | grep -qx aarch64-unknown-linux-gnu; then
+    CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc cargo check --release --workspace --target aarch64-unknown-linux-gnu
+else
+    echo "test.sh: the aarch64-unknown-linux-gnu target is not installed: its cargo check is skipped" >&2
+fi
 bash tests/interop/run.sh
 FORMATION_DRAG_ROS_DISTRO=kilted bash tests/interop/run.sh

@@ -259,7 +259,10 @@ fn leg_strengths<'a>(gamma: &[f64], out: &'a mut Vec<f64>) -> &'a [f64] {
 }
 
 /// `out[i] = sign · n·(bound_i + leg_{i+1} − leg_i)`.
-#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+#[cfg_attr(
+    not(feature = "generic-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))
+)]
 fn normal_combine(sign: f64, n: [f64; 3], s: &Scratch, out: &mut [f64]) {
     let m = out.len();
     let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
@@ -274,7 +277,10 @@ fn normal_combine(sign: f64, n: [f64; 3], s: &Scratch, out: &mut [f64]) {
 }
 
 /// `out[i] = sign · (bound_i + next_i − leg_i)` for one component.
-#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+#[cfg_attr(
+    not(feature = "generic-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))
+)]
 fn horseshoe_combine(sign: f64, bound: &[f64], leg: &[f64], next: &[f64], out: &mut [f64]) {
     let m = out.len();
     let (bound, leg, next) = (&bound[..m], &leg[..m], &next[..m]);
@@ -287,7 +293,10 @@ fn horseshoe_combine(sign: f64, bound: &[f64], leg: &[f64], next: &[f64], out: &
 /// at `p` (unit circulations). One square root per point a node is seen
 /// from, and one division per node shared by its bound segment and its
 /// leg(s).
-#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+#[cfg_attr(
+    not(feature = "generic-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))
+)]
 fn elements<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], s: &mut Scratch) {
     let m = sh.nodes.len();
     s.prepare(m);
@@ -512,7 +521,10 @@ fn dual_offset(r: [f64; 3]) -> ([Dual; 3], Dual) {
 /// point of every horseshoe's velocity at `p` weighted by its circulation
 /// (bound segment times `Γₖ` plus leg times `γₖ`, see
 /// [`Sheet::velocity_gradient`]), entry `2d + e` for component `d`.
-#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+#[cfg_attr(
+    not(feature = "generic-kernels"),
+    multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))
+)]
 fn gradient_elements<C: CoreFn>(c: C, sh: &Sheet, p: [f64; 3], gamma: &[f64], legs: &[f64], s: &mut Scratch) {
     let m = sh.nodes.len();
     for v in &mut s.grad {
