@@ -27,16 +27,13 @@ import time
 import rclpy
 
 from interop_common import wait_until
-from node_common import GOOD, Advice, Feeder, Node, flight_to_world, ids_of, v_offset
+from node_common import GOOD, Advice, Feeder, Node, flight_to_world, ids_of, script_args, v_offset
 
 SETTLED = (0, 1, 2)  # ok, at_bound, trust_region
 
 
 def main():
-    seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 30.0
-    count = int(sys.argv[2]) if len(sys.argv) > 2 else 5
-    panels = int(sys.argv[3]) if len(sys.argv) > 3 else 40
-    amplitude = float(sys.argv[4]) if len(sys.argv) > 4 else 0.5
+    seconds, count, panels, amplitude = script_args(30.0, 5, 40, 0.5)
     IDS = ids_of(count)
     rclpy.init()
     node = rclpy.create_node('latency')

@@ -65,6 +65,14 @@ def stopped_after(fd, node):
     check(code == 0, f'the node exited with {code} on SIGINT:\n{fd.output()}')
 
 
+def script_args(*defaults):
+    """The command line of a measurement script: its positional arguments
+    in order, each of the type of its default, the defaults where absent."""
+    import sys
+    given = sys.argv[1:]
+    return [type(d)(given[k]) if k < len(given) else d for k, d in enumerate(defaults)]
+
+
 def ids_of(count):
     """The ids of a V of `count` aircraft, as sim_formation.py names them:
     lead, left1, right1, left2, ..."""

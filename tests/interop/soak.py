@@ -23,7 +23,7 @@ import time
 import rclpy
 
 from interop_common import wait_until
-from node_common import Advice, Feeder, Node, flight_to_world, ids_of, v_offset
+from node_common import Advice, Feeder, Node, flight_to_world, ids_of, script_args, v_offset
 
 WINDOW = 10.0
 
@@ -34,9 +34,7 @@ def rss_mib(pid):
 
 
 def main():
-    seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 600.0
-    count = int(sys.argv[2]) if len(sys.argv) > 2 else 10
-    rate = float(sys.argv[3]) if len(sys.argv) > 3 else 100.0
+    seconds, count, rate = script_args(600.0, 10, 100.0)
     ids = ids_of(count)
     rclpy.init()
     node = rclpy.create_node('soak')

@@ -17,7 +17,7 @@
 //! faster than `min_heading_speed` (odometry), else its body x axis's.
 
 use super::config::{AltitudeSource, NodeConfig, PoseReference};
-use super::inputs::{InputError, Inputs, PoseState, Track, age};
+use super::inputs::{InputError, Inputs, PoseState, Track, age, ahead};
 use super::msgs::{
     ColorRgba, DiagnosticArray, DiagnosticStatus, Float64, FormationAdvice, Header, KeyValue, Marker, MarkerArray,
     Point, Pose, Quaternion, Time, Vector3Stamped, WingAdvice,
@@ -145,10 +145,10 @@ fn exclusion(track: &Track, now: Time, config: &NodeConfig) -> Option<(u8, Strin
             format!("pose {a:.3} s old, over stale_timeout_s {}", config.stale_timeout_s),
         ));
     }
-    if a < -config.stale_timeout_s {
+    if let Some(by) = ahead(p.stamp, now, config.stale_timeout_s) {
         return Some((
             WingAdvice::STATUS_INVALID_INPUT,
-            format!("pose stamped {:.3} s in the future", -a),
+            format!("pose {}", InputError::FutureStamp(by)),
         ));
     }
     None

@@ -156,6 +156,15 @@ fn pose_state(
     })
 }
 
+/// How far `stamp` is ahead of the clock `now`, s, when that is more than
+/// `tolerance` (the node's `stale_timeout_s`): a stamp from the future. It
+/// is refused at input and, should the clock have gone back since (a bag
+/// played again), left out of a cycle.
+pub fn ahead(stamp: Time, now: Time, tolerance: f64) -> Option<f64> {
+    let ahead = age(stamp, now);
+    (ahead > tolerance).then_some(ahead)
+}
+
 /// Refuses a stamp from the future (beyond `tolerance` s of `received`),
 /// which would otherwise shut out every later, correctly stamped sample as
 /// out of order, and one older than the `last` accepted.
@@ -163,9 +172,8 @@ fn in_order(stamp: Time, last: Option<Time>, received: Time, tolerance: f64) -> 
     if stamp.to_nanos() < 0 {
         return Err(InputError::NegativeStamp(secs(stamp)));
     }
-    let ahead = age(stamp, received);
-    if ahead > tolerance {
-        return Err(InputError::FutureStamp(ahead));
+    if let Some(by) = ahead(stamp, received, tolerance) {
+        return Err(InputError::FutureStamp(by));
     }
     match last {
         Some(last) if stamp < last => Err(InputError::OutOfOrder {
