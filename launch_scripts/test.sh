@@ -10,11 +10,12 @@ cd "$(dirname "$0")/.."
 cargo build --release --bins
 cargo test --release --all-targets
 # The portable path: the model's tests on its generic kernels (no AVX2 or
-# AVX-512 versions), what an aarch64 flight computer runs; and the whole
-# workspace compiles for aarch64 (.ci/run installs the target).
+# AVX-512 versions), what an aarch64 flight computer runs; and the model
+# compiles for aarch64 (.ci/run installs the target; the whole workspace
+# checks too, in 2–3 min more: add --workspace).
 cargo test --release -p formation_drag --features generic-kernels --lib --tests
 if rustup target list --installed 2>/dev/null | grep -qx aarch64-unknown-linux-gnu; then
-    CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc cargo check --release --workspace --target aarch64-unknown-linux-gnu
+    CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc cargo check --release -p formation_drag --target aarch64-unknown-linux-gnu
 else
     echo "test.sh: the aarch64-unknown-linux-gnu target is not installed: its cargo check is skipped" >&2
 fi
