@@ -27,7 +27,7 @@ import time
 import rclpy
 
 from interop_common import wait_until
-from node_common import GOOD, Advice, Feeder, Node, flight_to_world, ids_of, script_args, v_offset
+from node_common import GOOD, Advice, Feeder, Node, flight_to_world, ids_of, script_args, stopped_after, v_offset
 
 SETTLED = (0, 1, 2)  # ok, at_bound, trust_region
 
@@ -42,7 +42,7 @@ def main():
     arrivals = []
     advice.sub.callback = lambda m: (advice.msgs.append(m), arrivals.append(time.time()))
     fd = Node('-p', f"aircraft_ids:=[{', '.join(IDS)}]", '-p', f'model.panels:={panels}')
-    try:
+    with stopped_after(fd, node):
         wait_until(feeder.matched, 30, 'the node to subscribe', nodes=[node])
         start = time.monotonic()
         k = 0
@@ -103,10 +103,6 @@ def main():
         with open(f'/proc/{fd.proc.pid}/status') as f:
             hwm = next((line.split()[1] for line in f if line.startswith('VmHWM')), '?')
         print(f'node peak RSS {int(hwm) / 1024:.0f} MiB' if hwm != '?' else 'node peak RSS unknown')
-    finally:
-        fd.stop()
-        node.destroy_node()
-        rclpy.shutdown()
     return 0
 
 

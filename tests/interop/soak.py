@@ -23,7 +23,7 @@ import time
 import rclpy
 
 from interop_common import wait_until
-from node_common import Advice, Feeder, Node, flight_to_world, ids_of, script_args, v_offset
+from node_common import Advice, Feeder, Node, flight_to_world, ids_of, script_args, stopped_after, v_offset
 
 WINDOW = 10.0
 
@@ -44,7 +44,7 @@ def main():
     advice.sub.callback = lambda m: (arrivals.append((time.monotonic(), m.skipped_ticks)))
     fd = Node('-p', f"aircraft_ids:=[{', '.join(ids)}]")
     rows = []
-    try:
+    with stopped_after(fd, node):
         wait_until(feeder.matched, 30, 'the node to subscribe', nodes=[node])
         start = time.monotonic()
         next_pose, next_height, next_report, k = start, start, start + WINDOW, 0
@@ -82,10 +82,6 @@ def main():
             print(f'RSS {rows[0][1]:.1f} MiB at {rows[0][0]:.0f} s, {late[0][1]:.1f} after the first minute, '
                   f'{rows[-1][1]:.1f} at the end; largest gap {1e3 * max(r[3] for r in rows):.1f} ms; '
                   f'restarts {rows[-1][5]}; node {"alive" if alive else "DEAD"}')
-    finally:
-        fd.stop()
-        node.destroy_node()
-        rclpy.shutdown()
     return 0
 
 
