@@ -60,3 +60,22 @@ fn each_axis_moves_its_own_aircraft_and_unknown_aircraft_are_errors() {
     assert_eq!(t.rows[1][5], solve(&s).unwrap().total_cd_ratio.unwrap());
     assert!(sweep(&v(), &[Axis::new(Param::Dz, 0.0, 1.0, 2, &["nobody"])], &|| {}).is_err());
 }
+
+/// An axis's current value is the scene's own, read as the sweep sets it:
+/// the first moved aircraft's offset (|Δy| on its side), the ground height,
+/// the leader's incidence; a sweep point at that value is the scene itself.
+#[test]
+fn an_axis_reads_the_scenes_own_value() {
+    let mut s = v();
+    s.surfaces[2].position = [12.0, 9.0, -0.4];
+    let at = |p, movers: &[&str]| Axis::new(p, 0.0, 1.0, 2, movers).current(&s);
+    assert_eq!(at(Param::Dy, &[]), Some(8.0));
+    assert_eq!(at(Param::Dy, &["right"]), Some(9.0));
+    assert_eq!(at(Param::Dz, &["right"]), Some(-0.4));
+    assert_eq!(at(Param::Dx, &["right"]), Some(12.0));
+    assert_eq!(at(Param::Alpha, &[]), Some(5.0));
+    assert_eq!(at(Param::H, &[]), None);
+    let now = at(Param::Dy, &["right"]).unwrap();
+    let t = sweep(&s, &[Axis::new(Param::Dy, now, now, 1, &["right"])], &|| {}).unwrap();
+    assert_eq!(t.rows[0][4], solve(&s).unwrap().total_cd_ratio.unwrap());
+}

@@ -87,6 +87,48 @@ impl Axis {
             .map(|k| self.from + (self.to - self.from) * k as f64 / (self.steps - 1) as f64)
             .collect()
     }
+
+    /// The scene's own value of this axis, as [`sweep`] would set it: the
+    /// first aircraft it moves, its offset from the leader (`|Δy|` on its
+    /// side), the ground height, or the leader's incidence; `None` when
+    /// there is none (no ground, no aircraft moved).
+    pub fn current(&self, scene: &Scene) -> Option<f64> {
+        let pivot = |id: &str| scene.main_surface(id).map(|s| s.position);
+        let Some(d) = component(self.param) else {
+            return match self.param {
+                Param::H => scene.ground_height,
+                _ => scene.main_surface(scene.leader_id()).map(|s| s.alpha_deg),
+            };
+        };
+        let id = scene
+            .surfaces
+            .iter()
+            .map(|s| s.aircraft_id())
+            .find(|id| moves(scene, &self.aircraft, id))?;
+        let offset = pivot(id)?[d] - pivot(scene.leader_id())?[d];
+        Some(if d == 1 { offset.abs() } else { offset })
+    }
+}
+
+/// Whether an axis moving `movers` moves aircraft `id` (no movers: every
+/// aircraft but the leader).
+fn moves(scene: &Scene, movers: &[String], id: &str) -> bool {
+    if movers.is_empty() {
+        id != scene.leader_id()
+    } else {
+        movers.iter().any(|m| m == id)
+    }
+}
+
+/// The position component an offset parameter sets (`None`: not an
+/// offset).
+fn component(param: Param) -> Option<usize> {
+    match param {
+        Param::Dx => Some(0),
+        Param::Dy => Some(1),
+        Param::Dz => Some(2),
+        Param::H | Param::Alpha => None,
+    }
 }
 
 /// A sweep's results: one row per grid point, the axis values first, then
@@ -139,24 +181,15 @@ fn apply(scene: &Scene, movers: &[String], param: Param, value: f64) -> Scene {
                 .for_each(|x| x.alpha_deg = value);
         }
         Param::Dx | Param::Dy | Param::Dz => {
+            let d = component(param).unwrap_or_default();
             let pivot_of = |id: &str| scene.main_surface(id).map_or([0.0; 3], |x| x.position);
             let lead = pivot_of(scene.leader_id());
             for spec in s.surfaces.iter_mut() {
                 let id = spec.aircraft_id().to_owned();
-                let moved = if movers.is_empty() {
-                    id != scene.leader_id()
-                } else {
-                    movers.contains(&id)
-                };
-                if !moved {
+                if !moves(scene, movers, &id) {
                     continue;
                 }
                 let pivot = pivot_of(&id);
-                let d = match param {
-                    Param::Dx => 0,
-                    Param::Dy => 1,
-                    _ => 2,
-                };
                 let side = if d == 1 && pivot[1] < lead[1] { -1.0 } else { 1.0 };
                 let target = lead[d] + side * value;
                 spec.position[d] += target - pivot[d];

@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::{CliError, read_scene, write_file};
 use crate::plot;
 use formation_drag::scene::Scene;
-use formation_drag::sweep::{Axis, Param, Table, sweep};
+use formation_drag::sweep::{Axis, Table, sweep};
 
 /// How a sweep's plot is drawn: its title, the scene's length unit (`c`:
 /// lengths over the leader's root chord), and the point it is at now.
@@ -20,31 +20,10 @@ pub struct Figure<'a> {
     pub now: Option<Vec<f64>>,
 }
 
-/// The scene's own value of each axis: the first moved aircraft's offset
-/// from the leader (|Δy| on its side), the ground height, the leader's
-/// incidence; `None` when one is not defined (no ground).
+/// The scene's own value of each axis ([`Axis::current`]), `None` when one
+/// has none.
 pub fn current(scene: &Scene, axes: &[Axis]) -> Option<Vec<f64>> {
-    let pivot = |id: &str| scene.main_surface(id).map(|s| s.position);
-    let lead = pivot(scene.leader_id())?;
-    axes.iter()
-        .map(|a| {
-            let first = a.aircraft.first().map(String::as_str).or_else(|| {
-                scene
-                    .surfaces
-                    .iter()
-                    .map(|s| s.aircraft_id())
-                    .find(|id| *id != scene.leader_id())
-            });
-            let moved = || first.and_then(pivot);
-            match a.param {
-                Param::Dx => moved().map(|p| p[0] - lead[0]),
-                Param::Dy => moved().map(|p| (p[1] - lead[1]).abs()),
-                Param::Dz => moved().map(|p| p[2] - lead[2]),
-                Param::H => scene.ground_height,
-                Param::Alpha => scene.main_surface(scene.leader_id()).map(|s| s.alpha_deg),
-            }
-        })
-        .collect()
+    axes.iter().map(|a| a.current(scene)).collect()
 }
 
 /// Writes `dir/name.csv`, `dir/name.svg` and `dir/name.png` (the same
