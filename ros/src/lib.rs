@@ -5,6 +5,7 @@
 //! ([`node::replay`]) drives the node's own cycle on bag time; [`cli`] is the
 //! `formation-drag` command, and [`plot`] draws its sweeps.
 pub mod bag;
+pub mod bounded;
 pub mod cli;
 pub mod node;
 pub mod plot;

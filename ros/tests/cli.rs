@@ -100,3 +100,37 @@ fn sweep_writes_csv_svg_and_png() {
     assert!(png.starts_with(b"\x89PNG\r\n"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// No file the command reads is read without bound: a device given as a
+/// scene, as the replay's parameters, as a bag's metadata, is refused
+/// naming it, before anything is read (today each is read until memory
+/// runs out).
+#[test]
+fn devices_and_oversized_files_are_refused_by_name() {
+    let dir = std::env::temp_dir().join(format!("fd-cli-dev-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (ok, _, err) = run(&["solve", "/dev/zero"]);
+    assert!(!ok && err.contains("/dev/zero") && err.contains("not a regular file"), "{err}");
+    let out = dir.join("out");
+    let (ok, _, err) = run(&[
+        "replay",
+        "tests/data/formation3_2s",
+        "--out",
+        out.to_str().unwrap(),
+        "--params",
+        "/dev/zero",
+    ]);
+    assert!(!ok && err.contains("/dev/zero") && err.contains("not a regular file"), "{err}");
+    assert!(!out.exists());
+    let bag = dir.join("bag");
+    std::fs::create_dir_all(&bag).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", bag.join("metadata.yaml")).unwrap();
+    let (ok, _, err) = run(&["replay", bag.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(!ok && err.contains("metadata.yaml") && err.contains("not a regular file"), "{err}");
+    // A scene over the size limit, sparse: refused by its size, unread.
+    let big = dir.join("big.yaml");
+    std::fs::File::create(&big).unwrap().set_len(1 << 30).unwrap();
+    let (ok, _, err) = run(&["solve", big.to_str().unwrap()]);
+    assert!(!ok && err.contains("big.yaml") && err.contains("bytes this reader takes"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

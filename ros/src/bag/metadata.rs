@@ -29,7 +29,7 @@ impl Metadata {
             path: path.clone(),
             why,
         };
-        let text = std::fs::read_to_string(&path).map_err(|e| bad(format!("cannot read metadata.yaml: {e}")))?;
+        let text = crate::bounded::read_text(&path).map_err(|e| bad(format!("cannot read metadata.yaml: {e}")))?;
         let doc: Value = serde_norway::from_str(&text).map_err(|e| bad(e.to_string()))?;
         let info = doc
             .get("rosbag2_bagfile_information")

@@ -82,7 +82,7 @@ pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
 /// Reads and validates a scene file with its `advice` section.
 pub fn read_scene_file(path: &Path) -> Result<SceneFile, CliError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+    let text = crate::bounded::read_text(path).map_err(|source| CliError::Read {
         path: name.clone(),
         source,
     })?;

@@ -354,7 +354,7 @@ impl Parameters {
         let mut params = Parameters::default();
         for path in files {
             let path = path.as_ref();
-            let text = std::fs::read_to_string(path).map_err(|source| LoadError::Read {
+            let text = crate::bounded::read_text(std::path::Path::new(path)).map_err(|source| LoadError::Read {
                 path: path.to_owned(),
                 source,
             })?;

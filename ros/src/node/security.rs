@@ -257,7 +257,7 @@ mod files {
     pub fn check(dir: &Path) -> Result<(), SecurityError> {
         let file = |name: &str| -> Result<(PathBuf, Vec<u8>), SecurityError> {
             let path = dir.join(name);
-            match std::fs::read(&path) {
+            match crate::bounded::read(&path, crate::bounded::TEXT_LIMIT) {
                 Ok(bytes) => Ok((path, bytes)),
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(SecurityError::Missing(path)),
                 Err(e) => Err(invalid(&path, format!("cannot be read: {e}"))),
