@@ -28,7 +28,13 @@ pub enum BagError {
     Sqlite { path: PathBuf, why: String },
     #[error("{path}: cannot write the bag: {why}")]
     Write { path: PathBuf, why: String },
+    #[error("{path}: a message's log time, {t} ns, is beyond the {MAX_LOG_TIME} ns a ROS time holds (i64, the year 2262)")]
+    LogTime { path: PathBuf, t: u64 },
 }
+
+/// The latest log time a message may have, ns since the epoch: a ROS time
+/// is an i64 of nanoseconds, and a later one would wrap to before 1970.
+pub const MAX_LOG_TIME: u64 = i64::MAX as u64;
 
 /// A topic as the bag declares it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -159,16 +165,10 @@ impl BagReader {
         let file = self.meta.files.get(self.next_file)?;
         self.next_file += 1;
         let path = self.dir.join(file);
-        // A regular file, also through a link (never a device, a pipe or a
-        // directory, which would be read without end).
-        let opened = match std::fs::metadata(&path) {
+        let opened = match crate::bounded::regular_file(&path) {
             Err(e) => Err(io(&path)(e)),
-            Ok(kind) if !kind.is_file() => Err(BagError::Metadata {
-                path: path.clone(),
-                why: "the storage file is not a regular file".into(),
-            }),
-            Ok(_) if self.meta.storage == "mcap" => read_mcap::Messages::open(&path).map(Storage::Mcap),
-            Ok(_) => read_sqlite::Messages::open(&path, &mut self.topics).map(Storage::Sqlite),
+            Ok(()) if self.meta.storage == "mcap" => read_mcap::Messages::open(&path).map(Storage::Mcap),
+            Ok(()) => read_sqlite::Messages::open(&path, &mut self.topics).map(Storage::Sqlite),
         };
         Some(opened)
     }
@@ -198,6 +198,13 @@ impl Iterator for BagReader {
     fn next(&mut self) -> Option<Self::Item> {
         while !self.failed && self.window.len() < WINDOW_MESSAGES && self.window_bytes < WINDOW_BYTES {
             match self.next_stored() {
+                Some(Ok(m)) if m.log_time > MAX_LOG_TIME => {
+                    self.failed = true;
+                    return Some(Err(BagError::LogTime {
+                        path: self.dir.clone(),
+                        t: m.log_time,
+                    }));
+                }
                 Some(Ok(m)) => {
                     self.window_bytes += m.data.len();
                     self.window.push(Pending(m.log_time, self.read, m));

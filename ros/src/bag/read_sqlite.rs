@@ -1,5 +1,12 @@
 //! Reading a sqlite3 storage file (rosbag2's `topics` and `messages`
 //! tables), a page of messages at a time.
+//!
+//! Pages follow the rowid, the order rosbag2 inserted the messages in
+//! (their arrival order): each page is a search of the table's own B-tree,
+//! so a bag reads in linear time with or without rosbag2's timestamp
+//! index. (Paged by timestamp, a bag without that index was sorted whole
+//! for every page: a million rows never finished.) The reader's window puts
+//! them in log-time order ([`super::BagReader`]).
 
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
@@ -11,16 +18,18 @@ use super::{BagError, Message, Topic, topic_index};
 /// Messages read per query: memory stays at one page.
 const PAGE: i64 = 1000;
 
-/// The messages of one `.db3` file, in timestamp order.
+/// The page after rowid `?1`, at most `?2` messages.
+const PAGE_QUERY: &str = "SELECT rowid, topic_id, timestamp, data FROM messages WHERE rowid > ?1 ORDER BY rowid LIMIT ?2";
+
+/// The messages of one `.db3` file, in rowid (insertion) order.
 pub struct Messages {
     path: PathBuf,
     db: Connection,
     /// Topic id to topic index.
     ids: Vec<(i64, usize)>,
     page: VecDeque<(i64, i64, i64, Vec<u8>)>,
-    /// The (timestamp, id) of the last message read; the next page starts
-    /// after it.
-    after: Option<(i64, i64)>,
+    /// The rowid of the last message read; the next page starts after it.
+    after: i64,
     done: bool,
 }
 
@@ -59,7 +68,7 @@ impl Messages {
             db,
             ids,
             page: VecDeque::new(),
-            after: None,
+            after: i64::MIN,
             done: false,
         })
     }
@@ -73,13 +82,8 @@ impl Messages {
 
     /// Reads the next page of messages.
     fn fill(&mut self) -> Result<(), rusqlite::Error> {
-        let (t, id) = self.after.unwrap_or((i64::MIN, i64::MIN));
-        let mut q = self.db.prepare_cached(
-            "SELECT id, topic_id, timestamp, data FROM messages \
-             WHERE timestamp > ?1 OR (timestamp = ?1 AND id > ?2) \
-             ORDER BY timestamp, id LIMIT ?3",
-        )?;
-        let rows = q.query_map((t, id, PAGE), |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?)))?;
+        let mut q = self.db.prepare_cached(PAGE_QUERY)?;
+        let rows = q.query_map((self.after, PAGE), |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?)))?;
         for row in rows {
             self.page.push_back(row?);
         }
@@ -97,7 +101,7 @@ impl Messages {
             return Some(Err(self.error(e.to_string())));
         }
         let (id, topic_id, t, data) = self.page.pop_front()?;
-        self.after = Some((t, id));
+        self.after = id;
         let Some(&(_, topic)) = self.ids.iter().find(|(i, _)| *i == topic_id) else {
             return Some(Err(self.error(format!(
                 "a message of topic id {topic_id}, which the topics table lacks"
@@ -107,5 +111,31 @@ impl Messages {
             return Some(Err(self.error(format!("negative timestamp {t}"))));
         };
         Some(Ok(Message { log_time, topic, data }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A page is a search of the rowid B-tree, without rosbag2's timestamp
+    /// index: no scan of the table, no sort (paging by timestamp scanned and
+    /// sorted the whole table for every page).
+    #[test]
+    fn a_page_is_a_search_not_a_scan_and_sort() {
+        let db = Connection::open_in_memory().unwrap();
+        db.execute_batch(
+            "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, \
+             timestamp INTEGER NOT NULL, data BLOB NOT NULL);",
+        )
+        .unwrap();
+        let mut q = db.prepare(&format!("EXPLAIN QUERY PLAN {PAGE_QUERY}")).unwrap();
+        let plan: Vec<String> = q
+            .query_map((0, PAGE), |r| r.get::<_, String>(3))
+            .unwrap()
+            .map(Result::unwrap)
+            .collect();
+        assert!(plan.iter().all(|p| !p.contains("SCAN") && !p.contains("TEMP B-TREE")), "{plan:?}");
+        assert!(plan.iter().any(|p| p.starts_with("SEARCH messages")), "{plan:?}");
     }
 }

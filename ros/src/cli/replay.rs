@@ -1,9 +1,16 @@
 //! `formation-drag replay IN_BAG --out OUT_BAG [--params F] [--csv FILE]`:
 //! a recorded bag through the node's cycle on bag time, the advice written
 //! to a new MCAP bag (and optionally CSV).
+//!
+//! Both outputs are claimed before the first message is read (the bag's
+//! `OUT.partial`, locked; the CSV's `FILE.partial`, created new), written
+//! as the replay goes, and moved into place only when the whole replay
+//! is: a path that cannot be written is found at once, and a failed
+//! replay leaves neither output behind.
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::CliError;
@@ -42,6 +49,73 @@ fn csv_rows(t: u64, out: &CycleOutput, csv: &mut String) {
     }
 }
 
+/// The CSV being written: into `FILE.partial`, renamed to `FILE` when the
+/// replay is done.
+struct Csv {
+    path: PathBuf,
+    partial: PathBuf,
+    file: std::io::BufWriter<std::fs::File>,
+    /// One cycle's rows, reused.
+    rows: String,
+}
+
+impl Csv {
+    /// Claims `FILE.partial` (refused if it exists: another replay may be
+    /// writing it) and writes the header.
+    fn create(path: &Path) -> Result<Self, CliError> {
+        let mut partial = path.as_os_str().to_owned();
+        partial.push(".partial");
+        let partial = PathBuf::from(partial);
+        let write = |source| CliError::Write {
+            path: partial.display().to_string(),
+            source,
+        };
+        if path.is_dir() {
+            return Err(CliError::Write {
+                path: path.display().to_string(),
+                source: std::io::Error::new(std::io::ErrorKind::IsADirectory, "is a directory"),
+            });
+        }
+        let f = std::fs::File::options()
+            .write(true)
+            .create_new(true)
+            .open(&partial)
+            .map_err(write)?;
+        let mut file = std::io::BufWriter::new(f);
+        file.write_all(CSV_HEADER.as_bytes()).map_err(write)?;
+        Ok(Csv {
+            path: path.to_owned(),
+            partial,
+            file,
+            rows: String::new(),
+        })
+    }
+
+    fn append(&mut self, t: u64, out: &CycleOutput) -> Result<(), BagError> {
+        self.rows.clear();
+        csv_rows(t, out, &mut self.rows);
+        self.file.write_all(self.rows.as_bytes()).map_err(|source| BagError::Io {
+            path: self.partial.clone(),
+            source,
+        })
+    }
+
+    /// Flushes and moves the CSV into place.
+    fn finish(self) -> Result<(), CliError> {
+        let write = |source| CliError::Write {
+            path: self.path.display().to_string(),
+            source,
+        };
+        let f = self.file.into_inner().map_err(|e| write(e.into_error()))?;
+        f.sync_all().map_err(write)?;
+        std::fs::rename(&self.partial, &self.path).map_err(write)
+    }
+
+    fn abandon(self) {
+        let _ = std::fs::remove_file(&self.partial);
+    }
+}
+
 /// Writes one cycle's messages.
 fn write_cycle(w: &mut BagWriter, names: &OutputTopics, t: u64, out: &CycleOutput) -> Result<(), BagError> {
     w.write(&names.advice, &type_name(topics::ADVICE), t, &out.advice)?;
@@ -73,10 +147,17 @@ pub fn run(
         .advice
         .settings()
         .map_err(|e| LoadError::from(ParamError::from(e)))?;
+    topics::check(&config, &naming()).map_err(|e| CliError::Usage(e.to_string()))?;
     let mut bag = BagReader::open(input)?;
     let topics = OutputTopics::new(&config, &naming());
     let mut writer = BagWriter::create(out)?;
-    let mut table = csv.map(|_| CSV_HEADER.to_string());
+    let mut table = match csv.map(Csv::create).transpose() {
+        Ok(t) => t,
+        Err(e) => {
+            writer.abandon();
+            return Err(e);
+        }
+    };
     let bar = indicatif::ProgressBar::new(bag.declared_messages());
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} messages, {per_sec}, eta {eta}")
@@ -89,7 +170,7 @@ pub fn run(
         &settings,
         |t, o| {
             if let Some(csv) = table.as_mut() {
-                csv_rows(t, o, csv);
+                csv.append(t, o)?;
             }
             write_cycle(&mut writer, &topics, t, o)
         },
@@ -100,16 +181,20 @@ pub fn run(
         Ok(s) => s,
         Err(e) => {
             writer.abandon();
+            table.map(Csv::abandon);
             return Err(CliError::Replay(e));
         }
     };
     let seconds = started.elapsed().as_secs_f64();
-    let written = writer.finish().map_err(CliError::Replay)?;
-    if let (Some(path), Some(text)) = (csv, table) {
-        std::fs::write(path, text).map_err(|source| CliError::Write {
-            path: path.display().to_string(),
-            source,
-        })?;
+    let written = match writer.finish() {
+        Ok(w) => w,
+        Err(e) => {
+            table.map(Csv::abandon);
+            return Err(CliError::Replay(e));
+        }
+    };
+    if let Some(t) = table {
+        t.finish()?;
     }
     let mut s = format!(
         "replayed {} messages ({} inputs, {} undecodable) into {} cycles in {:.3} s ({:.1} cycles/s): {}\n",
