@@ -20,6 +20,8 @@
     world_frame: world            # frame id of world poses: ENU (REP 103), or <world_frame>_ned for NED
     leader_frame: lead/base_link  # frame id of relative poses: FLU, or <leader_frame>_ned for FRD
     min_heading_speed: 1.0        # m/s: above it the leader's heading is its velocity's (odometry), below its yaw's
+    max_bank_deg: 60.0            # a pose banked (rolled) more is refused: the wing cannot carry the modelled lift; 180: no limit
+    max_track_speed: 500.0        # m/s: a pose that jumps from the last faster (plus 1 m of noise) is refused as a second source
     time_align: true              # move every position to the cycle's newest pose stamp along its velocity (odometry's, or from its last two poses)
     altitude_source: range        # (fixed) range: the leader's sensor_msgs/msg/Range on <id>/altitude; pose_z: pose z - ground_elevation; none: no ground
     ground_elevation: 0.0         # world z of the ground (altitude_source: pose_z)

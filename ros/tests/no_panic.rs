@@ -70,7 +70,7 @@ proptest! {
         for (k, (x, y, z, sec)) in poses.into_iter().enumerate() {
             let stamp = Time { sec, nanosec: 0 };
             let p = PoseStamped::new("world", stamp, [x, y, z], Quaternion::from_yaw(0.0));
-            inputs.apply(k, &InputMsg::Pose(p), now, &c);
+            inputs.apply(k, (&InputMsg::Pose(p), None), now, &c);
         }
         let range = Range {
             header: Header { stamp: now, frame_id: "lead/altimeter".into() },
@@ -78,7 +78,7 @@ proptest! {
             range: height as f32,
             ..Range::default()
         };
-        inputs.apply(0, &InputMsg::Range(range), now, &c);
+        inputs.apply(0, (&InputMsg::Range(range), None), now, &c);
         let settings = c.advice.settings().unwrap();
         let out = run(&c, &settings, &inputs, now, None, Optimiser::Inline { iterations: 3 });
         prop_assert_eq!(out.advice.wings.len(), 3);

@@ -476,7 +476,8 @@ fn an_inline_budget_spreads_the_optimisation_over_cycles() {
 }
 
 /// One bad but finite aircraft never takes the others' advice down: a
-/// trailer 1e300 m away is refused as an input, one below the ground is
+/// trailer 1e6 m away (beyond any formation) and one 1e300 m away (beyond
+/// what f64 resolves) are refused as inputs, one below the ground is
 /// left out of the model, and a leader's height that puts it below the
 /// ground leaves ground effect out; each says why, and the rest are
 /// modelled and advised. (Each once marked every wing `model_failed`.)
@@ -495,8 +496,19 @@ fn one_bad_aircraft_is_left_out_and_the_others_advised() {
     );
     let w = &far.advice.wings;
     assert_eq!(w[2].status, WingAdvice::STATUS_INVALID_INPUT, "{}", w[2].message);
-    assert!(w[2].message.contains("beyond 1000 spans"), "{}", w[2].message);
+    assert!(w[2].message.contains("f64 still resolves"), "{}", w[2].message);
     assert!(advised(&w[1]) && w[0].drag_ratio.is_finite(), "{w:?}");
+    let far = run(
+        &c,
+        &s,
+        &enu_at(&c, 0.3, &[OFFSETS[0], [11.5, 1e6, 0.3]], HEIGHT),
+        NOW,
+        None,
+        CONVERGED,
+    );
+    let w = &far.advice.wings;
+    assert_eq!(w[2].status, WingAdvice::STATUS_INVALID_INPUT, "{}", w[2].message);
+    assert!(w[2].message.contains("beyond 1000 spans"), "{}", w[2].message);
 
     let below = run(
         &c,
@@ -594,4 +606,29 @@ fn the_rolled_up_wake_gives_the_library_numbers() {
     // And it is another model than the freestream sheet's.
     let (a, b) = (truth.trailers[0].cd_ratio, freestream.trailers[0].cd_ratio);
     assert!((a - b).abs() > 1e-4, "{a} vs {b}");
+}
+
+/// A trailer rolled 180° or banked 90° was modelled upright, with the
+/// same ratio and status ok: it is left out, saying its bank and the
+/// limit, and the other trailer is advised as before.
+#[test]
+fn a_trailer_whose_wing_cannot_carry_its_lift_is_left_out() {
+    let c = config();
+    let s = c.advice.settings().unwrap();
+    let h = std::f64::consts::FRAC_PI_4;
+    for q in [
+        Quaternion { x: 1.0, y: 0.0, z: 0.0, w: 0.0 },
+        Quaternion { x: h.sin(), y: 0.0, z: 0.0, w: h.cos() },
+    ] {
+        let mut inputs = enu_at(&c, 0.0, &OFFSETS, HEIGHT);
+        let at = inputs.tracks[2].pose.unwrap().position;
+        inputs.tracks[2] = Default::default();
+        inputs.tracks[2].on_pose(&stamped("world", at, q, NOW), NOW, &c);
+        let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
+        let w = &out.advice.wings;
+        assert_eq!(w[2].status, WingAdvice::STATUS_INVALID_INPUT, "{}", w[2].message);
+        assert!(w[2].message.contains("beyond max_bank_deg 60"), "{}", w[2].message);
+        assert!(w[2].drag_ratio.is_nan());
+        assert!(w[1].drag_ratio.is_finite() && w[1].recommended_dy.is_finite(), "{w:?}");
+    }
 }

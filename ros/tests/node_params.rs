@@ -4,6 +4,7 @@
 
 use formation_drag_ros::node::config::{NodeConfig, PoseSource};
 use formation_drag_ros::node::params::{ParamError, Parameters, node_matches};
+use formation_drag_ros::node::{replay, topics};
 use ros2_client::ParameterValue as P;
 
 const FQN: &str = "/formation_drag_node";
@@ -156,15 +157,16 @@ fn bad_parameters_are_refused_by_name() {
         .to_string();
     assert!(e.contains("aircraft.ghost"), "{e}");
     // An output on an input's topic (this once published the advice on the
-    // leader's pose topic).
-    let e = load(&wrap("    topics: {advice: lead/pose}\n"))
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("topics.advice") && e.contains("input topic"), "{e}");
-    let e = load(&wrap("    topics: {drag_ratio: altitude}\n"))
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("topics.drag_ratio"), "{e}");
+    // leader's pose topic): refused once the names are resolved, as the
+    // node and the replay resolve them.
+    let collides = |body: &str| {
+        let config = load(&wrap(body)).unwrap();
+        topics::check(&config, &replay::naming()).unwrap_err().to_string()
+    };
+    let e = collides("    topics: {advice: lead/pose}\n");
+    assert!(e.contains("topics.advice") && e.contains("lead's input (topics.pose)"), "{e}");
+    let e = collides("    topics: {drag_ratio: altitude}\n");
+    assert!(e.contains("topics.drag_ratio") && e.contains("topics.altitude"), "{e}");
     assert!(matches!(load("- not a mapping\n"), Err(ParamError::File { .. })));
     assert!(matches!(load("/**: {rate_hz: 3}\n"), Err(ParamError::File { .. })));
     let mut p = Parameters::default();
@@ -243,4 +245,14 @@ fn runtime_changes_are_validated_before_they_apply() {
         p.with_runtime_change("nope", &P::Boolean(true)),
         Err(ParamError::Unknown("nope".into()))
     );
+}
+
+/// `--params-file /dev/zero` (or a pipe, a directory) is refused naming
+/// the file, before it is read; the node loads its files with this.
+#[test]
+fn a_params_file_that_is_no_regular_file_is_refused_unread() {
+    for path in ["/dev/zero", "/tmp"] {
+        let e = Parameters::load(&[path], &[], FQN).unwrap_err().to_string();
+        assert!(e.contains(path) && e.contains("not a regular file"), "{e}");
+    }
 }

@@ -19,6 +19,8 @@ pub enum ArgsError {
     Remap(String),
     #[error("`{0}` is not a valid {1}")]
     Name(String, &'static str),
+    #[error("remap `{rule}`: `{name}` is not a valid topic name (tokens of letters, digits and _, not starting with a digit, joined by /)")]
+    RemapName { rule: String, name: String },
 }
 
 /// What the ROS arguments say.
@@ -110,7 +112,16 @@ impl RosArgs {
         match from {
             "__ns" => self.namespace = Some(to.into()),
             "__node" | "__name" => self.node_name = Some(to.into()),
-            _ => self.remaps.push((from.into(), to.into())),
+            _ => {
+                // rcl refuses a rule with an invalid name as it parses it.
+                if let Some(name) = [from, to].into_iter().find(|n| !valid_topic(n)) {
+                    return Err(ArgsError::RemapName {
+                        rule: rule.into(),
+                        name: name.into(),
+                    });
+                }
+                self.remaps.push((from.into(), to.into()))
+            }
         }
         Ok(())
     }
@@ -121,6 +132,20 @@ pub(crate) fn valid_token(s: &str) -> bool {
     let mut c = s.chars();
     matches!(c.next(), Some(ch) if ch.is_ascii_alphabetic() || ch == '_')
         && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+}
+
+/// A topic name as a remap may give it: absolute (`/a/b`), relative
+/// (`a/b`) or private (`~/a`, `~`), of tokens joined by `/`.
+fn valid_topic(name: &str) -> bool {
+    let body = match name.strip_prefix('~') {
+        Some("") => return true,
+        Some(rest) => match rest.strip_prefix('/') {
+            Some(r) => r,
+            None => return false,
+        },
+        None => name.strip_prefix('/').unwrap_or(name),
+    };
+    !body.is_empty() && body.split('/').all(valid_token)
 }
 
 fn valid_namespace(ns: &str) -> bool {
@@ -168,11 +193,18 @@ impl Naming {
     /// The topic `name` resolves to: expanded, then the first remap whose
     /// expanded `from` equals it, applied.
     pub fn resolve(&self, name: &str) -> String {
+        match self.remap_of(name) {
+            Some((_, to)) => expand(to, &self.namespace, &self.node),
+            None => expand(name, &self.namespace, &self.node),
+        }
+    }
+
+    /// The remap `(from, to)` that applies to `name`, if one does.
+    pub fn remap_of(&self, name: &str) -> Option<&(String, String)> {
         let full = expand(name, &self.namespace, &self.node);
         self.remaps
             .iter()
             .find(|(from, _)| expand(from, &self.namespace, &self.node) == full)
-            .map_or(full, |(_, to)| expand(to, &self.namespace, &self.node))
     }
 }
 
@@ -213,5 +245,33 @@ mod tests {
         assert_eq!(parse("--ros-args -r nothing"), Err(ArgsError::Remap("nothing".into())));
         assert!(matches!(parse("--ros-args -r __ns:=bad"), Err(ArgsError::Name(..))));
         assert!(matches!(parse("--ros-args -r __node:=9x"), Err(ArgsError::Name(..))));
+    }
+
+    /// A remap to a name no topic can have is refused naming the rule (it
+    /// once failed only at the DDS topic, as `BadChar(' ')`, naming
+    /// neither); so is one from such a name.
+    #[test]
+    fn invalid_remap_names_name_the_remap() {
+        let args = |rule: &str| {
+            RosArgs::parse(
+                ["--ros-args", "-r", rule].map(String::from),
+                "formation_drag_node",
+            )
+        };
+        let e = args("lead/pose:=/mocap/le ad").unwrap_err();
+        assert_eq!(
+            e,
+            ArgsError::RemapName {
+                rule: "lead/pose:=/mocap/le ad".into(),
+                name: "/mocap/le ad".into()
+            }
+        );
+        assert!(e.to_string().starts_with("remap `lead/pose:=/mocap/le ad`"), "{e}");
+        for bad in ["a//b:=c", "a:=9b", "a:=b/", "x:=~x", "a:=/"] {
+            assert!(matches!(args(bad), Err(ArgsError::RemapName { .. })), "{bad}");
+        }
+        for good in ["a:=~/b", "~/a:=/b/c", "_a:=b_1/c"] {
+            assert!(args(good).is_ok(), "{good}");
+        }
     }
 }

@@ -301,6 +301,16 @@ pub struct NodeConfig {
     /// Below this horizontal speed, m/s, the leader's heading is its yaw,
     /// not its velocity's direction.
     pub min_heading_speed: f64,
+    /// The largest bank (roll) of a pose, degrees: beyond it the wing
+    /// cannot carry the lift the model gives it level (at 60° its lift must
+    /// be twice its weight; rolled 180° it pushes down), and the aircraft is
+    /// left out, saying why. With relative poses, the bank relative to the
+    /// leader's. 180: no limit.
+    pub max_bank_deg: f64,
+    /// The fastest a pose may move from the one before it, m/s (plus a
+    /// metre of position noise): faster, it is refused as a second source
+    /// for one aircraft. Above any speed the incompressible model is for.
+    pub max_track_speed: f64,
     /// Move every aircraft's position to the newest pose stamp of the cycle
     /// along its velocity (odometry's twist with world poses; else the
     /// difference of its last two poses), so that poses published at
@@ -365,6 +375,8 @@ impl Default for NodeConfig {
             world_frame: "world".into(),
             leader_frame: "lead/base_link".into(),
             min_heading_speed: 1.0,
+            max_bank_deg: 60.0,
+            max_track_speed: 500.0,
             time_align: true,
             input_reliability: InputReliability::BestEffort,
             input_depth: 5,
@@ -395,6 +407,12 @@ pub const RATE_HZ_RANGE: [f64; 2] = [0.01, 1000.0];
 /// The input timeouts the node accepts, seconds.
 pub const STALE_TIMEOUT_S_RANGE: [f64; 2] = [1e-3, 3600.0];
 
+/// The bank limits the node accepts, degrees (180: none).
+pub const MAX_BANK_DEG_RANGE: [f64; 2] = [1.0, 180.0];
+
+/// The track-speed limits the node accepts, m/s.
+pub const MAX_TRACK_SPEED_RANGE: [f64; 2] = [1.0, 1e5];
+
 /// `Ok` when `v` lies in `range`, else an error naming `key`.
 pub fn within(key: &str, v: f64, [lo, hi]: [f64; 2]) -> Result<(), ConfigError> {
     if (lo..=hi).contains(&v) {
@@ -424,6 +442,8 @@ impl NodeConfig {
                 format!("must be finite and ≥ 0, got {}", self.min_heading_speed),
             );
         }
+        within("max_bank_deg", self.max_bank_deg, MAX_BANK_DEG_RANGE)?;
+        within("max_track_speed", self.max_track_speed, MAX_TRACK_SPEED_RANGE)?;
         if !self.ground_elevation.is_finite() {
             return bad("ground_elevation", "must be finite");
         }
@@ -474,25 +494,8 @@ impl NodeConfig {
                 return bad(format!("topics.{k}"), format!("`{v}` is not a valid topic name"));
             }
         }
-        // No output on an input's topic (relative names, as given).
-        let mut inputs = Vec::new();
-        for id in &self.aircraft_ids {
-            for name in [&t.pose, &t.odom, &t.altitude] {
-                inputs.push(format!("{id}/{name}"));
-            }
-        }
-        let mut outputs = vec![("advice", t.advice.clone()), ("markers", t.markers.clone())];
-        outputs.push(("diagnostics", t.diagnostics.clone()));
-        for id in &self.aircraft_ids {
-            outputs.push(("drag_ratio", format!("{id}/{}", t.drag_ratio)));
-            outputs.push(("recommended_offset", format!("{id}/{}", t.recommended_offset)));
-        }
-        if let Some((k, v)) = outputs
-            .iter()
-            .find(|(_, v)| inputs.contains(v) || v.trim_start_matches('/') == "clock")
-        {
-            return bad(format!("topics.{k}"), format!("`{v}` is an input topic of the node"));
-        }
+        // Topics that collide once resolved are refused where the names
+        // are known: `topics::check`.
         if self.model.panels < 2 {
             return bad("model.panels", format!("must be at least 2, got {}", self.model.panels));
         }

@@ -5,11 +5,37 @@
 //! y left, z up) unless the frame id ends in `_ned` (x north, y east,
 //! z down; body x forward, y right, z down). Relative poses are in the
 //! leader's body frame and are stored as FLU.
+//!
+//! Each input is also checked against what the model can mean and against
+//! the one before it: a position beyond what f64 resolves to the offsets'
+//! precision ([`MAX_POSITION_M`]), a bank the modelled wing cannot carry
+//! its lift in (`max_bank_deg`), and a jump from the last pose faster than
+//! any aircraft flies (`max_track_speed`) or a second DDS publisher while
+//! the first still publishes: two sources for one aircraft, whose poses,
+//! alternating, would otherwise make the offsets jump between and beyond
+//! both. Every string an input brings is repeated bounded and escaped
+//! ([`crate::bounded::echo`]).
 
 use nalgebra::{Quaternion as NQuat, UnitQuaternion, Vector3};
 
 use super::config::{NodeConfig, PoseReference};
 use super::msgs::{Odometry, Pose, PoseStamped, Range, Time};
+use crate::bounded::echo;
+
+/// The largest |coordinate| of a position, m. f64 resolves 1e9 m to
+/// 1.2e-7 m, far below any offset the advice gives; at 1e20 m it resolves
+/// only 16 km, and the offsets would be whatever rounding made them. The
+/// Earth's centre-fixed coordinates (6.4e6 m) pass.
+pub const MAX_POSITION_M: f64 = 1e9;
+
+/// What a pose may jump beyond `max_track_speed` × the time between two
+/// poses, m: the noise of a position fix (GNSS, motion capture), so that a
+/// fast rate of noisy poses is not taken for two sources.
+pub const POSITION_NOISE_M: f64 = 1.0;
+
+/// A DDS writer's GUID: who published a sample; `None` when unknown (a
+/// bag's messages carry none).
+pub type Writer = Option<[u8; 16]>;
 
 /// Why an input was refused.
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
@@ -34,6 +60,14 @@ pub enum InputError {
     Undecodable(String),
     #[error("the pose is {0:.3} m below the ground")]
     BelowGround(f64),
+    #[error("the position is {0:.3e} m from the frame's origin, beyond the {MAX_POSITION_M:e} m at which f64 still resolves the offsets")]
+    BeyondResolution(f64),
+    #[error("banked {bank_deg:.1}°, beyond max_bank_deg {limit}°: the wing cannot carry the modelled lift")]
+    Bank { bank_deg: f64, limit: f64 },
+    #[error("{jump:.3} m from the last pose in {dt:.3} s, faster than max_track_speed {limit} m/s: two sources for one aircraft?")]
+    Jump { jump: f64, dt: f64, limit: f64 },
+    #[error("a second publisher sends this aircraft's poses while the first still does: two sources for one aircraft")]
+    TwoWriters,
 }
 
 /// A pose accepted: position and body axes in ENU (world poses) or in the
@@ -78,6 +112,12 @@ pub struct Track {
     pub height_rejected: Option<Rejection>,
     /// Inputs refused so far.
     pub rejections: u64,
+    /// The stamp and position of the last pose that passed the checks of a
+    /// message alone and its order, accepted or not: the next must not jump
+    /// from it faster than `max_track_speed`.
+    last_pose_in: Option<(Time, [f64; 3])>,
+    /// The last publisher of a pose, and the node's clock then.
+    last_writer: Option<([u8; 16], Time)>,
 }
 
 fn secs(t: Time) -> f64 {
@@ -103,7 +143,7 @@ fn frame_is_ned(frame_id: &str, expected: &str) -> Result<bool, InputError> {
         Ok(true)
     } else {
         Err(InputError::UnknownFrame {
-            got: frame_id.into(),
+            got: echo(frame_id),
             expected: bare.into(),
         })
     }
@@ -130,6 +170,10 @@ fn pose_state(
 ) -> Result<PoseState, InputError> {
     let p = &pose.position;
     finite("position", &[p.x, p.y, p.z])?;
+    let far = p.x.abs().max(p.y.abs()).max(p.z.abs());
+    if far > MAX_POSITION_M {
+        return Err(InputError::BeyondResolution(far));
+    }
     let q = &pose.orientation;
     finite("orientation", &[q.x, q.y, q.z, q.w])?;
     let norm = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
@@ -145,6 +189,13 @@ fn pose_state(
     };
     let ned = frame_is_ned(frame_id, expected)?;
     let rot = UnitQuaternion::from_quaternion(NQuat::new(q.w, q.x, q.y, q.z));
+    let bank_deg = bank(&rot).to_degrees();
+    if bank_deg.abs() > config.max_bank_deg {
+        return Err(InputError::Bank {
+            bank_deg,
+            limit: config.max_bank_deg,
+        });
+    }
     let forward = rot * Vector3::x();
     let velocity = velocity_body.map(|v| to_enu(rot * Vector3::from(v), ned, relative));
     Ok(PoseState {
@@ -154,6 +205,16 @@ fn pose_state(
         velocity,
         track_velocity: None,
     })
+}
+
+/// The bank (roll about the body's x axis) of the body axes `rot` gives,
+/// radians, positive right wing down, from −π to π; whatever the pitch, and
+/// the same in ENU with FLU axes as in NED with FRD (the body's y axis,
+/// left or right, rises or sinks with the bank as its z axis, up or down,
+/// tilts). Relative poses give the bank relative to the leader's.
+fn bank(rot: &UnitQuaternion<f64>) -> f64 {
+    let (y, z) = (rot * Vector3::y(), rot * Vector3::z());
+    y.z.atan2(z.z)
 }
 
 /// How far `stamp` is ahead of the clock `now`, s, when that is more than
@@ -213,9 +274,49 @@ fn settle<S>(
 }
 
 impl Track {
-    fn accept_pose(&mut self, got: Result<PoseState, InputError>, stamp: Time, received: Time, config: &NodeConfig) {
+    /// Refuses a pose from a second publisher while the first still
+    /// publishes (its last pose at most `stale_timeout_s` ago: a publisher
+    /// that restarts later is a new source, not a second one).
+    fn one_writer(&mut self, writer: Writer, received: Time, config: &NodeConfig) -> Result<(), InputError> {
+        let Some(w) = writer else { return Ok(()) };
+        match self.last_writer.replace((w, received)) {
+            Some((other, at)) if other != w && age(received, at) <= config.stale_timeout_s => Err(InputError::TwoWriters),
+            _ => Ok(()),
+        }
+    }
+
+    /// Refuses a pose that jumps from the last one faster than
+    /// `max_track_speed` (plus [`POSITION_NOISE_M`]). A lone outlier is
+    /// refused, and the pose after it too; two sources, alternating, are
+    /// refused for as long as both publish.
+    fn no_jump(&mut self, s: &PoseState, config: &NodeConfig) -> Result<(), InputError> {
+        let Some((t, p)) = self.last_pose_in.replace((s.stamp, s.position)) else {
+            return Ok(());
+        };
+        let dt = age(s.stamp, t).max(0.0);
+        let jump = (0..3).map(|d| (s.position[d] - p[d]).powi(2)).sum::<f64>().sqrt();
+        if jump > config.max_track_speed * dt + POSITION_NOISE_M {
+            return Err(InputError::Jump {
+                jump,
+                dt,
+                limit: config.max_track_speed,
+            });
+        }
+        Ok(())
+    }
+
+    fn accept_pose(
+        &mut self,
+        got: Result<PoseState, InputError>,
+        (stamp, writer): (Time, Writer),
+        received: Time,
+        config: &NodeConfig,
+    ) {
         let last = self.pose.map(|p| p.stamp);
-        let got = got.and_then(|s| in_order(s.stamp, last, received, config.stale_timeout_s).map(|_| s));
+        let got = got
+            .and_then(|s| self.one_writer(writer, received, config).map(|_| s))
+            .and_then(|s| in_order(s.stamp, last, received, config.stale_timeout_s).map(|_| s))
+            .and_then(|s| self.no_jump(&s, config).map(|_| s));
         let got = got.map(|mut s| {
             s.track_velocity = self.pose.and_then(|prev| {
                 let dt = age(s.stamp, prev.stamp);
@@ -233,16 +334,27 @@ impl Track {
         self.rejections += u64::from(settle(got, (&mut self.pose, &mut self.pose_rejected), stamp, true));
     }
 
-    /// A `geometry_msgs/msg/PoseStamped` arrived; `received` is the node's
-    /// clock at arrival, standing in for an unset stamp.
+    /// A `geometry_msgs/msg/PoseStamped` arrived from an unknown writer;
+    /// `received` is the node's clock at arrival, standing in for an unset
+    /// stamp.
     pub fn on_pose(&mut self, msg: &PoseStamped, received: Time, config: &NodeConfig) {
-        let stamp = stamp_or(msg.header.stamp, received);
-        let s = pose_state(stamp, &msg.header.frame_id, &msg.pose, None, config);
-        self.accept_pose(s, stamp, received, config);
+        self.on_pose_from(msg, None, received, config);
     }
 
-    /// A `nav_msgs/msg/Odometry` arrived.
+    /// A `nav_msgs/msg/Odometry` arrived from an unknown writer.
     pub fn on_odometry(&mut self, msg: &Odometry, received: Time, config: &NodeConfig) {
+        self.on_odometry_from(msg, None, received, config);
+    }
+
+    /// [`Track::on_pose`] from `writer`.
+    pub fn on_pose_from(&mut self, msg: &PoseStamped, writer: Writer, received: Time, config: &NodeConfig) {
+        let stamp = stamp_or(msg.header.stamp, received);
+        let s = pose_state(stamp, &msg.header.frame_id, &msg.pose, None, config);
+        self.accept_pose(s, (stamp, writer), received, config);
+    }
+
+    /// [`Track::on_odometry`] from `writer`.
+    pub fn on_odometry_from(&mut self, msg: &Odometry, writer: Writer, received: Time, config: &NodeConfig) {
         let stamp = stamp_or(msg.header.stamp, received);
         let v = msg.twist.twist.linear;
         let s = pose_state(
@@ -252,7 +364,7 @@ impl Track {
             Some([v.x, v.y, v.z]),
             config,
         );
-        self.accept_pose(s, stamp, received, config);
+        self.accept_pose(s, (stamp, writer), received, config);
     }
 
     /// A `sensor_msgs/msg/Range` arrived.
@@ -283,6 +395,10 @@ impl Track {
     /// An input that could not even be decoded: refused like a bad one
     /// (`pose`: a pose or odometry; else a range).
     pub fn refuse(&mut self, pose: bool, received: Time, why: InputError) {
+        let why = match why {
+            InputError::Undecodable(s) => InputError::Undecodable(echo(&s)),
+            why => why,
+        };
         let r = Some(Rejection { stamp: received, why });
         if pose {
             self.pose_rejected = r;
@@ -325,13 +441,13 @@ impl Inputs {
         }
     }
 
-    /// Hands `msg` to the track of `aircraft`; `received` is the node's
-    /// clock at arrival.
-    pub fn apply(&mut self, aircraft: usize, msg: &InputMsg, received: Time, config: &NodeConfig) {
+    /// Hands `msg`, published by `writer`, to the track of `aircraft`;
+    /// `received` is the node's clock at arrival.
+    pub fn apply(&mut self, aircraft: usize, (msg, writer): (&InputMsg, Writer), received: Time, config: &NodeConfig) {
         let t = &mut self.tracks[aircraft];
         match msg {
-            InputMsg::Pose(m) => t.on_pose(m, received, config),
-            InputMsg::Odometry(m) => t.on_odometry(m, received, config),
+            InputMsg::Pose(m) => t.on_pose_from(m, writer, received, config),
+            InputMsg::Odometry(m) => t.on_odometry_from(m, writer, received, config),
             InputMsg::Range(m) => t.on_range(m, received, config),
         }
     }
@@ -431,5 +547,102 @@ mod tests {
         ));
         t.on_range(&r(6.0, 3), now, &c);
         assert_eq!(t.height.unwrap().height, Some(6.0));
+    }
+
+    fn at(sec: i32, nanosec: u32) -> Time {
+        Time { sec, nanosec }
+    }
+
+    /// Two publishers for one id, their poses 2.6 m apart and stamped
+    /// 0.2 ms apart (13 km/s between them): refused by their writers live,
+    /// by the jump in a bag (no writers); one aircraft at 100 m/s and a
+    /// publisher that restarts after the timeout pass.
+    #[test]
+    fn two_sources_for_one_aircraft_are_refused() {
+        let c = NodeConfig::default();
+        let p = |x: f64, t: Time| PoseStamped::new("world", t, [x, 0.0, 100.0], Quaternion::from_yaw(0.0));
+        let (a, b) = (Some([1; 16]), Some([2; 16]));
+        let (t0, t1) = (at(1, 0), at(1, 200_000));
+        let mut live = Track::default();
+        live.on_pose_from(&p(0.0, t0), a, t0, &c);
+        live.on_pose_from(&p(2.6, t1), b, t1, &c);
+        assert_eq!(live.pose_rejected.as_ref().unwrap().why, InputError::TwoWriters);
+        assert_eq!(live.pose.unwrap().position[0], 0.0);
+        let mut bag = Track::default();
+        bag.on_pose(&p(0.0, t0), t0, &c);
+        bag.on_pose(&p(2.6, t1), t1, &c);
+        let why = &bag.pose_rejected.as_ref().unwrap().why;
+        assert!(matches!(why, InputError::Jump { jump, .. } if (jump - 2.6).abs() < 1e-12), "{why}");
+        assert!(why.to_string().contains("max_track_speed 500"), "{why}");
+        // One aircraft at 100 m/s, 20 poses a second: every pose taken.
+        let mut one = Track::default();
+        for k in 0..20u32 {
+            let t = at(1, k * 50_000_000);
+            one.on_pose_from(&p(5.0 * f64::from(k), t), a, t, &c);
+            assert!(one.pose_rejected.is_none(), "{k}: {:?}", one.pose_rejected);
+        }
+        // Its publisher restarts (a new writer) after stale_timeout_s.
+        let later = at(3, 0);
+        one.on_pose_from(&p(95.0 + 100.0 * 2.05, later), b, later, &c);
+        assert!(one.pose_rejected.is_none(), "{:?}", one.pose_rejected);
+    }
+
+    /// A wing rolled 180° or banked 90° cannot carry the modelled lift:
+    /// refused with the bank and the limit; 30° of bank at 30° of pitch,
+    /// in ENU and in NED, passes.
+    #[test]
+    fn attitudes_beyond_the_bank_limit_are_refused() {
+        let c = NodeConfig::default();
+        let (h, q) = (0.5f64, std::f64::consts::FRAC_PI_4);
+        let refused = |frame: &str, quat: [f64; 4]| {
+            let mut t = Track::default();
+            t.on_pose(&pose(frame, [0.0; 3], quat), ONE, &c);
+            t.pose_rejected.map(|r| r.why)
+        };
+        // Rolled 180° about x.
+        let why = refused("world", [1.0, 0.0, 0.0, 0.0]).unwrap();
+        assert!(
+            matches!(why, InputError::Bank { bank_deg, limit: 60.0 } if (bank_deg.abs() - 180.0).abs() < 1e-9),
+            "{why}"
+        );
+        assert!(why.to_string().contains("max_bank_deg 60"), "{why}");
+        // Banked 90° right wing down, NED/FRD.
+        let why = refused("world_ned", [q.sin(), 0.0, 0.0, q.cos()]).unwrap();
+        assert!(matches!(why, InputError::Bank { bank_deg, .. } if (bank_deg - 90.0).abs() < 1e-9), "{why}");
+        // 30° bank then 30° pitch (body-fixed, roll first): fine in both.
+        let r = UnitQuaternion::from_euler_angles(h * std::f64::consts::FRAC_PI_3, -h * std::f64::consts::FRAC_PI_3, 0.0);
+        let quat = [r.i, r.j, r.k, r.w];
+        assert_eq!(refused("world", quat), None);
+        assert_eq!(refused("world_ned", quat), None);
+        assert!((bank(&r).to_degrees() - 30.0).abs() < 1e-9);
+    }
+
+    /// Positions where f64 no longer resolves the offsets (1e20 m: 16 km
+    /// steps) are refused; Earth-centred coordinates pass.
+    #[test]
+    fn positions_beyond_f64_resolution_are_refused() {
+        let c = NodeConfig::default();
+        let mut t = Track::default();
+        t.on_pose(&pose("world", [1e20, 0.0, 10.0], [0.0, 0.0, 0.0, 1.0]), ONE, &c);
+        assert_eq!(t.pose_rejected.as_ref().unwrap().why, InputError::BeyondResolution(1e20));
+        t.on_pose(&pose("world", [6.4e6, -3.0e6, 10.0], [0.0, 0.0, 0.0, 1.0]), ONE, &c);
+        assert!(t.pose_rejected.is_none() && t.pose.is_some());
+    }
+
+    /// A 60 kB frame id with terminal escapes comes back in the refusal
+    /// (which the advice, /diagnostics and the log repeat) cut to the echo
+    /// limit and escaped; so does an undecodable message's complaint.
+    #[test]
+    fn input_strings_are_echoed_bounded_and_escaped() {
+        let c = NodeConfig::default();
+        let mut t = Track::default();
+        let frame = format!("\u{1b}]0;owned\u{7}{}", "x".repeat(60_000));
+        t.on_pose(&pose(&frame, [0.0; 3], [0.0, 0.0, 0.0, 1.0]), ONE, &c);
+        let said = t.pose_rejected.as_ref().unwrap().why.to_string();
+        assert!(said.len() < crate::bounded::ECHO_LIMIT + 80, "{} bytes", said.len());
+        assert!(!said.contains('\u{1b}') && said.contains("\\u{1b}]0;owned\\u{7}x"), "{said}");
+        t.refuse(true, ONE, InputError::Undecodable("\u{1b}[2J".repeat(10_000)));
+        let said = t.pose_rejected.as_ref().unwrap().why.to_string();
+        assert!(said.len() < crate::bounded::ECHO_LIMIT + 40 && !said.contains('\u{1b}'), "{said}");
     }
 }

@@ -118,7 +118,7 @@ pub fn replay<E: From<BagError>>(
             if let Some(input) = &routes[msg.topic] {
                 summary.inputs += 1;
                 match decode(input.kind, &msg.data) {
-                    Ok(decoded) => inputs.apply(input.aircraft, &decoded, now, config),
+                    Ok(decoded) => inputs.apply(input.aircraft, (&decoded, None), now, config),
                     Err(e) => {
                         summary.undecodable += 1;
                         let why = InputError::Undecodable(e.to_string());

@@ -17,7 +17,7 @@ use serde::de::DeserializeOwned;
 use super::args::{ArgsError, Naming, RosArgs};
 use super::config::{InputReliability, NodeConfig};
 use super::cycle::{self, CycleOutput, NODE_NAME};
-use super::inputs::{InputError, InputMsg, Inputs};
+use super::inputs::{InputError, InputMsg, Inputs, Writer};
 use super::logging::Rosout;
 use super::msgs::{Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray, Time, Vector3Stamped};
 use super::optimizer::Background;
@@ -35,6 +35,8 @@ pub enum NodeError {
     Params(#[from] ParamError),
     #[error(transparent)]
     Load(#[from] LoadError),
+    #[error(transparent)]
+    Topics(#[from] topics::Collision),
     #[error("ROS_DOMAIN_ID `{0}` is not a domain id (0–232)")]
     DomainId(String),
     #[error("secure DDS: {0}")]
@@ -77,6 +79,7 @@ impl Launch {
         let naming = Naming::new(&args, NODE_NAME);
         let params = Parameters::load(&args.params_files, &args.overrides, &naming.fqn())?;
         let config = params.config()?;
+        topics::check(&config, &naming)?;
         Ok(Launch {
             params,
             config,
@@ -140,7 +143,8 @@ pub fn publisher<M: Serialize>(
         .map_err(ros("create publisher"))
 }
 
-/// Spawns a task that hands every message on `fqn` to `f`.
+/// Spawns a task that hands every message on `fqn` to `f`, with its
+/// writer's GUID.
 fn subscribe<M, F, G>(
     rt: &tokio::runtime::Handle,
     node: &mut Node,
@@ -151,7 +155,7 @@ fn subscribe<M, F, G>(
 ) -> Result<(), NodeError>
 where
     M: DeserializeOwned + 'static + Send + Sync,
-    F: FnMut(M) + Send + 'static,
+    F: FnMut(M, Writer) + Send + 'static,
     G: FnMut(String) + Send + 'static,
 {
     let t = topic(node, fqn, ty, qos)?;
@@ -165,15 +169,15 @@ where
         let mut warnings = RateLimited::new(std::time::Duration::from_secs(10));
         while let Some(r) = stream.next().await {
             match r {
-                Ok((m, _info)) => {
+                Ok((m, info)) => {
                     tracing::trace!("{name}: message");
-                    f(m)
+                    f(m, Some(info.publisher_gid().to_bytes16()))
                 }
                 // A sample that does not decode is refused like a bad one
                 // (flagged in the advice, as the replay does), and said
                 // in the log at most every ten seconds.
                 Err(e) => {
-                    let why = format!("{e:?}");
+                    let why = crate::bounded::echo(&format!("{e:?}"));
                     if let Some(quiet) = warnings.allow(Instant::now()) {
                         let since = if quiet > 0 {
                             format!(" ({quiet} more since the last warning)")
@@ -347,23 +351,23 @@ fn subscribe_inputs(
             f(&mut lock(&inp), t.unwrap_or_default(), &config);
         });
         let apply = with_inputs.clone();
-        let feed = move |m: InputMsg| apply(&|i, t, c| i.apply(a, &m, t, c));
+        let feed = move |m: InputMsg, w: Writer| apply(&|i, t, c| i.apply(a, (&m, w), t, c));
         let pose = input.kind != Kind::Range;
         let refuse = move |why: String| {
             with_inputs(&|i, t, _| i.tracks[a].refuse(pose, t, InputError::Undecodable(why.clone())))
         };
         let (name, ty) = (&input.name, input.kind.ros_type());
         match input.kind {
-            Kind::Pose => subscribe(rt, node, name, ty, &qos_in, (move |m| feed(InputMsg::Pose(m)), refuse))?,
+            Kind::Pose => subscribe(rt, node, name, ty, &qos_in, (move |m, w| feed(InputMsg::Pose(m), w), refuse))?,
             Kind::Odometry => subscribe(
                 rt,
                 node,
                 name,
                 ty,
                 &qos_in,
-                (move |m| feed(InputMsg::Odometry(m)), refuse),
+                (move |m, w| feed(InputMsg::Odometry(m), w), refuse),
             )?,
-            Kind::Range => subscribe(rt, node, name, ty, &qos_in, (move |m| feed(InputMsg::Range(m)), refuse))?,
+            Kind::Range => subscribe(rt, node, name, ty, &qos_in, (move |m, w| feed(InputMsg::Range(m), w), refuse))?,
         }
     }
     Ok(())
@@ -381,7 +385,7 @@ fn subscribe_clock(
     let qos = QosProfile::subscription_default()
         .reliability(Reliability::BestEffort)
         .history(History::KeepLast { depth: 1 });
-    let tick = move |m: Clock| {
+    let tick = move |m: Clock, _: Writer| {
         *lock(&sim_clock) = Some(m.clock);
         clock_tx.send_replace(Some(m.clock));
     };

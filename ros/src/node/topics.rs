@@ -1,5 +1,10 @@
 //! The node's topics, resolved once for the live node and the replay: which
 //! input each name carries, and where each output goes, with their ROS types.
+//! [`check`] refuses a configuration in which two of them, or one of them
+//! and a topic every node has (`/rosout`, `/parameter_events`, `/clock`),
+//! resolve to one name: two types on one topic fail in DDS, and one type
+//! twice (two aircraft's poses on one topic, an output on an input) would
+//! mix what should stay apart.
 
 use super::args::Naming;
 use super::config::{NodeConfig, PoseSource};
@@ -16,6 +21,20 @@ pub const FLOAT64: RosType = ("std_msgs", "Float64");
 pub const VECTOR3_STAMPED: RosType = ("geometry_msgs", "Vector3Stamped");
 pub const DIAGNOSTICS: RosType = ("diagnostic_msgs", "DiagnosticArray");
 pub const MARKERS: RosType = ("visualization_msgs", "MarkerArray");
+pub const LOG: RosType = ("rcl_interfaces", "Log");
+pub const PARAMETER_EVENT: RosType = ("rcl_interfaces", "ParameterEvent");
+
+/// Two of the node's topics resolve to one name.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("topic `{name}` would be both {first} and {second}: give each a topic of its own")]
+pub struct Collision {
+    /// The resolved name.
+    pub name: String,
+    /// What the name was first, and what else, each with the parameter
+    /// (and the remap) that put it there.
+    pub first: String,
+    pub second: String,
+}
 
 /// `package/msg/Type`, as bags name types.
 pub fn type_name((package, ty): RosType) -> String {
@@ -96,5 +115,116 @@ impl OutputTopics {
             diagnostics: naming.resolve(&config.topics.diagnostics),
             markers: config.publish_markers.then(|| naming.resolve(&config.topics.markers)),
         }
+    }
+}
+
+/// Refuses two of the node's topics on one resolved name: its inputs, its
+/// outputs and the topics every node has (its log on `/rosout`, its
+/// parameter events, the `/clock` it follows with `use_sim_time`). The error
+/// names each side's parameter and, if a remap moved it, the remap.
+pub fn check(config: &NodeConfig, naming: &Naming) -> Result<(), Collision> {
+    let t = &config.topics;
+    let mut all: Vec<(String, RosType, String)> = vec![
+        ("/rosout".into(), LOG, "the node's log".into()),
+        ("/parameter_events".into(), PARAMETER_EVENT, "the parameter events".into()),
+        ("/clock".into(), CLOCK, "the clock (use_sim_time)".into()),
+    ];
+    let mut add = |name: String, ty: RosType, what: String| {
+        let note = match naming.remap_of(&name) {
+            Some((from, to)) => format!(", remapped by `-r {from}:={to}`"),
+            None => String::new(),
+        };
+        all.push((naming.resolve(&name), ty, format!("{what}{note}")));
+    };
+    for input in inputs(config, naming) {
+        let id = &config.aircraft_ids[input.aircraft];
+        let key = match input.kind {
+            Kind::Pose => ("pose", &t.pose),
+            Kind::Odometry => ("odom", &t.odom),
+            Kind::Range => ("altitude", &t.altitude),
+        };
+        add(format!("{id}/{}", key.1), input.kind.ros_type(), format!("{id}'s input (topics.{}", key.0));
+    }
+    add(t.advice.clone(), ADVICE, "the advice (topics.advice".into());
+    for id in &config.aircraft_ids {
+        add(format!("{id}/{}", t.drag_ratio), FLOAT64, format!("{id}'s drag ratio (topics.drag_ratio"));
+        let what = format!("{id}'s recommended offset (topics.recommended_offset");
+        add(format!("{id}/{}", t.recommended_offset), VECTOR3_STAMPED, what);
+    }
+    add(t.diagnostics.clone(), DIAGNOSTICS, "the diagnostics (topics.diagnostics".into());
+    if config.publish_markers {
+        add(t.markers.clone(), MARKERS, "the markers (topics.markers".into());
+    }
+    let described = |(_, ty, what): &(String, RosType, String)| {
+        // The standard topics have no parameter, hence no parenthesis open.
+        let close = if what.contains('(') { ")" } else { "" };
+        format!("{what}{close}, {}", type_name(*ty))
+    };
+    for (i, later) in all.iter().enumerate() {
+        if let Some(first) = all[..i].iter().find(|e| e.0 == later.0) {
+            return Err(Collision {
+                name: later.0.clone(),
+                first: described(first),
+                second: described(later),
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::node::args::RosArgs;
+
+    fn naming(remaps: &[(&str, &str)]) -> Naming {
+        let args = RosArgs {
+            remaps: remaps.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect(),
+            ..RosArgs::default()
+        };
+        Naming::new(&args, "formation_drag_node")
+    }
+
+    /// The collisions of the issue, each refused naming both sides: two
+    /// outputs of two types on one topic, an output on the node's log, an
+    /// output remapped onto an input, two aircraft remapped onto one pose
+    /// topic. The shipped configuration has none.
+    #[test]
+    fn colliding_topics_are_refused_naming_both_sides() {
+        let c = NodeConfig::default();
+        assert_eq!(check(&c, &naming(&[])), Ok(()));
+        let with = |f: &dyn Fn(&mut NodeConfig)| {
+            let mut c = NodeConfig::default();
+            f(&mut c);
+            c
+        };
+        let e = check(&with(&|c| c.topics.markers = "drag_advice".into()), &naming(&[])).unwrap_err();
+        assert_eq!(e.name, "/drag_advice");
+        assert!(e.first.starts_with("the advice (topics.advice)") && e.second.contains("topics.markers"), "{e}");
+        assert!(e.second.contains("visualization_msgs/msg/MarkerArray"), "{e}");
+        let e = check(&with(&|c| c.topics.diagnostics = "/rosout".into()), &naming(&[])).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "topic `/rosout` would be both the node's log, rcl_interfaces/msg/Log and the diagnostics \
+             (topics.diagnostics), diagnostic_msgs/msg/DiagnosticArray: give each a topic of its own"
+        );
+        let e = check(
+            &with(&|c| c.topics.drag_ratio = "recommended_offset".into()),
+            &naming(&[]),
+        )
+        .unwrap_err();
+        assert_eq!(e.name, "/lead/recommended_offset");
+        let e = check(&c, &naming(&[("drag_advice", "/left1/pose")])).unwrap_err();
+        assert!(e.first.contains("left1's input (topics.pose)"), "{e}");
+        assert!(e.second.contains("remapped by `-r drag_advice:=/left1/pose`"), "{e}");
+        let e = check(&c, &naming(&[("lead/pose", "/mocap/a"), ("left1/pose", "/mocap/a")])).unwrap_err();
+        assert!(e.first.contains("lead's input") && e.second.contains("left1's input"), "{e}");
+        assert!(e.second.contains("-r left1/pose:=/mocap/a"), "{e}");
+        // Markers off: their topic is free.
+        let c = with(&|c| {
+            c.topics.markers = "drag_advice".into();
+            c.publish_markers = false;
+        });
+        assert_eq!(check(&c, &naming(&[])), Ok(()));
     }
 }
