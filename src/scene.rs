@@ -2,6 +2,12 @@
 //! from YAML. Unknown keys are rejected; [`Scene::validate`] checks values.
 //! A scene file may also say what the optimiser may do (an `advice`
 //! section, [`SceneFile`]); the scene itself knows nothing of advice.
+//!
+//! What a scene may ask is bounded by what it means: YAML nested deeper
+//! than [`MAX_YAML_DEPTH`] is refused before it is parsed (100 000 nested
+//! sequences parsed in quadratic time), lengths lie in a physical range
+//! (`geometry::spec`), the wings of a formation are resolved by at least
+//! [`MIN_FORMATION_PANELS`] strips, and no two wings overlap.
 
 use serde::{Deserialize, Serialize};
 
@@ -9,7 +15,7 @@ use crate::InvalidValue;
 use crate::advice::settings::{AdviceSettings, ValidSettings};
 use crate::geometry::GeometryError;
 use crate::geometry::lattice::Wake;
-use crate::geometry::spec::SurfaceSpec;
+use crate::geometry::spec::{LENGTH_RANGE, MAX_POSITION, SurfaceSpec};
 use crate::vortex::core::CoreKind;
 use crate::vortex::rollup::RollupSettings;
 
@@ -100,6 +106,7 @@ impl SceneFile {
     /// Parses and validates a YAML scene file. A value of the wrong type
     /// or an unknown key is named by its path (`surfaces[1].span`).
     pub fn from_yaml(text: &str) -> Result<Self, SceneError> {
+        check_yaml_depth(text).map_err(SceneError::Parse)?;
         let mut doc: serde_norway::Value =
             serde_norway::from_str(text).map_err(|e| SceneError::Parse(e.to_string()))?;
         let advice = match doc.as_mapping_mut().and_then(|m| m.remove("advice")) {
@@ -108,6 +115,7 @@ impl SceneFile {
         };
         let scene: Scene = typed(doc, "")?;
         scene.validate()?;
+        scene.check_panel_floor()?;
         Ok(SceneFile {
             scene,
             advice: advice.validated()?,
@@ -132,6 +140,58 @@ fn typed<T: serde::de::DeserializeOwned>(value: serde_norway::Value, prefix: &st
         SceneError::Parse(format!("{at}{}", e.inner()))
     })
 }
+
+/// The deepest nesting a YAML document this project reads may have (a
+/// scene, a parameters file, a bag's metadata: none needs more than 8).
+pub const MAX_YAML_DEPTH: usize = 64;
+
+/// Refuses YAML nested deeper than [`MAX_YAML_DEPTH`], before any parser
+/// sees it: flow collections (`[`, `{`) are counted outside quotes and
+/// comments; a block collection's depth is at most the column its content
+/// starts at (each level indents by at least one column, a compact `- `
+/// by two). The error names the line.
+pub fn check_yaml_depth(text: &str) -> Result<(), String> {
+    let mut flow = 0usize;
+    let too_deep = |line: usize| Err(format!("line {line}: nested deeper than the {MAX_YAML_DEPTH} levels a document may have"));
+    for (i, line) in text.lines().enumerate() {
+        let rest = line.trim_start_matches([' ', '-', '?', ':']);
+        if flow == 0 && line.len() - rest.len() > MAX_YAML_DEPTH {
+            return too_deep(i + 1);
+        }
+        let mut quote = None;
+        let mut prev = ' ';
+        for c in rest.chars() {
+            match (quote, c) {
+                (Some(q), c) if c == q => quote = None,
+                (Some(_), _) => {}
+                (None, '\'' | '"') => quote = Some(c),
+                (None, '#') if prev == ' ' || prev == '\t' => break,
+                (None, '[' | '{') => {
+                    flow += 1;
+                    if flow > MAX_YAML_DEPTH {
+                        return too_deep(i + 1);
+                    }
+                }
+                (None, ']' | '}') => flow = flow.saturating_sub(1),
+                _ => {}
+            }
+            prev = c;
+        }
+    }
+    Ok(())
+}
+
+/// The fewest spanwise strips of each aircraft's main wing in a scene of
+/// more than one aircraft (and of the node's `model.panels`): with fewer, a
+/// trailer's drag ratio at 20 % tip overlap loses its sign or strays far
+/// from 40 strips' (8 strips: −0.50 against 0.50). `tests/panel_floor.rs`
+/// is the study that sets it.
+pub const MIN_FORMATION_PANELS: usize = 12;
+
+/// The smallest vertical gap between two wings that overlap in plan
+/// view, in root chords of the smaller: closer, they are one wing through
+/// another, which no lattice resolves.
+pub const MIN_OVERLAP_GAP_CHORDS: f64 = 0.1;
 
 /// The most memory a scene's linear systems may take, bytes: beyond it a
 /// scene is refused before anything is allocated.
@@ -207,17 +267,18 @@ impl Scene {
         if self.surfaces.is_empty() {
             return bad("surfaces", "must list at least one surface".into());
         }
-        if !(self.core_radius.is_finite() && self.core_radius >= 0.0) {
+        let longest = LENGTH_RANGE[1];
+        if !(0.0..=longest).contains(&self.core_radius) {
             return bad(
                 "core_radius",
-                format!("must be finite and ≥ 0, got {}", self.core_radius),
+                format!("must be from 0 to {longest}, got {}", self.core_radius),
             );
         }
         self.rollup.validate()?;
         if let Some(h) = self.ground_height
-            && !(h.is_finite() && h > 0.0)
+            && !(h > 0.0 && h <= MAX_POSITION)
         {
-            return bad("ground_height", format!("must be a positive finite number, got {h}"));
+            return bad("ground_height", format!("must be above 0 and at most {MAX_POSITION:e}, got {h}"));
         }
         let mut seen = std::collections::HashSet::new();
         let mut first_of_aircraft = std::collections::HashSet::new();
@@ -251,6 +312,76 @@ impl Scene {
                 "leader",
                 format!("`{}` is not the aircraft of any surface", self.leader_id()),
             );
+        }
+        self.no_overlap()
+    }
+
+    /// Refuses a formation (more than one aircraft) whose main wing has
+    /// fewer than [`MIN_FORMATION_PANELS`] strips: what a scene file and
+    /// the node may ask. The library solves coarser lattices (the study
+    /// behind the floor does).
+    pub fn check_panel_floor(&self) -> Result<(), SceneError> {
+        let first = self.surfaces.first().map(|s| s.aircraft_id());
+        if self.surfaces.iter().all(|s| Some(s.aircraft_id()) == first) {
+            return Ok(());
+        }
+        for (i, s) in self.surfaces.iter().enumerate() {
+            let main = self.main_surface(s.aircraft_id()).is_some_and(|m| std::ptr::eq(m, s));
+            if main && s.strips() < MIN_FORMATION_PANELS {
+                return Err(SceneError::Invalid(InvalidValue::new(
+                    format!("surfaces[{i}].panels"),
+                    format!(
+                        "{} strips are fewer than the {MIN_FORMATION_PANELS} a wing of a formation needs (below, a trailer's ratio at tip overlap can lose its sign: tests/panel_floor.rs)",
+                        s.strips()
+                    ),
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Refuses two surfaces that overlap in plan view (streamwise and
+    /// spanwise, each by more than a millionth of the larger span) with
+    /// less than [`MIN_OVERLAP_GAP_CHORDS`] between them vertically.
+    /// Their extents are the lattice's, unpitched: leading to trailing
+    /// edge, tip to tip, and the quarter-chord line's heights.
+    fn no_overlap(&self) -> Result<(), SceneError> {
+        use crate::geometry::planform::BodyStrips;
+        let boxes: Vec<[[f64; 2]; 3]> = self
+            .surfaces
+            .iter()
+            .map(|s| {
+                let body = BodyStrips::new(s);
+                let mut b = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
+                for (n, c) in body.nodes.iter().zip(&body.node_chords) {
+                    let ends = [[n[0] - 0.25 * c, n[0] + 0.75 * c], [n[1], n[1]], [n[2], n[2]]];
+                    for d in 0..3 {
+                        b[d][0] = b[d][0].min(ends[d][0] + s.position[d]);
+                        b[d][1] = b[d][1].max(ends[d][1] + s.position[d]);
+                    }
+                }
+                b
+            })
+            .collect();
+        let overlap = |a: [f64; 2], b: [f64; 2]| a[1].min(b[1]) - a[0].max(b[0]);
+        for j in 0..boxes.len() {
+            for i in 0..j {
+                let (s, t) = (&self.surfaces[i], &self.surfaces[j]);
+                let tiny = 1e-6 * s.span.max(t.span);
+                let gap = -overlap(boxes[i][2], boxes[j][2]);
+                let least = MIN_OVERLAP_GAP_CHORDS * s.root_chord.min(t.root_chord);
+                if overlap(boxes[i][0], boxes[j][0]) > tiny && overlap(boxes[i][1], boxes[j][1]) > tiny && gap < least {
+                    return Err(SceneError::Invalid(InvalidValue::new(
+                        format!("surfaces[{j}].position"),
+                        format!(
+                            "`{}` overlaps `{}` in plan view {:.3} apart vertically, closer than {least} ({MIN_OVERLAP_GAP_CHORDS} root chords): one wing through another",
+                            t.id,
+                            s.id,
+                            gap.max(0.0)
+                        ),
+                    )));
+                }
+            }
         }
         Ok(())
     }

@@ -8,14 +8,16 @@ use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::{Scene, Trim};
 use formation_drag::solve::{SolveError, solve};
 
+/// Coincident surfaces, once a "singular system" from the solver, are
+/// refused before it, naming the surfaces.
 #[test]
-fn coincident_surfaces_are_a_singular_system() {
+fn coincident_surfaces_are_refused_as_overlapping() {
     let a = wing("a", 10.0, 1.0, 20, Spacing::Cosine, 5.0);
     let mut b = a.clone();
     b.id = "b".into();
     let e = solve(&scene(vec![a, b], Wake::Freestream, Trim::None, None)).unwrap_err();
-    assert!(matches!(e, SolveError::Linear(_)), "{e}");
-    assert!(e.to_string().contains("singular"), "{e}");
+    assert!(!matches!(e, SolveError::Linear(_)), "{e}");
+    assert!(e.to_string().contains("`b` overlaps `a`"), "{e}");
 }
 
 /// A control point exactly on a singular trailing leg of another wing gets

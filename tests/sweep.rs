@@ -38,11 +38,15 @@ fn points_equal_direct_solves_and_the_v_stays_symmetric() {
 
 #[test]
 fn overlapping_wings_leave_a_hole_not_a_failure() {
-    // At Δy = 0 the two trailers coincide.
+    // At Δy = 0 the two trailers coincide; at 4 their spans run 2 m
+    // through each other, side by side at one Δx and Δz.
     let t = sweep(&v(), &[Axis::new(Param::Dy, 0.0, 8.0, 3, &[])], &|| {}).unwrap();
-    assert!(t.rows[0][1..].iter().all(|x| x.is_nan()), "{:?}", t.rows[0]);
+    for r in &t.rows[..2] {
+        assert!(r[1..].iter().all(|x| x.is_nan()), "{r:?}");
+    }
     assert!(t.rows[2][1..].iter().all(|x| x.is_finite()));
-    assert_eq!(t.failures.len(), 1);
+    assert_eq!(t.failures.len(), 2);
+    assert!(t.failures[1].contains("`right` overlaps `left`"), "{}", t.failures[1]);
     assert!(t.csv().lines().nth(1).unwrap().contains("NaN"));
 }
 

@@ -119,8 +119,13 @@ fn bad_parameters_are_refused_by_name() {
     assert!(e.contains("pose_source") && e.contains("gps"), "{e}");
     let e = load(&wrap("    leader: nobody\n")).unwrap_err().to_string();
     assert!(e.contains("leader") && e.contains("nobody"), "{e}");
-    let e = load(&wrap("    model: {panels: 1}\n")).unwrap_err().to_string();
-    assert!(e.contains("model.panels"), "{e}");
+    // The floor tests/panel_floor.rs sets (8 strips once published -0.15,
+    // status ok, for a trailer at tip overlap).
+    for panels in [1, 8, 11] {
+        let e = load(&wrap(&format!("    model: {{panels: {panels}}}\n"))).unwrap_err().to_string();
+        assert!(e.contains("model.panels") && e.contains("at least 12"), "{e}");
+    }
+    assert_eq!(load(&wrap("    model: {panels: 12}\n")).unwrap().model.panels, 12);
     // The rolled-up wake and its settings.
     let c = load(&wrap(
         "    model: {wake: rollup, rollup_distance: 4.0, rollup_core: 0.03}\n",
@@ -255,4 +260,13 @@ fn a_params_file_that_is_no_regular_file_is_refused_unread() {
         let e = Parameters::load(&[path], &[], FQN).unwrap_err().to_string();
         assert!(e.contains(path) && e.contains("not a regular file"), "{e}");
     }
+}
+
+/// A parameters file nested 100 000 deep is refused before it is parsed
+/// (it parsed in quadratic time), naming the file and the line.
+#[test]
+fn a_deeply_nested_params_file_is_refused_unparsed() {
+    let text = format!("/**:\n  ros__parameters:\n    aircraft_ids: {}{}\n", "[".repeat(100_000), "]".repeat(100_000));
+    let e = Parameters::default().load_file("deep.yaml", &text, FQN).unwrap_err().to_string();
+    assert!(e.contains("deep.yaml") && e.contains("line 3") && e.contains("nested deeper"), "{e}");
 }

@@ -43,6 +43,16 @@ pub enum Planform {
 /// halves then meet at 10°.
 pub const MAX_SYMMETRIC_DIHEDRAL_DEG: f64 = 85.0;
 
+/// The lengths a surface may have (span, chords, section lengths,
+/// reference span), in the scene's unit (metres for the node): from a
+/// tenth of a millimetre to 100 km. Beyond, nothing flies, and 1e308 once
+/// reached the solver, which said only "singular system".
+pub const LENGTH_RANGE: [f64; 2] = [1e-4, 1e5];
+
+/// The farthest a surface's root may lie from the origin, in the scene's
+/// unit: a thousand of the longest spans allowed.
+pub const MAX_POSITION: f64 = 1e8;
+
 /// A straight-tapered panel outboard of the surface's main section (a kink,
 /// a winglet), repeated on both sides of a symmetric surface.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -202,10 +212,12 @@ impl SurfaceSpec {
         if self.id.trim().is_empty() {
             return bad("id", "must not be empty");
         }
-        let positive = [("span", self.span), ("root_chord", self.root_chord)];
-        for (key, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return bad(key, &format!("must be a positive finite number, got {v}"));
+        let [lo, hi] = LENGTH_RANGE;
+        let length = |v: f64| (lo..=hi).contains(&v);
+        let out_of_range = |v: f64| format!("must be a length from {lo} to {hi}, got {v}");
+        for (key, v) in [("span", self.span), ("root_chord", self.root_chord)] {
+            if !length(v) {
+                return bad(key, &out_of_range(v));
             }
         }
         if !(self.taper.is_finite() && self.taper >= 0.0) {
@@ -259,15 +271,21 @@ impl SurfaceSpec {
         if self.position.iter().any(|v| !v.is_finite()) {
             return bad("position", "must be three finite numbers");
         }
-        for (key, v) in [
-            ("reference_area", self.reference_area),
-            ("reference_span", self.reference_span),
-        ] {
-            if let Some(v) = v
-                && !(v.is_finite() && v > 0.0)
-            {
-                return bad(key, &format!("must be a positive finite number, got {v}"));
-            }
+        if let Some(v) = self.position.iter().find(|v| v.abs() > MAX_POSITION) {
+            return bad("position", &format!("must lie within {MAX_POSITION:e} of the origin, got {v}"));
+        }
+        if let Some(v) = self.reference_span
+            && !length(v)
+        {
+            return bad("reference_span", &out_of_range(v));
+        }
+        if let Some(v) = self.reference_area
+            && !(lo * lo..=hi * hi).contains(&v)
+        {
+            return bad(
+                "reference_area",
+                &format!("must be an area from {} to {}, got {v}", lo * lo, hi * hi),
+            );
         }
         if let Some(cl) = self.cl_target
             && !cl.is_finite()
@@ -276,11 +294,8 @@ impl SurfaceSpec {
         }
         for (i, s) in self.sections.iter().enumerate() {
             let key = |k: &str| format!("sections[{i}].{k}");
-            if !(s.length.is_finite() && s.length > 0.0) {
-                return bad(
-                    &key("length"),
-                    &format!("must be a positive finite number, got {}", s.length),
-                );
+            if !length(s.length) {
+                return bad(&key("length"), &out_of_range(s.length));
             }
             if !(s.taper.is_finite() && s.taper >= 0.0) {
                 return bad(&key("taper"), &format!("must be finite and ≥ 0, got {}", s.taper));

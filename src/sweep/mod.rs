@@ -1,5 +1,9 @@
 //! One- and two-dimensional sweeps of a scene over Δx, Δy, Δz, h or α,
 //! solved on both cores: the data behind the paper's Figs 2–6 and 9–15.
+//! A sweep is refused before anything is allocated when its grid has more
+//! than [`MAX_POINTS`] points or its table would take more than
+//! [`MAX_TABLE_BYTES`] (`--steps 100000 --steps2 100000` once aborted the
+//! process on allocation).
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -158,6 +162,13 @@ impl Table {
     }
 }
 
+/// The most points a sweep solves: 100 000 solves are hours of a
+/// formation's lattice.
+pub const MAX_POINTS: usize = 100_000;
+
+/// The most memory a sweep's grid and table may take, bytes.
+pub const MAX_TABLE_BYTES: usize = 1 << 30;
+
 /// A sweep that cannot run as asked.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SweepError {
@@ -214,6 +225,28 @@ pub fn sweep(scene: &Scene, axes: &[Axis], tick: &(dyn Fn() + Sync)) -> Result<T
                 a.param
             )));
         }
+    }
+    let points = axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.steps));
+    let points = match points {
+        Some(n) if n <= MAX_POINTS => n,
+        _ => {
+            let asked: Vec<String> = axes.iter().map(|a| a.steps.to_string()).collect();
+            return Err(SweepError::Invalid(format!(
+                "{} steps make more than the {MAX_POINTS} points a sweep may solve",
+                asked.join(" × ")
+            )));
+        }
+    };
+    // Per point: its row (the axes, a ratio per aircraft, the total) and
+    // its grid coordinates, f64s with a vector's header each.
+    let width = axes.len() + scene.surfaces.len() + 1;
+    let bytes = points.saturating_mul((width + axes.len()) * 8 + 2 * std::mem::size_of::<Vec<f64>>());
+    if bytes > MAX_TABLE_BYTES {
+        return Err(SweepError::Invalid(format!(
+            "{points} points of {width} columns would take {:.1} GiB, more than the {} GiB a sweep may",
+            bytes as f64 / (1u64 << 30) as f64,
+            MAX_TABLE_BYTES >> 30
+        )));
     }
     for m in axes.iter().flat_map(|a| &a.aircraft) {
         if !scene.surfaces.iter().any(|s| s.aircraft_id() == m) {

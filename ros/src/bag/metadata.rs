@@ -30,6 +30,7 @@ impl Metadata {
             why,
         };
         let text = crate::bounded::read_text(&path).map_err(|e| bad(format!("cannot read metadata.yaml: {e}")))?;
+        formation_drag::scene::check_yaml_depth(&text).map_err(bad)?;
         let doc: Value = serde_norway::from_str(&text).map_err(|e| bad(e.to_string()))?;
         let info = doc
             .get("rosbag2_bagfile_information")

@@ -13,7 +13,7 @@ use formation_drag::InvalidValue;
 use formation_drag::advice::settings::{AdviceSettings, Objective, ValidSettings};
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
-use formation_drag::scene::TrimRotation;
+use formation_drag::scene::{MIN_FORMATION_PANELS, TrimRotation};
 use formation_drag::vortex::rollup::RollupSettings;
 
 /// A configuration value that cannot be used: the model's
@@ -496,8 +496,14 @@ impl NodeConfig {
         }
         // Topics that collide once resolved are refused where the names
         // are known: `topics::check`.
-        if self.model.panels < 2 {
-            return bad("model.panels", format!("must be at least 2, got {}", self.model.panels));
+        if self.model.panels < MIN_FORMATION_PANELS {
+            return bad(
+                "model.panels",
+                format!(
+                    "must be at least {MIN_FORMATION_PANELS}, got {}: with fewer strips a trailer's ratio at tip overlap can lose its sign (8 strips: -0.50 where 40 give 0.50)",
+                    self.model.panels
+                ),
+            );
         }
         self.model.rollup()?;
         for id in &self.aircraft_ids {

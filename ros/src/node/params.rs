@@ -370,6 +370,7 @@ impl Parameters {
     /// that matches it, in file order, later keys winning.
     pub fn load_file(&mut self, path: &str, text: &str, fqn: &str) -> Result<(), ParamError> {
         let file_err = |why: String| ParamError::File { path: path.into(), why };
+        formation_drag::scene::check_yaml_depth(text).map_err(file_err)?;
         let doc: Yaml = serde_norway::from_str(text).map_err(|e| file_err(e.to_string()))?;
         let Yaml::Mapping(nodes) = doc else {
             return Err(file_err(
