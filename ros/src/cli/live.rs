@@ -1,6 +1,10 @@
 //! `formation-drag sim` and `formation-drag echo`: a simulated formation
 //! that publishes poses and heights over DDS, and a printer of the node's
 //! advice, so that the node can be run and watched with nothing but cargo.
+//!
+//! `echo` prints what anyone on the domain may publish: every string of an
+//! advice is escaped and bounded before it reaches the terminal, and at
+//! most [`ECHO_WINGS`] wings of one advice are printed.
 
 use std::time::{Duration, Instant};
 
@@ -8,6 +12,7 @@ use futures::StreamExt;
 use ros2_client::{Context, Node, NodeName, NodeOptions, QosProfile, qos::History};
 
 use super::CliError;
+use crate::bounded::{echo as escaped, echo_within};
 use crate::node::msgs::{Clock, FormationAdvice, PoseStamped, Range, Time, WingAdvice};
 use crate::node::ros::{domain_id, publisher, qos_outputs, topic, wall_now};
 use crate::node::security::{self, SecurityEnv};
@@ -184,6 +189,25 @@ const STATUS: [&str; 10] = [
     "model_failed",
 ];
 
+/// The most wings `echo` prints of one advice: far more than a formation
+/// the node can model at its rate; a forged advice of 3000 wings printed
+/// megabytes.
+pub const ECHO_WINGS: usize = 64;
+
+/// `a` fit for a terminal: its strings escaped and bounded (ids to 32
+/// bytes), its wings cut to [`ECHO_WINGS`]; with how many were cut.
+pub fn printable(mut a: FormationAdvice) -> (FormationAdvice, usize) {
+    let cut = a.wings.len().saturating_sub(ECHO_WINGS);
+    a.wings.truncate(ECHO_WINGS);
+    a.header.frame_id = escaped(&a.header.frame_id);
+    a.leader_id = echo_within(&a.leader_id, 32);
+    for w in &mut a.wings {
+        w.id = echo_within(&w.id, 32);
+        w.message = escaped(&w.message);
+    }
+    (a, cut)
+}
+
 /// One advice as a table: a line per wing.
 pub fn table(a: &FormationAdvice) -> String {
     let mut s = format!(
@@ -248,10 +272,16 @@ pub fn echo(
             };
             match got {
                 Some(Ok((a, _))) => {
-                    if yaml {
-                        println!("{}---", serde_norway::to_string(&a).map_err(ros)?);
+                    let (a, cut) = printable(a);
+                    let more = if cut > 0 {
+                        format!("# {cut} more wings not printed\n")
                     } else {
-                        println!("{}", table(&a));
+                        String::new()
+                    };
+                    if yaml {
+                        println!("{}{more}---", serde_norway::to_string(&a).map_err(ros)?);
+                    } else {
+                        println!("{}{more}", table(&a));
                     }
                     seen += 1;
                 }
@@ -261,4 +291,33 @@ pub fn echo(
         }
         Ok(String::new())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A forged advice of 3000 wings, its ids and messages long and full
+    /// of terminal escapes, prints a bounded table with no escape left.
+    #[test]
+    fn a_forged_advice_prints_bounded_and_inert() {
+        let evil = format!("\u{1b}]2;pwned\u{7}\u{1b}[2J{}", "A".repeat(100_000));
+        let wing = WingAdvice {
+            id: evil.clone(),
+            message: evil.clone(),
+            status: 2,
+            ..WingAdvice::default()
+        };
+        let a = FormationAdvice {
+            leader_id: evil.clone(),
+            wings: vec![wing; 3000],
+            ..FormationAdvice::default()
+        };
+        let (a, cut) = printable(a);
+        assert_eq!((a.wings.len(), cut), (ECHO_WINGS, 3000 - ECHO_WINGS));
+        let text = table(&a) + &serde_norway::to_string(&a).unwrap();
+        assert!(!text.contains('\u{1b}') && !text.contains('\u{7}'), "an escape got through");
+        assert!(text.contains("\\u{1b}]2;pwned"), "the escape is shown, not lost");
+        assert!(text.len() < 2 * ECHO_WINGS * 1024, "{} bytes", text.len());
+    }
 }
