@@ -134,3 +134,43 @@ fn devices_and_oversized_files_are_refused_by_name() {
     assert!(!ok && err.contains("big.yaml") && err.contains("bytes this reader takes"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Every output path is claimed before the replay starts and a failed
+/// replay leaves nothing that looks whole: an unwritable `--csv` (once
+/// found only after the bag was written, and the bag left behind), and a
+/// foreign file in `OUT.partial` (once deleted) is refused and kept.
+#[test]
+fn replay_outputs_are_claimed_first_and_foreign_files_kept() {
+    let dir = std::env::temp_dir().join(format!("fd-cli-out-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out");
+    let replay = |extra: &[&str]| {
+        let mut args = vec![
+            "replay",
+            "tests/data/formation3_2s",
+            "--params",
+            "tests/data/replay_params.yaml",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        run(&args)
+    };
+    let (ok, _, err) = replay(&["--csv", "/nonexistent/dir/x.csv"]);
+    assert!(!ok && err.contains("/nonexistent/dir/x.csv.partial"), "{err}");
+    assert!(!out.exists() && !dir.join("out.partial").exists());
+    std::fs::create_dir_all(dir.join("out.partial")).unwrap();
+    std::fs::write(dir.join("out.partial/notes.txt"), "mine").unwrap();
+    let (ok, _, err) = replay(&[]);
+    assert!(!ok && err.contains("not a bag this writer left"), "{err}");
+    assert_eq!(std::fs::read_to_string(dir.join("out.partial/notes.txt")).unwrap(), "mine");
+    std::fs::remove_dir_all(dir.join("out.partial")).unwrap();
+    let csv = dir.join("x.csv");
+    let (ok, out_text, err) = replay(&["--csv", csv.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(out_text.contains("into 40 cycles"), "{out_text}");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 1 + 40 * 3);
+    assert!(out.join("out_0.mcap").is_file() && !dir.join("x.csv.partial").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

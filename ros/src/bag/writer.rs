@@ -44,6 +44,9 @@ fn mcap_why(e: mcap::McapError) -> String {
 /// anything else refused.
 fn claim(partial: &Path, stem: &str) -> Result<File, String> {
     let mine = [LOCK.to_string(), format!("{stem}_0.mcap"), "metadata.yaml".into()];
+    if let Some(parent) = partial.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| io_why(&e))?;
+    }
     let fresh = match std::fs::create_dir(partial) {
         Ok(()) => true,
         Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => false,
@@ -208,8 +211,9 @@ impl BagWriter {
 
     /// Completes the MCAP file and the metadata and moves the bag into
     /// place.
-    /// The bag is moved into place, if `dir` is still free; a failure
-    /// leaves the bag whole in `<dir>.partial`.
+    /// The bag is moved into place, if `dir` is still free (else it is
+    /// left whole in `<dir>.partial`, and the error says so); any other
+    /// failure (a full disk) removes what was written.
     pub fn finish(self) -> Result<PathBuf, BagError> {
         let BagWriter {
             dir,
@@ -222,14 +226,20 @@ impl BagWriter {
             ..
         } = self;
         let bad = |why: String| BagError::Write { path: dir.clone(), why };
-        mcap.finish().map_err(|e| bad(mcap_why(e)))?;
-        // The buffered writer's last bytes, and their error (a full disk).
-        let written = mcap.into_inner().into_inner().map_err(|e| bad(io_why(e.error())))?;
-        written.sync_all().map_err(|e| bad(io_why(&e)))?;
-        let (start, end) = span.unwrap_or((0, 0));
-        let topics: Vec<(Topic, u64)> = channels.iter().map(|(_, t, n)| (t.clone(), *n)).collect();
-        let text = metadata::render(&file, &topics, start, end);
-        std::fs::write(partial.join("metadata.yaml"), text).map_err(|e| bad(io_why(&e)))?;
+        let written = (|| {
+            mcap.finish().map_err(mcap_why)?;
+            // The buffered writer's last bytes, and their error.
+            let f = mcap.into_inner().into_inner().map_err(|e| io_why(e.error()))?;
+            f.sync_all().map_err(|e| io_why(&e))?;
+            let (start, end) = span.unwrap_or((0, 0));
+            let topics: Vec<(Topic, u64)> = channels.iter().map(|(_, t, n)| (t.clone(), *n)).collect();
+            let text = metadata::render(&file, &topics, start, end);
+            std::fs::write(partial.join("metadata.yaml"), text).map_err(|e| io_why(&e))
+        })();
+        if let Err(why) = written {
+            remove(&partial, &file);
+            return Err(bad(why));
+        }
         if dir.exists() {
             return Err(bad(format!(
                 "it appeared while the bag was written; the bag is left in {}",
@@ -245,13 +255,18 @@ impl BagWriter {
     /// Gives up: removes what this writer wrote, and `<dir>.partial` once
     /// empty.
     pub fn abandon(self) {
-        let _ = std::fs::remove_file(self.partial.join(&self.file));
-        let _ = std::fs::remove_file(self.partial.join("metadata.yaml"));
-        let _ = std::fs::remove_file(self.partial.join(LOCK));
-        let _ = std::fs::remove_dir(&self.partial);
+        remove(&self.partial, &self.file);
     }
 }
 
+/// Removes a writer's files from `partial` (its MCAP `file`, the metadata,
+/// the lock), and `partial` once empty: never anything else.
+fn remove(partial: &Path, file: &str) {
+    for name in [file, "metadata.yaml", LOCK] {
+        let _ = std::fs::remove_file(partial.join(name));
+    }
+    let _ = std::fs::remove_dir(partial);
+}
 #[cfg(test)]
 mod tests {
     use super::*;

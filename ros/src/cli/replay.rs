@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::CliError;
-use crate::bag::writer::BagWriter;
+use crate::bag::writer::{BagWriter, io_why};
 use crate::bag::{BagError, BagReader};
 use crate::node::cycle::{CycleOutput, NODE_NAME};
 use crate::node::params::{LoadError, ParamError, Parameters};
@@ -94,9 +94,9 @@ impl Csv {
     fn append(&mut self, t: u64, out: &CycleOutput) -> Result<(), BagError> {
         self.rows.clear();
         csv_rows(t, out, &mut self.rows);
-        self.file.write_all(self.rows.as_bytes()).map_err(|source| BagError::Io {
+        self.file.write_all(self.rows.as_bytes()).map_err(|e| BagError::Io {
             path: self.partial.clone(),
-            source,
+            source: std::io::Error::new(e.kind(), io_why(&e)),
         })
     }
 
