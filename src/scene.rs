@@ -271,14 +271,14 @@ impl Scene {
         if !(0.0..=longest).contains(&self.core_radius) {
             return bad(
                 "core_radius",
-                format!("must be from 0 to {longest}, got {}", self.core_radius),
+                format!("must be from 0 to {longest}, got {:?}", self.core_radius),
             );
         }
         self.rollup.validate()?;
         if let Some(h) = self.ground_height
             && !(h > 0.0 && h <= MAX_POSITION)
         {
-            return bad("ground_height", format!("must be above 0 and at most {MAX_POSITION:e}, got {h}"));
+            return bad("ground_height", format!("must be above 0 and at most {MAX_POSITION:e}, got {h:?}"));
         }
         let mut seen = std::collections::HashSet::new();
         let mut first_of_aircraft = std::collections::HashSet::new();

@@ -486,29 +486,14 @@ fn one_bad_aircraft_is_left_out_and_the_others_advised() {
     let c = config();
     let s = c.advice.settings().unwrap();
     let advised = |w: &WingAdvice| w.drag_ratio.is_finite() && w.recommended_dy.is_finite();
-    let far = run(
-        &c,
-        &s,
-        &enu_at(&c, 0.3, &[OFFSETS[0], [11.5, 1e300, 0.3]], HEIGHT),
-        NOW,
-        None,
-        CONVERGED,
-    );
-    let w = &far.advice.wings;
-    assert_eq!(w[2].status, WingAdvice::STATUS_INVALID_INPUT, "{}", w[2].message);
-    assert!(w[2].message.contains("f64 still resolves"), "{}", w[2].message);
-    assert!(advised(&w[1]) && w[0].drag_ratio.is_finite(), "{w:?}");
-    let far = run(
-        &c,
-        &s,
-        &enu_at(&c, 0.3, &[OFFSETS[0], [11.5, 1e6, 0.3]], HEIGHT),
-        NOW,
-        None,
-        CONVERGED,
-    );
-    let w = &far.advice.wings;
-    assert_eq!(w[2].status, WingAdvice::STATUS_INVALID_INPUT, "{}", w[2].message);
-    assert!(w[2].message.contains("beyond 1000 spans"), "{}", w[2].message);
+    for (y, why) in [(1e300, "f64 still resolves"), (1e6, "beyond 1000 spans")] {
+        let inputs = enu_at(&c, 0.3, &[OFFSETS[0], [11.5, y, 0.3]], HEIGHT);
+        let far = run(&c, &s, &inputs, NOW, None, CONVERGED);
+        let w = &far.advice.wings;
+        assert_eq!(w[2].status, WingAdvice::STATUS_INVALID_INPUT, "{}", w[2].message);
+        assert!(w[2].message.contains(why), "{}", w[2].message);
+        assert!(advised(&w[1]) && w[0].drag_ratio.is_finite(), "{w:?}");
+    }
 
     let below = run(
         &c,

@@ -214,7 +214,7 @@ impl SurfaceSpec {
         }
         let [lo, hi] = LENGTH_RANGE;
         let length = |v: f64| (lo..=hi).contains(&v);
-        let out_of_range = |v: f64| format!("must be a length from {lo} to {hi}, got {v}");
+        let out_of_range = |v: f64| format!("must be a length from {lo} to {hi}, got {v:?}");
         for (key, v) in [("span", self.span), ("root_chord", self.root_chord)] {
             if !length(v) {
                 return bad(key, &out_of_range(v));
@@ -272,7 +272,7 @@ impl SurfaceSpec {
             return bad("position", "must be three finite numbers");
         }
         if let Some(v) = self.position.iter().find(|v| v.abs() > MAX_POSITION) {
-            return bad("position", &format!("must lie within {MAX_POSITION:e} of the origin, got {v}"));
+            return bad("position", &format!("must lie within {MAX_POSITION:e} of the origin, got {v:?}"));
         }
         if let Some(v) = self.reference_span
             && !length(v)
@@ -284,7 +284,7 @@ impl SurfaceSpec {
         {
             return bad(
                 "reference_area",
-                &format!("must be an area from {} to {}, got {v}", lo * lo, hi * hi),
+                &format!("must be an area from {} to {}, got {v:?}", lo * lo, hi * hi),
             );
         }
         if let Some(cl) = self.cl_target
