@@ -29,6 +29,7 @@ fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, ground_height: Option<f64>) -> 
         ground_height,
         trim: Trim::None,
         trim_rotation: Default::default(),
+        near_field: Default::default(),
         leader: None,
         surfaces,
     }

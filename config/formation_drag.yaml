@@ -44,6 +44,7 @@
       wake: freestream            # freestream: trailing legs along the flight path; chord: along each chord (the paper's); rollup: rolling up into a sinking pair (README, "Wakes")
       rollup_distance: 0.0        # wake: rollup: roll-up distance behind the trailing edge, spans; 0: Spreiter & Sacks's 0.28 A/C_L
       rollup_core: 0.05           # wake: rollup: core radius of the rolled-up vortices, spans
+      near_field: lifting_line    # lifting_line: a wing's own bound vortices' chordwise wash left out (no kink artefact on dihedral or winglets); all_vortices: the paper's and AVL's (README, "Drag figures")
 
     wing:                         # (fixed) every aircraft's wing unless aircraft.<id>.* says otherwise
       span: 10.0                  # tip to tip

@@ -44,6 +44,32 @@ pub enum TrimRotation {
     Normals,
 }
 
+/// Which vortices' wash the near-field forces (Kutta–Joukowski on each
+/// bound vortex) take at a surface's bound vortices.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NearField {
+    /// Every vortex's, the surface's own bound vortices included: the
+    /// paper's eq. 3 and AVL's near field. On a kinked surface (dihedral,
+    /// a V, a winglet) each half's bound vortex induces on the other a
+    /// velocity along the chord that grows like 1/distance from the kink,
+    /// which Kutta–Joukowski turns into a spurious force: the near-field
+    /// lift and, at geometric incidence, the drag come out too high, by an
+    /// amount that grows like log N (README, "Drag figures").
+    #[default]
+    AllVortices,
+    /// Classical lifting-line theory's force: the component along a
+    /// surface's chord of the wash its own bound vortices induce at its
+    /// bound vortices left out, every other wash kept (its trailing legs,
+    /// the normal wash of its own bound vortices, which a swept wing
+    /// needs, the other surfaces' vortices, the images). Without the kink
+    /// artefact: against AVL's Trefftz plane a V or a wing with winglets
+    /// then comes out as a flat wing does (README, "Drag figures"). A
+    /// straight surface is unchanged to the bit; the boundary condition is
+    /// the same.
+    LiftingLine,
+}
+
 /// The whole problem: surfaces plus modelling choices.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -78,6 +104,10 @@ pub struct Scene {
     /// What a trim rotation turns: the lattice, or its normals only.
     #[serde(default)]
     pub trim_rotation: TrimRotation,
+    /// Which vortices' wash the near-field forces take (default: every
+    /// vortex's, the paper's).
+    #[serde(default)]
+    pub near_field: NearField,
     /// The aircraft whose lift the others match (default: the first
     /// surface's aircraft).
     #[serde(default)]
@@ -170,6 +200,7 @@ impl Scene {
             ground_height: None,
             trim: Trim::default(),
             trim_rotation: TrimRotation::default(),
+            near_field: NearField::default(),
             leader: None,
             surfaces,
         }

@@ -348,6 +348,7 @@ fn scene(c: &NodeConfig) -> Scene {
         ground_height: None,
         trim: Trim::ConstantLift,
         trim_rotation: Default::default(),
+        near_field: c.model.near_field,
         leader: Some("lead".into()),
         surfaces: vec![],
     }
@@ -594,4 +595,28 @@ fn the_rolled_up_wake_gives_the_library_numbers() {
     // And it is another model than the freestream sheet's.
     let (a, b) = (truth.trailers[0].cd_ratio, freestream.trailers[0].cd_ratio);
     assert!((a - b).abs() > 1e-4, "{a} vs {b}");
+}
+
+/// A kinked wing (30° of dihedral) under the paper's near field: the
+/// solution's kink warning reaches `/diagnostics` with its size; under the
+/// node's default, the lifting line's, with legs along the chord, there is
+/// nothing to flag, and the cycle still equals the library.
+#[test]
+fn a_kinked_wing_is_flagged_in_diagnostics() {
+    let mut c = config();
+    c.wing.dihedral_deg = 30.0;
+    c.model.wake = formation_drag::geometry::lattice::Wake::Chord;
+    let cycle = |c: &NodeConfig| run(c, &c.advice.settings().unwrap(), &enu_inputs(c, 0.3), NOW, None, CONVERGED);
+    let out = cycle(&c);
+    assert_matches(&out, &direct(&c, Some(HEIGHT)));
+    let quiet = &out.diagnostics.status[0];
+    assert!(!quiet.values.iter().any(|kv| kv.key == "model_warning"), "{quiet:?}");
+    c.model.near_field = formation_drag::scene::NearField::AllVortices;
+    let out = cycle(&c);
+    let status = &out.diagnostics.status[0];
+    let warnings: Vec<_> = status.values.iter().filter(|kv| kv.key == "model_warning").collect();
+    assert_eq!(warnings.len(), 3, "one per wing: {status:?}");
+    assert!(warnings.iter().all(|kv| kv.value.contains("is kinked") && kv.value.contains(" % above")));
+    assert_eq!(status.level, 1, "a warning: {status:?}");
+    assert!(status.message.contains("the model warns"), "{}", status.message);
 }

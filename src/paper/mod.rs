@@ -92,6 +92,7 @@ pub fn three_wings(m: Model, alpha_deg: f64, dx: f64, dy: f64, dz: f64, ground: 
         ground_height: ground,
         trim: Trim::ConstantLift,
         trim_rotation: Default::default(),
+        near_field: Default::default(),
         leader: None,
         surfaces: vec![
             wing("lead", [0.0; 3]),
@@ -291,6 +292,7 @@ fn alone(w: SurfaceSpec, ground_height: Option<f64>) -> Scene {
         ground_height,
         trim: Trim::None,
         trim_rotation: Default::default(),
+        near_field: Default::default(),
         leader: None,
         surfaces: vec![w],
     }

@@ -230,6 +230,31 @@ impl VortexSystem {
         w
     }
 
+    /// Induced velocity at station `i` of surface `t` of its own vortices
+    /// alone: its sheet (from its self block), its ground image and its
+    /// rolled-up pair.
+    pub fn own_station_velocity(
+        &self,
+        lattices: &[Lattice],
+        t: usize,
+        i: usize,
+        gamma: &[f64],
+        s: &mut Scratch,
+    ) -> [f64; 3] {
+        let p = lattices[t].stations.get(i);
+        let b = &self.self_blocks[t];
+        let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
+        let mut w: [f64; 3] = std::array::from_fn(|d| dot(&b.velocity[d][i * b.n..(i + 1) * b.n], g));
+        let mut add = |v: [f64; 3]| (0..3).for_each(|d| w[d] += v[d]);
+        if let Some(img) = self.images.get(t) {
+            add(img.velocity(p, g, self.core, s));
+        }
+        if let Some((c, v)) = self.far_velocity(t, p, s) {
+            add(v.map(|v| v * g[c]));
+        }
+        w
+    }
+
     /// Induced normal velocity at control point `i` of surface `t`: row
     /// `i` of the influence matrix times `gamma`.
     pub fn control_velocity(&self, lattices: &[Lattice], t: usize, i: usize, gamma: &[f64], s: &mut Scratch) -> f64 {

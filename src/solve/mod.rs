@@ -11,6 +11,7 @@ pub(crate) mod assembly;
 pub mod field;
 pub mod forces;
 pub(crate) mod frame;
+pub(crate) mod kink;
 pub mod linear;
 pub mod model;
 pub(crate) mod self_block;
@@ -98,6 +99,18 @@ pub struct SurfaceResult {
     pub cl: f64,
     /// Near-field induced drag coefficient.
     pub cdi: f64,
+    /// Trefftz-plane induced drag coefficient: the surface's strips with
+    /// the wash of every wake (AVL's strip sum). The surfaces' figures add
+    /// up to the formation's, but split it between staggered surfaces as
+    /// the far field does, not as the near field does (Munk's stagger
+    /// theorem), so only a surface alone or the total compares with `cdi`.
+    pub cdi_trefftz: f64,
+    /// For a surface whose quarter-chord line bends (dihedral, sweep, a V,
+    /// sections), how far its own near-field drag (its own vortices on it)
+    /// departs from its own Trefftz-plane figure, as a fraction: the kink
+    /// artefact of the near field (see the README's "Drag figures").
+    /// Absent for a straight surface. Beyond 1 % a warning says so.
+    pub kink_excess: Option<f64>,
     /// Side-force coefficient (positive to starboard).
     pub cy: f64,
     /// Rolling-moment coefficient about the aircraft's pivot, on the
@@ -153,11 +166,12 @@ pub struct Solution {
     pub total_cd_ratio: Option<f64>,
     /// Near-field induced drag of the formation, `D/(q S_lead)`.
     pub total_cdi: f64,
-    /// Trefftz-plane induced drag of the formation, `D/(q S_lead)`: a
-    /// check of the near field. With the `rollup` wake it is of the sheet
-    /// before it rolls up (traces at the trailing edges), which the near
-    /// field of a trailer in a rolled-up vortex does not see: no check
-    /// then.
+    /// Trefftz-plane induced drag of the formation, `D/(q S_lead)`: the
+    /// far-field check of `total_cdi`, as AVL's `CDff` (traces projected
+    /// along the legs, normal wash at the stations). With the `rollup` wake
+    /// it is of the flat sheet that rolls up (traces at the trailing
+    /// edges): the far field of the loading shed, which a trailer's near
+    /// field in a rolled-up vortex does not see, so no check then.
     pub total_cdi_trefftz: f64,
     /// Full evaluations the trim needed.
     pub trim_iterations: usize,
@@ -326,6 +340,8 @@ fn ratio(d: f64, ds: f64) -> Option<f64> {
 
 fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo: &[Option<SoloFlight>]) -> Solution {
     let (e, delta) = (&t.eval, &t.delta);
+    let trefftz = trefftz::trefftz_drag(&e.system, &e.lattices, &e.gamma);
+    let kinks = kink::kink_excess(&e.system, &e.lattices, &e.gamma, &trefftz);
     let mut surfaces = Vec::new();
     for (s, spec) in f.specs.iter().enumerate() {
         let a = f.aircraft_of[s];
@@ -345,6 +361,8 @@ fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo
             alpha_deg: spec.alpha_deg + delta[a].to_degrees(),
             cl: 2.0 * l.force[2] / area,
             cdi,
+            cdi_trefftz: 2.0 * trefftz.surface[s] / area,
+            kink_excess: kinks[s],
             cy: 2.0 * l.force[1] / area,
             cl_roll: f.roll_coefficient(s, l.moment[0]),
             cd_solo,
@@ -376,21 +394,38 @@ fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo
         .sum();
     let total_drag: f64 = drag.iter().sum();
     let lead_area = f.area(f.aircraft_main[f.leader]);
-    let trefftz = trefftz::trefftz_drag(&e.system, &e.gamma);
+    let mut warnings = warnings(scene, f, e);
+    warnings.extend(kink_warnings(&surfaces));
     Solution {
         surfaces,
         aircraft,
         total_cd_ratio: solo_total.and_then(|d| ratio(total_drag, d)),
         total_cdi: 2.0 * total_drag / lead_area,
-        total_cdi_trefftz: 2.0 * trefftz / lead_area,
+        total_cdi_trefftz: 2.0 * trefftz.total() / lead_area,
         trim_iterations: t.iterations,
         solver: match e.solver.method() {
             Method::Single => "single LU".into(),
             Method::BlockGaussSeidel { sweeps } => format!("block Gauss-Seidel, {sweeps} sweeps"),
             Method::Dense => "dense LU".into(),
         },
-        warnings: warnings(scene, f, e),
+        warnings,
     }
+}
+
+/// A kinked surface whose own near field departs from its own far field by
+/// more than [`kink::KINK_TOLERANCE`].
+fn kink_warnings(surfaces: &[SurfaceResult]) -> Vec<String> {
+    surfaces
+        .iter()
+        .filter_map(|s| {
+            let x = s.kink_excess.filter(|x| x.abs() > kink::KINK_TOLERANCE)?;
+            let (size, way) = (100.0 * x.abs(), if x > 0.0 { "above" } else { "below" });
+            Some(format!(
+                "surface `{}` is kinked (sweep, dihedral or sections), and its own near-field induced drag is {size:.1} % {way} its own Trefftz-plane figure (README, \"Drag figures\"): trust the Trefftz figure for its drag",
+                s.id
+            ))
+        })
+        .collect()
 }
 
 /// A `chord` wake that descends into the ground upstream of another surface.

@@ -4,7 +4,7 @@
 use crate::geometry::lattice::{Lattice, Pose, Wake};
 use crate::geometry::planform::BodyStrips;
 use crate::geometry::spec::SurfaceSpec;
-use crate::scene::{Scene, TrimRotation};
+use crate::scene::{NearField, Scene, TrimRotation};
 use crate::util::Slots;
 use crate::vortex::core::{Core, CoreKind};
 use crate::vortex::rollup::{Design, FarPair, Merge, RollupSettings};
@@ -68,6 +68,8 @@ pub struct Formation {
     pub(crate) ground_z: Option<f64>,
     /// What a trim rotation turns.
     pub(crate) trim_rotation: TrimRotation,
+    /// Which vortices' wash the near-field forces take.
+    pub(crate) near_field: NearField,
     /// Self-influence blocks, shared with formations made by
     /// [`Formation::with_positions`].
     self_cache: Arc<SelfBlockCache>,
@@ -212,6 +214,7 @@ impl Formation {
             far_pairs: Arc::default(),
             ground_z: scene.ground_z(),
             trim_rotation: scene.trim_rotation,
+            near_field: scene.near_field,
             self_cache: Arc::default(),
             frame: OnceLock::new(),
         };
@@ -273,6 +276,7 @@ impl Formation {
             far_pairs,
             ground_z,
             trim_rotation: self.trim_rotation,
+            near_field: self.near_field,
             self_cache,
             frame,
         }
@@ -411,10 +415,11 @@ impl Formation {
         };
         let ground = self.ground_z.map(|zg| zg - lattice.root[2]);
         let rolled = design.as_ref().map(|d| (d, ground));
+        let model = (self.wake, Core::Singular, self.near_field);
         Ok(if cached {
-            self.self_cache.get(s, body, alpha, self.wake, Core::Singular, rolled)
+            self.self_cache.get(s, body, alpha, model, rolled)
         } else {
-            Arc::new(SelfBlock::of(body, alpha, self.wake, Core::Singular, rolled))
+            Arc::new(SelfBlock::of(body, alpha, model, rolled))
         })
     }
 

@@ -13,13 +13,15 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
+use super::kink::is_kinked;
 use super::linear::LinearError;
 use crate::geometry::lattice::{Lattice, Pose, Wake};
 use crate::geometry::planform::BodyStrips;
+use crate::scene::NearField;
 use crate::util::Slots;
 use crate::vortex::core::Core;
 use crate::vortex::rollup::{Design, Merge, RollupSettings};
-use crate::vortex::sheet::{Points, Scratch, Sheet};
+use crate::vortex::sheet::{Legs, Points, Scratch, Sheet};
 
 /// Three output rows of one station.
 type RowTriple<'a> = ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]);
@@ -39,7 +41,9 @@ pub struct SelfBlock {
     /// with its turned normals).
     pub control: [Vec<f64>; 3],
     /// Row-major `n × n` per component: velocity at station `i` from unit
-    /// horseshoe `j`.
+    /// horseshoe `j`, what the near-field forces take: with
+    /// [`NearField::LiftingLine`] on a kinked surface, without the
+    /// chordwise wash of its bound vortices.
     pub velocity: [Vec<f64>; 3],
     /// With a `rollup` wake, how the legs roll up (the pair beyond the
     /// merge points is not in the block: it depends on the ground).
@@ -96,8 +100,9 @@ pub struct Rolled {
 }
 
 impl SelfBlock {
-    /// The block of `sheet` on the lattice `local`.
-    fn build(local: &Lattice, sheet: &Sheet, core: Core) -> Self {
+    /// The block of `sheet` on the lattice `local`, its station velocities
+    /// as `near_field` says.
+    fn build(local: &Lattice, sheet: &Sheet, core: Core, near_field: NearField) -> Self {
         let n = local.len();
         let control = velocity_matrices(sheet, &local.control, core);
         let normal = (0..n * n)
@@ -106,7 +111,18 @@ impl SelfBlock {
                 (0..3).map(|d| nrm[d] * control[d][k]).sum()
             })
             .collect();
-        let velocity = velocity_matrices(sheet, &local.stations, core);
+        let mut velocity = velocity_matrices(sheet, &local.stations, core);
+        if near_field == NearField::LiftingLine && is_kinked(local) {
+            // The bound segments alone, as a sheet without legs: their wash
+            // along the chord taken out.
+            let bound = Sheet::new(sheet.nodes().clone(), Legs::Bare, 1.0);
+            let own = velocity_matrices(&bound, &local.stations, core);
+            let c = local.chord_dir;
+            for k in 0..n * n {
+                let along = (0..3).map(|d| c[d] * own[d][k]).sum::<f64>();
+                (0..3).for_each(|d| velocity[d][k] -= c[d] * along);
+            }
+        }
         SelfBlock {
             n,
             normal,
@@ -118,30 +134,42 @@ impl SelfBlock {
 
     /// Computes the block of a surface at total incidence `alpha` (rad); a
     /// `rollup` wake's without its roll-up (see [`SelfBlock::rolled`]).
-    pub fn new(body: &BodyStrips, alpha: f64, wake: Wake, core: Core) -> Self {
+    pub fn new(body: &BodyStrips, alpha: f64, wake: Wake, core: Core, near_field: NearField) -> Self {
         let local = local_lattice(body, alpha);
-        Self::build(&local, &local.sheet(wake, None), core)
+        Self::build(&local, &local.sheet(wake, None), core, near_field)
     }
 
     /// The block of a surface whose legs roll up by `design`, the ground at
     /// `ground` in its local frame.
-    pub fn rolled(body: &BodyStrips, alpha: f64, core: Core, design: Design, ground: Option<f64>) -> Self {
+    pub fn rolled(
+        body: &BodyStrips,
+        alpha: f64,
+        core: Core,
+        near_field: NearField,
+        design: Design,
+        ground: Option<f64>,
+    ) -> Self {
         let local = local_lattice(body, alpha);
         let merge = Merge {
             split: design.split,
             points: design.merge([0.0; 3], ground),
         };
-        let mut block = Self::build(&local, &local.sheet(Wake::Rollup, Some(&merge)), core);
+        let mut block = Self::build(&local, &local.sheet(Wake::Rollup, Some(&merge)), core, near_field);
         block.rolled = Some(Rolled { design, merge });
         block
     }
 
     /// [`SelfBlock::rolled`] when `rolled` gives a design and the local
     /// ground, else [`SelfBlock::new`].
-    pub fn of(body: &BodyStrips, alpha: f64, wake: Wake, core: Core, rolled: Option<(&Design, Option<f64>)>) -> Self {
+    pub fn of(
+        body: &BodyStrips,
+        alpha: f64,
+        (wake, core, near_field): (Wake, Core, NearField),
+        rolled: Option<(&Design, Option<f64>)>,
+    ) -> Self {
         match rolled {
-            Some((d, ground)) => Self::rolled(body, alpha, core, d.clone(), ground),
-            None => Self::new(body, alpha, wake, core),
+            Some((d, ground)) => Self::rolled(body, alpha, core, near_field, d.clone(), ground),
+            None => Self::new(body, alpha, wake, core, near_field),
         }
     }
 }
@@ -156,7 +184,12 @@ pub fn design(
     area: f64,
 ) -> Result<Design, LinearError> {
     let local = local_lattice(body, alpha);
-    let free = SelfBlock::build(&local, &local.sheet(Wake::Freestream, None), Core::Singular);
+    let free = SelfBlock::build(
+        &local,
+        &local.sheet(Wake::Freestream, None),
+        Core::Singular,
+        NearField::AllVortices,
+    );
     let n = free.n;
     let a = nalgebra::DMatrix::from_row_slice(n, n, &free.normal);
     let b = nalgebra::DVector::from_iterator(n, local.normals.iter().map(|nrm| -nrm[0]));
@@ -184,8 +217,7 @@ impl SelfBlockCache {
         s: usize,
         body: &BodyStrips,
         alpha: f64,
-        wake: Wake,
-        core: Core,
+        model: (Wake, Core, NearField),
         rolled: Option<(&Design, Option<f64>)>,
     ) -> Arc<SelfBlock> {
         let key = match rolled {
@@ -197,7 +229,7 @@ impl SelfBlockCache {
                 d.distance().to_bits(),
             ],
         };
-        self.0.get(s, key, || SelfBlock::of(body, alpha, wake, core, rolled))
+        self.0.get(s, key, || SelfBlock::of(body, alpha, model, rolled))
     }
 }
 

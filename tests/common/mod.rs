@@ -23,6 +23,7 @@ pub fn scene(surfaces: Vec<SurfaceSpec>, wake: Wake, trim: Trim, ground_height: 
         ground_height,
         trim,
         trim_rotation: Default::default(),
+        near_field: Default::default(),
         leader: None,
         surfaces,
     }

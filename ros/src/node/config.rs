@@ -13,7 +13,7 @@ use formation_drag::InvalidValue;
 use formation_drag::advice::settings::{AdviceSettings, Objective, ValidSettings};
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
-use formation_drag::scene::TrimRotation;
+use formation_drag::scene::{NearField, TrimRotation};
 use formation_drag::vortex::rollup::RollupSettings;
 
 /// A configuration value that cannot be used: the model's
@@ -171,6 +171,11 @@ pub struct Model {
     pub rollup_distance: f64,
     /// With `wake: rollup`, the rolled-up vortices' core radius, spans.
     pub rollup_core: f64,
+    /// Which vortices' wash the near-field forces take: the node's default
+    /// is the classical lifting line's, free of the kink artefact on a
+    /// dihedral wing or winglets (a flat wing's figures are the same to
+    /// the bit either way; README, "Drag figures").
+    pub near_field: NearField,
 }
 
 impl Default for Model {
@@ -182,6 +187,7 @@ impl Default for Model {
             wake: Wake::Freestream,
             rollup_distance: r.distance.unwrap_or(0.0),
             rollup_core: r.core,
+            near_field: NearField::LiftingLine,
         }
     }
 }

@@ -315,6 +315,7 @@ fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>) -> Sce
         ground_height: height,
         trim: Trim::ConstantLift,
         trim_rotation: Default::default(),
+        near_field: config.model.near_field,
         leader: Some(config.leader.clone()),
         surfaces: members
             .iter()
@@ -377,6 +378,7 @@ pub fn run(
         Optimiser::Beside(r) => r,
     };
     let total = fill(&mut wings, modelled.as_ref(), recommendation, lead);
+    let model_warnings = (modelled.as_ref().and_then(|m| m.present.as_ref())).map_or_else(Vec::new, |s| s.warnings.clone());
     let (newest, present, job) = match modelled {
         Some(m) => (m.observed.newest, m.present.is_some(), m.job),
         None => (Time::default(), false, None),
@@ -405,6 +407,7 @@ pub fn run(
         ratio: total.0,
         evaluations: total.2,
         recommendation_age: rec_age,
+        warnings: model_warnings,
     };
     let diagnostics = diagnostics(config, inputs, &wings, &header, now, &summary);
     let markers = markers(config, &wings, lead, &header);
@@ -679,6 +682,10 @@ struct Summary {
     evaluations: u32,
     /// Its age, s (NaN: none yet).
     recommendation_age: f64,
+    /// What the model's solution warns of (a kinked wing's near-field
+    /// artefact, an aircraft without a solo flight, a chord wake through
+    /// the ground).
+    warnings: Vec<String>,
 }
 
 /// `/diagnostics`: the cycle, then one status per aircraft's inputs.
@@ -694,7 +701,7 @@ fn diagnostics(
     let failed = wings.iter().any(|w| w.status == WingAdvice::STATUS_MODEL_FAILED);
     let level = if !summary.model || failed {
         DiagnosticStatus::ERROR
-    } else if modelled < wings.len() {
+    } else if modelled < wings.len() || !summary.warnings.is_empty() {
         DiagnosticStatus::WARN
     } else {
         DiagnosticStatus::OK
@@ -704,7 +711,8 @@ fn diagnostics(
         name: format!("{NODE_NAME}: cycle"),
         message: match level {
             DiagnosticStatus::OK => "every aircraft modelled".into(),
-            DiagnosticStatus::WARN => format!("{modelled} of {} aircraft modelled", wings.len()),
+            DiagnosticStatus::WARN if modelled < wings.len() => format!("{modelled} of {} aircraft modelled", wings.len()),
+            DiagnosticStatus::WARN => format!("every aircraft modelled; the model warns: {}", summary.warnings.join("; ")),
             _ => "no advice this cycle".into(),
         },
         hardware_id: String::new(),
@@ -718,6 +726,7 @@ fn diagnostics(
             kv("newest_input_stamp_s", header.stamp.to_nanos() as f64 * 1e-9),
         ],
     }];
+    status[0].values.extend(summary.warnings.iter().map(|w| kv("model_warning", w)));
     for ((id, t), w) in config.aircraft_ids.iter().zip(&inputs.tracks).zip(wings) {
         let level = match w.status {
             WingAdvice::STATUS_STALE | WingAdvice::STATUS_NO_DATA => DiagnosticStatus::STALE,
