@@ -157,3 +157,22 @@ fn gradient_matches_retrimmed_differences_in_a_rolled_up_wake() {
         check(&s, &[1, 2], 1e-6);
     }
 }
+
+/// Dihedral wings under the lifting line's near field (`near_field:
+/// lifting_line`, the node's default): the chordwise wash of each wing's
+/// own bound vortices left out of its forces, and the derivatives still
+/// those of the re-trimmed solves.
+#[test]
+fn gradient_matches_retrimmed_differences_under_the_lifting_line() {
+    let mut surfaces = Vec::new();
+    for (id, p) in [("lead", [0.0; 3]), ("left", [11.0, -9.0, 0.2]), ("right", [11.0, 8.5, -0.4])] {
+        let mut w = wing(id, 10.0, 1.0, 30, Spacing::Cosine, 5.0);
+        w.position = p;
+        w.dihedral_deg = 20.0;
+        surfaces.push(w);
+    }
+    let mut s = scene(surfaces, Wake::Freestream, Trim::ConstantLift, Some(3.0));
+    s.core_radius = 0.25;
+    s.near_field = formation_drag::scene::NearField::LiftingLine;
+    check(&s, &[1, 2], 1e-6);
+}
