@@ -23,6 +23,12 @@ pub enum Trim {
     /// that its lift coefficient equals its `cl_target`, or the leader's.
     #[default]
     ConstantLift,
+    /// As `constant_lift`, and each of those aircraft also holds its wings
+    /// level: its ailerons (its first surface's `aileron_span`) turn
+    /// antisymmetrically until its rolling moment is zero. A trailer in a
+    /// leader's upwash gradient pays for that in induced drag, as a pilot
+    /// does.
+    LiftAndRoll,
 }
 
 /// How a trim rotation acts on a surface.
@@ -258,6 +264,15 @@ impl Scene {
                 return bad(&format!("surfaces[{i}].id"), format!("`{}` is used twice", s.id));
             }
             let first = first_of_aircraft.insert(s.aircraft_id().to_owned());
+            if first && self.trim == Trim::LiftAndRoll && !(s.symmetric && s.aileron_span > 0.0) {
+                return bad(
+                    &format!("surfaces[{i}].aileron_span"),
+                    format!(
+                        "`trim: lift_and_roll` holds aircraft `{}` level with the ailerons of its first surface, which needs a symmetric surface with aileron_span > 0",
+                        s.aircraft_id()
+                    ),
+                );
+            }
             if !first && s.cl_target.is_some() {
                 return bad(
                     &format!("surfaces[{i}].cl_target"),

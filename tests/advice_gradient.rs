@@ -74,15 +74,20 @@ fn check_one(scene: &Scene, movers: &[usize], tolerance: f64) {
                 "{:?} mover {m} axis {axis} adjoint: {got:e} vs {want:e}",
                 scene.trim_rotation
             );
-            for (kind, rows) in [("drag", &s.drag), ("roll", &s.roll), ("delta", &s.delta)] {
+            // The trim variables: each aircraft's rotation, then, with a
+            // roll trim, its aileron, each kind on its own scale.
+            let groups = [("drag", &s.drag, 0), ("roll", &s.roll, 0), ("delta", &s.delta, 0)]
+                .into_iter()
+                .chain((s.delta.nrows() > na).then_some(("aileron", &s.delta, na)));
+            for (kind, rows, first) in groups {
                 let base = match kind {
                     "drag" => 0,
                     "roll" => na,
-                    _ => 2 * na,
+                    _ => 2 * na + first,
                 };
                 let scale = (0..na).map(|a| reference[base + a].abs()).fold(0.0, f64::max);
                 for a in 0..na {
-                    let (got, want) = (rows[(a, col)], reference[base + a]);
+                    let (got, want) = (rows[(first + a, col)], reference[base + a]);
                     println!("mover {m} axis {axis} {kind}[{a}]: {got:.10e} vs {want:.10e}");
                     assert!(
                         (got - want).abs() <= tolerance * scale,
@@ -174,5 +179,23 @@ fn gradient_matches_retrimmed_differences_under_the_lifting_line() {
     let mut s = scene(surfaces, Wake::Freestream, Trim::ConstantLift, Some(3.0));
     s.core_radius = 0.25;
     s.near_field = formation_drag::scene::NearField::LiftingLine;
+    check(&s, &[1, 2], 1e-6);
+}
+
+/// The roll trim (`trim: lift_and_roll`): each trailer's ailerons hold its
+/// wings level, and the derivatives of every drag, roll (now nil), trim
+/// rotation and aileron deflection are those of the re-trimmed solves, in
+/// ground effect with the optimiser's core and dihedral wings.
+#[test]
+fn gradient_matches_retrimmed_differences_with_the_roll_trim() {
+    let mut surfaces = Vec::new();
+    for (id, p) in [("lead", [0.0; 3]), ("left", [11.0, -9.0, 0.2]), ("right", [11.0, 8.5, -0.4])] {
+        let mut w = wing(id, 10.0, 1.0, 30, Spacing::Cosine, 5.0);
+        w.position = p;
+        w.dihedral_deg = 3.0;
+        surfaces.push(w);
+    }
+    let mut s = scene(surfaces, Wake::Freestream, Trim::LiftAndRoll, Some(3.0));
+    s.core_radius = 0.25;
     check(&s, &[1, 2], 1e-6);
 }

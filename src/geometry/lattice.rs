@@ -93,6 +93,8 @@ pub(crate) struct Lattice {
     pub chord_dir: [f64; 3],
     /// The root quarter-chord point.
     pub root: [f64; 3],
+    /// Each strip's aileron side (see [`BodyStrips::aileron`]).
+    pub aileron: Vec<f64>,
 }
 
 fn normalize(v: [f64; 3]) -> [f64; 3] {
@@ -143,6 +145,7 @@ impl Lattice {
             chords: body.chords.clone(),
             chord_dir: pose.vector(x_body),
             root: pose.point([0.0; 3]),
+            aileron: body.aileron.clone(),
         }
     }
 
@@ -154,6 +157,28 @@ impl Lattice {
             normals: self.normals.iter().map(|&n| pitch(n, delta)).collect(),
             ..self.clone()
         }
+    }
+
+    /// The same lattice with its ailerons deflected by `eta` radians
+    /// (starboard trailing edge down for `eta > 0`): each aileron strip's
+    /// normal turned about its bound vortex, nothing else moved.
+    pub fn with_aileron(&self, eta: f64) -> Lattice {
+        let normals = (self.normals.iter().zip(&self.bound).zip(&self.aileron))
+            .map(|((&n, &b), &side)| if side == 0.0 { n } else { rotate(n, normalize(b), side * eta) })
+            .collect();
+        Lattice {
+            normals,
+            ..self.clone()
+        }
+    }
+
+    /// `∂n/∂η` of each strip's normal for an aileron deflection `η`, when
+    /// the normals were pitched by `pitch` after the deflection (the bound
+    /// vortices not: a trim that turns only the normals).
+    pub fn aileron_normal_rates(&self, pitch_after: f64) -> Vec<[f64; 3]> {
+        (self.normals.iter().zip(&self.bound).zip(&self.aileron))
+            .map(|((&n, &b), &side)| cross(normalize(pitch(b, pitch_after)), n).map(|c| c * side))
+            .collect()
     }
 
     /// Number of strips.

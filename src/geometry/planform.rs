@@ -20,8 +20,12 @@ pub struct BodyStrips {
     /// Chord at each station.
     pub chords: Vec<f64>,
     /// Local incidence of each station relative to the root chord (twist
-    /// minus zero-lift angle), radians, positive nose up.
+    /// minus zero-lift angle, plus a fixed aileron's deflection), radians,
+    /// positive nose up.
     pub incidence: Vec<f64>,
+    /// Aileron of each strip: +1 on the starboard aileron, −1 on the port
+    /// one (a deflection turns them by ± its angle), 0 elsewhere.
+    pub aileron: Vec<f64>,
     /// Exact planform area (both sides), measured along the surface.
     pub area: f64,
     /// Extent of the nodes along `y`.
@@ -210,11 +214,23 @@ impl BodyStrips {
         let alpha0 = spec.zero_lift_alpha_deg.to_radians();
         let ys = nodes.iter().map(|s| s.point[1]);
         let y_extent = ys.clone().fold(f64::MIN, f64::max) - ys.fold(f64::MAX, f64::min);
+        let inner = (1.0 - spec.aileron_span) * 0.5 * y_extent;
+        let aileron: Vec<f64> = stations
+            .iter()
+            .map(|s| match spec.symmetric && spec.aileron_span > 0.0 && s.point[1].abs() >= inner {
+                true => s.point[1].signum(),
+                false => 0.0,
+            })
+            .collect();
+        let deflection = spec.aileron_deg.to_radians();
         BodyStrips {
             node_chords: nodes.iter().map(|s| s.chord).collect(),
             nodes: nodes.iter().map(|s| s.point).collect(),
             chords: stations.iter().map(|s| s.chord).collect(),
-            incidence: stations.iter().map(|s| s.twist - alpha0).collect(),
+            incidence: (stations.iter().zip(&aileron))
+                .map(|(s, side)| s.twist - alpha0 + side * deflection)
+                .collect(),
+            aileron,
             stations: stations.iter().map(|s| s.point).collect(),
             area,
             y_extent,

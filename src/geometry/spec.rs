@@ -136,10 +136,24 @@ pub struct SurfaceSpec {
     /// its first surface only; default: the leader's lift coefficient).
     #[serde(default)]
     pub cl_target: Option<f64>,
+    /// Span of each aileron as a fraction of the semispan (`y`), from the
+    /// tip inwards, on a symmetric surface: the strips whose stations lie
+    /// there turn antisymmetrically to hold the wings level under
+    /// `trim: lift_and_roll` (default 0.25).
+    #[serde(default = "quarter")]
+    pub aileron_span: f64,
+    /// A fixed aileron deflection, degrees, positive starboard trailing edge
+    /// down (starboard up, port down: a roll to port), turning the normals
+    /// of the aileron strips only, as twist does.
+    #[serde(default)]
+    pub aileron_deg: f64,
 }
 
 fn one() -> f64 {
     1.0
+}
+fn quarter() -> f64 {
+    0.25
 }
 fn yes() -> bool {
     true
@@ -177,6 +191,8 @@ impl SurfaceSpec {
             reference_area: None,
             reference_span: None,
             cl_target: None,
+            aileron_span: 0.25,
+            aileron_deg: 0.0,
         }
     }
 
@@ -217,6 +233,7 @@ impl SurfaceSpec {
             ("twist_deg", self.twist_deg, 45.0),
             ("alpha_deg", self.alpha_deg, 45.0),
             ("zero_lift_alpha_deg", self.zero_lift_alpha_deg, 45.0),
+            ("aileron_deg", self.aileron_deg, 30.0),
         ];
         for (key, v, limit) in angles {
             if !(v.is_finite() && v.abs() <= limit) {
@@ -237,6 +254,9 @@ impl SurfaceSpec {
                     180.0 - 2.0 * self.dihedral_deg.abs()
                 ),
             );
+        }
+        if !(0.0..=1.0).contains(&self.aileron_span) {
+            return bad("aileron_span", &format!("must lie in 0–1 (a fraction of the semispan), got {}", self.aileron_span));
         }
         if self.panels == 0 {
             return bad("panels", "must be at least 1");

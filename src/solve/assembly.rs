@@ -161,6 +161,57 @@ impl VortexSystem {
         a
     }
 
+    /// Corrects the rows of `a` (as [`Self::influence_matrix`] built it) of
+    /// the control points `rows` (`(surface, strip)`), whose normals were
+    /// turned after their self blocks were made (a trim's aileron): their
+    /// own sheet's part, taken from the block's normals, is taken again
+    /// from its velocities with the lattice's normals.
+    pub fn renormal_own_rows(&self, a: &mut [f64], lattices: &[Lattice], rows: &[(usize, usize)]) {
+        let n = self.unknowns();
+        for &(t, i) in rows {
+            let (b, off, nrm) = (&self.self_blocks[t], self.offsets[t], lattices[t].normals[i]);
+            let r = (off + i) * n + off;
+            for j in 0..b.n {
+                let k = i * b.n + j;
+                let turned: f64 = (0..3).map(|d| nrm[d] * b.control[d][k]).sum();
+                a[r + j] += turned - b.normal[k];
+            }
+        }
+    }
+
+    /// Induced velocity at every control point of every surface,
+    /// concatenated, each surface's own sheet from its self block.
+    pub fn control_velocities(&self, lattices: &[Lattice], gamma: &[f64]) -> Vec<[f64; 3]> {
+        let n = self.unknowns();
+        let owner = owners(lattices);
+        let mut out = vec![[0.0; 3]; n];
+        let items: Vec<(usize, &mut [f64; 3])> = out.iter_mut().enumerate().collect();
+        self.for_each(n, items, |s, r, v| {
+            let (t, i) = owner[r];
+            *v = self.control_velocity_vector(lattices, t, i, gamma, s);
+        });
+        out
+    }
+
+    /// Induced velocity at control point `i` of surface `t`, its own sheet
+    /// from its self block.
+    pub fn control_velocity_vector(
+        &self,
+        lattices: &[Lattice],
+        t: usize,
+        i: usize,
+        gamma: &[f64],
+        s: &mut Scratch,
+    ) -> [f64; 3] {
+        let mut w = self.velocity_except(lattices[t].control.get(i), gamma, Some(t), s);
+        let b = &self.self_blocks[t];
+        let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
+        for (d, rows) in b.control.iter().enumerate() {
+            w[d] += dot(&rows[i * b.n..(i + 1) * b.n], g);
+        }
+        w
+    }
+
     /// Induced velocity at `p` for the circulations `gamma` (all surfaces,
     /// concatenated), images included; `skip` leaves one surface's own sheet
     /// out.

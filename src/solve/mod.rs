@@ -74,6 +74,15 @@ pub enum SolveError {
         /// trim's next step, degrees.
         alpha_deg: f64,
     },
+    /// A roll-trimmed aircraft's ailerons would pass ±30° on the way to
+    /// holding its wings level.
+    #[error("aircraft `{aircraft}` would need an aileron deflection of {aileron_deg:.1}° to hold its wings level")]
+    AileronOutOfRange {
+        /// The aircraft's id.
+        aircraft: String,
+        /// The deflection the trim's next step would reach, degrees.
+        aileron_deg: f64,
+    },
     /// The trim reached its limit of evaluations before every lift
     /// coefficient met its target within the tolerance.
     #[error("trim did not converge in {iterations} evaluations (lift-coefficient error {residual:.2e})")]
@@ -146,6 +155,9 @@ pub struct AircraftResult {
     /// Rolling-moment coefficient about its pivot, positive starboard wing
     /// down.
     pub cl_roll: f64,
+    /// Aileron deflection the trim holds it level with, degrees, positive
+    /// starboard trailing edge down (0 unless `trim: lift_and_roll`).
+    pub aileron_deg: f64,
     /// Induced drag coefficient of the aircraft alone, out of ground
     /// effect, at the same lift coefficient (absent as [`Self::cd_ratio`]).
     pub cd_solo: Option<f64>,
@@ -237,7 +249,10 @@ pub(crate) fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solu
             Ok(flight) => flight,
             Err(
                 e
-                @ (SolveError::TrimOutOfRange { .. } | SolveError::TrimNotConverged { .. } | SolveError::TrimSingular),
+                @ (SolveError::TrimOutOfRange { .. }
+                | SolveError::AileronOutOfRange { .. }
+                | SolveError::TrimNotConverged { .. }
+                | SolveError::TrimSingular),
             ) => {
                 let id = &f.aircraft_ids[a];
                 notes.push(format!(
@@ -262,9 +277,9 @@ pub fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
     (0..f.aircraft_count())
         .map(|a| match (scene.trim, f.specs[f.aircraft_main[a]].cl_target) {
             (Trim::None, _) => Target::Free,
-            (Trim::ConstantLift, Some(cl)) => Target::Fixed(cl),
-            (Trim::ConstantLift, None) if a == f.leader => Target::Free,
-            (Trim::ConstantLift, None) => Target::Leader,
+            (Trim::ConstantLift | Trim::LiftAndRoll, Some(cl)) => Target::Fixed(cl),
+            (Trim::ConstantLift | Trim::LiftAndRoll, None) if a == f.leader => Target::Free,
+            (Trim::ConstantLift | Trim::LiftAndRoll, None) => Target::Leader,
         })
         .collect()
 }
@@ -383,6 +398,7 @@ fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo
                 cl: cl[a],
                 cdi: 2.0 * drag[a] / area,
                 cl_roll: roll[a],
+                aileron_deg: f.aileron(delta, a).to_degrees(),
                 cd_solo: ds.map(|d| 2.0 * d / area),
                 cd_ratio: ds.and_then(|d| ratio(drag[a], d)),
             }

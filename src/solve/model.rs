@@ -4,7 +4,7 @@
 use crate::geometry::lattice::{Lattice, Pose, Wake};
 use crate::geometry::planform::BodyStrips;
 use crate::geometry::spec::SurfaceSpec;
-use crate::scene::{NearField, Scene, TrimRotation};
+use crate::scene::{NearField, Scene, Trim, TrimRotation};
 use crate::util::Slots;
 use crate::vortex::core::{Core, CoreKind};
 use crate::vortex::rollup::{Design, FarPair, Merge, RollupSettings};
@@ -70,6 +70,9 @@ pub struct Formation {
     pub(crate) trim_rotation: TrimRotation,
     /// Which vortices' wash the near-field forces take.
     pub(crate) near_field: NearField,
+    /// Whether the trim holds the trimmed aircraft level with their
+    /// ailerons (`trim: lift_and_roll`).
+    pub(crate) roll_trim: bool,
     /// Self-influence blocks, shared with formations made by
     /// [`Formation::with_positions`].
     self_cache: Arc<SelfBlockCache>,
@@ -215,6 +218,7 @@ impl Formation {
             ground_z: scene.ground_z(),
             trim_rotation: scene.trim_rotation,
             near_field: scene.near_field,
+            roll_trim: scene.trim == Trim::LiftAndRoll,
             self_cache: Arc::default(),
             frame: OnceLock::new(),
         };
@@ -277,6 +281,7 @@ impl Formation {
             ground_z,
             trim_rotation: self.trim_rotation,
             near_field: self.near_field,
+            roll_trim: self.roll_trim,
             self_cache,
             frame,
         }
@@ -343,7 +348,7 @@ impl Formation {
             .map(|(b, p)| Lattice::new(b, p))
             .collect();
         let lattices = match self.trim_rotation {
-            TrimRotation::Geometry => lattices,
+            TrimRotation::Geometry => self.with_ailerons(lattices, delta),
             TrimRotation::Normals => self.turned(&lattices, delta),
         };
         if let Some(zg) = self.ground_z {
@@ -468,12 +473,60 @@ impl Formation {
         })))
     }
 
-    /// `lattices` with each surface's normals turned by its aircraft's trim
-    /// rotation.
+    /// `lattices` with their ailerons turned by their trim deflection, then
+    /// each surface's normals by its aircraft's trim rotation (the pitch
+    /// last, as a geometric pitch turns the deflected wing).
     fn turned(&self, lattices: &[Lattice], delta: &[f64]) -> Vec<Lattice> {
-        (lattices.iter().enumerate())
+        (self.with_ailerons(lattices.to_vec(), delta).iter().enumerate())
             .map(|(s, l)| l.with_normals_turned(delta[self.aircraft_of[s]]))
             .collect()
+    }
+
+    /// `∂n/∂η` of each strip of aircraft `a`'s main surface, placed as
+    /// `lattice` at the trim variables `delta`: the aileron turns about the
+    /// bound vortex, pitched with the normals when the trim turns only them.
+    pub(crate) fn aileron_rates(&self, lattice: &Lattice, delta: &[f64], a: usize) -> Vec<[f64; 3]> {
+        let pitch = match self.trim_rotation {
+            TrimRotation::Normals => delta[a],
+            TrimRotation::Geometry => 0.0,
+        };
+        lattice.aileron_normal_rates(pitch)
+    }
+
+    /// Trim variables of an evaluation: each aircraft's trim rotation, then,
+    /// when the trim holds the wings level, each aircraft's aileron
+    /// deflection (radians, starboard trailing edge down).
+    pub fn trim_variables(&self) -> usize {
+        self.aircraft_count() * if self.roll_trim { 2 } else { 1 }
+    }
+
+    /// The aileron deflection of aircraft `a` in the trim variables
+    /// `delta`, radians (0 when the trim does not hold it level).
+    pub fn aileron(&self, delta: &[f64], a: usize) -> f64 {
+        delta.get(self.aircraft_count() + a).copied().unwrap_or(0.0)
+    }
+
+    /// The strips `(surface, strip)` whose normals an aileron deflection
+    /// of aircraft `a` turns: its main surface's aileron strips.
+    pub(crate) fn aileron_strips(&self, a: usize) -> Vec<(usize, usize)> {
+        let s = self.aircraft_main[a];
+        (self.bodies[s].aileron.iter().enumerate())
+            .filter(|(_, side)| **side != 0.0)
+            .map(|(i, _)| (s, i))
+            .collect()
+    }
+
+    /// `lattices` with each aircraft's main surface's ailerons deflected as
+    /// the trim variables `delta` say.
+    fn with_ailerons(&self, mut lattices: Vec<Lattice>, delta: &[f64]) -> Vec<Lattice> {
+        for a in 0..self.aircraft_count() {
+            let eta = self.aileron(delta, a);
+            if eta != 0.0 {
+                let s = self.aircraft_main[a];
+                lattices[s] = lattices[s].with_aileron(eta);
+            }
+        }
+        lattices
     }
 
     /// The fixed-geometry influence of this placement, built once.
@@ -528,7 +581,12 @@ impl Formation {
         let (lattices, system, a, blocks, frame) = match self.trim_rotation {
             TrimRotation::Geometry => {
                 let (lattices, system) = self.geometry(delta)?;
-                let a = system.influence_matrix(&lattices);
+                let mut a = system.influence_matrix(&lattices);
+                let turned: Vec<(usize, usize)> = (0..self.aircraft_count())
+                    .filter(|&k| self.aileron(delta, k) != 0.0)
+                    .flat_map(|k| self.aileron_strips(k))
+                    .collect();
+                system.renormal_own_rows(&mut a, &lattices, &turned);
                 let blocks = self.solver_blocks(&lattices, &system);
                 (lattices, Arc::new(system), a, blocks, None)
             }

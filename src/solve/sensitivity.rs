@@ -36,7 +36,7 @@ use super::SolveError;
 use super::assembly::Site;
 use super::frame::Frame;
 use super::model::{Evaluation, Formation};
-use super::trim::{Target, Trimmed};
+use super::trim::{Target, Trimmed, Unknown, unknowns};
 use crate::geometry::lattice::{Lattice, Wake};
 use crate::util::{cross, dot};
 use crate::vortex::core::Core;
@@ -51,11 +51,14 @@ pub struct Sensitivity {
     /// Of each aircraft's rolling-moment coefficient (as
     /// [`Formation::aircraft_roll`]).
     pub roll: DMatrix<f64>,
-    /// Of each aircraft's trim rotation, radians (zero for an untrimmed one).
+    /// Of each trim variable (as [`Trimmed::delta`]: each aircraft's trim
+    /// rotation, then, with a roll trim, its aileron), radians (zero for an
+    /// untrimmed one).
     pub delta: DMatrix<f64>,
-    /// `∂(C_L − target)/∂δ` of the trimmed aircraft, with the geometry's
-    /// motion: row and column `k` for the `k`-th trimmed aircraft, in
-    /// aircraft order (`None` when nothing is trimmed).
+    /// The exact Jacobian of the trim residuals (each trimmed aircraft's
+    /// `C_L − target`, then, with a roll trim, its rolling-moment
+    /// coefficient) in the trim variables, with the geometry's motion, in
+    /// that order (`None` when nothing is trimmed).
     pub trim_jacobian: Option<DMatrix<f64>>,
 }
 
@@ -93,8 +96,12 @@ fn partial(f: &Formation, e: &Evaluation, delta: &[f64], m: usize, amount: f64) 
     let mut lattices = e.lattices.clone();
     let mut self_blocks = e.system.self_blocks.clone();
     let alphas: Vec<f64> = poses.iter().map(|p| p.alpha + p.delta).collect();
+    let eta = f.aileron(&delta, m);
     for &s in &moved {
         lattices[s] = Lattice::new(&f.bodies[s], &poses[s]);
+        if eta != 0.0 && s == f.aircraft_main[m] {
+            lattices[s] = lattices[s].with_aileron(eta);
+        }
         // Not through the cache: it keeps one incidence per surface, the
         // evaluation's.
         self_blocks[s] = f.self_block(s, &alphas, &lattices[s], false)?;
@@ -110,7 +117,14 @@ fn partial(f: &Formation, e: &Evaluation, delta: &[f64], m: usize, amount: f64) 
             // The free stream's share is the same on both sides of a
             // difference for a point that does not move.
             let (normal_flow, w, free) = if a == m {
-                let v = system.control_velocity(&lattices, t, i, gamma, &mut s);
+                // A deflected aileron's normals are not its self block's.
+                let v = match eta != 0.0 && l.aileron[i] != 0.0 && t == f.aircraft_main[m] {
+                    true => {
+                        let v = system.control_velocity_vector(&lattices, t, i, gamma, &mut s);
+                        (0..3).map(|d| l.normals[i][d] * v[d]).sum()
+                    }
+                    false => system.control_velocity(&lattices, t, i, gamma, &mut s),
+                };
                 let w = system.station_velocity(&lattices, t, i, gamma, &mut s);
                 (l.normals[i][0] + v, w, 1.0)
             } else {
@@ -153,6 +167,21 @@ fn turned_normals(
             (r, DVector::zeros(3 * f.aircraft_count()))
         })
         .collect()
+}
+
+/// The exact derivatives of [`Partial`] in aircraft `a`'s aileron
+/// deflection: the boundary condition of each of its aileron strips changes
+/// by `t · (x̂ + v)`, `t = ∂n/∂η`, and the loads, whose geometry does not
+/// move, not at all. `v` is the induced velocity at every control point.
+fn turned_aileron(f: &Formation, e: &Evaluation, delta: &[f64], v: &[[f64; 3]], a: usize) -> (DVector<f64>, DVector<f64>) {
+    let mut r = DVector::zeros(e.system.unknowns());
+    let s = f.aircraft_main[a];
+    let off = e.system.offsets[s];
+    for (i, t) in f.aileron_rates(&e.lattices[s], delta, a).iter().enumerate() {
+        let w = v[off + i];
+        r[off + i] = t[0] * (1.0 + w[0]) + t[1] * w[1] + t[2] * w[2];
+    }
+    (r, DVector::zeros(3 * f.aircraft_count()))
 }
 
 /// Velocity gradients of every sheet and image at a point (as
@@ -293,34 +322,43 @@ fn functional_jacobian(f: &Formation, e: &Evaluation, w_mat: &[Vec<f64>; 3], w: 
 
 /// `Cᵀ w`: the functionals' weights of the combination `Σ_u w_u C_u` of the
 /// trim residuals (the transpose of [`trim_part`]).
-fn trim_part_transposed(f: &Formation, targets: &[Target], unknowns: &[usize], w: &DVector<f64>) -> DVector<f64> {
+fn trim_part_transposed(f: &Formation, targets: &[Target], unknowns: &[Unknown], w: &DVector<f64>) -> DVector<f64> {
     let na = f.aircraft_count();
     let mut out = DVector::zeros(3 * na);
-    for (&a, &wa) in unknowns.iter().zip(w.iter()) {
-        out[na + a] += 2.0 * wa / f.area(f.aircraft_main[a]);
-        if targets[a] == Target::Leader {
-            out[na + f.leader] -= 2.0 * wa / f.area(f.aircraft_main[f.leader]);
+    for (&u, &wu) in unknowns.iter().zip(w.iter()) {
+        match u {
+            Unknown::Pitch(a) => {
+                out[na + a] += 2.0 * wu / f.area(f.aircraft_main[a]);
+                if targets[a] == Target::Leader {
+                    out[na + f.leader] -= 2.0 * wu / f.area(f.aircraft_main[f.leader]);
+                }
+            }
+            Unknown::Aileron(a) => out[2 * na + a] += f.roll_coefficient(f.aircraft_main[a], wu),
         }
     }
     out
 }
 
-/// The trim residuals' change (`C_L − target` of each trimmed aircraft)
-/// for a change `j` of the functionals.
-fn trim_part(f: &Formation, targets: &[Target], unknowns: &[usize], j: &DVector<f64>) -> DVector<f64> {
+/// The trim residuals' change (`C_L − target` of each trimmed aircraft,
+/// then, with a roll trim, its rolling-moment coefficient) for a change `j`
+/// of the functionals.
+fn trim_part(f: &Formation, targets: &[Target], unknowns: &[Unknown], j: &DVector<f64>) -> DVector<f64> {
     let na = f.aircraft_count();
     let cl = |a: usize| 2.0 * j[na + a] / f.area(f.aircraft_main[a]);
     DVector::from_iterator(
         unknowns.len(),
-        unknowns.iter().map(|&a| targets[a].residual(a, f.leader, cl, true)),
+        unknowns.iter().map(|&u| match u {
+            Unknown::Pitch(a) => targets[a].residual(a, f.leader, cl, true),
+            Unknown::Aileron(a) => f.roll_coefficient(f.aircraft_main[a], j[2 * na + a]),
+        }),
     )
 }
 
 /// The partial derivatives both methods start from, at a trimmed state:
 /// `(R_p, J_p)` of each mover's `y` and `z` translation, `(R_δ, J_δ)` of
-/// each trimmed aircraft's rotation, and `J_Γ`.
+/// each trim variable (a trimmed aircraft's rotation or aileron), and `J_Γ`.
 struct Partials {
-    unknowns: Vec<usize>,
+    unknowns: Vec<Unknown>,
     translations: Vec<(DVector<f64>, DVector<f64>)>,
     pitches: Vec<(DVector<f64>, DVector<f64>)>,
     j_gamma: DMatrix<f64>,
@@ -335,13 +373,15 @@ fn partials(
     movers: &[usize],
     step: f64,
 ) -> Result<Partials, SolveError> {
-    let na = f.aircraft_count();
-    let unknowns: Vec<usize> = (0..na).filter(|&a| targets[a] != Target::Free).collect();
+    let unknowns = unknowns(f, targets);
     let (e, delta) = (&t.eval, &t.delta);
-    let pitches = match &e.frame {
-        Some(frame) => turned_normals(f, e, frame, &unknowns),
+    let pitched: Vec<usize> = (unknowns.iter())
+        .filter_map(|u| matches!(u, Unknown::Pitch(_)).then(|| u.aircraft()))
+        .collect();
+    let mut pitches = match &e.frame {
+        Some(frame) => turned_normals(f, e, frame, &pitched),
         None => {
-            let pitches: Vec<(usize, f64)> = unknowns
+            let pitches: Vec<(usize, f64)> = pitched
                 .iter()
                 .map(|&u| (u, step / f.specs[f.aircraft_main[u]].root_chord))
                 .collect();
@@ -355,6 +395,14 @@ fn partials(
                 .collect()
         }
     };
+    if f.roll_trim {
+        let v = match &e.frame {
+            Some(frame) => frame.control_velocities(&e.gamma),
+            None => e.system.control_velocities(&e.lattices, &e.gamma),
+        };
+        let ailerons = (unknowns.iter()).filter(|u| matches!(u, Unknown::Aileron(_)));
+        pitches.extend(ailerons.map(|u| turned_aileron(f, e, delta, &v, u.aircraft())));
+    }
     let owner: Vec<(usize, usize)> = e
         .lattices
         .iter()
@@ -412,7 +460,7 @@ fn resolved(
 
 /// The exact trim Jacobian `S_vu = C_v(T_u)` from the re-solved rotation
 /// terms `tr`.
-fn trim_jacobian(f: &Formation, targets: &[Target], unknowns: &[usize], tr: &[DVector<f64>]) -> DMatrix<f64> {
+fn trim_jacobian(f: &Formation, targets: &[Target], unknowns: &[Unknown], tr: &[DVector<f64>]) -> DMatrix<f64> {
     let ku = unknowns.len();
     DMatrix::from_fn(ku, ku, |v, u| trim_part(f, targets, unknowns, &tr[u])[v])
 }
@@ -445,7 +493,7 @@ pub fn sensitivities(
     let mut out = Sensitivity {
         drag: DMatrix::zeros(na, p.len()),
         roll: DMatrix::zeros(na, p.len()),
-        delta: DMatrix::zeros(na, p.len()),
+        delta: DMatrix::zeros(f.trim_variables(), p.len()),
         trim_jacobian: (ku > 0).then_some(s),
     };
     for (col, pk) in p.iter().enumerate() {
@@ -463,8 +511,8 @@ pub fn sensitivities(
             out.drag[(a, col)] = total[a];
             out.roll[(a, col)] = f.roll_coefficient(f.aircraft_main[a], total[2 * na + a]);
         }
-        for (u, &a) in unknowns.iter().enumerate() {
-            out.delta[(a, col)] = d_delta[u];
+        for (k, &u) in unknowns.iter().enumerate() {
+            out.delta[(u.slot(na), col)] = d_delta[k];
         }
     }
     Ok(out)

@@ -1,5 +1,7 @@
 //! The paper's constant-lift condition: each trimmed aircraft is pitched
-//! about its pivot until its lift coefficient equals its target.
+//! about its pivot until its lift coefficient equals its target; with
+//! `trim: lift_and_roll` its ailerons also turn until its rolling moment
+//! is zero (a pilot holding the wings level in a leader's upwash gradient).
 //!
 //! Γ is linear in the boundary condition, so with the geometry frozen the
 //! sensitivity of every lift coefficient to every aircraft's pitch follows
@@ -22,6 +24,43 @@ const MAX_ITERATIONS: usize = 40;
 const MAX_STEP: f64 = 0.1;
 /// Largest incidence a trimmed surface may reach, degrees.
 const MAX_ALPHA_DEG: f64 = 45.0;
+/// Largest aileron deflection the roll trim may reach, degrees.
+const MAX_AILERON_DEG: f64 = 30.0;
+
+/// A trim variable and the residual it zeroes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Unknown {
+    /// The aircraft's trim rotation, for its lift coefficient.
+    Pitch(usize),
+    /// The aircraft's aileron deflection, for its rolling moment.
+    Aileron(usize),
+}
+
+impl Unknown {
+    /// The aircraft it trims.
+    pub fn aircraft(self) -> usize {
+        match self {
+            Unknown::Pitch(a) | Unknown::Aileron(a) => a,
+        }
+    }
+
+    /// Its index in the trim variables of `na` aircraft (see
+    /// [`Formation::trim_variables`]).
+    pub fn slot(self, na: usize) -> usize {
+        match self {
+            Unknown::Pitch(a) => a,
+            Unknown::Aileron(a) => na + a,
+        }
+    }
+}
+
+/// The trim's unknowns: each trimmed aircraft's pitch, then, when the trim
+/// holds the wings level, its aileron.
+pub(crate) fn unknowns(f: &Formation, targets: &[Target]) -> Vec<Unknown> {
+    let trimmed: Vec<usize> = (0..f.aircraft_count()).filter(|&a| targets[a] != Target::Free).collect();
+    let ailerons = trimmed.iter().filter(|_| f.roll_trim).map(|&a| Unknown::Aileron(a));
+    trimmed.iter().map(|&a| Unknown::Pitch(a)).chain(ailerons).collect()
+}
 
 /// What an aircraft's lift coefficient is held at.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,67 +89,99 @@ impl Target {
 
 /// A trimmed evaluation.
 pub struct Trimmed {
-    /// Trim rotation of each aircraft about its pivot, radians, positive
-    /// nose up (zero for an untrimmed one).
+    /// The trim variables: the trim rotation of each aircraft about its
+    /// pivot, radians, positive nose up (zero for an untrimmed one); then,
+    /// with `trim: lift_and_roll`, each aircraft's aileron deflection,
+    /// radians, positive starboard trailing edge down.
     pub delta: Vec<f64>,
     /// The evaluation at those rotations: circulations and loads.
     pub eval: Evaluation,
     /// Full evaluations used.
     pub iterations: usize,
-    /// Largest lift-coefficient error left.
+    /// Largest residual left: lift-coefficient error, or rolling-moment
+    /// coefficient.
     pub residual: f64,
     /// The (Broyden-updated) Jacobian of the residuals in the trim
-    /// rotations, for a warm start of a nearby trim.
+    /// variables, for a warm start of a nearby trim.
     pub(crate) jacobian: Option<DMatrix<f64>>,
 }
 
-fn residuals(f: &Formation, e: &Evaluation, targets: &[Target], unknowns: &[usize]) -> DVector<f64> {
+fn residuals(f: &Formation, e: &Evaluation, targets: &[Target], unknowns: &[Unknown]) -> DVector<f64> {
     let cl = f.aircraft_cl(e);
+    let roll = if f.roll_trim { f.aircraft_roll(e) } else { Vec::new() };
     DVector::from_iterator(
         unknowns.len(),
-        unknowns
-            .iter()
-            .map(|&a| targets[a].residual(a, f.leader, |b| cl[b], false)),
+        unknowns.iter().map(|&u| match u {
+            Unknown::Pitch(a) => targets[a].residual(a, f.leader, |b| cl[b], false),
+            Unknown::Aileron(a) => roll[a],
+        }),
     )
 }
 
-/// `∂ residual / ∂ delta` with the geometry and induced lift frozen.
+/// The boundary condition's right-hand side change per unit of a trim
+/// variable, the geometry frozen: pitching by dδ turns each normal of the
+/// aircraft by `ŷ × n`, an aileron its aileron strips' by `±b̂ × n`; the
+/// right-hand side is `−x̂·n`.
+fn frozen_rhs(f: &Formation, e: &Evaluation, delta: &[f64], u: Unknown) -> Vec<f64> {
+    let mut rhs = vec![0.0; e.system.unknowns()];
+    match u {
+        Unknown::Pitch(b) => {
+            for s in f.surfaces_of(b) {
+                let off = e.system.offsets[s];
+                for (i, nrm) in e.lattices[s].normals.iter().enumerate() {
+                    rhs[off + i] = -nrm[2];
+                }
+            }
+        }
+        Unknown::Aileron(b) => {
+            let s = f.aircraft_main[b];
+            let off = e.system.offsets[s];
+            for (i, rate) in f.aileron_rates(&e.lattices[s], delta, b).iter().enumerate() {
+                rhs[off + i] = -rate[0];
+            }
+        }
+    }
+    rhs
+}
+
+/// `∂ residual / ∂ trim variable` with the geometry and induced velocity
+/// frozen.
 fn frozen_jacobian(
     f: &Formation,
     e: &mut Evaluation,
+    delta: &[f64],
     targets: &[Target],
-    unknowns: &[usize],
+    unknowns: &[Unknown],
 ) -> Result<DMatrix<f64>, SolveError> {
-    let n = e.system.unknowns();
     let na = f.aircraft_count();
-    // dCL[a] / d delta[b] for all aircraft a, trimmed b.
+    // dCL[a] and dC_roll[a] / d variable for all aircraft a.
     let mut dcl = DMatrix::zeros(na, unknowns.len());
-    for (col, &b) in unknowns.iter().enumerate() {
-        let mut rhs = vec![0.0; n];
-        for s in f.surfaces_of(b) {
-            let off = e.system.offsets[s];
-            for (i, nrm) in e.lattices[s].normals.iter().enumerate() {
-                // Pitching by dδ turns n by ŷ × n; rhs = −x̂·n.
-                rhs[off + i] = -nrm[2];
-            }
-        }
-        let dg = e.solver.solve(&rhs)?;
+    let mut droll = DMatrix::zeros(na, unknowns.len());
+    for (col, &u) in unknowns.iter().enumerate() {
+        let dg = e.solver.solve(&frozen_rhs(f, e, delta, u))?;
         for (s, l) in e.lattices.iter().enumerate() {
-            let off = e.system.offsets[s];
-            let dlift: f64 = l.bound.iter().enumerate().map(|(i, b)| dg[off + i] * b[1]).sum();
-            let a = f.aircraft_of[s];
-            dcl[(a, col)] += 2.0 * dlift / f.area(f.aircraft_main[a]);
+            let (off, a) = (e.system.offsets[s], f.aircraft_of[s]);
+            let pivot = f.pivot(a);
+            let (mut dlift, mut dmx) = (0.0, 0.0);
+            for (i, b) in l.bound.iter().enumerate() {
+                // The force Γ (x̂ × b) = Γ (0, −b_z, b_y), and its moment.
+                let arm: [f64; 3] = std::array::from_fn(|d| l.stations.get(i)[d] - pivot[d]);
+                dlift += dg[off + i] * b[1];
+                dmx += dg[off + i] * (arm[1] * b[1] + arm[2] * b[2]);
+            }
+            let main = f.aircraft_main[a];
+            dcl[(a, col)] += 2.0 * dlift / f.area(main);
+            droll[(a, col)] += f.roll_coefficient(main, dmx);
         }
     }
     let mut j = DMatrix::zeros(unknowns.len(), unknowns.len());
-    for (row, &a) in unknowns.iter().enumerate() {
+    for (row, &u) in unknowns.iter().enumerate() {
         for col in 0..unknowns.len() {
-            j[(row, col)] = dcl[(a, col)]
-                - if targets[a] == Target::Leader {
-                    dcl[(f.leader, col)]
-                } else {
-                    0.0
-                };
+            j[(row, col)] = match u {
+                Unknown::Pitch(a) if targets[a] == Target::Leader => dcl[(a, col)] - dcl[(f.leader, col)],
+                Unknown::Pitch(a) => dcl[(a, col)],
+                Unknown::Aileron(a) => droll[(a, col)],
+            };
         }
     }
     Ok(j)
@@ -118,7 +189,8 @@ fn frozen_jacobian(
 
 /// Trims the formation to the targets (one per aircraft, as
 /// [`crate::solve::targets`] gives them) until every trimmed aircraft's
-/// lift coefficient is within [`TRIM_TOLERANCE`] of its target.
+/// lift coefficient is within [`TRIM_TOLERANCE`] of its target (and, with
+/// `trim: lift_and_roll`, its rolling-moment coefficient within it of 0).
 pub fn trim(f: &Formation, targets: &[Target]) -> Result<Trimmed, SolveError> {
     trim_from(f, targets, None, TRIM_TOLERANCE)
 }
@@ -143,12 +215,11 @@ pub(crate) fn trim_from(
     start: Option<Start>,
     tolerance: f64,
 ) -> Result<Trimmed, SolveError> {
-    let unknowns: Vec<usize> = (0..f.aircraft_count())
-        .filter(|&a| targets[a] != Target::Free)
-        .collect();
+    let unknowns = unknowns(f, targets);
+    let na = f.aircraft_count();
     let (mut delta, guess, warm_j) = match start {
-        Some(s) if s.delta.len() == f.aircraft_count() => (s.delta.to_vec(), Some(s.gamma), s.jacobian),
-        _ => (vec![0.0; f.aircraft_count()], None, None),
+        Some(s) if s.delta.len() == f.trim_variables() => (s.delta.to_vec(), Some(s.gamma), s.jacobian),
+        _ => (vec![0.0; f.trim_variables()], None, None),
     };
     let mut eval = f.evaluate_from(&delta, guess)?;
     let mut r = residuals(f, &eval, targets, &unknowns);
@@ -164,20 +235,32 @@ pub(crate) fn trim_from(
     }
     let mut j = match warm_j {
         Some(j) if j.nrows() == unknowns.len() => j.clone(),
-        _ => frozen_jacobian(f, &mut eval, targets, &unknowns)?,
+        _ => frozen_jacobian(f, &mut eval, &delta, targets, &unknowns)?,
     };
     while iterations < MAX_ITERATIONS {
         let step = j.clone().lu().solve(&(-&r)).ok_or(SolveError::TrimSingular)?;
         let scale = (MAX_STEP / step.amax().max(f64::MIN_POSITIVE)).min(1.0);
         let step = step * scale;
-        for (k, &a) in unknowns.iter().enumerate() {
-            delta[a] += step[k];
-            let alpha = f.specs[f.aircraft_main[a]].alpha_deg + delta[a].to_degrees();
-            if alpha.abs() > MAX_ALPHA_DEG {
-                return Err(SolveError::TrimOutOfRange {
-                    aircraft: f.aircraft_ids[a].clone(),
-                    alpha_deg: alpha,
-                });
+        for (k, &u) in unknowns.iter().enumerate() {
+            let (a, slot) = (u.aircraft(), u.slot(na));
+            delta[slot] += step[k];
+            let aircraft = f.aircraft_ids[a].clone();
+            match u {
+                Unknown::Pitch(_) => {
+                    let alpha = f.specs[f.aircraft_main[a]].alpha_deg + delta[slot].to_degrees();
+                    if alpha.abs() > MAX_ALPHA_DEG {
+                        return Err(SolveError::TrimOutOfRange {
+                            aircraft,
+                            alpha_deg: alpha,
+                        });
+                    }
+                }
+                Unknown::Aileron(_) => {
+                    let aileron_deg = delta[slot].to_degrees();
+                    if aileron_deg.abs() > MAX_AILERON_DEG {
+                        return Err(SolveError::AileronOutOfRange { aircraft, aileron_deg });
+                    }
+                }
             }
         }
         eval = f.evaluate_from(&delta, Some(&eval.gamma))?;

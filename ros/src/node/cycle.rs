@@ -289,7 +289,9 @@ fn culprit(e: &formation_drag::advice::AdviceError, members: &[Member], ids: &[S
         AdviceError::Solve(SolveError::BelowGround { surface, .. } | SolveError::AtTheGround { surface, .. }) => {
             surface
         }
-        AdviceError::Solve(SolveError::TrimOutOfRange { aircraft, .. }) => aircraft,
+        AdviceError::Solve(
+            SolveError::TrimOutOfRange { aircraft, .. } | SolveError::AileronOutOfRange { aircraft, .. },
+        ) => aircraft,
         _ => return None,
     };
     members.iter().position(|m| ids[m.index] == *name)
