@@ -44,6 +44,7 @@
       wake: freestream            # freestream: trailing legs along the flight path; chord: along each chord (the paper's); rollup: rolling up into a sinking pair (README, "Wakes")
       rollup_distance: 0.0        # wake: rollup: roll-up distance behind the trailing edge, spans; 0: Spreiter & Sacks's 0.28 A/C_L
       rollup_core: 0.05           # wake: rollup: core radius of the rolled-up vortices, spans
+      trim: constant_lift         # constant_lift: trailers pitched to hold their lift (the paper's); lift_and_roll: also held level by their ailerons, which costs induced drag (advice.max_roll must then be 0)
       near_field: lifting_line    # lifting_line: a wing's own bound vortices' chordwise wash left out (no kink artefact on dihedral or winglets); all_vortices: the paper's and AVL's (README, "Drag figures")
 
     wing:                         # (fixed) every aircraft's wing unless aircraft.<id>.* says otherwise
@@ -57,6 +58,7 @@
       planform: trapezoidal       # or elliptic
       alpha_deg: 5.0              # the leader's angle of attack; trailers are trimmed to hold their lift coefficient
       cl_target: 0.0              # a trailer's lift coefficient; 0: the leader's
+      aileron_span: 0.25          # each aileron's span, a fraction of the semispan from the tip (model.trim: lift_and_roll)
 
     # aircraft:                   # per-aircraft wings, any subset of the wing keys, e.g.
     #   left1: {span: 12.0, root_chord: 1.2}

@@ -346,7 +346,7 @@ fn scene(c: &NodeConfig) -> Scene {
         core_radius: 0.0,
         core_model: Default::default(),
         ground_height: None,
-        trim: Trim::ConstantLift,
+        trim: c.model.trim,
         trim_rotation: Default::default(),
         near_field: c.model.near_field,
         leader: Some("lead".into()),
@@ -619,4 +619,26 @@ fn a_kinked_wing_is_flagged_in_diagnostics() {
     assert!(warnings.iter().all(|kv| kv.value.contains("is kinked") && kv.value.contains(" % above")));
     assert_eq!(status.level, 1, "a warning: {status:?}");
     assert!(status.message.contains("the model warns"), "{}", status.message);
+}
+
+/// `model.trim: lift_and_roll`: the trailers are held level by their
+/// ailerons (their rolling moment nil), at a drag the library gives for the
+/// same scene, which is more than the constant-lift trim's; and
+/// `advice.max_roll` is refused with it.
+#[test]
+fn the_roll_trim_holds_the_trailers_level() {
+    let mut c = config();
+    let lift_only = run(&c, &c.advice.settings().unwrap(), &enu_inputs(&c, 0.4), NOW, None, CONVERGED);
+    c.model.trim = Trim::LiftAndRoll;
+    c.validate().unwrap();
+    let truth = direct(&c, Some(HEIGHT));
+    let out = run(&c, &c.advice.settings().unwrap(), &enu_inputs(&c, 0.4), NOW, None, CONVERGED);
+    assert_matches(&out, &truth);
+    for (w, u) in out.advice.wings.iter().zip(&lift_only.advice.wings).skip(1) {
+        assert!(w.roll_moment.abs() < 1e-9 && u.roll_moment.abs() > 1e-4, "{} {}", w.roll_moment, u.roll_moment);
+        assert!(w.drag_ratio > u.drag_ratio, "{} {}", w.drag_ratio, u.drag_ratio);
+    }
+    c.advice.max_roll = 0.01;
+    let e = c.validate().unwrap_err().to_string();
+    assert!(e.contains("advice.max_roll"), "{e}");
 }

@@ -70,6 +70,17 @@ pub fn table(s: &Solution) -> String {
         "trim: {} evaluations; linear system: {}",
         s.trim_iterations, s.solver
     );
+    let ailerons: Vec<String> = (s.aircraft.iter())
+        .filter(|a| a.aileron_deg != 0.0)
+        .map(|a| format!("{} {:+.3}°", a.id, a.aileron_deg))
+        .collect();
+    if !ailerons.is_empty() {
+        let _ = writeln!(
+            out,
+            "ailerons holding the wings level (starboard trailing edge down): {}",
+            ailerons.join(", ")
+        );
+    }
     for w in &s.warnings {
         let _ = writeln!(out, "warning: {w}");
     }

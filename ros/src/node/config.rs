@@ -13,7 +13,7 @@ use formation_drag::InvalidValue;
 use formation_drag::advice::settings::{AdviceSettings, Objective, ValidSettings};
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
-use formation_drag::scene::{NearField, TrimRotation};
+use formation_drag::scene::{NearField, Trim, TrimRotation};
 use formation_drag::vortex::rollup::RollupSettings;
 
 /// A configuration value that cannot be used: the model's
@@ -139,6 +139,9 @@ pub struct Wing {
     pub alpha_deg: f64,
     /// Lift coefficient a trailer is trimmed to; 0: the leader's.
     pub cl_target: f64,
+    /// Span of each aileron, a fraction of the semispan from the tip: what
+    /// `model.trim: lift_and_roll` holds the wings level with.
+    pub aileron_span: f64,
 }
 
 impl Default for Wing {
@@ -154,6 +157,7 @@ impl Default for Wing {
             planform: Planform::Trapezoidal,
             alpha_deg: 5.0,
             cl_target: 0.0,
+            aileron_span: 0.25,
         }
     }
 }
@@ -176,6 +180,11 @@ pub struct Model {
     /// dihedral wing or winglets (a flat wing's figures are the same to
     /// the bit either way; README, "Drag figures").
     pub near_field: NearField,
+    /// How the trailers are trimmed: `constant_lift` (the paper's: pitched
+    /// to hold their lift) or `lift_and_roll` (also held level by their
+    /// ailerons, which costs induced drag; `advice.max_roll` then has
+    /// nothing to bound and is refused).
+    pub trim: Trim,
 }
 
 impl Default for Model {
@@ -188,6 +197,7 @@ impl Default for Model {
             rollup_distance: r.distance.unwrap_or(0.0),
             rollup_core: r.core,
             near_field: NearField::LiftingLine,
+            trim: Trim::ConstantLift,
         }
     }
 }
@@ -414,6 +424,21 @@ impl NodeConfig {
     /// Checks every value; the error names the parameter.
     pub fn validate(&self) -> Result<(), ConfigError> {
         within("rate_hz", self.rate_hz, RATE_HZ_RANGE)?;
+        match self.model.trim {
+            Trim::None => {
+                return bad(
+                    "model.trim",
+                    "none: a drag ratio compares drags at one lift; constant_lift or lift_and_roll",
+                );
+            }
+            Trim::LiftAndRoll if self.advice.max_roll != 0.0 => {
+                return bad(
+                    "advice.max_roll",
+                    "bounds an untrimmed rolling moment, which model.trim: lift_and_roll holds at zero: set it to 0",
+                );
+            }
+            _ => {}
+        }
         within("stale_timeout_s", self.stale_timeout_s, STALE_TIMEOUT_S_RANGE)?;
         if !(1..=1000).contains(&self.optimizer.iterations_per_cycle) {
             return bad(
@@ -536,6 +561,7 @@ impl NodeConfig {
             planform: w.planform,
             position,
             cl_target: (w.cl_target != 0.0).then_some(w.cl_target),
+            aileron_span: w.aileron_span,
             ..SurfaceSpec::rectangular(id, w.span, w.root_chord, self.model.panels)
         }
     }

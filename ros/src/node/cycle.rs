@@ -24,7 +24,7 @@ use super::msgs::{
 };
 use formation_drag::advice::settings::{Objective, ValidSettings};
 use formation_drag::advice::{Advice, AdviceStatus, WarmStart, advise_from, ratios_from};
-use formation_drag::scene::{Scene, Trim};
+use formation_drag::scene::Scene;
 use formation_drag::solve::Solution;
 
 /// Where a cycle's recommendation comes from.
@@ -315,7 +315,7 @@ fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>) -> Sce
         core_radius: 0.0,
         core_model: Default::default(),
         ground_height: height,
-        trim: Trim::ConstantLift,
+        trim: config.model.trim,
         trim_rotation: Default::default(),
         near_field: config.model.near_field,
         leader: Some(config.leader.clone()),
