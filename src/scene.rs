@@ -29,6 +29,12 @@ pub enum Trim {
     /// that its lift coefficient equals its `cl_target`, or the leader's.
     #[default]
     ConstantLift,
+    /// As `constant_lift`, and each of those aircraft also holds its wings
+    /// level: its ailerons (its first surface's `aileron_span`) turn
+    /// antisymmetrically until its rolling moment is zero. A trailer in a
+    /// leader's upwash gradient pays for that in induced drag, as a pilot
+    /// does.
+    LiftAndRoll,
 }
 
 /// How a trim rotation acts on a surface.
@@ -48,6 +54,32 @@ pub enum TrimRotation {
     /// displacement under the trim angle (a few tenths of a degree), well
     /// below the mesh error (see the README).
     Normals,
+}
+
+/// Which vortices' wash the near-field forces (Kutta–Joukowski on each
+/// bound vortex) take at a surface's bound vortices.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NearField {
+    /// Every vortex's, the surface's own bound vortices included: the
+    /// paper's eq. 3 and AVL's near field. On a kinked surface (dihedral,
+    /// a V, a winglet) each half's bound vortex induces on the other a
+    /// velocity along the chord that grows like 1/distance from the kink,
+    /// which Kutta–Joukowski turns into a spurious force: the near-field
+    /// lift and, at geometric incidence, the drag come out too high, by an
+    /// amount that grows like log N (README, "Drag figures").
+    #[default]
+    AllVortices,
+    /// Classical lifting-line theory's force: the component along a
+    /// surface's chord of the wash its own bound vortices induce at its
+    /// bound vortices left out, every other wash kept (its trailing legs,
+    /// the normal wash of its own bound vortices, which a swept wing
+    /// needs, the other surfaces' vortices, the images). Without the kink
+    /// artefact: against AVL's Trefftz plane a V or a wing with winglets
+    /// then comes out as a flat wing does (README, "Drag figures"). A
+    /// straight surface is unchanged to the bit; the boundary condition is
+    /// the same.
+    LiftingLine,
 }
 
 /// The whole problem: surfaces plus modelling choices.
@@ -84,6 +116,10 @@ pub struct Scene {
     /// What a trim rotation turns: the lattice, or its normals only.
     #[serde(default)]
     pub trim_rotation: TrimRotation,
+    /// Which vortices' wash the near-field forces take (default: every
+    /// vortex's, the paper's).
+    #[serde(default)]
+    pub near_field: NearField,
     /// The aircraft whose lift the others match (default: the first
     /// surface's aircraft).
     #[serde(default)]
@@ -230,6 +266,7 @@ impl Scene {
             ground_height: None,
             trim: Trim::default(),
             trim_rotation: TrimRotation::default(),
+            near_field: NearField::default(),
             leader: None,
             surfaces,
         }
@@ -288,6 +325,15 @@ impl Scene {
                 return bad(&format!("surfaces[{i}].id"), format!("`{}` is used twice", s.id));
             }
             let first = first_of_aircraft.insert(s.aircraft_id().to_owned());
+            if first && self.trim == Trim::LiftAndRoll && !(s.symmetric && s.aileron_span > 0.0) {
+                return bad(
+                    &format!("surfaces[{i}].aileron_span"),
+                    format!(
+                        "`trim: lift_and_roll` holds aircraft `{}` level with the ailerons of its first surface, which needs a symmetric surface with aileron_span > 0",
+                        s.aircraft_id()
+                    ),
+                );
+            }
             if !first && s.cl_target.is_some() {
                 return bad(
                     &format!("surfaces[{i}].cl_target"),
