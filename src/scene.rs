@@ -188,7 +188,11 @@ pub const MAX_YAML_DEPTH: usize = 64;
 /// by two). The error names the line.
 pub fn check_yaml_depth(text: &str) -> Result<(), String> {
     let mut flow = 0usize;
-    let too_deep = |line: usize| Err(format!("line {line}: nested deeper than the {MAX_YAML_DEPTH} levels a document may have"));
+    let too_deep = |line: usize| {
+        Err(format!(
+            "line {line}: nested deeper than the {MAX_YAML_DEPTH} levels a document may have"
+        ))
+    };
     for (i, line) in text.lines().enumerate() {
         let rest = line.trim_start_matches([' ', '-', '?', ':']);
         if flow == 0 && line.len() - rest.len() > MAX_YAML_DEPTH {
@@ -315,7 +319,10 @@ impl Scene {
         if let Some(h) = self.ground_height
             && !(h > 0.0 && h <= MAX_POSITION)
         {
-            return bad("ground_height", format!("must be above 0 and at most {MAX_POSITION:e}, got {h:?}"));
+            return bad(
+                "ground_height",
+                format!("must be above 0 and at most {MAX_POSITION:e}, got {h:?}"),
+            );
         }
         let mut seen = std::collections::HashSet::new();
         let mut first_of_aircraft = std::collections::HashSet::new();

@@ -73,10 +73,16 @@ fn the_floor_is_the_fewest_strips_that_keep_sign_and_tolerance_at_tip_overlap() 
     assert!(trailer_ratio(8, 0.0) < -0.4);
     let floor = MIN_FORMATION_PANELS;
     let (ok, worst) = meets(floor, &reference);
-    assert!(ok, "{floor} strips: worst {worst:.3} from 0.2 chords up, or a sign lost");
+    assert!(
+        ok,
+        "{floor} strips: worst {worst:.3} from 0.2 chords up, or a sign lost"
+    );
     for n in 2..floor {
         let (ok, worst) = meets(n, &reference);
-        assert!(!ok, "{n} strips already meet it (worst {worst:.3}): the floor can come down");
+        assert!(
+            !ok,
+            "{n} strips already meet it (worst {worst:.3}): the floor can come down"
+        );
     }
 }
 
@@ -86,7 +92,13 @@ fn the_floor_is_the_fewest_strips_that_keep_sign_and_tolerance_at_tip_overlap() 
 fn scenes_below_the_floor_are_refused_by_key() {
     let two = "surfaces:\n  - {id: a, span: 10, root_chord: 1, panels: 12}\n  - {id: b, span: 10, root_chord: 1, panels: 8, position: [20, 8, 0]}\n";
     let e = Scene::from_yaml(two).unwrap_err().to_string();
-    assert!(e.contains("surfaces[1].panels") && e.contains("fewer than the 12"), "{e}");
-    assert_eq!(pair(8, 0.3).check_panel_floor(), Err(Scene::from_yaml(&two.replace("12}", "8}")).unwrap_err()));
+    assert!(
+        e.contains("surfaces[1].panels") && e.contains("fewer than the 12"),
+        "{e}"
+    );
+    assert_eq!(
+        pair(8, 0.3).check_panel_floor(),
+        Err(Scene::from_yaml(&two.replace("12}", "8}")).unwrap_err())
+    );
     assert!(Scene::from_yaml("surfaces:\n  - {id: w, span: 10, root_chord: 1, panels: 4}\n").is_ok());
 }

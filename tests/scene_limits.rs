@@ -20,9 +20,18 @@ fn deep_nesting_is_refused_before_parsing() {
     let e = Scene::from_yaml(&block).unwrap_err().to_string();
     assert!(e.contains("line 2") && e.contains("nested deeper"), "{e}");
     let stairs: String = (0..200).map(|k| format!("{}a{k}:\n", " ".repeat(k))).collect();
-    assert!(check_yaml_depth(&stairs).unwrap_err().contains(&format!("line {}", MAX_YAML_DEPTH + 2)));
+    assert!(
+        check_yaml_depth(&stairs)
+            .unwrap_err()
+            .contains(&format!("line {}", MAX_YAML_DEPTH + 2))
+    );
     // Brackets inside quotes and comments are text.
-    let quoted = format!("a: '{}' # {}\nb: \"{}\"\n", "[".repeat(100), "{".repeat(100), "[".repeat(100));
+    let quoted = format!(
+        "a: '{}' # {}\nb: \"{}\"\n",
+        "[".repeat(100),
+        "{".repeat(100),
+        "[".repeat(100)
+    );
     assert_eq!(check_yaml_depth(&quoted), Ok(()));
     assert!(Scene::from_yaml(TWO).is_ok());
 }
@@ -33,8 +42,14 @@ fn deep_nesting_is_refused_before_parsing() {
 #[test]
 fn lengths_beyond_a_physical_range_name_the_key() {
     for (edit, key) in [
-        ("span: 10, root_chord: 1, panels: 12}", "span: 1e308, root_chord: 1, panels: 12}"),
-        ("span: 10, root_chord: 1, panels: 12}", "span: 10, root_chord: 1e-9, panels: 12}"),
+        (
+            "span: 10, root_chord: 1, panels: 12}",
+            "span: 1e308, root_chord: 1, panels: 12}",
+        ),
+        (
+            "span: 10, root_chord: 1, panels: 12}",
+            "span: 10, root_chord: 1e-9, panels: 12}",
+        ),
         (
             "span: 10, root_chord: 1, panels: 12}",
             "span: 10, root_chord: 1, panels: 12, sections: [{length: 1e308, panels: 4}]}",
@@ -51,9 +66,14 @@ fn lengths_beyond_a_physical_range_name_the_key() {
         } else {
             name
         };
-        assert!(e.contains(expected) && (e.contains("from") || e.contains("within")), "{key}: {e}");
+        assert!(
+            e.contains(expected) && (e.contains("from") || e.contains("within")),
+            "{key}: {e}"
+        );
     }
-    let e = Scene::from_yaml(&format!("ground_height: 1e308\n{TWO}")).unwrap_err().to_string();
+    let e = Scene::from_yaml(&format!("ground_height: 1e308\n{TWO}"))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("ground_height"), "{e}");
 }
 
@@ -61,9 +81,16 @@ fn lengths_beyond_a_physical_range_name_the_key() {
 /// a chord apart, or side by side, they are a biplane or a formation.
 #[test]
 fn overlapping_wings_are_refused() {
-    let at = |p: &str| format!("surfaces:\n  - {{id: a, span: 10, root_chord: 1, panels: 12}}\n  - {{id: b, span: 10, root_chord: 1, panels: 12, position: [{p}]}}\n");
+    let at = |p: &str| {
+        format!(
+            "surfaces:\n  - {{id: a, span: 10, root_chord: 1, panels: 12}}\n  - {{id: b, span: 10, root_chord: 1, panels: 12, position: [{p}]}}\n"
+        )
+    };
     let e = Scene::from_yaml(&at("0.2, 3, 0.01")).unwrap_err().to_string();
-    assert!(e.contains("surfaces[1].position") && e.contains("`b` overlaps `a`"), "{e}");
+    assert!(
+        e.contains("surfaces[1].position") && e.contains("`b` overlaps `a`"),
+        "{e}"
+    );
     for fine in ["0, 0, 1", "0, 10.5, 0", "1.5, 3, 0"] {
         assert!(Scene::from_yaml(&at(fine)).is_ok(), "{fine}");
     }
@@ -82,8 +109,14 @@ fn sweeps_are_limited_in_points() {
         Axis::new(Param::Dy, 6.0, 10.0, 100_000, &[]),
     ];
     let e = sweep(&s, &axes, &|| {}).unwrap_err().to_string();
-    assert!(e.contains("100000 × 100000") && e.contains(&MAX_POINTS.to_string()), "{e}");
-    let huge = [Axis::new(Param::Dx, 10.0, 30.0, usize::MAX, &[]), Axis::new(Param::Dy, 6.0, 10.0, 3, &[])];
+    assert!(
+        e.contains("100000 × 100000") && e.contains(&MAX_POINTS.to_string()),
+        "{e}"
+    );
+    let huge = [
+        Axis::new(Param::Dx, 10.0, 30.0, usize::MAX, &[]),
+        Axis::new(Param::Dy, 6.0, 10.0, 3, &[]),
+    ];
     assert!(sweep(&s, &huge, &|| {}).is_err());
     // Within the points, but a table too wide for memory: 1400 aircraft.
     let wide = Scene::from_surfaces(
@@ -95,7 +128,10 @@ fn sweeps_are_limited_in_points() {
             })
             .collect(),
     );
-    let axes = [Axis::new(Param::Dz, 0.0, 1.0, 1000, &[]), Axis::new(Param::Dx, 10.0, 30.0, 100, &[])];
+    let axes = [
+        Axis::new(Param::Dz, 0.0, 1.0, 1000, &[]),
+        Axis::new(Param::Dx, 10.0, 30.0, 100, &[]),
+    ];
     let e = sweep(&wide, &axes, &|| {}).unwrap_err().to_string();
     assert!(e.contains("100000 points of 1403 columns") && e.contains("GiB"), "{e}");
 }

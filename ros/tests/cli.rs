@@ -110,7 +110,10 @@ fn devices_and_oversized_files_are_refused_by_name() {
     let dir = std::env::temp_dir().join(format!("fd-cli-dev-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (ok, _, err) = run(&["solve", "/dev/zero"]);
-    assert!(!ok && err.contains("/dev/zero") && err.contains("not a regular file"), "{err}");
+    assert!(
+        !ok && err.contains("/dev/zero") && err.contains("not a regular file"),
+        "{err}"
+    );
     let out = dir.join("out");
     let (ok, _, err) = run(&[
         "replay",
@@ -120,18 +123,27 @@ fn devices_and_oversized_files_are_refused_by_name() {
         "--params",
         "/dev/zero",
     ]);
-    assert!(!ok && err.contains("/dev/zero") && err.contains("not a regular file"), "{err}");
+    assert!(
+        !ok && err.contains("/dev/zero") && err.contains("not a regular file"),
+        "{err}"
+    );
     assert!(!out.exists());
     let bag = dir.join("bag");
     std::fs::create_dir_all(&bag).unwrap();
     std::os::unix::fs::symlink("/dev/zero", bag.join("metadata.yaml")).unwrap();
     let (ok, _, err) = run(&["replay", bag.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-    assert!(!ok && err.contains("metadata.yaml") && err.contains("not a regular file"), "{err}");
+    assert!(
+        !ok && err.contains("metadata.yaml") && err.contains("not a regular file"),
+        "{err}"
+    );
     // A scene over the size limit, sparse: refused by its size, unread.
     let big = dir.join("big.yaml");
     std::fs::File::create(&big).unwrap().set_len(1 << 30).unwrap();
     let (ok, _, err) = run(&["solve", big.to_str().unwrap()]);
-    assert!(!ok && err.contains("big.yaml") && err.contains("bytes this reader takes"), "{err}");
+    assert!(
+        !ok && err.contains("big.yaml") && err.contains("bytes this reader takes"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -164,7 +176,10 @@ fn replay_outputs_are_claimed_first_and_foreign_files_kept() {
     std::fs::write(dir.join("out.partial/notes.txt"), "mine").unwrap();
     let (ok, _, err) = replay(&[]);
     assert!(!ok && err.contains("not a bag this writer left"), "{err}");
-    assert_eq!(std::fs::read_to_string(dir.join("out.partial/notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("out.partial/notes.txt")).unwrap(),
+        "mine"
+    );
     std::fs::remove_dir_all(dir.join("out.partial")).unwrap();
     let csv = dir.join("x.csv");
     let (ok, out_text, err) = replay(&["--csv", csv.to_str().unwrap()]);

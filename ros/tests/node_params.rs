@@ -122,7 +122,9 @@ fn bad_parameters_are_refused_by_name() {
     // The floor tests/panel_floor.rs sets (8 strips once published -0.15,
     // status ok, for a trailer at tip overlap).
     for panels in [1, 8, 11] {
-        let e = load(&wrap(&format!("    model: {{panels: {panels}}}\n"))).unwrap_err().to_string();
+        let e = load(&wrap(&format!("    model: {{panels: {panels}}}\n")))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("model.panels") && e.contains("at least 12"), "{e}");
     }
     assert_eq!(load(&wrap("    model: {panels: 12}\n")).unwrap().model.panels, 12);
@@ -169,7 +171,10 @@ fn bad_parameters_are_refused_by_name() {
         topics::check(&config, &replay::naming()).unwrap_err().to_string()
     };
     let e = collides("    topics: {advice: lead/pose}\n");
-    assert!(e.contains("topics.advice") && e.contains("lead's input (topics.pose)"), "{e}");
+    assert!(
+        e.contains("topics.advice") && e.contains("lead's input (topics.pose)"),
+        "{e}"
+    );
     let e = collides("    topics: {drag_ratio: altitude}\n");
     assert!(e.contains("topics.drag_ratio") && e.contains("topics.altitude"), "{e}");
     assert!(matches!(load("- not a mapping\n"), Err(ParamError::File { .. })));
@@ -266,7 +271,17 @@ fn a_params_file_that_is_no_regular_file_is_refused_unread() {
 /// (it parsed in quadratic time), naming the file and the line.
 #[test]
 fn a_deeply_nested_params_file_is_refused_unparsed() {
-    let text = format!("/**:\n  ros__parameters:\n    aircraft_ids: {}{}\n", "[".repeat(100_000), "]".repeat(100_000));
-    let e = Parameters::default().load_file("deep.yaml", &text, FQN).unwrap_err().to_string();
-    assert!(e.contains("deep.yaml") && e.contains("line 3") && e.contains("nested deeper"), "{e}");
+    let text = format!(
+        "/**:\n  ros__parameters:\n    aircraft_ids: {}{}\n",
+        "[".repeat(100_000),
+        "]".repeat(100_000)
+    );
+    let e = Parameters::default()
+        .load_file("deep.yaml", &text, FQN)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("deep.yaml") && e.contains("line 3") && e.contains("nested deeper"),
+        "{e}"
+    );
 }

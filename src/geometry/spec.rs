@@ -268,7 +268,13 @@ impl SurfaceSpec {
             );
         }
         if !(0.0..=1.0).contains(&self.aileron_span) {
-            return bad("aileron_span", &format!("must lie in 0–1 (a fraction of the semispan), got {}", self.aileron_span));
+            return bad(
+                "aileron_span",
+                &format!(
+                    "must lie in 0–1 (a fraction of the semispan), got {}",
+                    self.aileron_span
+                ),
+            );
         }
         if self.panels == 0 {
             return bad("panels", "must be at least 1");
@@ -292,7 +298,10 @@ impl SurfaceSpec {
             return bad("position", "must be three finite numbers");
         }
         if let Some(v) = self.position.iter().find(|v| v.abs() > MAX_POSITION) {
-            return bad("position", &format!("must lie within {MAX_POSITION:e} of the origin, got {v:?}"));
+            return bad(
+                "position",
+                &format!("must lie within {MAX_POSITION:e} of the origin, got {v:?}"),
+            );
         }
         if let Some(v) = self.reference_span
             && !length(v)

@@ -28,7 +28,9 @@ pub enum BagError {
     Sqlite { path: PathBuf, why: String },
     #[error("{path}: cannot write the bag: {why}")]
     Write { path: PathBuf, why: String },
-    #[error("{path}: a message's log time, {t} ns, is beyond the {MAX_LOG_TIME} ns a ROS time holds (i64, the year 2262)")]
+    #[error(
+        "{path}: a message's log time, {t} ns, is beyond the {MAX_LOG_TIME} ns a ROS time holds (i64, the year 2262)"
+    )]
     LogTime { path: PathBuf, t: u64 },
 }
 

@@ -19,7 +19,8 @@ use super::{BagError, Message, Topic, topic_index};
 const PAGE: i64 = 1000;
 
 /// The page after rowid `?1`, at most `?2` messages.
-const PAGE_QUERY: &str = "SELECT rowid, topic_id, timestamp, data FROM messages WHERE rowid > ?1 ORDER BY rowid LIMIT ?2";
+const PAGE_QUERY: &str =
+    "SELECT rowid, topic_id, timestamp, data FROM messages WHERE rowid > ?1 ORDER BY rowid LIMIT ?2";
 
 /// The messages of one `.db3` file, in rowid (insertion) order.
 pub struct Messages {
@@ -135,7 +136,10 @@ mod tests {
             .unwrap()
             .map(Result::unwrap)
             .collect();
-        assert!(plan.iter().all(|p| !p.contains("SCAN") && !p.contains("TEMP B-TREE")), "{plan:?}");
+        assert!(
+            plan.iter().all(|p| !p.contains("SCAN") && !p.contains("TEMP B-TREE")),
+            "{plan:?}"
+        );
         assert!(plan.iter().any(|p| p.starts_with("SEARCH messages")), "{plan:?}");
     }
 }

@@ -309,10 +309,20 @@ mod tests {
         drop(first);
         let mut second = BagWriter::create(&out).unwrap();
         second
-            .write("/a", "builtin_interfaces/msg/Time", 5, &crate::node::msgs::Time::from_nanos(0))
+            .write(
+                "/a",
+                "builtin_interfaces/msg/Time",
+                5,
+                &crate::node::msgs::Time::from_nanos(0),
+            )
             .unwrap();
         let e = second
-            .write("/a", "builtin_interfaces/msg/Time", u64::MAX, &crate::node::msgs::Time::from_nanos(0))
+            .write(
+                "/a",
+                "builtin_interfaces/msg/Time",
+                u64::MAX,
+                &crate::node::msgs::Time::from_nanos(0),
+            )
             .unwrap_err()
             .to_string();
         assert!(e.contains("beyond"), "{e}");

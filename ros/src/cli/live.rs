@@ -316,7 +316,10 @@ mod tests {
         let (a, cut) = printable(a);
         assert_eq!((a.wings.len(), cut), (ECHO_WINGS, 3000 - ECHO_WINGS));
         let text = table(&a) + &serde_norway::to_string(&a).unwrap();
-        assert!(!text.contains('\u{1b}') && !text.contains('\u{7}'), "an escape got through");
+        assert!(
+            !text.contains('\u{1b}') && !text.contains('\u{7}'),
+            "an escape got through"
+        );
         assert!(text.contains("\\u{1b}]2;pwned"), "the escape is shown, not lost");
         assert!(text.len() < 2 * ECHO_WINGS * 1024, "{} bytes", text.len());
     }

@@ -177,25 +177,26 @@ pub fn run(
         |done| bar.set_position(done as u64),
     );
     bar.finish_and_clear();
-    let summary = match result {
-        Ok(s) => s,
+    let seconds = started.elapsed().as_secs_f64();
+    // The bag first (a failed replay abandons it), then the CSV, which is
+    // abandoned unless the bag is in place.
+    let written = match result {
+        Ok(summary) => writer.finish().map(|w| (summary, w)),
         Err(e) => {
             writer.abandon();
-            table.map(Csv::abandon);
+            Err(e)
+        }
+    };
+    let (summary, written) = match (written, table) {
+        (Ok(w), Some(t)) => t.finish().map(|_| w)?,
+        (Ok(w), None) => w,
+        (Err(e), t) => {
+            if let Some(t) = t {
+                t.abandon();
+            }
             return Err(CliError::Replay(e));
         }
     };
-    let seconds = started.elapsed().as_secs_f64();
-    let written = match writer.finish() {
-        Ok(w) => w,
-        Err(e) => {
-            table.map(Csv::abandon);
-            return Err(CliError::Replay(e));
-        }
-    };
-    if let Some(t) = table {
-        t.finish()?;
-    }
     let mut s = format!(
         "replayed {} messages ({} inputs, {} undecodable) into {} cycles in {:.3} s ({:.1} cycles/s): {}\n",
         summary.messages,

@@ -19,7 +19,9 @@ pub enum ArgsError {
     Remap(String),
     #[error("`{0}` is not a valid {1}")]
     Name(String, &'static str),
-    #[error("remap `{rule}`: `{name}` is not a valid topic name (tokens of letters, digits and _, not starting with a digit, joined by /)")]
+    #[error(
+        "remap `{rule}`: `{name}` is not a valid topic name (tokens of letters, digits and _, not starting with a digit, joined by /)"
+    )]
     RemapName { rule: String, name: String },
 }
 
@@ -252,12 +254,7 @@ mod tests {
     /// neither); so is one from such a name.
     #[test]
     fn invalid_remap_names_name_the_remap() {
-        let args = |rule: &str| {
-            RosArgs::parse(
-                ["--ros-args", "-r", rule].map(String::from),
-                "formation_drag_node",
-            )
-        };
+        let args = |rule: &str| RosArgs::parse(["--ros-args", "-r", rule].map(String::from), "formation_drag_node");
         let e = args("lead/pose:=/mocap/le ad").unwrap_err();
         assert_eq!(
             e,

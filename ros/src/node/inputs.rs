@@ -60,11 +60,15 @@ pub enum InputError {
     Undecodable(String),
     #[error("the pose is {0:.3} m below the ground")]
     BelowGround(f64),
-    #[error("the position is {0:.3e} m from the frame's origin, beyond the {MAX_POSITION_M:e} m at which f64 still resolves the offsets")]
+    #[error(
+        "the position is {0:.3e} m from the frame's origin, beyond the {MAX_POSITION_M:e} m at which f64 still resolves the offsets"
+    )]
     BeyondResolution(f64),
     #[error("banked {bank_deg:.1}°, beyond max_bank_deg {limit}°: the wing cannot carry the modelled lift")]
     Bank { bank_deg: f64, limit: f64 },
-    #[error("{jump:.3} m from the last pose in {dt:.3} s, faster than max_track_speed {limit} m/s: two sources for one aircraft?")]
+    #[error(
+        "{jump:.3} m from the last pose in {dt:.3} s, faster than max_track_speed {limit} m/s: two sources for one aircraft?"
+    )]
     Jump { jump: f64, dt: f64, limit: f64 },
     #[error("a second publisher sends this aircraft's poses while the first still does: two sources for one aircraft")]
     TwoWriters,
@@ -280,7 +284,9 @@ impl Track {
     fn one_writer(&mut self, writer: Writer, received: Time, config: &NodeConfig) -> Result<(), InputError> {
         let Some(w) = writer else { return Ok(()) };
         match self.last_writer.replace((w, received)) {
-            Some((other, at)) if other != w && age(received, at) <= config.stale_timeout_s => Err(InputError::TwoWriters),
+            Some((other, at)) if other != w && age(received, at) <= config.stale_timeout_s => {
+                Err(InputError::TwoWriters)
+            }
             _ => Ok(()),
         }
     }
@@ -572,7 +578,10 @@ mod tests {
         bag.on_pose(&p(0.0, t0), t0, &c);
         bag.on_pose(&p(2.6, t1), t1, &c);
         let why = &bag.pose_rejected.as_ref().unwrap().why;
-        assert!(matches!(why, InputError::Jump { jump, .. } if (jump - 2.6).abs() < 1e-12), "{why}");
+        assert!(
+            matches!(why, InputError::Jump { jump, .. } if (jump - 2.6).abs() < 1e-12),
+            "{why}"
+        );
         assert!(why.to_string().contains("max_track_speed 500"), "{why}");
         // One aircraft at 100 m/s, 20 poses a second: every pose taken.
         let mut one = Track::default();
@@ -608,9 +617,13 @@ mod tests {
         assert!(why.to_string().contains("max_bank_deg 60"), "{why}");
         // Banked 90° right wing down, NED/FRD.
         let why = refused("world_ned", [q.sin(), 0.0, 0.0, q.cos()]).unwrap();
-        assert!(matches!(why, InputError::Bank { bank_deg, .. } if (bank_deg - 90.0).abs() < 1e-9), "{why}");
+        assert!(
+            matches!(why, InputError::Bank { bank_deg, .. } if (bank_deg - 90.0).abs() < 1e-9),
+            "{why}"
+        );
         // 30° bank then 30° pitch (body-fixed, roll first): fine in both.
-        let r = UnitQuaternion::from_euler_angles(h * std::f64::consts::FRAC_PI_3, -h * std::f64::consts::FRAC_PI_3, 0.0);
+        let r =
+            UnitQuaternion::from_euler_angles(h * std::f64::consts::FRAC_PI_3, -h * std::f64::consts::FRAC_PI_3, 0.0);
         let quat = [r.i, r.j, r.k, r.w];
         assert_eq!(refused("world", quat), None);
         assert_eq!(refused("world_ned", quat), None);
@@ -624,7 +637,10 @@ mod tests {
         let c = NodeConfig::default();
         let mut t = Track::default();
         t.on_pose(&pose("world", [1e20, 0.0, 10.0], [0.0, 0.0, 0.0, 1.0]), ONE, &c);
-        assert_eq!(t.pose_rejected.as_ref().unwrap().why, InputError::BeyondResolution(1e20));
+        assert_eq!(
+            t.pose_rejected.as_ref().unwrap().why,
+            InputError::BeyondResolution(1e20)
+        );
         t.on_pose(&pose("world", [6.4e6, -3.0e6, 10.0], [0.0, 0.0, 0.0, 1.0]), ONE, &c);
         assert!(t.pose_rejected.is_none() && t.pose.is_some());
     }
@@ -640,9 +656,15 @@ mod tests {
         t.on_pose(&pose(&frame, [0.0; 3], [0.0, 0.0, 0.0, 1.0]), ONE, &c);
         let said = t.pose_rejected.as_ref().unwrap().why.to_string();
         assert!(said.len() < crate::bounded::ECHO_LIMIT + 80, "{} bytes", said.len());
-        assert!(!said.contains('\u{1b}') && said.contains("\\u{1b}]0;owned\\u{7}x"), "{said}");
+        assert!(
+            !said.contains('\u{1b}') && said.contains("\\u{1b}]0;owned\\u{7}x"),
+            "{said}"
+        );
         t.refuse(true, ONE, InputError::Undecodable("\u{1b}[2J".repeat(10_000)));
         let said = t.pose_rejected.as_ref().unwrap().why.to_string();
-        assert!(said.len() < crate::bounded::ECHO_LIMIT + 40 && !said.contains('\u{1b}'), "{said}");
+        assert!(
+            said.len() < crate::bounded::ECHO_LIMIT + 40 && !said.contains('\u{1b}'),
+            "{said}"
+        );
     }
 }

@@ -126,7 +126,11 @@ pub fn check(config: &NodeConfig, naming: &Naming) -> Result<(), Collision> {
     let t = &config.topics;
     let mut all: Vec<(String, RosType, String)> = vec![
         ("/rosout".into(), LOG, "the node's log".into()),
-        ("/parameter_events".into(), PARAMETER_EVENT, "the parameter events".into()),
+        (
+            "/parameter_events".into(),
+            PARAMETER_EVENT,
+            "the parameter events".into(),
+        ),
         ("/clock".into(), CLOCK, "the clock (use_sim_time)".into()),
     ];
     let mut add = |name: String, ty: RosType, what: String| {
@@ -143,15 +147,27 @@ pub fn check(config: &NodeConfig, naming: &Naming) -> Result<(), Collision> {
             Kind::Odometry => ("odom", &t.odom),
             Kind::Range => ("altitude", &t.altitude),
         };
-        add(format!("{id}/{}", key.1), input.kind.ros_type(), format!("{id}'s input (topics.{}", key.0));
+        add(
+            format!("{id}/{}", key.1),
+            input.kind.ros_type(),
+            format!("{id}'s input (topics.{}", key.0),
+        );
     }
     add(t.advice.clone(), ADVICE, "the advice (topics.advice".into());
     for id in &config.aircraft_ids {
-        add(format!("{id}/{}", t.drag_ratio), FLOAT64, format!("{id}'s drag ratio (topics.drag_ratio"));
+        add(
+            format!("{id}/{}", t.drag_ratio),
+            FLOAT64,
+            format!("{id}'s drag ratio (topics.drag_ratio"),
+        );
         let what = format!("{id}'s recommended offset (topics.recommended_offset");
         add(format!("{id}/{}", t.recommended_offset), VECTOR3_STAMPED, what);
     }
-    add(t.diagnostics.clone(), DIAGNOSTICS, "the diagnostics (topics.diagnostics".into());
+    add(
+        t.diagnostics.clone(),
+        DIAGNOSTICS,
+        "the diagnostics (topics.diagnostics".into(),
+    );
     if config.publish_markers {
         add(t.markers.clone(), MARKERS, "the markers (topics.markers".into());
     }
@@ -200,7 +216,10 @@ mod tests {
         };
         let e = check(&with(&|c| c.topics.markers = "drag_advice".into()), &naming(&[])).unwrap_err();
         assert_eq!(e.name, "/drag_advice");
-        assert!(e.first.starts_with("the advice (topics.advice)") && e.second.contains("topics.markers"), "{e}");
+        assert!(
+            e.first.starts_with("the advice (topics.advice)") && e.second.contains("topics.markers"),
+            "{e}"
+        );
         assert!(e.second.contains("visualization_msgs/msg/MarkerArray"), "{e}");
         let e = check(&with(&|c| c.topics.diagnostics = "/rosout".into()), &naming(&[])).unwrap_err();
         assert_eq!(
@@ -218,7 +237,10 @@ mod tests {
         assert!(e.first.contains("left1's input (topics.pose)"), "{e}");
         assert!(e.second.contains("remapped by `-r drag_advice:=/left1/pose`"), "{e}");
         let e = check(&c, &naming(&[("lead/pose", "/mocap/a"), ("left1/pose", "/mocap/a")])).unwrap_err();
-        assert!(e.first.contains("lead's input") && e.second.contains("left1's input"), "{e}");
+        assert!(
+            e.first.contains("lead's input") && e.second.contains("left1's input"),
+            "{e}"
+        );
         assert!(e.second.contains("-r left1/pose:=/mocap/a"), "{e}");
         // Markers off: their topic is free.
         let c = with(&|c| {
