@@ -256,6 +256,21 @@ pub enum SceneError {
     /// A value of the scene is not allowed.
     #[error(transparent)]
     Invalid(#[from] InvalidValue),
+    /// Surface `surface` (index `index`) overlaps the earlier `other` in
+    /// plan view, `gap` apart vertically, closer than `least`.
+    #[error("`surfaces[{index}].position`: `{surface}` overlaps `{other}` in plan view {gap:.3} apart vertically, closer than {least} ({MIN_OVERLAP_GAP_CHORDS} root chords): one wing through another")]
+    Overlap {
+        /// The later surface's index in `surfaces`.
+        index: usize,
+        /// Its id.
+        surface: String,
+        /// The id of the surface it overlaps.
+        other: String,
+        /// Their vertical distance, scene units (0: their heights overlap).
+        gap: f64,
+        /// The least vertical distance allowed, scene units.
+        least: f64,
+    },
 }
 
 impl Scene {
@@ -424,15 +439,13 @@ impl Scene {
                 let gap = -overlap(boxes[i][2], boxes[j][2]);
                 let least = MIN_OVERLAP_GAP_CHORDS * s.root_chord.min(t.root_chord);
                 if overlap(boxes[i][0], boxes[j][0]) > tiny && overlap(boxes[i][1], boxes[j][1]) > tiny && gap < least {
-                    return Err(SceneError::Invalid(InvalidValue::new(
-                        format!("surfaces[{j}].position"),
-                        format!(
-                            "`{}` overlaps `{}` in plan view {:.3} apart vertically, closer than {least} ({MIN_OVERLAP_GAP_CHORDS} root chords): one wing through another",
-                            t.id,
-                            s.id,
-                            gap.max(0.0)
-                        ),
-                    )));
+                    return Err(SceneError::Overlap {
+                        index: j,
+                        surface: t.id.clone(),
+                        other: s.id.clone(),
+                        gap: gap.max(0.0),
+                        least,
+                    });
                 }
             }
         }

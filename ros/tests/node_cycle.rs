@@ -664,3 +664,19 @@ fn the_roll_trim_holds_the_trailers_level() {
     let e = c.validate().unwrap_err().to_string();
     assert!(e.contains("advice.max_roll"), "{e}");
 }
+
+/// Two trailers 1 cm apart vertically with their spans through each other
+/// are no formation the model resolves: the later is left out, naming the
+/// other, and the rest are modelled and advised.
+#[test]
+fn a_trailer_through_another_is_left_out() {
+    let c = config();
+    let s = c.advice.settings().unwrap();
+    let [a, _] = OFFSETS;
+    let through = [a[0] + 0.2, a[1] + 3.0, a[2] + 0.01];
+    let out = run(&c, &s, &enu_at(&c, 0.3, &[a, through], HEIGHT), NOW, None, CONVERGED);
+    let w = &out.advice.wings;
+    assert_eq!(w[2].status, WingAdvice::STATUS_MODEL_FAILED, "{}", w[2].message);
+    assert!(w[2].message.contains("left out") && w[2].message.contains("overlaps `left1`"), "{}", w[2].message);
+    assert!(w[1].drag_ratio.is_finite() && w[1].recommended_dy.is_finite(), "{w:?}");
+}

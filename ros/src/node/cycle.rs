@@ -292,6 +292,8 @@ fn culprit(e: &formation_drag::advice::AdviceError, members: &[Member], ids: &[S
         AdviceError::Solve(
             SolveError::TrimOutOfRange { aircraft, .. } | SolveError::AileronOutOfRange { aircraft, .. },
         ) => aircraft,
+        // The later of two overlapping wings (the leader comes first).
+        AdviceError::Solve(SolveError::Scene(formation_drag::scene::SceneError::Overlap { surface, .. })) => surface,
         _ => return None,
     };
     members.iter().position(|m| ids[m.index] == *name)
