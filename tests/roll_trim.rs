@@ -91,3 +91,35 @@ fn ailerons_that_cannot_hold_the_wings_level_are_named() {
     let e = solve(&s).unwrap_err().to_string();
     assert!(e.contains("surfaces[1].aileron_span") && e.contains("lift_and_roll"), "{e}");
 }
+
+/// A drag polar on each aircraft: the total-drag ratio is the induced
+/// ratio diluted by the same parasite and viscous drag on both sides, by
+/// hand from the solution's own induced figures, and absent without one.
+#[test]
+fn total_drag_from_the_polars() {
+    let mut s = pair(Trim::LiftAndRoll, TrimRotation::Normals, 0.0);
+    let bare = solve(&s).unwrap();
+    assert!(bare.total_drag_ratio.is_none() && bare.aircraft[1].total_drag_ratio.is_none());
+    for w in &mut s.surfaces {
+        w.cd0 = Some(0.02);
+        w.k_viscous = 0.01;
+    }
+    let r = solve(&s).unwrap();
+    let t = trailer(&r);
+    let viscous = 0.02 + 0.01 * t.cl * t.cl;
+    let want = (viscous + t.cdi) / (viscous + t.cd_solo.unwrap());
+    assert!((t.total_drag_ratio.unwrap() - want).abs() < 1e-12, "{t:?}");
+    // The induced saving, diluted: 55 % of the induced drag is 9 % here.
+    assert!(t.cd_ratio.unwrap() < 0.5 && t.total_drag_ratio.unwrap() > 0.85, "{t:?}");
+    let (d, ds): (f64, f64) = r.aircraft.iter().map(|a| (a.cd_total.unwrap(), a.cd_total_solo.unwrap())).fold((0.0, 0.0), |(x, y), (a, b)| (x + a, y + b));
+    assert!((r.total_drag_ratio.unwrap() - d / ds).abs() < 1e-12);
+    // The polar is the aircraft's: a second surface may not set one.
+    let mut two = s.clone();
+    let mut tail = two.surfaces[1].clone();
+    tail.id = "tail".into();
+    tail.aircraft = Some("trailer".into());
+    tail.position[0] += 4.0;
+    two.surfaces.push(tail);
+    let e = solve(&two).unwrap_err().to_string();
+    assert!(e.contains("surfaces[2].cd0"), "{e}");
+}

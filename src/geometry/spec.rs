@@ -147,6 +147,16 @@ pub struct SurfaceSpec {
     /// of the aileron strips only, as twist does.
     #[serde(default)]
     pub aileron_deg: f64,
+    /// The aircraft's parasite drag coefficient `C_D0` (on the first
+    /// surface of an aircraft only, on its reference area): with it, the
+    /// solution gives the aircraft's total drag `C_D0 + k·C_L² + C_Di` and
+    /// its ratio to flying alone, the fuel-flow ratio at constant speed.
+    #[serde(default)]
+    pub cd0: Option<f64>,
+    /// The lift-dependent viscous drag factor `k` of the aircraft's drag
+    /// polar (with `cd0`; default 0).
+    #[serde(default)]
+    pub k_viscous: f64,
 }
 
 fn one() -> f64 {
@@ -193,6 +203,8 @@ impl SurfaceSpec {
             cl_target: None,
             aileron_span: 0.25,
             aileron_deg: 0.0,
+            cd0: None,
+            k_viscous: 0.0,
         }
     }
 
@@ -254,6 +266,14 @@ impl SurfaceSpec {
                     180.0 - 2.0 * self.dihedral_deg.abs()
                 ),
             );
+        }
+        if let Some(cd0) = self.cd0
+            && !(cd0.is_finite() && (0.0..1.0).contains(&cd0))
+        {
+            return bad("cd0", &format!("must lie in 0–1, got {cd0}"));
+        }
+        if !(self.k_viscous.is_finite() && (0.0..1.0).contains(&self.k_viscous)) {
+            return bad("k_viscous", &format!("must lie in 0–1, got {}", self.k_viscous));
         }
         if !(0.0..=1.0).contains(&self.aileron_span) {
             return bad("aileron_span", &format!("must lie in 0–1 (a fraction of the semispan), got {}", self.aileron_span));

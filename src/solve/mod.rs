@@ -164,6 +164,18 @@ pub struct AircraftResult {
     /// The paper's drag ratio `C_D/C_D,s`, `cdi / cd_solo`; absent without
     /// a solo flight (no lift, or a lift it cannot reach alone).
     pub cd_ratio: Option<f64>,
+    /// Total drag coefficient from its drag polar, `C_D0 + k·C_L² + C_Di`
+    /// (absent without a `cd0`).
+    pub cd_total: Option<f64>,
+    /// The same alone, out of ground effect, at the same lift: `C_D0 +
+    /// k·C_L² + cd_solo`.
+    pub cd_total_solo: Option<f64>,
+    /// `cd_total / cd_total_solo`: at one speed thrust balances drag, so
+    /// with a thrust-specific fuel consumption that does not change in the
+    /// formation this is also its fuel-flow ratio (the saving is one less
+    /// it). The ailerons' profile drag, engine and compressibility effects
+    /// are left out.
+    pub total_drag_ratio: Option<f64>,
 }
 
 /// The answer for a scene.
@@ -176,6 +188,10 @@ pub struct Solution {
     /// `Σ D / Σ D_s` over the aircraft (absent when one has no solo
     /// flight).
     pub total_cd_ratio: Option<f64>,
+    /// The formation's total-drag (fuel-flow) ratio, `Σ D_total / Σ
+    /// D_total,s` over the aircraft (absent unless every aircraft has a
+    /// drag polar and a solo flight).
+    pub total_drag_ratio: Option<f64>,
     /// Near-field induced drag of the formation, `D/(q S_lead)`.
     pub total_cdi: f64,
     /// Trefftz-plane induced drag of the formation, `D/(q S_lead)`: the
@@ -393,14 +409,21 @@ fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo
         .map(|a| {
             let area = f.area(f.aircraft_main[a]);
             let ds = solo[a].as_ref().map(|fl| fl.surface_drag.iter().sum::<f64>());
+            let main = &f.specs[f.aircraft_main[a]];
+            let (cdi, cd_solo) = (2.0 * drag[a] / area, ds.map(|d| 2.0 * d / area));
+            let viscous = main.cd0.map(|cd0| cd0 + main.k_viscous * cl[a] * cl[a]);
+            let cd_total_solo = viscous.zip(cd_solo).map(|(v, s)| v + s);
             AircraftResult {
                 id: f.aircraft_ids[a].clone(),
                 cl: cl[a],
-                cdi: 2.0 * drag[a] / area,
+                cdi,
                 cl_roll: roll[a],
                 aileron_deg: f.aileron(delta, a).to_degrees(),
-                cd_solo: ds.map(|d| 2.0 * d / area),
+                cd_solo,
                 cd_ratio: ds.and_then(|d| ratio(drag[a], d)),
+                cd_total: viscous.map(|v| v + cdi),
+                cd_total_solo,
+                total_drag_ratio: viscous.zip(cd_total_solo).and_then(|(v, s)| ratio(v + cdi, s)),
             }
         })
         .collect();
@@ -409,6 +432,11 @@ fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo
         .map(|s| s.as_ref().map(|fl| fl.surface_drag.iter().sum::<f64>()))
         .sum();
     let total_drag: f64 = drag.iter().sum();
+    // Drags `D/(q)` (coefficient times area), summed over the aircraft.
+    let polar_sums = aircraft.iter().enumerate().try_fold((0.0, 0.0), |(d, ds), (a, r)| {
+        let area = f.area(f.aircraft_main[a]);
+        Some((d + r.cd_total? * area, ds + r.cd_total_solo? * area))
+    });
     let lead_area = f.area(f.aircraft_main[f.leader]);
     let mut warnings = warnings(scene, f, e);
     warnings.extend(kink_warnings(&surfaces));
@@ -416,6 +444,7 @@ fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo
         surfaces,
         aircraft,
         total_cd_ratio: solo_total.and_then(|d| ratio(total_drag, d)),
+        total_drag_ratio: polar_sums.and_then(|(d, ds)| ratio(d, ds)),
         total_cdi: 2.0 * total_drag / lead_area,
         total_cdi_trefftz: 2.0 * trefftz.total() / lead_area,
         trim_iterations: t.iterations,

@@ -70,6 +70,23 @@ pub fn table(s: &Solution) -> String {
         "trim: {} evaluations; linear system: {}",
         s.trim_iterations, s.solver
     );
+    for a in s.aircraft.iter().filter(|a| a.cd_total.is_some()) {
+        let _ = writeln!(
+            out,
+            "total drag of `{}` (its polar): C_D {:.5} against {} alone, ratio {}",
+            a.id,
+            a.cd_total.unwrap_or(f64::NAN),
+            opt(a.cd_total_solo, 0, 5),
+            opt(a.total_drag_ratio, 0, 4)
+        );
+    }
+    if let Some(r) = s.total_drag_ratio {
+        let _ = writeln!(
+            out,
+            "formation total drag / solo: {r:.4} (fuel flow {:+.1} % at one speed)",
+            100.0 * (r - 1.0)
+        );
+    }
     let ailerons: Vec<String> = (s.aircraft.iter())
         .filter(|a| a.aileron_deg != 0.0)
         .map(|a| format!("{} {:+.3}°", a.id, a.aileron_deg))
