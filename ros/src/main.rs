@@ -38,6 +38,11 @@ enum Command {
         /// Print one JSON object instead of a table.
         #[arg(long)]
         json: bool,
+        /// Also each trailer's sweet spot: how far from the recommendation,
+        /// along the principal axes of its drag's curvature, it keeps 90 %
+        /// and 50 % of its saving (trimmed solves; scene length units).
+        #[arg(long)]
+        sweet_spot: bool,
     },
     /// Recompute the paper's Table 1 and figures into DIR/report.md.
     Paper {
@@ -174,7 +179,7 @@ fn main() -> ExitCode {
     let args = Args::parse();
     let result = match args.command {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),
-        Command::Optimize { scene, json } => cli::optimize::run(&scene, json),
+        Command::Optimize { scene, json, sweet_spot } => cli::optimize::run(&scene, json, sweet_spot),
         Command::Paper { out, step } => cli::paper::run(&out, step),
         Command::Sim {
             count,

@@ -22,6 +22,7 @@
 
 pub mod settings;
 pub(crate) mod sqp;
+pub mod sweet_spot;
 
 use std::f64::consts::FRAC_PI_4;
 

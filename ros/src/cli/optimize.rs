@@ -1,19 +1,72 @@
-//! `formation-drag optimize SCENE.yaml [--json]`: the recommended offsets.
+//! `formation-drag optimize SCENE.yaml [--json] [--sweet-spot]`: the
+//! recommended offsets, and how precisely each trailer must hold them.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
+use serde::Serialize;
+
 use super::{CliError, read_scene_file, render};
+use formation_drag::advice::sweet_spot::{SweetSpot, sweet_spots};
 use formation_drag::advice::{Advice, advise};
 
-/// Optimises a scene file's trailers and renders the advice.
-pub fn run(path: &Path, json: bool) -> Result<String, CliError> {
+/// The shares of the saving whose regions `--sweet-spot` gives.
+const KEEP: [f64; 2] = [0.9, 0.5];
+
+/// The advice and, when asked for, each trailer's sweet spot.
+#[derive(Serialize)]
+struct Optimized {
+    #[serde(flatten)]
+    advice: Advice,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sweet_spots: Option<Vec<SweetSpot>>,
+}
+
+/// Optimises a scene file's trailers and renders the advice, with the
+/// regions that keep 90 % and 50 % of each trailer's saving when
+/// `sweet_spot`.
+pub fn run(path: &Path, json: bool, sweet_spot: bool) -> Result<String, CliError> {
     let file = read_scene_file(path)?;
-    let advice = advise(&file.scene, &file.advice).map_err(|source| CliError::Advice {
+    let advice_error = |source| CliError::Advice {
         path: path.display().to_string(),
         source,
-    })?;
-    render(&advice, json, table)
+    };
+    let advice = advise(&file.scene, &file.advice).map_err(advice_error)?;
+    let sweet_spots = match sweet_spot {
+        true => Some(sweet_spots(&file.scene, &file.advice, &advice, &KEEP).map_err(advice_error)?),
+        false => None,
+    };
+    render(&Optimized { advice, sweet_spots }, json, |o| {
+        let mut out = table(&o.advice);
+        o.sweet_spots.iter().flatten().for_each(|s| out += &spot_lines(s));
+        out
+    })
+}
+
+/// A trailer's sweet spot, one line per share of its saving.
+fn spot_lines(s: &SweetSpot) -> String {
+    let mut out = String::new();
+    for l in &s.levels {
+        let [a, b] = l.axes;
+        let angle = a[1].atan2(a[0]).to_degrees();
+        let _ = writeln!(
+            out,
+            "sweet spot of `{}`, {:.0} % of its saving kept: {:.3} / {:.3} along ({:+.2}, {:+.2}) at {angle:+.0}° to y, {:.3} / {:.3} along ({:+.2}, {:+.2}) (quadratic model: ±{:.3}, ±{:.3})",
+            s.id,
+            100.0 * l.keep,
+            l.scanned[0],
+            l.scanned[1],
+            a[0],
+            a[1],
+            l.scanned[2],
+            l.scanned[3],
+            b[0],
+            b[1],
+            l.ellipse[0],
+            l.ellipse[1]
+        );
+    }
+    out
 }
 
 /// One row per trailer: where it is, where to go, and what it gains.
