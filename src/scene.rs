@@ -276,7 +276,10 @@ impl Scene {
             if !first && (s.cd0.is_some() || s.k_viscous != 0.0) {
                 return bad(
                     &format!("surfaces[{i}].cd0"),
-                    format!("the drag polar is the aircraft's: only the first surface of `{}` may set cd0 and k_viscous", s.aircraft_id()),
+                    format!(
+                        "the drag polar is the aircraft's: only the first surface of `{}` may set cd0 and k_viscous",
+                        s.aircraft_id()
+                    ),
                 );
             }
             if !first && s.cl_target.is_some() {

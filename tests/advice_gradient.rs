@@ -169,17 +169,28 @@ fn gradient_matches_retrimmed_differences_in_a_rolled_up_wake() {
 /// those of the re-trimmed solves.
 #[test]
 fn gradient_matches_retrimmed_differences_under_the_lifting_line() {
-    let mut surfaces = Vec::new();
-    for (id, p) in [("lead", [0.0; 3]), ("left", [11.0, -9.0, 0.2]), ("right", [11.0, 8.5, -0.4])] {
-        let mut w = wing(id, 10.0, 1.0, 30, Spacing::Cosine, 5.0);
-        w.position = p;
-        w.dihedral_deg = 20.0;
-        surfaces.push(w);
-    }
-    let mut s = scene(surfaces, Wake::Freestream, Trim::ConstantLift, Some(3.0));
-    s.core_radius = 0.25;
+    let mut s = dihedral_v(20.0, Trim::ConstantLift);
     s.near_field = formation_drag::scene::NearField::LiftingLine;
     check(&s, &[1, 2], 1e-6);
+}
+
+/// Three wings of `dihedral` degrees in ground effect at 3 chords, the
+/// freestream wake and the optimiser's core, trimmed as `trim` says.
+fn dihedral_v(dihedral: f64, trim: Trim) -> Scene {
+    let mut surfaces = Vec::new();
+    for (id, p) in [
+        ("lead", [0.0; 3]),
+        ("left", [11.0, -9.0, 0.2]),
+        ("right", [11.0, 8.5, -0.4]),
+    ] {
+        let mut w = wing(id, 10.0, 1.0, 30, Spacing::Cosine, 5.0);
+        w.position = p;
+        w.dihedral_deg = dihedral;
+        surfaces.push(w);
+    }
+    let mut s = scene(surfaces, Wake::Freestream, trim, Some(3.0));
+    s.core_radius = 0.25;
+    s
 }
 
 /// The roll trim (`trim: lift_and_roll`): each trailer's ailerons hold its
@@ -188,14 +199,5 @@ fn gradient_matches_retrimmed_differences_under_the_lifting_line() {
 /// ground effect with the optimiser's core and dihedral wings.
 #[test]
 fn gradient_matches_retrimmed_differences_with_the_roll_trim() {
-    let mut surfaces = Vec::new();
-    for (id, p) in [("lead", [0.0; 3]), ("left", [11.0, -9.0, 0.2]), ("right", [11.0, 8.5, -0.4])] {
-        let mut w = wing(id, 10.0, 1.0, 30, Spacing::Cosine, 5.0);
-        w.position = p;
-        w.dihedral_deg = 3.0;
-        surfaces.push(w);
-    }
-    let mut s = scene(surfaces, Wake::Freestream, Trim::LiftAndRoll, Some(3.0));
-    s.core_radius = 0.25;
-    check(&s, &[1, 2], 1e-6);
+    check(&dihedral_v(3.0, Trim::LiftAndRoll), &[1, 2], 1e-6);
 }

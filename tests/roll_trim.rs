@@ -41,14 +41,26 @@ fn the_roll_trim_holds_lift_and_zeroes_the_rolling_moment() {
             let (t, u) = (trailer(&level), trailer(&lift_only));
             println!(
                 "{rotation:?}, dihedral {dihedral}°: aileron {:+.4}°, C_l {:+.2e} (untrimmed in roll {:+.4e}), C_D/C_D,s {:.4} against {:.4}",
-                t.aileron_deg, t.cl_roll, u.cl_roll, t.cd_ratio.unwrap(), u.cd_ratio.unwrap()
+                t.aileron_deg,
+                t.cl_roll,
+                u.cl_roll,
+                t.cd_ratio.unwrap(),
+                u.cd_ratio.unwrap()
             );
-            assert!((t.cl - level.aircraft[0].cl).abs() < 1e-10, "lift held: {} {}", t.cl, level.aircraft[0].cl);
+            assert!(
+                (t.cl - level.aircraft[0].cl).abs() < 1e-10,
+                "lift held: {} {}",
+                t.cl,
+                level.aircraft[0].cl
+            );
             assert!(t.cl_roll.abs() < 1e-10, "level: {}", t.cl_roll);
             // The leader's upwash lifts the trailer's port (inboard) wing:
             // it rolls starboard wing down (C_l > 0), and the ailerons lift
             // the starboard wing (trailing edge down, η > 0).
-            assert!(u.cl_roll > 1e-3 && t.aileron_deg > 0.5 && t.aileron_deg < 10.0, "{u:?} {t:?}");
+            assert!(
+                u.cl_roll > 1e-3 && t.aileron_deg > 0.5 && t.aileron_deg < 10.0,
+                "{u:?} {t:?}"
+            );
             // Holding it level costs induced drag.
             assert!(t.cd_ratio.unwrap() > u.cd_ratio.unwrap() + 1e-3);
             assert_eq!(lift_only.aircraft[1].aileron_deg, 0.0);
@@ -68,7 +80,10 @@ fn the_roll_trim_holds_lift_and_zeroes_the_rolling_moment() {
             spec.aileron_deg = t.aileron_deg;
             let b = solve(&brute).unwrap();
             let bt = trailer(&b);
-            assert!((bt.cl - t.cl).abs() < 1e-9 && bt.cl_roll.abs() < 1e-9, "{rotation:?} {dihedral}: {bt:?}");
+            assert!(
+                (bt.cl - t.cl).abs() < 1e-9 && bt.cl_roll.abs() < 1e-9,
+                "{rotation:?} {dihedral}: {bt:?}"
+            );
             assert!((bt.cdi - t.cdi).abs() < 1e-9 * t.cdi.abs(), "{} {}", bt.cdi, t.cdi);
         }
     }
@@ -89,7 +104,10 @@ fn ailerons_that_cannot_hold_the_wings_level_are_named() {
     // And a scene that cannot be trimmed in roll at all is refused by key.
     s.surfaces[1].aileron_span = 0.0;
     let e = solve(&s).unwrap_err().to_string();
-    assert!(e.contains("surfaces[1].aileron_span") && e.contains("lift_and_roll"), "{e}");
+    assert!(
+        e.contains("surfaces[1].aileron_span") && e.contains("lift_and_roll"),
+        "{e}"
+    );
 }
 
 /// A drag polar on each aircraft: the total-drag ratio is the induced
@@ -111,7 +129,11 @@ fn total_drag_from_the_polars() {
     assert!((t.total_drag_ratio.unwrap() - want).abs() < 1e-12, "{t:?}");
     // The induced saving, diluted: 55 % of the induced drag is 9 % here.
     assert!(t.cd_ratio.unwrap() < 0.5 && t.total_drag_ratio.unwrap() > 0.85, "{t:?}");
-    let (d, ds): (f64, f64) = r.aircraft.iter().map(|a| (a.cd_total.unwrap(), a.cd_total_solo.unwrap())).fold((0.0, 0.0), |(x, y), (a, b)| (x + a, y + b));
+    let (d, ds): (f64, f64) = r
+        .aircraft
+        .iter()
+        .map(|a| (a.cd_total.unwrap(), a.cd_total_solo.unwrap()))
+        .fold((0.0, 0.0), |(x, y), (a, b)| (x + a, y + b));
     assert!((r.total_drag_ratio.unwrap() - d / ds).abs() < 1e-12);
     // The polar is the aircraft's: a second surface may not set one.
     let mut two = s.clone();

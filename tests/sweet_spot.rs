@@ -58,7 +58,12 @@ fn the_scanned_region_is_where_full_solves_find_the_level() {
             solve(&m).unwrap().aircraft[k].cd_ratio.unwrap()
         };
         let r0 = at([0.0, 0.0]);
-        println!("{} status {:?} ellipse {:?}", spot.id, advice.trailers.iter().find(|t| t.id == spot.id).map(|t| t.status), spot.levels.iter().map(|l| l.ellipse).collect::<Vec<_>>());
+        println!(
+            "{} status {:?} ellipse {:?}",
+            spot.id,
+            advice.trailers.iter().find(|t| t.id == spot.id).map(|t| t.status),
+            spot.levels.iter().map(|l| l.ellipse).collect::<Vec<_>>()
+        );
         assert!((r0 - spot.cd_ratio).abs() < 1e-8, "{r0} {}", spot.cd_ratio);
         let mut previous = [0.0; 4];
         for l in &spot.levels {
@@ -66,7 +71,10 @@ fn the_scanned_region_is_where_full_solves_find_the_level() {
             for (j, &dist) in l.scanned.iter().enumerate() {
                 let axis = l.axes[j / 2].map(|c| if j % 2 == 0 { c } else { -c });
                 let got = at([dist * axis[0], dist * axis[1]]);
-                println!("{} keep {} dir {j}: {dist:.4} → ratio {got:.6} (level {level:.6})", spot.id, l.keep);
+                println!(
+                    "{} keep {} dir {j}: {dist:.4} → ratio {got:.6} (level {level:.6})",
+                    spot.id, l.keep
+                );
                 assert!((got - level).abs() < 1e-6, "{} {j}: {got} against {level}", spot.id);
                 // A smaller share of the saving reaches further.
                 assert!(dist > previous[j], "{} {j}: {dist} within {}", spot.id, previous[j]);
@@ -80,7 +88,12 @@ fn the_scanned_region_is_where_full_solves_find_the_level() {
             if l.keep == 0.99 {
                 for j in 0..2 {
                     let e = l.ellipse[j / 2];
-                    assert!((l.scanned[j] / e - 1.0).abs() < 0.1, "{} {j}: {} against {e}", spot.id, l.scanned[j]);
+                    assert!(
+                        (l.scanned[j] / e - 1.0).abs() < 0.1,
+                        "{} {j}: {} against {e}",
+                        spot.id,
+                        l.scanned[j]
+                    );
                 }
             }
         }

@@ -55,13 +55,13 @@ fn wing_of(id: &str, n: usize, shape: Shape, spacing: Spacing, alpha: f64, norma
             // AVL's reference area: the main wing's.
             w.reference_area = Some(10.0);
             w.sections.push(SectionSpec {
-            length: 1.0,
-            taper: 1.0,
-            sweep_deg: 0.0,
-            dihedral_deg: 70.0,
-            twist_deg: 0.0,
-            panels: n / 5,
-            spacing: Spacing::Uniform,
+                length: 1.0,
+                taper: 1.0,
+                sweep_deg: 0.0,
+                dihedral_deg: 70.0,
+                twist_deg: 0.0,
+                panels: n / 5,
+                spacing: Spacing::Uniform,
             })
         }
     }
@@ -80,8 +80,14 @@ fn single(w: SurfaceSpec, near_field: NearField) -> Solution {
 fn single_cases() -> Vec<(String, SurfaceSpec)> {
     let mut out = Vec::new();
     for n in [40, 120, 240] {
-        out.push((format!("flat_cosine_{n}"), wing_of("W", n, Shape::Flat, Spacing::Cosine, 5.0, false)));
-        out.push((format!("flat_normals_{n}"), wing_of("W", n, Shape::Flat, Spacing::Cosine, 5.0, true)));
+        out.push((
+            format!("flat_cosine_{n}"),
+            wing_of("W", n, Shape::Flat, Spacing::Cosine, 5.0, false),
+        ));
+        out.push((
+            format!("flat_normals_{n}"),
+            wing_of("W", n, Shape::Flat, Spacing::Cosine, 5.0, true),
+        ));
         for d in [30.0, 60.0] {
             let v = |normals| wing_of("W", n, Shape::V(d), Spacing::Uniform, 5.0, normals);
             out.push((format!("v_{d:.0}_{n}"), v(false)));
@@ -89,8 +95,14 @@ fn single_cases() -> Vec<(String, SurfaceSpec)> {
         }
     }
     for n in [40, 120] {
-        out.push((format!("swept_30_{n}"), wing_of("W", n, Shape::Swept(30.0), Spacing::Uniform, 5.0, false)));
-        out.push((format!("winglet_{n}"), wing_of("W", n, Shape::Winglets, Spacing::Uniform, 5.0, false)));
+        out.push((
+            format!("swept_30_{n}"),
+            wing_of("W", n, Shape::Swept(30.0), Spacing::Uniform, 5.0, false),
+        ));
+        out.push((
+            format!("winglet_{n}"),
+            wing_of("W", n, Shape::Winglets, Spacing::Uniform, 5.0, false),
+        ));
     }
     out
 }
@@ -102,8 +114,16 @@ fn assert_same_lattice(case: &str, r: &Solution, a: &Value) {
     }
     let cl: f64 = r.surfaces.iter().map(|s| s.cl).sum();
     let cdi: f64 = r.surfaces.iter().map(|s| s.cdi).sum();
-    assert!(rel(cl, num(a, "CL")) < 1e-6, "{case}: CL {cl} against AVL's {}", num(a, "CL"));
-    assert!(rel(cdi, num(a, "CDi")) < 1e-6, "{case}: CDi {cdi} against AVL's {}", num(a, "CDi"));
+    assert!(
+        rel(cl, num(a, "CL")) < 1e-6,
+        "{case}: CL {cl} against AVL's {}",
+        num(a, "CL")
+    );
+    assert!(
+        rel(cdi, num(a, "CDi")) < 1e-6,
+        "{case}: CDi {cdi} against AVL's {}",
+        num(a, "CDi")
+    );
 }
 
 #[test]
@@ -112,8 +132,14 @@ fn one_wing_trefftz_equals_avl_cdff() {
         let (r, a) = (single(w, NearField::AllVortices), avl(&case));
         assert_same_lattice(&case, &r, &a);
         let (ours, theirs) = (r.total_cdi_trefftz, num(&a, "CDff"));
-        println!("{case}: Trefftz {ours:.6e}, AVL CDff {theirs:.6e}, {:+.4} %", 100.0 * (ours / theirs - 1.0));
-        assert!(rel(ours, theirs) < TREFFTZ_TOLERANCE, "{case}: {ours} against AVL's {theirs}");
+        println!(
+            "{case}: Trefftz {ours:.6e}, AVL CDff {theirs:.6e}, {:+.4} %",
+            100.0 * (ours / theirs - 1.0)
+        );
+        assert!(
+            rel(ours, theirs) < TREFFTZ_TOLERANCE,
+            "{case}: {ours} against AVL's {theirs}"
+        );
         // A surface alone: its strip sum is the total.
         assert!(rel(r.surfaces[0].cdi_trefftz, ours) < 1e-12, "{case}");
     }
@@ -126,7 +152,13 @@ fn one_wing_trefftz_equals_avl_cdff() {
 fn cosine_trefftz_does_not_drift_with_the_strips() {
     let figures: Vec<f64> = [40, 120, 240]
         .iter()
-        .map(|&n| single(wing_of("W", n, Shape::Flat, Spacing::Cosine, 5.0, false), NearField::AllVortices).total_cdi_trefftz)
+        .map(|&n| {
+            single(
+                wing_of("W", n, Shape::Flat, Spacing::Cosine, 5.0, false),
+                NearField::AllVortices,
+            )
+            .total_cdi_trefftz
+        })
         .collect();
     println!("flat cosine Trefftz at N = 40, 120, 240: {figures:?}");
     assert!(rel(figures[0], figures[2]) < 1e-3, "{figures:?}");
@@ -164,7 +196,12 @@ fn staggered_dihedral_formation_trefftz_equals_avl_cdff() {
     for s in &r.surfaces {
         let theirs = num(&a["surfaces"][&s.id], "CDff");
         println!("  {}: strip sum {:.6e}, AVL {theirs:.6e}", s.id, s.cdi_trefftz);
-        assert!(rel(s.cdi_trefftz, theirs) < TREFFTZ_TOLERANCE, "{}: {} against {theirs}", s.id, s.cdi_trefftz);
+        assert!(
+            rel(s.cdi_trefftz, theirs) < TREFFTZ_TOLERANCE,
+            "{}: {} against {theirs}",
+            s.id,
+            s.cdi_trefftz
+        );
     }
     // Even 10° of dihedral puts each wing's own near field 2 % above its
     // own far field (at 40 strips): each is flagged, with its size.
@@ -192,13 +229,20 @@ fn kink_artefact_is_measured_and_flagged() {
                 assert!(!warned, "{case}: {:?}", r.warnings);
             }
             Some(x) => {
-                println!("{case}: kink excess {:+.2} %, AVL's near field over its CDff {:+.2} %", 100.0 * x, 100.0 * theirs);
+                println!(
+                    "{case}: kink excess {:+.2} %, AVL's near field over its CDff {:+.2} %",
+                    100.0 * x,
+                    100.0 * theirs
+                );
                 assert!((x - theirs).abs() < 5e-3, "{case}: {x} against AVL's {theirs}");
                 assert_eq!(warned, x.abs() > 0.01, "{case}: {x}: {:?}", r.warnings);
             }
         }
     }
-    let r = single(wing_of("W", 120, Shape::V(60.0), Spacing::Uniform, 5.0, false), NearField::AllVortices);
+    let r = single(
+        wing_of("W", 120, Shape::V(60.0), Spacing::Uniform, 5.0, false),
+        NearField::AllVortices,
+    );
     let w = r.warnings.iter().find(|w| w.contains("is kinked")).expect("a warning");
     assert!(w.contains("`W`") && w.contains("28.") && w.contains("above"), "{w}");
 }
@@ -230,9 +274,18 @@ fn lifting_line_near_field_against_avl_trefftz() {
         if case.starts_with("flat") || case.starts_with("swept") {
             assert_eq!((f.cdi, f.cl), (c.cdi, c.cl), "{case}");
         } else if case.ends_with("normals") {
-            assert!(rel(c.cdi, cdff) < 1e-6 && rel(c.cl, clff) < 1e-6, "{case}: {} {}", c.cdi, c.cl);
+            assert!(
+                rel(c.cdi, cdff) < 1e-6 && rel(c.cl, clff) < 1e-6,
+                "{case}: {} {}",
+                c.cdi,
+                c.cl
+            );
         } else {
-            assert!((c.cdi / cdff - 1.0 + 0.0038).abs() < 5e-4, "{case}: {} against {cdff}", c.cdi);
+            assert!(
+                (c.cdi / cdff - 1.0 + 0.0038).abs() < 5e-4,
+                "{case}: {} against {cdff}",
+                c.cdi
+            );
         }
         // Nothing left to flag but the swept wing's own difference.
         let flagged = classical.warnings.iter().any(|w| w.contains("is kinked"));

@@ -179,7 +179,11 @@ fn main() -> ExitCode {
     let args = Args::parse();
     let result = match args.command {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),
-        Command::Optimize { scene, json, sweet_spot } => cli::optimize::run(&scene, json, sweet_spot),
+        Command::Optimize {
+            scene,
+            json,
+            sweet_spot,
+        } => cli::optimize::run(&scene, json, sweet_spot),
         Command::Paper { out, step } => cli::paper::run(&out, step),
         Command::Sim {
             count,

@@ -74,6 +74,19 @@ fn enu_at(c: &NodeConfig, yaw: f64, offsets: &[[f64; 3]], height: f64) -> Inputs
     inputs
 }
 
+/// One cycle on the ENU poses of the V heading `yaw`, the optimiser run to
+/// convergence.
+fn converged(c: &NodeConfig, yaw: f64) -> formation_drag_ros::node::cycle::CycleOutput {
+    run(
+        c,
+        &c.advice.settings().unwrap(),
+        &enu_inputs(c, yaw),
+        NOW,
+        None,
+        CONVERGED,
+    )
+}
+
 /// The library on the hand-built scene: the truth the cycle must equal.
 fn direct(c: &NodeConfig, ground: Option<f64>) -> formation_drag::advice::Advice {
     let mut surfaces = vec![c.surface("lead", [0.0; 3])];
@@ -583,14 +596,7 @@ fn the_rolled_up_wake_gives_the_library_numbers() {
     c.model.rollup_core = 0.04;
     let truth = direct(&c, Some(HEIGHT));
     let freestream = direct(&config(), Some(HEIGHT));
-    let out = run(
-        &c,
-        &c.advice.settings().unwrap(),
-        &enu_inputs(&c, 0.7),
-        NOW,
-        None,
-        CONVERGED,
-    );
+    let out = converged(&c, 0.7);
     assert_matches(&out, &truth);
     // And it is another model than the freestream sheet's.
     let (a, b) = (truth.trailers[0].cd_ratio, freestream.trailers[0].cd_ratio);
@@ -606,17 +612,20 @@ fn a_kinked_wing_is_flagged_in_diagnostics() {
     let mut c = config();
     c.wing.dihedral_deg = 30.0;
     c.model.wake = formation_drag::geometry::lattice::Wake::Chord;
-    let cycle = |c: &NodeConfig| run(c, &c.advice.settings().unwrap(), &enu_inputs(c, 0.3), NOW, None, CONVERGED);
-    let out = cycle(&c);
+    let out = converged(&c, 0.3);
     assert_matches(&out, &direct(&c, Some(HEIGHT)));
     let quiet = &out.diagnostics.status[0];
     assert!(!quiet.values.iter().any(|kv| kv.key == "model_warning"), "{quiet:?}");
     c.model.near_field = formation_drag::scene::NearField::AllVortices;
-    let out = cycle(&c);
+    let out = converged(&c, 0.3);
     let status = &out.diagnostics.status[0];
     let warnings: Vec<_> = status.values.iter().filter(|kv| kv.key == "model_warning").collect();
     assert_eq!(warnings.len(), 3, "one per wing: {status:?}");
-    assert!(warnings.iter().all(|kv| kv.value.contains("is kinked") && kv.value.contains(" % above")));
+    assert!(
+        warnings
+            .iter()
+            .all(|kv| kv.value.contains("is kinked") && kv.value.contains(" % above"))
+    );
     assert_eq!(status.level, 1, "a warning: {status:?}");
     assert!(status.message.contains("the model warns"), "{}", status.message);
 }
@@ -628,14 +637,19 @@ fn a_kinked_wing_is_flagged_in_diagnostics() {
 #[test]
 fn the_roll_trim_holds_the_trailers_level() {
     let mut c = config();
-    let lift_only = run(&c, &c.advice.settings().unwrap(), &enu_inputs(&c, 0.4), NOW, None, CONVERGED);
+    let lift_only = converged(&c, 0.4);
     c.model.trim = Trim::LiftAndRoll;
     c.validate().unwrap();
     let truth = direct(&c, Some(HEIGHT));
-    let out = run(&c, &c.advice.settings().unwrap(), &enu_inputs(&c, 0.4), NOW, None, CONVERGED);
+    let out = converged(&c, 0.4);
     assert_matches(&out, &truth);
     for (w, u) in out.advice.wings.iter().zip(&lift_only.advice.wings).skip(1) {
-        assert!(w.roll_moment.abs() < 1e-9 && u.roll_moment.abs() > 1e-4, "{} {}", w.roll_moment, u.roll_moment);
+        assert!(
+            w.roll_moment.abs() < 1e-9 && u.roll_moment.abs() > 1e-4,
+            "{} {}",
+            w.roll_moment,
+            u.roll_moment
+        );
         assert!(w.drag_ratio > u.drag_ratio, "{} {}", w.drag_ratio, u.drag_ratio);
     }
     c.advice.max_roll = 0.01;

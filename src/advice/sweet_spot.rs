@@ -80,7 +80,11 @@ impl Landscape {
         for t in &advice.trailers {
             let main = cored.main_surface(&t.id).map(|s| s.position);
             let Some(at) = main else { continue };
-            let shift = [0.0, lead[1] + t.recommended[0] - at[1], lead[2] + t.recommended[1] - at[2]];
+            let shift = [
+                0.0,
+                lead[1] + t.recommended[0] - at[1],
+                lead[2] + t.recommended[1] - at[2],
+            ];
             for s in cored.surfaces.iter_mut().filter(|s| s.aircraft_id() == t.id) {
                 (0..3).for_each(|d| s.position[d] += shift[d]);
             }
@@ -146,7 +150,10 @@ pub fn sweet_spots(
         let Some(solo) = solo.map(|c| 0.5 * c * f.area(f.aircraft_main[a])) else {
             continue;
         };
-        let r = |d: [f64; 2]| land.drag_and_lift(a, d).map(|(x, cl)| x / (solo * (cl / now.cl).powi(2)));
+        let r = |d: [f64; 2]| {
+            land.drag_and_lift(a, d)
+                .map(|(x, cl)| x / (solo * (cl / now.cl).powi(2)))
+        };
         let r0 = r([0.0, 0.0])?;
         let (yp, ym, zp, zm) = (r([h, 0.0])?, r([-h, 0.0])?, r([0.0, h])?, r([0.0, -h])?);
         let cross = (r([h, h])? - r([h, -h])? - r([-h, h])? + r([-h, -h])?) / (4.0 * h * h);
@@ -190,7 +197,11 @@ where
 {
     let at = |t: f64| r([t * dir[0], t * dir[1]]);
     let mut lo = 0.0;
-    let mut hi = if guess.is_finite() && guess > 0.0 { 0.25 * guess } else { 0.01 * reach };
+    let mut hi = if guess.is_finite() && guess > 0.0 {
+        0.25 * guess
+    } else {
+        0.01 * reach
+    };
     while at(hi)? < level {
         lo = hi;
         hi *= 1.5;
@@ -217,12 +228,12 @@ mod tests {
     fn eigen_of_a_rotated_ellipse() {
         // diag(4, 1) turned by 30°.
         let (s, c) = 30f64.to_radians().sin_cos();
-        let h = [
-            [4.0 * c * c + s * s, 3.0 * s * c],
-            [3.0 * s * c, 4.0 * s * s + c * c],
-        ];
+        let h = [[4.0 * c * c + s * s, 3.0 * s * c], [3.0 * s * c, 4.0 * s * s + c * c]];
         let (axes, l) = eigen(h);
         assert!((l[0] - 4.0).abs() < 1e-12 && (l[1] - 1.0).abs() < 1e-12, "{l:?}");
-        assert!((axes[0][0] - c).abs() < 1e-12 && (axes[0][1] - s).abs() < 1e-12, "{axes:?}");
+        assert!(
+            (axes[0][0] - c).abs() < 1e-12 && (axes[0][1] - s).abs() < 1e-12,
+            "{axes:?}"
+        );
     }
 }

@@ -164,7 +164,13 @@ impl Lattice {
     /// normal turned about its bound vortex, nothing else moved.
     pub fn with_aileron(&self, eta: f64) -> Lattice {
         let normals = (self.normals.iter().zip(&self.bound).zip(&self.aileron))
-            .map(|((&n, &b), &side)| if side == 0.0 { n } else { rotate(n, normalize(b), side * eta) })
+            .map(|((&n, &b), &side)| {
+                if side == 0.0 {
+                    n
+                } else {
+                    rotate(n, normalize(b), side * eta)
+                }
+            })
             .collect();
         Lattice {
             normals,

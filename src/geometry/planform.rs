@@ -217,10 +217,12 @@ impl BodyStrips {
         let inner = (1.0 - spec.aileron_span) * 0.5 * y_extent;
         let aileron: Vec<f64> = stations
             .iter()
-            .map(|s| match spec.symmetric && spec.aileron_span > 0.0 && s.point[1].abs() >= inner {
-                true => s.point[1].signum(),
-                false => 0.0,
-            })
+            .map(
+                |s| match spec.symmetric && spec.aileron_span > 0.0 && s.point[1].abs() >= inner {
+                    true => s.point[1].signum(),
+                    false => 0.0,
+                },
+            )
             .collect();
         let deflection = spec.aileron_deg.to_radians();
         BodyStrips {

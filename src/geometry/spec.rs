@@ -276,7 +276,13 @@ impl SurfaceSpec {
             return bad("k_viscous", &format!("must lie in 0–1, got {}", self.k_viscous));
         }
         if !(0.0..=1.0).contains(&self.aileron_span) {
-            return bad("aileron_span", &format!("must lie in 0–1 (a fraction of the semispan), got {}", self.aileron_span));
+            return bad(
+                "aileron_span",
+                &format!(
+                    "must lie in 0–1 (a fraction of the semispan), got {}",
+                    self.aileron_span
+                ),
+            );
         }
         if self.panels == 0 {
             return bad("panels", "must be at least 1");

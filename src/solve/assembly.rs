@@ -179,39 +179,6 @@ impl VortexSystem {
         }
     }
 
-    /// Induced velocity at every control point of every surface,
-    /// concatenated, each surface's own sheet from its self block.
-    pub fn control_velocities(&self, lattices: &[Lattice], gamma: &[f64]) -> Vec<[f64; 3]> {
-        let n = self.unknowns();
-        let owner = owners(lattices);
-        let mut out = vec![[0.0; 3]; n];
-        let items: Vec<(usize, &mut [f64; 3])> = out.iter_mut().enumerate().collect();
-        self.for_each(n, items, |s, r, v| {
-            let (t, i) = owner[r];
-            *v = self.control_velocity_vector(lattices, t, i, gamma, s);
-        });
-        out
-    }
-
-    /// Induced velocity at control point `i` of surface `t`, its own sheet
-    /// from its self block.
-    pub fn control_velocity_vector(
-        &self,
-        lattices: &[Lattice],
-        t: usize,
-        i: usize,
-        gamma: &[f64],
-        s: &mut Scratch,
-    ) -> [f64; 3] {
-        let mut w = self.velocity_except(lattices[t].control.get(i), gamma, Some(t), s);
-        let b = &self.self_blocks[t];
-        let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
-        for (d, rows) in b.control.iter().enumerate() {
-            w[d] += dot(&rows[i * b.n..(i + 1) * b.n], g);
-        }
-        w
-    }
-
     /// Induced velocity at `p` for the circulations `gamma` (all surfaces,
     /// concatenated), images included; `skip` leaves one surface's own sheet
     /// out.
@@ -248,18 +215,25 @@ impl VortexSystem {
         out
     }
 
-    /// Induced velocity at every station (force point) of every surface,
-    /// concatenated, each surface's own sheet taken from its self block.
-    pub fn station_velocities(&self, lattices: &[Lattice], gamma: &[f64]) -> Vec<[f64; 3]> {
+    /// Induced velocity at every station (force point) or control point
+    /// (`at`) of every surface, concatenated, each surface's own sheet taken
+    /// from its self block.
+    pub fn site_velocities(&self, lattices: &[Lattice], gamma: &[f64], at: Site) -> Vec<[f64; 3]> {
         let n = self.unknowns();
         let owner = owners(lattices);
         let mut out = vec![[0.0; 3]; n];
         let items: Vec<(usize, &mut [f64; 3])> = out.iter_mut().enumerate().collect();
         self.for_each(n, items, |s, r, v| {
             let (t, i) = owner[r];
-            *v = self.station_velocity(lattices, t, i, gamma, s);
+            *v = self.site_velocity(lattices, (t, i), gamma, at, s);
         });
         out
+    }
+
+    /// Induced velocity at every station of every surface (see
+    /// [`Self::site_velocities`]).
+    pub fn station_velocities(&self, lattices: &[Lattice], gamma: &[f64]) -> Vec<[f64; 3]> {
+        self.site_velocities(lattices, gamma, Site::Station)
     }
 
     /// Induced velocity at station `i` of surface `t`, its own sheet taken
@@ -272,10 +246,27 @@ impl VortexSystem {
         gamma: &[f64],
         s: &mut Scratch,
     ) -> [f64; 3] {
-        let mut w = self.velocity_except(lattices[t].stations.get(i), gamma, Some(t), s);
+        self.site_velocity(lattices, (t, i), gamma, Site::Station, s)
+    }
+
+    /// Induced velocity at strip `i` of surface `t`'s station or control
+    /// point (`at`), its own sheet taken from its self block.
+    pub fn site_velocity(
+        &self,
+        lattices: &[Lattice],
+        (t, i): (usize, usize),
+        gamma: &[f64],
+        at: Site,
+        s: &mut Scratch,
+    ) -> [f64; 3] {
         let b = &self.self_blocks[t];
+        let (p, own) = match at {
+            Site::Station => (lattices[t].stations.get(i), &b.velocity),
+            Site::Control => (lattices[t].control.get(i), &b.control),
+        };
+        let mut w = self.velocity_except(p, gamma, Some(t), s);
         let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
-        for (d, rows) in b.velocity.iter().enumerate() {
+        for (d, rows) in own.iter().enumerate() {
             w[d] += dot(&rows[i * b.n..(i + 1) * b.n], g);
         }
         w

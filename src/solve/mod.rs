@@ -264,8 +264,7 @@ pub(crate) fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solu
         solo_of.push(match solo.get(scene, f, a, cl) {
             Ok(flight) => flight,
             Err(
-                e
-                @ (SolveError::TrimOutOfRange { .. }
+                e @ (SolveError::TrimOutOfRange { .. }
                 | SolveError::AileronOutOfRange { .. }
                 | SolveError::TrimNotConverged { .. }
                 | SolveError::TrimSingular),

@@ -120,7 +120,7 @@ fn partial(f: &Formation, e: &Evaluation, delta: &[f64], m: usize, amount: f64) 
                 // A deflected aileron's normals are not its self block's.
                 let v = match eta != 0.0 && l.aileron[i] != 0.0 && t == f.aircraft_main[m] {
                     true => {
-                        let v = system.control_velocity_vector(&lattices, t, i, gamma, &mut s);
+                        let v = system.site_velocity(&lattices, (t, i), gamma, Site::Control, &mut s);
                         (0..3).map(|d| l.normals[i][d] * v[d]).sum()
                     }
                     false => system.control_velocity(&lattices, t, i, gamma, &mut s),
@@ -173,7 +173,13 @@ fn turned_normals(
 /// deflection: the boundary condition of each of its aileron strips changes
 /// by `t · (x̂ + v)`, `t = ∂n/∂η`, and the loads, whose geometry does not
 /// move, not at all. `v` is the induced velocity at every control point.
-fn turned_aileron(f: &Formation, e: &Evaluation, delta: &[f64], v: &[[f64; 3]], a: usize) -> (DVector<f64>, DVector<f64>) {
+fn turned_aileron(
+    f: &Formation,
+    e: &Evaluation,
+    delta: &[f64],
+    v: &[[f64; 3]],
+    a: usize,
+) -> (DVector<f64>, DVector<f64>) {
     let mut r = DVector::zeros(e.system.unknowns());
     let s = f.aircraft_main[a];
     let off = e.system.offsets[s];
@@ -376,7 +382,8 @@ fn partials(
     let unknowns = unknowns(f, targets);
     let (e, delta) = (&t.eval, &t.delta);
     let pitched: Vec<usize> = (unknowns.iter())
-        .filter_map(|u| matches!(u, Unknown::Pitch(_)).then(|| u.aircraft()))
+        .filter(|u| matches!(u, Unknown::Pitch(_)))
+        .map(|u| u.aircraft())
         .collect();
     let mut pitches = match &e.frame {
         Some(frame) => turned_normals(f, e, frame, &pitched),
@@ -398,7 +405,7 @@ fn partials(
     if f.roll_trim {
         let v = match &e.frame {
             Some(frame) => frame.control_velocities(&e.gamma),
-            None => e.system.control_velocities(&e.lattices, &e.gamma),
+            None => e.system.site_velocities(&e.lattices, &e.gamma, Site::Control),
         };
         let ailerons = (unknowns.iter()).filter(|u| matches!(u, Unknown::Aileron(_)));
         pitches.extend(ailerons.map(|u| turned_aileron(f, e, delta, &v, u.aircraft())));

@@ -57,7 +57,9 @@ impl Unknown {
 /// The trim's unknowns: each trimmed aircraft's pitch, then, when the trim
 /// holds the wings level, its aileron.
 pub(crate) fn unknowns(f: &Formation, targets: &[Target]) -> Vec<Unknown> {
-    let trimmed: Vec<usize> = (0..f.aircraft_count()).filter(|&a| targets[a] != Target::Free).collect();
+    let trimmed: Vec<usize> = (0..f.aircraft_count())
+        .filter(|&a| targets[a] != Target::Free)
+        .collect();
     let ailerons = trimmed.iter().filter(|_| f.roll_trim).map(|&a| Unknown::Aileron(a));
     trimmed.iter().map(|&a| Unknown::Pitch(a)).chain(ailerons).collect()
 }

@@ -380,7 +380,8 @@ pub fn run(
         Optimiser::Beside(r) => r,
     };
     let total = fill(&mut wings, modelled.as_ref(), recommendation, lead);
-    let model_warnings = (modelled.as_ref().and_then(|m| m.present.as_ref())).map_or_else(Vec::new, |s| s.warnings.clone());
+    let model_warnings =
+        (modelled.as_ref().and_then(|m| m.present.as_ref())).map_or_else(Vec::new, |s| s.warnings.clone());
     let (newest, present, job) = match modelled {
         Some(m) => (m.observed.newest, m.present.is_some(), m.job),
         None => (Time::default(), false, None),
@@ -713,8 +714,13 @@ fn diagnostics(
         name: format!("{NODE_NAME}: cycle"),
         message: match level {
             DiagnosticStatus::OK => "every aircraft modelled".into(),
-            DiagnosticStatus::WARN if modelled < wings.len() => format!("{modelled} of {} aircraft modelled", wings.len()),
-            DiagnosticStatus::WARN => format!("every aircraft modelled; the model warns: {}", summary.warnings.join("; ")),
+            DiagnosticStatus::WARN if modelled < wings.len() => {
+                format!("{modelled} of {} aircraft modelled", wings.len())
+            }
+            DiagnosticStatus::WARN => format!(
+                "every aircraft modelled; the model warns: {}",
+                summary.warnings.join("; ")
+            ),
             _ => "no advice this cycle".into(),
         },
         hardware_id: String::new(),
@@ -728,7 +734,9 @@ fn diagnostics(
             kv("newest_input_stamp_s", header.stamp.to_nanos() as f64 * 1e-9),
         ],
     }];
-    status[0].values.extend(summary.warnings.iter().map(|w| kv("model_warning", w)));
+    status[0]
+        .values
+        .extend(summary.warnings.iter().map(|w| kv("model_warning", w)));
     for ((id, t), w) in config.aircraft_ids.iter().zip(&inputs.tracks).zip(wings) {
         let level = match w.status {
             WingAdvice::STATUS_STALE | WingAdvice::STATUS_NO_DATA => DiagnosticStatus::STALE,
