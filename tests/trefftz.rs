@@ -14,9 +14,9 @@ use formation_drag::scene::{NearField, Scene, Trim};
 use formation_drag::solve::{Solution, solve};
 use serde_json::Value;
 
-/// The far field agrees with AVL's within this, relative (the issue's
-/// target).
-const TREFFTZ_TOLERANCE: f64 = 3e-3;
+/// The far field agrees with AVL's within this, relative (the issue asked
+/// for 3e-3; the same lattice and the same formula give the same digits).
+const TREFFTZ_TOLERANCE: f64 = 1e-6;
 
 fn reference() -> Value {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/avl/avl_trefftz.json");
