@@ -164,6 +164,14 @@ def wing(msg, aircraft):
     fail(f'no wing {aircraft} in the advice')
 
 
+def call(node, client, request, what):
+    """Calls a service once it is ready; its response."""
+    wait_until(lambda: client.service_is_ready(), 30, f'the {what} service', nodes=[node])
+    future = client.call_async(request)
+    wait_until(future.done, 30, f'the {what} response', nodes=[node])
+    return future.result()
+
+
 def library(command, scene_yaml):
     """Runs `formation-drag COMMAND scene --json` on a scene and returns
     the parsed output: the library itself, called directly."""

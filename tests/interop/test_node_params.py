@@ -12,17 +12,10 @@ from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, Advice, Feeder, Node, flight_to_world, stopped_after, wing
+from node_common import GOOD, Advice, Feeder, Node, call, flight_to_world, stopped_after, wing
 
 IDS = ['lead', 'left1']
 FQN = '/formation_drag_node'
-
-
-def call(node, client, request, what):
-    wait_until(lambda: client.service_is_ready(), 30, f'the {what} service', nodes=[node])
-    future = client.call_async(request)
-    wait_until(future.done, 30, f'the {what} response', nodes=[node])
-    return future.result()
 
 
 def value(kind, v):

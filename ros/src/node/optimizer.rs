@@ -3,13 +3,15 @@
 //! its own state ([`advise_from`] with a small iteration budget), stores
 //! the result for the next cycle to publish, and starts again on whatever
 //! formation is newest then. Cycles never wait for it; formations it had no
-//! time for are passed over, not queued.
+//! time for are passed over, not queued. Its steps run on a [`Worker`], so
+//! that a step of a large formation does not hold the node's exit.
 
 use std::sync::{Arc, Mutex};
 
 use tokio::sync::watch;
 
 use super::cycle::{Job, Recommendation};
+use super::worker::Worker;
 use formation_drag::advice::settings::ValidSettings;
 use formation_drag::advice::{WarmStart, advise_from};
 
@@ -28,8 +30,8 @@ pub struct Background {
 }
 
 impl Background {
-    /// Starts the task on `rt`.
-    pub fn spawn(rt: &tokio::runtime::Runtime) -> Self {
+    /// Starts the task on `rt`, its steps on `worker`.
+    pub fn spawn(rt: &tokio::runtime::Runtime, worker: Worker) -> Self {
         let (steps, mut rx) = watch::channel(None::<Step>);
         let latest = Arc::new(Mutex::new(None));
         let sink = latest.clone();
@@ -43,7 +45,7 @@ impl Background {
                 let settings = step.settings.step(step.iterations);
                 let job = step.job;
                 let run = move || advise_from(&job.scene, &settings, from.as_ref()).map(|r| (job.stamp, r));
-                match tokio::task::spawn_blocking(run).await {
+                match worker.run(run).await {
                     Ok(Ok((stamp, (advice, next)))) => {
                         warm = Some(next);
                         *sink.lock().unwrap_or_else(|e| e.into_inner()) = Some(Recommendation { stamp, advice });
@@ -51,7 +53,7 @@ impl Background {
                     // The cycle reports the model's failure for the same
                     // formation; the optimiser starts cold on the next.
                     Ok(Err(e)) => tracing::debug!("the optimiser's step failed: {e}"),
-                    Err(e) => tracing::error!("the optimiser's step panicked: {e}"),
+                    Err(e) => tracing::error!("the optimiser's step failed: {e}"),
                 }
             }
         });

@@ -2,9 +2,16 @@
 //! every aircraft's inputs, runs [`cycle::run`] on a timer (wall time, or
 //! `/clock` with `use_sim_time`), publishes the outputs and serves its
 //! parameters, validating every change before it is applied.
+//!
+//! The tick loop never waits on anything but its wake-ups: a cycle runs on
+//! a [`Worker`] while the loop goes on listening, so that a signal ends the
+//! node at once whatever the cycle's size, a change of time source re-arms
+//! it within [`HOUSEKEEPING`], and the [`Watchdog`] sees a cycle that never
+//! returns as it sees one that never publishes.
 
+use std::pin::Pin;
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use futures::StreamExt;
 use ros2_client::{
@@ -15,15 +22,21 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use super::args::{ArgsError, Naming, RosArgs};
+use super::clock::{Jump, NodeClock};
 use super::config::{InputReliability, NodeConfig};
 use super::cycle::{self, CycleOutput, NODE_NAME};
 use super::inputs::{InputError, InputMsg, Inputs};
 use super::logging::Rosout;
-use super::msgs::{Clock, DiagnosticArray, Float64, FormationAdvice, MarkerArray, Time, Vector3Stamped};
+use super::msgs::{
+    Clock, DiagnosticArray, DiagnosticStatus, Float64, FormationAdvice, Header, MarkerArray, Time, Vector3Stamped,
+};
 use super::optimizer::Background;
 use super::params::{LoadError, ParamError, Parameters};
+use super::scale;
 use super::security::{self, SecurityEnv, SecurityError};
 use super::topics::{self, Kind, OutputTopics, RosType};
+use super::watchdog::{Stalled, Watchdog};
+use super::worker::{Worker, WorkerError};
 use formation_drag::advice::settings::ValidSettings;
 
 /// The node cannot start or run.
@@ -41,7 +54,15 @@ pub enum NodeError {
     Security(#[from] SecurityError),
     #[error("ROS 2: {0}")]
     Ros(String),
+    #[error("cannot start the cycle's thread: {0}")]
+    Thread(#[from] std::io::Error),
+    #[error(transparent)]
+    Stalled(#[from] Stalled),
 }
+
+/// How often the tick loop reads `use_sim_time` (ros2-client tells no
+/// callback of it) and asks the watchdog.
+pub const HOUSEKEEPING: Duration = Duration::from_millis(100);
 
 fn ros<E: std::fmt::Debug>(what: &str) -> impl Fn(E) -> NodeError + '_ {
     move |e| NodeError::Ros(format!("{what}: {e:?}"))
@@ -259,11 +280,12 @@ impl Outputs {
         })
     }
 
-    fn publish(&self, out: CycleOutput) {
-        fn send<M: Serialize + std::fmt::Debug>(p: &Publisher<M>, m: M, what: &str) {
-            if let Err(e) = p.publish(m) {
-                tracing::warn!("cannot publish {what}: {e:?}");
-            }
+    /// Publishes a cycle's messages; whether its advice went out.
+    fn publish(&self, out: CycleOutput) -> bool {
+        fn send<M: Serialize + std::fmt::Debug>(p: &Publisher<M>, m: M, what: &str) -> bool {
+            p.publish(m)
+                .map_err(|e| tracing::warn!("cannot publish {what}: {e:?}"))
+                .is_ok()
         }
         for (p, m) in self.drag_ratio.iter().zip(out.drag_ratios) {
             send(p, m, "a drag ratio");
@@ -275,7 +297,7 @@ impl Outputs {
         if let Some(p) = &self.markers {
             send(p, out.markers, "markers");
         }
-        send(&self.advice, out.advice, "the advice");
+        send(&self.advice, out.advice, "the advice")
     }
 }
 
@@ -320,31 +342,46 @@ fn node_options(params: &Parameters, shared: &Arc<Mutex<Shared>>, changed: &Arc<
         }))
 }
 
+/// What the input and `/clock` callbacks share with the tick loop.
+#[derive(Clone)]
+struct Live {
+    shared: Arc<Mutex<Shared>>,
+    inputs: Arc<Mutex<Inputs>>,
+    clock: Arc<Mutex<NodeClock>>,
+    watchdog: Arc<Mutex<Watchdog>>,
+}
+
+impl Live {
+    /// Clears the input history after `jump`, with one warning.
+    fn forget(&self, jump: Jump) {
+        tracing::warn!("{jump}: the input history is cleared");
+        let config = lock(&self.shared).config.clone();
+        *lock(&self.inputs) = Inputs::new(&config);
+    }
+}
+
 /// Subscribes to every aircraft's inputs: each message is applied to
-/// `inputs` at the node's time (`sim_clock`'s with `use_sim_time`), an
+/// `inputs` at the node's time (`/clock`'s with `use_sim_time`), an
 /// undecodable one refused and flagged.
 fn subscribe_inputs(
     rt: &tokio::runtime::Handle,
     node: &mut Node,
     (config, naming): (&NodeConfig, &Naming),
-    inputs: &Arc<Mutex<Inputs>>,
-    shared: &Arc<Mutex<Shared>>,
-    sim_clock: &Arc<Mutex<Option<Time>>>,
+    live: &Live,
 ) -> Result<(), NodeError> {
     let qos_in = qos_inputs(config);
     for input in topics::inputs(config, naming) {
-        let (inp, sh, clock) = (inputs.clone(), shared.clone(), sim_clock.clone());
+        let l = live.clone();
         let a = input.aircraft;
         // Runs `f` on the inputs at the node's time now, with the
         // configuration as it is now.
         let with_inputs = Arc::new(move |f: &dyn Fn(&mut Inputs, Time, &NodeConfig)| {
-            let config = lock(&sh).config.clone();
-            let t = if config.use_sim_time {
-                *lock(&clock)
-            } else {
-                Some(wall_now())
-            };
-            f(&mut lock(&inp), t.unwrap_or_default(), &config);
+            let config = lock(&l.shared).config.clone();
+            let clock = *lock(&l.clock);
+            if !clock.sim() {
+                lock(&l.watchdog).input(Instant::now());
+            }
+            f(&mut lock(&l.inputs), clock.now(wall_now()).unwrap_or_default(), &config);
         });
         let apply = with_inputs.clone();
         let feed = move |m: InputMsg| apply(&|i, t, c| i.apply(a, &m, t, c));
@@ -370,19 +407,30 @@ fn subscribe_inputs(
 }
 
 /// Subscribes to `/clock`, as rosbag2 and simulators publish it: each tick
-/// sets `sim_clock` and goes to the returned receiver.
+/// goes to the node's clock (a jump back clears the inputs), the watchdog
+/// and the returned receiver.
 fn subscribe_clock(
     rt: &tokio::runtime::Handle,
     node: &mut Node,
-    sim_clock: &Arc<Mutex<Option<Time>>>,
+    live: &Live,
 ) -> Result<tokio::sync::watch::Receiver<Option<Time>>, NodeError> {
     let (clock_tx, clock_rx) = tokio::sync::watch::channel(None::<Time>);
-    let sim_clock = sim_clock.clone();
+    let live = live.clone();
     let qos = QosProfile::subscription_default()
         .reliability(Reliability::BestEffort)
         .history(History::KeepLast { depth: 1 });
     let tick = move |m: Clock| {
-        *lock(&sim_clock) = Some(m.clock);
+        let (jump, sim) = {
+            let mut c = lock(&live.clock);
+            (c.tick(m.clock), c.sim())
+        };
+        if let Some(jump) = jump {
+            live.forget(jump);
+        }
+        if sim {
+            let period = cycle::period_ns(lock(&live.shared).config.rate_hz);
+            lock(&live.watchdog).clock(Instant::now(), m.clock, period);
+        }
         clock_tx.send_replace(Some(m.clock));
     };
     subscribe::<Clock, _, _>(rt, node, "/clock", topics::CLOCK, &qos, (tick, |_| ()))?;
@@ -390,7 +438,8 @@ fn subscribe_clock(
 }
 
 /// Runs the node until Ctrl-C (SIGINT) or SIGTERM: sets up its entities
-/// (its log then also on `/rosout`), then runs the tick loop.
+/// (its log then also on `/rosout`), then runs the tick loop. Ends with
+/// [`NodeError::Stalled`] when the watchdog finds it silent.
 pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
@@ -428,11 +477,20 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
         node.set_parameter("use_sim_time", ParameterValue::Boolean(true))
             .map_err(NodeError::Ros)?;
     }
+    let cost = scale::config_cost(&config);
+    let live = Live {
+        shared,
+        inputs: Arc::new(Mutex::new(Inputs::new(&config))),
+        clock: Arc::new(Mutex::new(NodeClock::new(config.use_sim_time))),
+        watchdog: Arc::new(Mutex::new(Watchdog::new(
+            Instant::now(),
+            Duration::from_secs_f64(1.0 / config.rate_hz),
+            cost,
+        ))),
+    };
     let handle = rt.handle().clone();
-    let inputs = Arc::new(Mutex::new(Inputs::new(&config)));
-    let sim_clock: Arc<Mutex<Option<Time>>> = Arc::new(Mutex::new(None));
-    subscribe_inputs(&handle, &mut node, (&config, &naming), &inputs, &shared, &sim_clock)?;
-    let clock = subscribe_clock(&handle, &mut node, &sim_clock)?;
+    subscribe_inputs(&handle, &mut node, (&config, &naming), &live)?;
+    let clock = subscribe_clock(&handle, &mut node, &live)?;
     let outputs = Outputs::new(&mut node, &config, &naming)?;
 
     let spinner = node.spinner().map_err(ros("spinner"))?;
@@ -441,142 +499,248 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
             tracing::error!("the ROS spinner stopped: {e:?}");
         }
     });
-    lock(&shared).running = true;
+    lock(&live.shared).running = true;
     tracing::info!(
-        "{} on domain {domain_id}: {} aircraft, leader {}, {} Hz{}",
+        "{} on domain {domain_id}: {} aircraft × {} strips, leader {}, {} Hz (a cycle expected to take {:.3} s){}",
         naming.fqn(),
         config.aircraft_ids.len(),
+        config.model.panels,
         config.leader,
         config.rate_hz,
+        cost.as_secs_f64(),
         if config.use_sim_time { ", sim time" } else { "" }
     );
     let ticks = Ticks {
-        shared,
-        inputs,
+        live,
         changed,
         clock,
         outputs,
-        background: Background::spawn(&rt),
+        worker: Worker::spawn("formation_drag cycle")?,
+        background: Background::spawn(&rt, Worker::spawn("formation_drag optimiser")?),
     };
-    rt.block_on(ticks.run(&node))?;
+    let ended = rt.block_on(ticks.run(&node));
     // Readers and writers first (they live in the runtime's tasks), then the
     // node, then the participant: so that RustDDS can retire each in turn.
+    // A cycle or an optimiser step still running is left to the process's
+    // exit (its worker is not the runtime's).
     node.stop_spinner();
-    rt.shutdown_timeout(std::time::Duration::from_secs(2));
+    rt.shutdown_timeout(Duration::from_secs(2));
     drop(node);
     drop(context);
-    Ok(())
+    ended
 }
 
 /// The tick loop's state: what it shares with the callbacks, its wake-ups
 /// and its publishers.
 struct Ticks {
-    shared: Arc<Mutex<Shared>>,
-    inputs: Arc<Mutex<Inputs>>,
+    live: Live,
     /// A parameter changed.
     changed: Arc<tokio::sync::Notify>,
     /// `/clock`'s ticks.
     clock: tokio::sync::watch::Receiver<Option<Time>>,
     outputs: Outputs,
+    /// Where cycles run.
+    worker: Worker,
     background: Background,
+}
+
+/// A cycle on the worker.
+struct Pending {
+    out: Pin<Box<dyn Future<Output = Result<CycleOutput, WorkerError>> + Send>>,
+    now: Time,
+    started: Instant,
+    skipped: u32,
+    /// The optimiser runs beside the cycles: the cycle's formation goes to it.
+    beside: Option<(ValidSettings, usize)>,
+}
+
+/// What woke the tick loop.
+enum Wake {
+    /// A cycle is due at this time.
+    Tick(Time),
+    /// The cycle in flight ended.
+    Done(Box<Result<CycleOutput, WorkerError>>),
+    /// Look again: a parameter, the time source, the watchdog.
+    Again,
+}
+
+/// The cycles' timing across wake-ups, started afresh at a jump of the
+/// node's clock.
+#[derive(Default)]
+struct Timing {
+    ticker: cycle::Ticker,
+    last_tick: Option<Time>,
+    state: Option<cycle::CycleState>,
+    jumps: u64,
 }
 
 impl Ticks {
     /// Runs a cycle on every tick of the rate's timer (or of `/clock` with
-    /// `use_sim_time`) until a signal.
+    /// `use_sim_time`) until a signal, or a stall.
     async fn run(mut self, node: &Node) -> Result<(), NodeError> {
-        let mut ticker = cycle::Ticker::default();
-        let mut state = None;
-        let mut last_tick: Option<Time> = None;
+        let mut timing = Timing::default();
+        let mut pending: Option<Pending> = None;
         let mut interval_rate = 0.0;
-        let mut interval = tokio::time::interval(std::time::Duration::from_secs(1));
+        let mut interval = tokio::time::interval(Duration::from_secs(1));
+        let mut housekeeping = tokio::time::interval(HOUSEKEEPING);
+        housekeeping.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
         // Listeners made once, so that a signal during a cycle is kept.
         let listen = |kind| tokio::signal::unix::signal(kind).map_err(|e| NodeError::Ros(format!("signal: {e}")));
         let mut sigterm = listen(tokio::signal::unix::SignalKind::terminate())?;
         let mut sigint = listen(tokio::signal::unix::SignalKind::interrupt())?;
         loop {
-            let rate_hz = lock(&self.shared).config.rate_hz;
+            let config = lock(&self.live.shared).config.clone();
+            let rate_hz = config.rate_hz;
             let use_sim = matches!(node.get_parameter("use_sim_time"), Some(ParameterValue::Boolean(true)));
+            let jump = lock(&self.live.clock).set_source(use_sim);
+            if let Some(jump) = jump {
+                self.live.forget(jump);
+            }
+            let jumps = lock(&self.live.clock).jumps();
+            if jumps != timing.jumps {
+                timing = Timing {
+                    jumps,
+                    ..Timing::default()
+                };
+            }
             if rate_hz != interval_rate {
                 interval_rate = rate_hz;
-                interval = tokio::time::interval(std::time::Duration::from_secs_f64(1.0 / rate_hz));
+                interval = tokio::time::interval(Duration::from_secs_f64(1.0 / rate_hz));
                 interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+                let period = Duration::from_secs_f64(1.0 / rate_hz);
+                let cost = match scale::check_rate(&config) {
+                    Ok(cost) => cost,
+                    Err(e) => {
+                        tracing::warn!("rate_hz {rate_hz} cannot be held: {e}");
+                        e.cost
+                    }
+                };
+                lock(&self.live.watchdog).set_rate(period, cost);
             }
             let period = cycle::period_ns(rate_hz);
-            let now = tokio::select! {
+            let idle = pending.is_none();
+            let wake = tokio::select! {
                 _ = sigint.recv() => break,
                 _ = sigterm.recv() => break,
-                _ = self.changed.notified() => continue,
-                _ = interval.tick(), if !use_sim => wall_now(),
-                changed = self.clock.changed(), if use_sim => {
+                out = async { pending.as_mut().expect("guarded by idle").out.as_mut().await }, if !idle => Wake::Done(Box::new(out)),
+                _ = self.changed.notified() => Wake::Again,
+                _ = housekeeping.tick() => Wake::Again,
+                _ = interval.tick(), if !use_sim && idle => Wake::Tick(wall_now()),
+                changed = self.clock.changed(), if use_sim && idle => {
                     if changed.is_err() { break; }
-                    let Some(t) = *self.clock.borrow_and_update() else { continue };
-                    if !ticker.due(t.to_nanos(), period) { continue; }
-                    t
+                    match *self.clock.borrow_and_update() {
+                        Some(t) if timing.ticker.due(t.to_nanos(), period) => Wake::Tick(t),
+                        _ => Wake::Again,
+                    }
                 }
             };
-            // Ticks that passed since the last cycle without one: a cycle
-            // overran, and the timer skipped them rather than queue them.
-            let skipped = last_tick.map_or(0, |l| {
-                let periods = (now.to_nanos() - l.to_nanos()) as f64 / period as f64;
-                (periods.round() as i64 - 1).clamp(0, u32::MAX as i64) as u32
-            });
-            last_tick = Some(now);
-            state = self.cycle(now, state.take(), skipped, use_sim).await;
+            match wake {
+                Wake::Tick(now) => {
+                    // Ticks that passed since the last cycle without one: a
+                    // cycle overran, and the timer skipped them rather than
+                    // queue them.
+                    let skipped = timing.last_tick.map_or(0, |l| {
+                        let periods = (now.to_nanos() - l.to_nanos()) as f64 / period as f64;
+                        (periods.round() as i64 - 1).clamp(0, u32::MAX as i64) as u32
+                    });
+                    timing.last_tick = Some(now);
+                    pending = Some(self.start(now, timing.state.take(), skipped, use_sim));
+                }
+                Wake::Done(out) => {
+                    if let Some(p) = pending.take() {
+                        timing.state = self.finish(p, *out);
+                    }
+                }
+                Wake::Again => {}
+            }
+            let stalled = lock(&self.live.watchdog).stalled(Instant::now());
+            if let Some(stalled) = stalled {
+                self.report(&stalled);
+                return Err(stalled.into());
+            }
         }
-        tracing::info!("shutting down");
+        if pending.is_some() {
+            tracing::info!("shutting down (the cycle in flight abandoned)");
+        } else {
+            tracing::info!("shutting down");
+        }
         Ok(())
     }
 
-    /// One cycle at `now`, off the runtime's threads, on the inputs and
-    /// the configuration as of this tick; publishes its messages and hands
-    /// its formation to the background optimiser. Returns the state for
-    /// the next.
-    async fn cycle(
-        &self,
-        now: Time,
-        previous: Option<cycle::CycleState>,
-        skipped: u32,
-        use_sim: bool,
-    ) -> Option<cycle::CycleState> {
+    /// Starts a cycle at `now` on the worker, on the inputs and the
+    /// configuration as of this tick.
+    fn start(&self, now: Time, previous: Option<cycle::CycleState>, skipped: u32, use_sim: bool) -> Pending {
         let (config, settings) = {
-            let s = lock(&self.shared);
+            let s = lock(&self.live.shared);
             (s.config.clone(), s.settings.clone())
         };
-        let snapshot = lock(&self.inputs).clone();
-        let started = Instant::now();
+        let snapshot = lock(&self.live.inputs).clone();
         let iterations = config.optimizer.iterations_per_cycle;
-        let beside = config.optimizer.background && !use_sim;
-        let latest = if beside { self.background.latest() } else { None };
-        let step_settings = settings.clone();
-        let out = tokio::task::spawn_blocking(move || {
-            let optimiser = if beside {
+        let background = config.optimizer.background && !use_sim;
+        let latest = if background { self.background.latest() } else { None };
+        let beside = background.then(|| (settings.clone(), iterations));
+        let out = self.worker.run(move || {
+            let optimiser = if background {
                 cycle::Optimiser::Beside(latest.as_ref())
             } else {
                 cycle::Optimiser::Inline { iterations }
             };
             cycle::run(&config, &settings, &snapshot, now, previous.as_ref(), optimiser)
-        })
-        .await;
-        match out {
-            Ok(mut out) => {
-                let state = std::mem::take(&mut out.state);
-                if let Some(job) = out.job.take().filter(|_| beside) {
-                    self.background.submit(job, &step_settings, iterations);
-                }
-                out.set_timing(started.elapsed().as_secs_f64(), skipped);
-                tracing::debug!(
-                    "cycle at {:.3} s took {:.3} s",
-                    now.to_nanos() as f64 * 1e-9,
-                    out.advice.cycle_time
-                );
-                self.outputs.publish(out);
-                Some(state)
-            }
+        });
+        Pending {
+            out: Box::pin(out),
+            now,
+            started: Instant::now(),
+            skipped,
+            beside,
+        }
+    }
+
+    /// Publishes a cycle's messages and hands its formation to the
+    /// background optimiser. Returns the state for the next.
+    fn finish(&self, p: Pending, out: Result<CycleOutput, WorkerError>) -> Option<cycle::CycleState> {
+        let mut out = match out {
+            Ok(out) => out,
             Err(e) => {
                 tracing::error!("the cycle failed: {e}");
-                None
+                return None;
             }
+        };
+        let state = std::mem::take(&mut out.state);
+        if let (Some(job), Some((settings, iterations))) = (out.job.take(), &p.beside) {
+            self.background.submit(job, settings, *iterations);
+        }
+        out.set_timing(p.started.elapsed().as_secs_f64(), p.skipped);
+        tracing::debug!(
+            "cycle at {:.3} s took {:.3} s",
+            p.now.to_nanos() as f64 * 1e-9,
+            out.advice.cycle_time
+        );
+        if self.outputs.publish(out) {
+            lock(&self.live.watchdog).published(Instant::now(), p.now);
+        }
+        Some(state)
+    }
+
+    /// Says in the log and on `/diagnostics` that the node stalled.
+    fn report(&self, stalled: &Stalled) {
+        tracing::error!("{stalled}");
+        let status = DiagnosticStatus {
+            level: DiagnosticStatus::ERROR,
+            name: format!("{NODE_NAME}: watchdog"),
+            message: stalled.to_string(),
+            hardware_id: String::new(),
+            values: Vec::new(),
+        };
+        let diagnostics = DiagnosticArray {
+            header: Header {
+                stamp: wall_now(),
+                frame_id: String::new(),
+            },
+            status: vec![status],
+        };
+        if let Err(e) = self.outputs.diagnostics.publish(diagnostics) {
+            tracing::warn!("cannot publish the watchdog's diagnostics: {e:?}");
         }
     }
 }

@@ -1,0 +1,97 @@
+//! What a cycle costs, from the formation's size, so that the node can say
+//! at start-up (and at each change of rate) when `rate_hz` cannot be held,
+//! and give its watchdog a limit that a legitimately slow cycle stays under.
+//!
+//! A cycle's cost grows with the number of strips in the model, `N` =
+//! aircraft × `model.panels`: the influence matrix is `N²` kernel
+//! evaluations, and its dense solve (a few per trimmed evaluation) is
+//! `N³`. The constants are fitted to the cycle times the node logs
+//! (`cycle at … took …`) on the development machine (2 shared x86 cores,
+//! release build): README "Scale" gives the measurements.
+
+use std::time::Duration;
+
+use super::config::NodeConfig;
+
+/// Seconds per strip², the `N²` part (the kernels, the messages).
+const QUADRATIC_S: f64 = 2.0e-8;
+/// Seconds per strip³, the dense solves.
+const CUBIC_S: f64 = 1.4e-10;
+
+/// The expected time of one cycle of `aircraft` wings of `strips` strips.
+pub fn cycle_cost(aircraft: usize, strips: usize) -> Duration {
+    let n = (aircraft * strips) as f64;
+    Duration::from_secs_f64(QUADRATIC_S * n * n + CUBIC_S * n * n * n)
+}
+
+/// The expected time of one cycle of `config`'s formation.
+pub fn config_cost(config: &NodeConfig) -> Duration {
+    cycle_cost(config.aircraft_ids.len(), config.model.panels)
+}
+
+/// Why `config`'s rate cannot be held: a cycle is expected to take longer
+/// than its period.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "{aircraft} aircraft × {strips} strips: a cycle is expected to take about {:.2} s, over the period of rate_hz {rate_hz} ({:.3} s); expect about {:.2} advice per second (fewer aircraft, or a smaller model.panels, hold the rate)",
+    .cost.as_secs_f64(), 1.0 / .rate_hz, 1.0 / .cost.as_secs_f64()
+)]
+pub struct RateTooHigh {
+    pub aircraft: usize,
+    pub strips: usize,
+    pub rate_hz: f64,
+    pub cost: Duration,
+}
+
+/// `Err` when a cycle of `config`'s formation is expected to outlast its
+/// period.
+pub fn check_rate(config: &NodeConfig) -> Result<Duration, RateTooHigh> {
+    let cost = config_cost(config);
+    if cost.as_secs_f64() * config.rate_hz > 1.0 {
+        return Err(RateTooHigh {
+            aircraft: config.aircraft_ids.len(),
+            strips: config.model.panels,
+            rate_hz: config.rate_hz,
+            cost,
+        });
+    }
+    Ok(cost)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config(aircraft: usize, strips: usize, rate_hz: f64) -> NodeConfig {
+        let mut c = NodeConfig::default();
+        c.aircraft_ids = (0..aircraft).map(|k| format!("a{k}")).collect();
+        c.leader = c.aircraft_ids[0].clone();
+        c.model.panels = strips;
+        c.rate_hz = rate_hz;
+        c
+    }
+
+    /// The shipped configuration holds its 20 Hz; 50 × 40 cannot hold even
+    /// 1 Hz, and the warning says what to expect.
+    #[test]
+    fn shipped_holds_large_does_not() {
+        assert!(check_rate(&config(5, 40, 20.0)).is_ok());
+        let e = check_rate(&config(50, 40, 1.0)).unwrap_err();
+        assert_eq!((e.aircraft, e.strips), (50, 40));
+        assert!(e.cost > Duration::from_secs(1), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("50 aircraft × 40 strips: a cycle is expected to take about"),
+            "{e}"
+        );
+    }
+
+    /// The cost grows with the strips, and as their cube when many.
+    #[test]
+    fn cost_grows_cubically() {
+        let small = cycle_cost(10, 100).as_secs_f64();
+        let large = cycle_cost(10, 400).as_secs_f64();
+        assert!(large > 40.0 * small && large < 64.0 * small, "{small} → {large}");
+        assert_eq!(cycle_cost(0, 40), Duration::ZERO);
+    }
+}

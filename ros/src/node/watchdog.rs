@@ -1,0 +1,182 @@
+//! The node's watchdog: when no cycle has published its advice for
+//! [`Watchdog::limit`] while the node had reason to (inputs arriving on wall
+//! time; `/clock` passing cycle boundaries under sim time), the node says so
+//! in `/diagnostics` and the log, and exits non-zero.
+//!
+//! Why exit rather than rebuild: what stops a live node is below it (a DDS
+//! event loop that ended, as RustDDS's did on EINTR; a cycle that never
+//! returns; a lock never released), and from inside the process it cannot
+//! tell which part, nor trust that a rebuilt participant would not share
+//! the fault. A fresh process is the one state known good. A supervisor
+//! restarts it: `ros2 launch` with `respawn=True`
+//! (`launch_scripts/formation_drag.launch.py`), systemd's `Restart=`.
+//! Silence with nothing to advise on (no inputs, a paused bag) is not a
+//! fault, and is left alone.
+
+use std::time::{Duration, Instant};
+
+use super::msgs::Time;
+
+/// Periods without advice, while inputs arrive, before the node gives up.
+pub const PERIODS: u32 = 10;
+/// The shortest limit: a fast rate's ten periods are within the scheduling
+/// noise of a loaded machine.
+pub const MIN_LIMIT: Duration = Duration::from_secs(5);
+/// A cycle's expected cost times this is the shortest limit too.
+pub const CYCLES: u32 = 4;
+
+/// The node stopped advising while it had reason to.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "no advice published for {:.1} s while inputs arrived (limit {:.1} s): the node stopped working and exits for its supervisor to restart it",
+    .silent.as_secs_f64(), .limit.as_secs_f64()
+)]
+pub struct Stalled {
+    /// Since the last advice published (or the start).
+    pub silent: Duration,
+    pub limit: Duration,
+}
+
+/// The time of the last advice published, and of the last reason to advise.
+#[derive(Clone, Debug)]
+pub struct Watchdog {
+    limit: Duration,
+    published: Instant,
+    /// The node's time of the last advice published.
+    published_at: Option<Time>,
+    activity: Option<Instant>,
+}
+
+impl Watchdog {
+    /// Started at `now`, with no advice yet, cycles every `period` and each
+    /// expected to take `cycle_cost`.
+    pub fn new(now: Instant, period: Duration, cycle_cost: Duration) -> Self {
+        let mut w = Watchdog {
+            limit: MIN_LIMIT,
+            published: now,
+            published_at: None,
+            activity: None,
+        };
+        w.set_rate(period, cycle_cost);
+        w
+    }
+
+    /// The limit: the longest of [`PERIODS`] periods, [`CYCLES`] cycles and
+    /// [`MIN_LIMIT`].
+    pub fn set_rate(&mut self, period: Duration, cycle_cost: Duration) {
+        self.limit = (period * PERIODS).max(cycle_cost * CYCLES).max(MIN_LIMIT);
+    }
+
+    pub fn limit(&self) -> Duration {
+        self.limit
+    }
+
+    /// A cycle at the node's time `t` published its advice at `now`.
+    pub fn published(&mut self, now: Instant, t: Time) {
+        self.published = now;
+        self.published_at = Some(t);
+    }
+
+    /// An input arrived at `now` (on wall time).
+    pub fn input(&mut self, now: Instant) {
+        self.activity = Some(now);
+    }
+
+    /// A `/clock` at `t` arrived at `now` (under sim time): a reason to
+    /// advise once it is two periods (`period_ns`) past the last advice.
+    pub fn clock(&mut self, now: Instant, t: Time, period_ns: i64) {
+        if self
+            .published_at
+            .is_none_or(|p| t.to_nanos() >= p.to_nanos() + 2 * period_ns)
+        {
+            self.activity = Some(now);
+        }
+    }
+
+    /// The stall at `now`: no advice for longer than the limit, and a
+    /// reason to advise within it.
+    pub fn stalled(&self, now: Instant) -> Option<Stalled> {
+        let silent = now.saturating_duration_since(self.published);
+        let busy = self
+            .activity
+            .is_some_and(|a| a > self.published && now.saturating_duration_since(a) <= self.limit);
+        (busy && silent > self.limit).then_some(Stalled {
+            silent,
+            limit: self.limit,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MS: Duration = Duration::from_millis(1);
+
+    fn t(ms: i64) -> Time {
+        Time::from_nanos(ms * 1_000_000)
+    }
+
+    /// Inputs arriving and no advice for longer than the limit: a stall,
+    /// not before; an advice resets it.
+    #[test]
+    fn inputs_without_advice_stall() {
+        let t0 = Instant::now();
+        let mut w = Watchdog::new(t0, 100 * MS, 10 * MS);
+        assert_eq!(w.limit(), MIN_LIMIT);
+        for k in 0..80u32 {
+            w.input(t0 + k * 100 * MS);
+        }
+        assert_eq!(w.stalled(t0 + 4999 * MS), None);
+        assert_eq!(
+            w.stalled(t0 + 7900 * MS),
+            Some(Stalled {
+                silent: 7900 * MS,
+                limit: MIN_LIMIT
+            })
+        );
+        w.published(t0 + 7950 * MS, t(7950));
+        assert_eq!(w.stalled(t0 + 8000 * MS), None);
+    }
+
+    /// Silence with nothing to advise on, or inputs that stopped before the
+    /// limit's window, is no stall.
+    #[test]
+    fn silence_without_inputs_is_no_stall() {
+        let t0 = Instant::now();
+        let mut w = Watchdog::new(t0, 100 * MS, 10 * MS);
+        assert_eq!(w.stalled(t0 + 60_000 * MS), None);
+        w.input(t0 + 1000 * MS);
+        assert_eq!(
+            w.stalled(t0 + 5500 * MS),
+            Some(Stalled {
+                silent: 5500 * MS,
+                limit: MIN_LIMIT
+            })
+        );
+        assert_eq!(w.stalled(t0 + 6001 * MS), None, "the inputs stopped 5 s before");
+    }
+
+    /// The limit follows the rate and the cycle's cost.
+    #[test]
+    fn limit_is_periods_or_cycles() {
+        let t0 = Instant::now();
+        let mut w = Watchdog::new(t0, 2000 * MS, 10 * MS);
+        assert_eq!(w.limit(), 20_000 * MS);
+        w.set_rate(50 * MS, 3000 * MS);
+        assert_eq!(w.limit(), 12_000 * MS);
+    }
+
+    /// Under sim time, a /clock standing within two periods of the last
+    /// advice (a paused bag) is no reason to advise; one beyond is.
+    #[test]
+    fn clock_is_activity_past_two_periods() {
+        let t0 = Instant::now();
+        let mut w = Watchdog::new(t0, 100 * MS, 10 * MS);
+        w.published(t0, t(1000));
+        w.clock(t0 + 6000 * MS, t(1150), 100_000_000);
+        assert_eq!(w.stalled(t0 + 6000 * MS), None);
+        w.clock(t0 + 6000 * MS, t(1200), 100_000_000);
+        assert!(w.stalled(t0 + 6000 * MS).is_some());
+    }
+}
