@@ -16,7 +16,8 @@ Each advice's header stamp is the newest pose stamp it used; the poses are
 stamped with the wall clock at publishing, so latency = arrival time −
 stamp, which includes the wait for the node's next tick (up to one period),
 the cycle (model and optimiser) and DDS both ways. Prints the median and
-p99, and the cycle times the node reported.
+p99, the cycle times the node reported, and when the first advice (and the
+first with every aircraft) arrived after the node subscribed.
 """
 
 import math
@@ -42,9 +43,12 @@ def main():
     arrivals = []
     advice.sub.callback = lambda m: (advice.msgs.append(m), arrivals.append(time.time()))
     fd = Node('-p', f"aircraft_ids:=[{', '.join(IDS)}]", '-p', f'model.panels:={panels}')
+    launched = time.monotonic()
     with stopped_after(fd, node):
-        wait_until(feeder.matched, 30, 'the node to subscribe', nodes=[node])
+        wait_until(feeder.matched, 60, 'the node to subscribe', nodes=[node])
         start = time.monotonic()
+        subscribed = start - launched
+        matched = None
         k = 0
 
         def publish():
@@ -65,6 +69,8 @@ def main():
                 publish()
                 next_at += 0.05
             rclpy.spin_once(node, timeout_sec=0.002)
+            if matched is None and advice.sub.get_publisher_count() > 0:
+                matched = time.monotonic() - start
             m = advice.last()
             if warm_up is None and m is not None and all(w.status in GOOD for w in m.wings):
                 warm_up = len(advice.msgs)
@@ -86,6 +92,11 @@ def main():
             return 1
         p = lambda v, q: v[min(len(v) - 1, int(q * len(v)))]
         span = msgs[-1][1] - msgs[0][1] if len(msgs) > 1 else float('nan')
+        first = arrivals[0] - start_wall if arrivals else float('nan')
+        print(f'the node subscribed to every pose {subscribed:.2f} s after its start; its advice publisher '
+              f'matched {matched if matched is not None else float("nan"):.2f} s after that')
+        print(f'first advice {first:.2f} s after the node subscribed, '
+              f'first with every aircraft modelled {arrivals[warm_up - 1] - start_wall if warm_up else float("nan"):.2f} s')
         print(f'{len(lat)} advice messages over the {span:.1f} s after the first settled one '
               f'({(len(msgs) - 1) / span:.2f} Hz) from {k} pose sets')
         print(f'latency pose publish -> advice arrival: median {1e3 * statistics.median(lat):.1f} ms, '

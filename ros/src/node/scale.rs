@@ -3,20 +3,22 @@
 //! and give its watchdog a limit that a legitimately slow cycle stays under.
 //!
 //! A cycle's cost grows with the number of strips in the model, `N` =
-//! aircraft × `model.panels`: the influence matrix is `N²` kernel
-//! evaluations, and its dense solve (a few per trimmed evaluation) is
-//! `N³`. The constants are fitted to the cycle times the node logs
-//! (`cycle at … took …`) on the development machine (2 shared x86 cores,
-//! release build): README "Scale" gives the measurements.
+//! aircraft × `model.panels`: the influence of every strip on every other
+//! (`N²` kernel evaluations, and the block Gauss-Seidel sweeps over them)
+//! dominates, and what grows faster (memory traffic, more sweeps) shows
+//! from a few thousand strips. `a·N² + b·N³` is fitted to the median cycle
+//! times the node logs (`cycle at … took …`) at 5–50 aircraft × 40 strips
+//! and 10 × 150, on the development machine (2 shared x86 cores, release
+//! build, the optimiser beside the cycles); README "Scale" gives them.
 
 use std::time::Duration;
 
 use super::config::NodeConfig;
 
-/// Seconds per strip², the `N²` part (the kernels, the messages).
-const QUADRATIC_S: f64 = 2.0e-8;
-/// Seconds per strip³, the dense solves.
-const CUBIC_S: f64 = 1.4e-10;
+/// Seconds per strip², the `N²` part.
+const QUADRATIC_S: f64 = 4.2e-7;
+/// Seconds per strip³.
+const CUBIC_S: f64 = 7.7e-11;
 
 /// The expected time of one cycle of `aircraft` wings of `strips` strips.
 pub fn cycle_cost(aircraft: usize, strips: usize) -> Duration {
@@ -86,12 +88,17 @@ mod tests {
         );
     }
 
-    /// The cost grows with the strips, and as their cube when many.
+    /// The cost grows with the strips, between their square and their
+    /// cube; the measured points (README "Scale") within 30 %.
     #[test]
-    fn cost_grows_cubically() {
+    fn cost_grows_between_square_and_cube() {
         let small = cycle_cost(10, 100).as_secs_f64();
         let large = cycle_cost(10, 400).as_secs_f64();
-        assert!(large > 40.0 * small && large < 64.0 * small, "{small} → {large}");
+        assert!(large > 16.0 * small && large < 64.0 * small, "{small} → {large}");
         assert_eq!(cycle_cost(0, 40), Duration::ZERO);
+        for (aircraft, strips, measured) in [(5, 40, 0.0196), (20, 40, 0.281), (10, 150, 1.006), (50, 40, 1.86)] {
+            let c = cycle_cost(aircraft, strips).as_secs_f64();
+            assert!((c / measured - 1.0).abs() < 0.3, "{aircraft} × {strips}: {c} s against {measured} s");
+        }
     }
 }

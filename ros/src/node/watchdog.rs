@@ -8,8 +8,8 @@
 //! returns; a lock never released), and from inside the process it cannot
 //! tell which part, nor trust that a rebuilt participant would not share
 //! the fault. A fresh process is the one state known good. A supervisor
-//! restarts it: `ros2 launch` with `respawn=True`
-//! (`launch_scripts/formation_drag.launch.py`), systemd's `Restart=`.
+//! restarts it: `ros2 launch` with `respawn=True` on the node's action,
+//! systemd's `Restart=on-failure`.
 //! Silence with nothing to advise on (no inputs, a paused bag) is not a
 //! fault, and is left alone.
 
