@@ -137,6 +137,31 @@ class Feeder:
         self.range_pub[aircraft].publish(m)
 
 
+class SimClock:
+    """Publishes /clock from `t` s (reliable, as a player does) and, with
+    each tick, the poses of `world` (id -> ENU position) and the leader's
+    height, stamped with it."""
+
+    def __init__(self, node, feeder, world, t=1000.0):
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from rosgraph_msgs.msg import Clock
+        self.pub = node.create_publisher(Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        self.feeder, self.world, self.t = feeder, world, t
+
+    def tick(self, step=0.05):
+        """Advances the clock by `step` s and publishes; the stamp."""
+        from builtin_interfaces.msg import Time
+        from rosgraph_msgs.msg import Clock
+        self.t += step
+        sec = int(self.t)
+        stamp = Time(sec=sec, nanosec=int(round((self.t - sec) * 1e9)))
+        self.pub.publish(Clock(clock=stamp))
+        for i, p in self.world.items():
+            self.feeder.pose(i, p, stamp=stamp)
+        self.feeder.height('lead', 20.0, stamp=stamp)
+        return stamp
+
+
 class Advice:
     """Collects formation_drag_msgs/msg/FormationAdvice from drag_advice."""
 

@@ -12,12 +12,9 @@ and not cycle at all while the clock stands still.
 import time
 
 import rclpy
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
-from builtin_interfaces.msg import Time
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, Advice, Feeder, Node, flight_to_world, stopped_after, wing
+from node_common import GOOD, Advice, Feeder, Node, SimClock, flight_to_world, stopped_after, wing
 
 IDS = ['lead', 'left1']
 
@@ -25,23 +22,13 @@ IDS = ['lead', 'left1']
 def test():
     rclpy.init()
     node = rclpy.create_node('sim_time_test')
-    clock = node.create_publisher(Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
     feeder = Feeder(node, IDS)
     advice = Advice(node)
     fd = Node('-p', 'aircraft_ids:=[lead, left1]', '-p', 'model.panels:=12', '-p', 'rate_hz:=10.0',
               '-p', 'use_sim_time:=true', '-p', 'stale_timeout_s:=0.3')
     world = {'lead': (0.0, 0.0, 50.0), 'left1': flight_to_world((0.0, 0.0, 50.0), 0.0, (11.0, -8.0, 0.0))}
-    state = {'t': 1000.0}
-
-    def tick():
-        state['t'] += 0.05
-        sec = int(state['t'])
-        stamp = Time(sec=sec, nanosec=int(round((state['t'] - sec) * 1e9)))
-        clock.publish(Clock(clock=stamp))
-        for i in IDS:
-            feeder.pose(i, world[i], stamp=stamp)
-        feeder.height('lead', 20.0, stamp=stamp)
-        return stamp
+    clock = SimClock(node, feeder, world)
+    tick = clock.tick
 
     def spin_for(seconds):
         end = time.monotonic() + seconds
@@ -49,7 +36,7 @@ def test():
             rclpy.spin_once(node, timeout_sec=0.01)
 
     with stopped_after(fd, node):
-        wait_until(lambda: feeder.matched() and clock.get_subscription_count() > 0, 30,
+        wait_until(lambda: feeder.matched() and clock.pub.get_subscription_count() > 0, 30,
                    'the node to subscribe to the poses and /clock', nodes=[node])
 
         def good():
@@ -59,14 +46,14 @@ def test():
             return m is not None and all(w.status in GOOD for w in m.wings)
         wait_until(good, 60, 'advice on sim time', nodes=[node], describe=advice.describe)
         start = len(advice.msgs)
-        t0 = state['t']
+        t0 = clock.t
         for _ in range(40):   # 2 s of sim time, at about real time
             tick()
             spin_for(0.05)
         wait_until(lambda: len(advice.msgs) >= start + 15, 20, '15 more cycles', nodes=[node])
         msgs = advice.msgs[start:]
         stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in msgs]
-        check(all(t0 - 0.5 < s <= state['t'] + 1e-9 for s in stamps), f'stamps {stamps} not in sim time')
+        check(all(t0 - 0.5 < s <= clock.t + 1e-9 for s in stamps), f'stamps {stamps} not in sim time')
         check(all(b >= a for a, b in zip(stamps, stamps[1:])), f'stamps go back: {stamps}')
         check(15 <= len(msgs) <= 25, f'{len(msgs)} cycles over 2 s of sim time at 10 Hz')
         ages = [wing(m, 'left1').input_age for m in msgs]

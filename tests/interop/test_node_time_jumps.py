@@ -13,14 +13,11 @@
 import time
 
 import rclpy
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
-from rosgraph_msgs.msg import Clock
-from builtin_interfaces.msg import Time
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, Advice, Feeder, Node, call, flight_to_world, stopped_after
+from node_common import GOOD, Advice, Feeder, Node, SimClock, call, flight_to_world, stopped_after
 
 IDS = ['lead', 'left1']
 LEAD = (0.0, 0.0, 50.0)
@@ -40,20 +37,13 @@ def good(m):
 def clock_back():
     rclpy.init()
     node = rclpy.create_node('time_jump_test')
-    clock = node.create_publisher(Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
     feeder = Feeder(node, IDS)
+    clock = SimClock(node, feeder, WORLD, t=2000.0)
     advice = Advice(node)
     fd = Node(*ARGS)
-    state = {'t': 2000.0}
 
     def tick():
-        state['t'] += 0.05
-        sec = int(state['t'])
-        stamp = Time(sec=sec, nanosec=int(round((state['t'] - sec) * 1e9)))
-        clock.publish(Clock(clock=stamp))
-        for i in IDS:
-            feeder.pose(i, WORLD[i], stamp=stamp)
-        feeder.height('lead', 20.0, stamp=stamp)
+        clock.tick()
         time.sleep(0.01)
 
     def advised_after(t0):
@@ -64,11 +54,11 @@ def clock_back():
         return ok
 
     with stopped_after(fd, node):
-        wait_until(lambda: feeder.matched() and clock.get_subscription_count() > 0, 30,
+        wait_until(lambda: feeder.matched() and clock.pub.get_subscription_count() > 0, 30,
                    'the node to subscribe to the poses and /clock', nodes=[node])
         wait_until(advised_after(2000.0), 60, 'advice at 2000 s of sim time', nodes=[node],
                    describe=advice.describe)
-        state['t'] = 1000.0   # the bag played again
+        clock.t = 1000.0   # the bag played again
         wait_until(advised_after(1000.0), 20, 'advice at 1000 s after /clock went back', nodes=[node],
                    describe=advice.describe)
         warnings = fd.output().count('/clock went back')
