@@ -4,7 +4,9 @@
 # V formation (`formation-drag sim`), and prints the advice live as it
 # arrives on /drag_advice (`formation-drag echo`). All three run in a
 # private loopback-only network namespace, so no DDS traffic leaves the
-# machine. Ctrl-C stops them.
+# machine. Ctrl-C stops them. The build is the default one, which has secure
+# DDS: README "Security" runs the same three binaries secured, each with its
+# enclave.
 #
 #   bash launch_scripts/demo.sh [SECONDS]     # default: until Ctrl-C
 #   DEMO_YAML=1 bash launch_scripts/demo.sh   # the advice as YAML, like `ros2 topic echo`

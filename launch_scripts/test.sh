@@ -6,19 +6,18 @@
 # (tests/interop/run.sh sets up their Python venv on first use), first ROS 2
 # Jazzy (Fast DDS 2.14), then Kilted (Fast DDS 3.2).
 #
-# Everything is built once, with secure DDS (the `security` feature): a
-# secured binary runs unsecured, as the plain one does, unless
-# ROS_SECURITY_ENABLE=true, so the whole interop suite runs on the same
-# binaries that the secure DDS tests (tests/interop/test_secure_*.py) use.
-# The plain build (the default, without the feature) is compiled and its
-# security unit tests run too: only rustdds, ros2-client and the ROS crate's
-# library build again for it.
+# Everything is built once, as shipped: the default build has secure DDS
+# (the `security` feature), and a secured binary runs unsecured unless
+# ROS_SECURITY_ENABLE=true, so the whole interop suite runs on the binaries
+# that the demo runs and the secure DDS tests (tests/interop/test_secure_*.py)
+# use. The plain build (`--no-default-features`) is compiled and its security
+# unit tests run too: only rustdds, ros2-client and the ROS crate's library
+# build again for it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-secure=(--features formation_drag_ros/security)
-cargo build --release --bins "${secure[@]}"
-cargo test --release --all-targets "${secure[@]}"
-cargo test --release -p formation_drag_ros --lib node::security
+cargo build --release --bins
+cargo test --release --all-targets
+cargo test --release -p formation_drag_ros --no-default-features --lib node::security
 # The portable path: the model's tests on its generic kernels (no AVX2 or
 # AVX-512 versions), what an aarch64 flight computer runs; and the model
 # compiles for aarch64 (.ci/run installs the target; the whole workspace

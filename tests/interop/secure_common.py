@@ -4,7 +4,7 @@ enclave, and the secured RustDDS peers (`formation-drag sim` and `echo`;
 the PyPI rclpy has no DDS security, README "Security").
 
 The tests skip (77) when the binaries were built without the `security`
-feature: cargo build --release --bins --features formation_drag_ros/security.
+feature (`--no-default-features`); the default build has it.
 """
 
 import atexit

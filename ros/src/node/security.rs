@@ -52,7 +52,7 @@ pub enum SecurityError {
         reason: String,
     },
     #[error(
-        "ROS_SECURITY_ENABLE is true but this build has no DDS security: rebuild with `--features security`, \
+        "ROS_SECURITY_ENABLE is true but this build has no DDS security: rebuild with the default features (this build had `--no-default-features`), \
          or set ROS_SECURITY_STRATEGY=Permissive to run unsecured"
     )]
     NotBuilt,
