@@ -7,7 +7,8 @@
 //! a [`Worker`] while the loop goes on listening, so that a signal ends the
 //! node at once whatever the cycle's size, a change of time source re-arms
 //! it within [`HOUSEKEEPING`], and the [`Watchdog`] sees a cycle that never
-//! returns as it sees one that never publishes.
+//! returns as it sees one that never publishes, and a DDS participant whose
+//! threads ended.
 
 use std::pin::Pin;
 use std::sync::{Arc, Mutex};
@@ -512,6 +513,7 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
     );
     let ticks = Ticks {
         live,
+        participant: context.domain_participant(),
         changed,
         clock,
         outputs,
@@ -534,6 +536,8 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
 /// and its publishers.
 struct Ticks {
     live: Live,
+    /// Watched: its threads must live.
+    participant: ros2_client::dds::rustdds::DomainParticipant,
     /// A parameter changed.
     changed: Arc<tokio::sync::Notify>,
     /// `/clock`'s ticks.
@@ -653,7 +657,8 @@ impl Ticks {
                 }
                 Wake::Again => {}
             }
-            let stalled = lock(&self.live.watchdog).stalled(Instant::now());
+            let dds_alive = self.participant.threads_alive();
+            let stalled = lock(&self.live.watchdog).stalled(Instant::now(), dds_alive);
             if let Some(stalled) = stalled {
                 self.report(&stalled);
                 return Err(stalled.into());

@@ -1,7 +1,10 @@
 //! The node's watchdog: when no cycle has published its advice for
 //! [`Watchdog::limit`] while the node had reason to (inputs arriving on wall
-//! time; `/clock` passing cycle boundaries under sim time), the node says so
-//! in `/diagnostics` and the log, and exits non-zero.
+//! time; `/clock` passing cycle boundaries under sim time), or when the DDS
+//! participant's own threads have ended (its event loop ended on EINTR
+//! before the vendored fix; then no input arrives either, so silence alone
+//! would not show it), the node says so in `/diagnostics` and the log, and
+//! exits non-zero.
 //!
 //! Why exit rather than rebuild: what stops a live node is below it (a DDS
 //! event loop that ended, as RustDDS's did on EINTR; a cycle that never
@@ -25,16 +28,22 @@ pub const MIN_LIMIT: Duration = Duration::from_secs(5);
 /// A cycle's expected cost times this is the shortest limit too.
 pub const CYCLES: u32 = 4;
 
-/// The node stopped advising while it had reason to.
+/// The node stopped advising while it had reason to, or cannot advise.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
-#[error(
-    "no advice published for {:.1} s while inputs arrived (limit {:.1} s): the node stopped working and exits for its supervisor to restart it",
-    .silent.as_secs_f64(), .limit.as_secs_f64()
-)]
-pub struct Stalled {
-    /// Since the last advice published (or the start).
-    pub silent: Duration,
-    pub limit: Duration,
+pub enum Stalled {
+    #[error(
+        "no advice published for {:.1} s while inputs arrived (limit {:.1} s): the node stopped working and exits for its supervisor to restart it",
+        .silent.as_secs_f64(), .limit.as_secs_f64()
+    )]
+    Silent {
+        /// Since the last advice published (or the start).
+        silent: Duration,
+        limit: Duration,
+    },
+    #[error(
+        "the DDS participant's event loop or discovery thread has ended: the node can neither hear nor publish, and exits for its supervisor to restart it"
+    )]
+    DdsStopped,
 }
 
 /// The time of the last advice published, and of the last reason to advise.
@@ -93,14 +102,18 @@ impl Watchdog {
         }
     }
 
-    /// The stall at `now`: no advice for longer than the limit, and a
-    /// reason to advise within it.
-    pub fn stalled(&self, now: Instant) -> Option<Stalled> {
+    /// The stall at `now`: the DDS participant's threads not all alive
+    /// (`dds_alive`), or no advice for longer than the limit and a reason to
+    /// advise within it.
+    pub fn stalled(&self, now: Instant, dds_alive: bool) -> Option<Stalled> {
+        if !dds_alive {
+            return Some(Stalled::DdsStopped);
+        }
         let silent = now.saturating_duration_since(self.published);
         let busy = self
             .activity
             .is_some_and(|a| a > self.published && now.saturating_duration_since(a) <= self.limit);
-        (busy && silent > self.limit).then_some(Stalled {
+        (busy && silent > self.limit).then_some(Stalled::Silent {
             silent,
             limit: self.limit,
         })
@@ -127,16 +140,16 @@ mod tests {
         for k in 0..80u32 {
             w.input(t0 + k * 100 * MS);
         }
-        assert_eq!(w.stalled(t0 + 4999 * MS), None);
+        assert_eq!(w.stalled(t0 + 4999 * MS, true), None);
         assert_eq!(
-            w.stalled(t0 + 7900 * MS),
-            Some(Stalled {
+            w.stalled(t0 + 7900 * MS, true),
+            Some(Stalled::Silent {
                 silent: 7900 * MS,
                 limit: MIN_LIMIT
             })
         );
         w.published(t0 + 7950 * MS, t(7950));
-        assert_eq!(w.stalled(t0 + 8000 * MS), None);
+        assert_eq!(w.stalled(t0 + 8000 * MS, true), None);
     }
 
     /// Silence with nothing to advise on, or inputs that stopped before the
@@ -145,16 +158,26 @@ mod tests {
     fn silence_without_inputs_is_no_stall() {
         let t0 = Instant::now();
         let mut w = Watchdog::new(t0, 100 * MS, 10 * MS);
-        assert_eq!(w.stalled(t0 + 60_000 * MS), None);
+        assert_eq!(w.stalled(t0 + 60_000 * MS, true), None);
         w.input(t0 + 1000 * MS);
         assert_eq!(
-            w.stalled(t0 + 5500 * MS),
-            Some(Stalled {
+            w.stalled(t0 + 5500 * MS, true),
+            Some(Stalled::Silent {
                 silent: 5500 * MS,
                 limit: MIN_LIMIT
             })
         );
-        assert_eq!(w.stalled(t0 + 6001 * MS), None, "the inputs stopped 5 s before");
+        assert_eq!(w.stalled(t0 + 6001 * MS, true), None, "the inputs stopped 5 s before");
+    }
+
+    /// A DDS participant whose threads ended is a stall at once, busy or
+    /// not.
+    #[test]
+    fn dds_threads_ended_stall_at_once() {
+        let t0 = Instant::now();
+        let w = Watchdog::new(t0, 100 * MS, 10 * MS);
+        assert_eq!(w.stalled(t0, false), Some(Stalled::DdsStopped));
+        assert_eq!(w.stalled(t0, true), None);
     }
 
     /// The limit follows the rate and the cycle's cost.
@@ -175,8 +198,8 @@ mod tests {
         let mut w = Watchdog::new(t0, 100 * MS, 10 * MS);
         w.published(t0, t(1000));
         w.clock(t0 + 6000 * MS, t(1150), 100_000_000);
-        assert_eq!(w.stalled(t0 + 6000 * MS), None);
+        assert_eq!(w.stalled(t0 + 6000 * MS, true), None);
         w.clock(t0 + 6000 * MS, t(1200), 100_000_000);
-        assert!(w.stalled(t0 + 6000 * MS).is_some());
+        assert!(w.stalled(t0 + 6000 * MS, true).is_some());
     }
 }
