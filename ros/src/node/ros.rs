@@ -502,12 +502,12 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
     });
     lock(&live.shared).running = true;
     tracing::info!(
-        "{} on domain {domain_id}: {} aircraft × {} strips, leader {}, {} Hz (a cycle expected to take {:.3} s){}",
+        "{} on domain {domain_id}: {} aircraft, leader {}, {} Hz, {} strips a wing (a cycle expected to take {:.3} s){}",
         naming.fqn(),
         config.aircraft_ids.len(),
-        config.model.panels,
         config.leader,
         config.rate_hz,
+        config.model.panels,
         cost.as_secs_f64(),
         if config.use_sim_time { ", sim time" } else { "" }
     );
