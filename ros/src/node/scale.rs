@@ -6,24 +6,27 @@
 //! aircraft × `model.panels`: the influence of every strip on every other
 //! (`N²` kernel evaluations, and the block Gauss-Seidel sweeps over them)
 //! dominates, and what grows faster (memory traffic, more sweeps) shows
-//! from a few thousand strips. `a·N² + b·N³` is fitted to the median cycle
-//! times the node logs (`cycle at … took …`) at 5–50 aircraft × 40 strips
-//! and 10 × 150, on the development machine (2 shared x86 cores, release
-//! build, the optimiser beside the cycles); README "Scale" gives them.
+//! from a few thousand strips. `c·N^2.1` goes through the fastest median
+//! cycle times measured on the development machine (2 shared x86 cores,
+//! release build, the optimiser beside the cycles, a drifting formation):
+//! 50 × 40 strips and the soak's 10 × 40, which holds 20 Hz; the other
+//! sizes measured took up to 1.6 times longer (README "Scale"). It is a
+//! low estimate on purpose: the node warns only of a rate that even a
+//! quiet machine of that speed cannot hold.
 
 use std::time::Duration;
 
 use super::config::NodeConfig;
 
-/// Seconds per strip², the `N²` part.
-const QUADRATIC_S: f64 = 4.2e-7;
-/// Seconds per strip³.
-const CUBIC_S: f64 = 7.7e-11;
+/// Seconds for one strip: the cost's scale.
+const SCALE_S: f64 = 1.52e-7;
+/// How the cost grows with the strips.
+const EXPONENT: f64 = 2.1;
 
 /// The expected time of one cycle of `aircraft` wings of `strips` strips.
 pub fn cycle_cost(aircraft: usize, strips: usize) -> Duration {
     let n = (aircraft * strips) as f64;
-    Duration::from_secs_f64(QUADRATIC_S * n * n + CUBIC_S * n * n * n)
+    Duration::from_secs_f64(SCALE_S * n.powf(EXPONENT))
 }
 
 /// The expected time of one cycle of `config`'s formation.
@@ -73,11 +76,13 @@ mod tests {
         c
     }
 
-    /// The shipped configuration holds its 20 Hz; 50 × 40 cannot hold even
-    /// 1 Hz, and the warning says what to expect.
+    /// The shipped configuration holds its 20 Hz, and so does the soak's
+    /// 10 aircraft; 50 × 40 cannot hold even 1 Hz, and the warning says
+    /// what to expect.
     #[test]
     fn shipped_holds_large_does_not() {
         assert!(check_rate(&config(5, 40, 20.0)).is_ok());
+        assert!(check_rate(&config(10, 40, 20.0)).is_ok());
         let e = check_rate(&config(50, 40, 1.0)).unwrap_err();
         assert_eq!((e.aircraft, e.strips), (50, 40));
         assert!(e.cost > Duration::from_secs(1), "{e}");
@@ -88,17 +93,19 @@ mod tests {
         );
     }
 
-    /// The cost grows with the strips, between their square and their
-    /// cube; the measured points (README "Scale") within 30 %.
+    /// The cost grows a little faster than the square of the strips; it
+    /// is at most the medians measured (README "Scale"), and at least 0.5
+    /// of each (the shipped size's is mostly fixed costs).
     #[test]
-    fn cost_grows_between_square_and_cube() {
+    fn cost_is_a_low_estimate_of_the_measured() {
         let small = cycle_cost(10, 100).as_secs_f64();
         let large = cycle_cost(10, 400).as_secs_f64();
         assert!(large > 16.0 * small && large < 64.0 * small, "{small} → {large}");
         assert_eq!(cycle_cost(0, 40), Duration::ZERO);
-        for (aircraft, strips, measured) in [(5, 40, 0.0196), (20, 40, 0.281), (10, 150, 1.006), (50, 40, 1.86)] {
+        for (aircraft, strips, measured) in [(20, 40, 0.281), (10, 150, 1.006), (50, 40, 1.32)] {
             let c = cycle_cost(aircraft, strips).as_secs_f64();
-            assert!((c / measured - 1.0).abs() < 0.3, "{aircraft} × {strips}: {c} s against {measured} s");
+            assert!(c <= measured && c >= 0.5 * measured, "{aircraft} × {strips}: {c} s against {measured} s");
         }
+        assert!(cycle_cost(5, 40).as_secs_f64() <= 0.0196);
     }
 }
