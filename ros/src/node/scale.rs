@@ -104,7 +104,10 @@ mod tests {
         assert_eq!(cycle_cost(0, 40), Duration::ZERO);
         for (aircraft, strips, measured) in [(20, 40, 0.281), (10, 150, 1.006), (50, 40, 1.32)] {
             let c = cycle_cost(aircraft, strips).as_secs_f64();
-            assert!(c <= measured && c >= 0.5 * measured, "{aircraft} × {strips}: {c} s against {measured} s");
+            assert!(
+                c <= measured && c >= 0.5 * measured,
+                "{aircraft} × {strips}: {c} s against {measured} s"
+            );
         }
         assert!(cycle_cost(5, 40).as_secs_f64() <= 0.0196);
     }
