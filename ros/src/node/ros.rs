@@ -353,11 +353,13 @@ struct Live {
 }
 
 impl Live {
-    /// Clears the input history after `jump`, with one warning.
+    /// Clears the input history after `jump`, with one warning, and the
+    /// watchdog's time of the last advice.
     fn forget(&self, jump: Jump) {
         tracing::warn!("{jump}: the input history is cleared");
         let config = lock(&self.shared).config.clone();
         *lock(&self.inputs) = Inputs::new(&config);
+        lock(&self.watchdog).time_jumped();
     }
 }
 

@@ -86,6 +86,12 @@ impl Watchdog {
         self.published_at = Some(t);
     }
 
+    /// The node's clock jumped (`clock::Jump`): the time of the last advice
+    /// is on the old clock, and says nothing of the new one.
+    pub fn time_jumped(&mut self) {
+        self.published_at = None;
+    }
+
     /// An input arrived at `now` (on wall time).
     pub fn input(&mut self, now: Instant) {
         self.activity = Some(now);
@@ -200,6 +206,20 @@ mod tests {
         w.clock(t0 + 6000 * MS, t(1150), 100_000_000);
         assert_eq!(w.stalled(t0 + 6000 * MS, true), None);
         w.clock(t0 + 6000 * MS, t(1200), 100_000_000);
+        assert!(w.stalled(t0 + 6000 * MS, true).is_some());
+    }
+
+    /// After a jump back (a bag played again) a /clock behind the last
+    /// advice's time is a reason to advise, as any is before the first.
+    #[test]
+    fn clock_after_a_jump_back_is_activity() {
+        let t0 = Instant::now();
+        let mut w = Watchdog::new(t0, 100 * MS, 10 * MS);
+        w.published(t0, t(2000));
+        w.clock(t0 + 6000 * MS, t(1000), 100_000_000);
+        assert_eq!(w.stalled(t0 + 6000 * MS, true), None);
+        w.time_jumped();
+        w.clock(t0 + 6000 * MS, t(1000), 100_000_000);
         assert!(w.stalled(t0 + 6000 * MS, true).is_some());
     }
 }
