@@ -291,6 +291,38 @@ mod tests {
         refused(&bag_with("neg", "data.mcap", "8", "-3", nothing), "message_count");
     }
 
+    /// A log time beyond a ROS time (i64 ns) is refused as it is read,
+    /// naming the bag and the time: it once wrapped to before 1970.
+    #[test]
+    fn log_times_beyond_ros_time_are_refused() {
+        let late = |p: &Path| {
+            let mut w = mcap::Writer::new(std::io::BufWriter::new(std::fs::File::create(p).unwrap())).unwrap();
+            let meta = std::collections::BTreeMap::new();
+            let channel = w.add_channel(0, "/lead/pose", "cdr", &meta).unwrap();
+            for log_time in [5, MAX_LOG_TIME + 1] {
+                let header = mcap::records::MessageHeader {
+                    channel_id: channel,
+                    sequence: 0,
+                    log_time,
+                    publish_time: log_time,
+                };
+                w.write_to_known_channel(&header, &[0, 1, 0, 0]).unwrap();
+            }
+            w.finish().unwrap();
+        };
+        let dir = bag_with("late", "data.mcap", "8", "2", late);
+        let e = BagReader::open(&dir)
+            .unwrap()
+            .find_map(Result::err)
+            .unwrap()
+            .to_string();
+        assert!(
+            e.contains(&format!("{} ns", MAX_LOG_TIME + 1)) && e.contains("beyond"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
     /// Messages written out of log-time order come out in it, within the
     /// window; one older than the window can reach is handed on as soon as
     /// it is read, and counted, not lost.
