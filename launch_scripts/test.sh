@@ -19,15 +19,10 @@ cargo build --release --bins
 cargo test --release --all-targets
 cargo test --release -p formation_drag_ros --no-default-features --lib node::security
 # The portable path: the model's tests on its generic kernels (no AVX2 or
-# AVX-512 versions), what an aarch64 flight computer runs: its unit tests
-# and the integration tests that hold the kernels against independent
-# truth (Appendix A's closed forms, AVL, the elliptic wing, re-trimmed
-# differences, the rolled-up wake's theory); each integration test links
-# the crate again, and all of them cost 2 min 22 s of a CI run here. And the model
+# AVX-512 versions), what an aarch64 flight computer runs; and the model
 # compiles for aarch64 (.ci/run installs the target; the whole workspace
 # checks too, in 2–3 min more: add --workspace).
-cargo test --release -p formation_drag --features generic-kernels --lib \
-    --test appendix_a --test avl_rectangular --test trefftz --test elliptic --test advice_gradient --test rollup
+cargo test --release -p formation_drag --features generic-kernels --lib --tests
 if rustup target list --installed 2>/dev/null | grep -qx aarch64-unknown-linux-gnu; then
     CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc cargo check --release -p formation_drag --target aarch64-unknown-linux-gnu
 else
