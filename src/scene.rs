@@ -258,7 +258,9 @@ pub enum SceneError {
     Invalid(#[from] InvalidValue),
     /// Surface `surface` (index `index`) overlaps the earlier `other` in
     /// plan view, `gap` apart vertically, closer than `least`.
-    #[error("`surfaces[{index}].position`: `{surface}` overlaps `{other}` in plan view {gap:.3} apart vertically, closer than {least} ({MIN_OVERLAP_GAP_CHORDS} root chords): one wing through another")]
+    #[error(
+        "`surfaces[{index}].position`: `{surface}` overlaps `{other}` in plan view {gap:.3} apart vertically, closer than {least} ({MIN_OVERLAP_GAP_CHORDS} root chords): one wing through another"
+    )]
     Overlap {
         /// The later surface's index in `surfaces`.
         index: usize,

@@ -609,8 +609,18 @@ fn a_trailer_whose_wing_cannot_carry_its_lift_is_left_out() {
     let s = c.advice.settings().unwrap();
     let h = std::f64::consts::FRAC_PI_4;
     for q in [
-        Quaternion { x: 1.0, y: 0.0, z: 0.0, w: 0.0 },
-        Quaternion { x: h.sin(), y: 0.0, z: 0.0, w: h.cos() },
+        Quaternion {
+            x: 1.0,
+            y: 0.0,
+            z: 0.0,
+            w: 0.0,
+        },
+        Quaternion {
+            x: h.sin(),
+            y: 0.0,
+            z: 0.0,
+            w: h.cos(),
+        },
     ] {
         let mut inputs = enu_at(&c, 0.0, &OFFSETS, HEIGHT);
         let at = inputs.tracks[2].pose.unwrap().position;
@@ -691,6 +701,10 @@ fn a_trailer_through_another_is_left_out() {
     let out = run(&c, &s, &enu_at(&c, 0.3, &[a, through], HEIGHT), NOW, None, CONVERGED);
     let w = &out.advice.wings;
     assert_eq!(w[2].status, WingAdvice::STATUS_MODEL_FAILED, "{}", w[2].message);
-    assert!(w[2].message.contains("left out") && w[2].message.contains("overlaps `left1`"), "{}", w[2].message);
+    assert!(
+        w[2].message.contains("left out") && w[2].message.contains("overlaps `left1`"),
+        "{}",
+        w[2].message
+    );
     assert!(w[1].drag_ratio.is_finite() && w[1].recommended_dy.is_finite(), "{w:?}");
 }

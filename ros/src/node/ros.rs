@@ -398,7 +398,14 @@ fn subscribe_inputs(
         };
         let (name, ty) = (&input.name, input.kind.ros_type());
         match input.kind {
-            Kind::Pose => subscribe(rt, node, name, ty, &qos_in, (move |m, w| feed(InputMsg::Pose(m), w), refuse))?,
+            Kind::Pose => subscribe(
+                rt,
+                node,
+                name,
+                ty,
+                &qos_in,
+                (move |m, w| feed(InputMsg::Pose(m), w), refuse),
+            )?,
             Kind::Odometry => subscribe(
                 rt,
                 node,
@@ -407,7 +414,14 @@ fn subscribe_inputs(
                 &qos_in,
                 (move |m, w| feed(InputMsg::Odometry(m), w), refuse),
             )?,
-            Kind::Range => subscribe(rt, node, name, ty, &qos_in, (move |m, w| feed(InputMsg::Range(m), w), refuse))?,
+            Kind::Range => subscribe(
+                rt,
+                node,
+                name,
+                ty,
+                &qos_in,
+                (move |m, w| feed(InputMsg::Range(m), w), refuse),
+            )?,
         }
     }
     Ok(())
