@@ -563,14 +563,20 @@ struct Present {
     warm_fits: bool,
 }
 
-/// [`Present`] for a scene, its trim started from `warm` when that fits.
-fn present(scene: &Scene, settings: &ValidSettings, warm: Option<&WarmStart>) -> Result<Present, AdviceError> {
+/// The advice's model of a scene: its core (`settings.core_radius` leader
+/// chords) and its trim rotation.
+pub(crate) fn advice_model(scene: &Scene, settings: &ValidSettings) -> Scene {
     let lead_chord = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.root_chord);
-    let cored = Scene {
+    Scene {
         core_radius: settings.core_radius * lead_chord,
         trim_rotation: settings.trim_rotation,
         ..scene.clone()
-    };
+    }
+}
+
+/// [`Present`] for a scene, its trim started from `warm` when that fits.
+fn present(scene: &Scene, settings: &ValidSettings, warm: Option<&WarmStart>) -> Result<Present, AdviceError> {
+    let cored = advice_model(scene, settings);
     cored.validate().map_err(SolveError::from)?;
     let base = Formation::new(&cored);
     let targets = targets(&cored, &base);

@@ -18,7 +18,7 @@
 use serde::Serialize;
 
 use super::settings::ValidSettings;
-use super::{Advice, AdviceError};
+use super::{Advice, AdviceError, advice_model};
 use crate::scene::Scene;
 use crate::solve::model::Formation;
 use crate::solve::trim::trim;
@@ -70,12 +70,7 @@ struct Landscape {
 
 impl Landscape {
     fn new(scene: &Scene, settings: &ValidSettings, advice: &Advice) -> Result<Self, AdviceError> {
-        let lead_chord = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.root_chord);
-        let mut cored = Scene {
-            core_radius: settings.core_radius * lead_chord,
-            trim_rotation: settings.trim_rotation,
-            ..scene.clone()
-        };
+        let mut cored = advice_model(scene, settings);
         let lead = scene.main_surface(scene.leader_id()).map_or([0.0; 3], |s| s.position);
         for t in &advice.trailers {
             let main = cored.main_surface(&t.id).map(|s| s.position);

@@ -265,11 +265,17 @@ impl VortexSystem {
             Site::Control => (lattices[t].control.get(i), &b.control),
         };
         let mut w = self.velocity_except(p, gamma, Some(t), s);
-        let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
-        for (d, rows) in own.iter().enumerate() {
-            w[d] += dot(&rows[i * b.n..(i + 1) * b.n], g);
-        }
+        let own = self.own_sheet_velocity(t, i, own, gamma);
+        (0..3).for_each(|d| w[d] += own[d]);
         w
+    }
+
+    /// The velocity surface `t`'s own sheet induces at its point `i`, from
+    /// the rows `rows` of its self block (its stations' or control points').
+    fn own_sheet_velocity(&self, t: usize, i: usize, rows: &[Vec<f64>; 3], gamma: &[f64]) -> [f64; 3] {
+        let n = self.self_blocks[t].n;
+        let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
+        std::array::from_fn(|d| dot(&rows[d][i * n..(i + 1) * n], g))
     }
 
     /// Induced velocity at station `i` of surface `t` of its own vortices
@@ -284,9 +290,8 @@ impl VortexSystem {
         s: &mut Scratch,
     ) -> [f64; 3] {
         let p = lattices[t].stations.get(i);
-        let b = &self.self_blocks[t];
         let g = &gamma[self.offsets[t]..self.offsets[t + 1]];
-        let mut w: [f64; 3] = std::array::from_fn(|d| dot(&b.velocity[d][i * b.n..(i + 1) * b.n], g));
+        let mut w = self.own_sheet_velocity(t, i, &self.self_blocks[t].velocity, gamma);
         let mut add = |v: [f64; 3]| (0..3).for_each(|d| w[d] += v[d]);
         if let Some(img) = self.images.get(t) {
             add(img.velocity(p, g, self.core, s));

@@ -9,9 +9,9 @@
 //! that grows like 1/distance from the kink. The near field turns it into a
 //! spurious normal force, which inflates the lift, and geometric incidence
 //! tilts it into drag (ΔC_D/ΔC_L ≈ tan α). It grows like log N: AVL's near
-//! field has it too (21.7 / 28.6 / 33.0 / 37.3 % above its Trefftz figure
-//! at N = 40 / 120 / 240 / 480 on a 60° V at α 5°), while the Trefftz figure
-//! converges. A flat wing, or incidence applied as a normal rotation, shows
+//! field has it too (21.7 / 28.6 / 33.0 % above its Trefftz figure at N =
+//! 40 / 120 / 240 on a 60° V at α 5°, `tests/avl/avl_trefftz.json`, which
+//! this check reproduces to 1e-4), while the Trefftz figure converges. A flat wing, or incidence applied as a normal rotation, shows
 //! none. Over 1 % it is no longer mesh noise: a flat plate at geometric
 //! incidence shows 0.4 % between the two, from the tilt of the legs.
 //!
