@@ -477,9 +477,24 @@ impl Formation {
     /// each surface's normals by its aircraft's trim rotation (the pitch
     /// last, as a geometric pitch turns the deflected wing).
     fn turned(&self, lattices: &[Lattice], delta: &[f64]) -> Vec<Lattice> {
-        (self.with_ailerons(lattices.to_vec(), delta).iter().enumerate())
-            .map(|(s, l)| l.with_normals_turned(delta[self.aircraft_of[s]]))
+        (lattices.iter().enumerate())
+            .map(|(s, l)| {
+                let pitch = delta[self.aircraft_of[s]];
+                match self.deflection(s, delta) {
+                    Some(eta) => l.with_aileron(eta).with_normals_turned(pitch),
+                    None => l.with_normals_turned(pitch),
+                }
+            })
             .collect()
+    }
+
+    /// The aileron deflection the trim variables `delta` give surface `s`:
+    /// its aircraft's, if it is that aircraft's main surface and the
+    /// deflection is not nil.
+    fn deflection(&self, s: usize, delta: &[f64]) -> Option<f64> {
+        let a = self.aircraft_of[s];
+        let eta = self.aileron(delta, a);
+        (s == self.aircraft_main[a] && eta != 0.0).then_some(eta)
     }
 
     /// `∂n/∂η` of each strip of aircraft `a`'s main surface, placed as
@@ -519,10 +534,8 @@ impl Formation {
     /// `lattices` with each aircraft's main surface's ailerons deflected as
     /// the trim variables `delta` say.
     fn with_ailerons(&self, mut lattices: Vec<Lattice>, delta: &[f64]) -> Vec<Lattice> {
-        for a in 0..self.aircraft_count() {
-            let eta = self.aileron(delta, a);
-            if eta != 0.0 {
-                let s = self.aircraft_main[a];
+        for s in 0..lattices.len() {
+            if let Some(eta) = self.deflection(s, delta) {
                 lattices[s] = lattices[s].with_aileron(eta);
             }
         }
