@@ -16,7 +16,12 @@
 //!   warm-started from the previous cycle after the formation drifted by
 //!   one cycle of `formation-drag sim` (20 Hz: 0.02 chord along track and
 //!   span, 0.01 vertically, above its 0.05 m noise scaled to chords);
-//!   and the previous method (geometric trim) cold, in the same run.
+//!   and the previous method (geometric trim) cold, in the same run;
+//! - a replay cycle: the ratios where the aircraft are and the inline
+//!   optimiser's budget (`iterations_per_cycle` 2 SQP iterations, the
+//!   node's default), warm-started from the cycles before it, both while
+//!   the optimiser is still on its way from the V (three such cycles
+//!   behind it, the formation drifting as above) and once it has settled.
 //!
 //! Each case is timed in turn with one evaluation, pair by pair, and the
 //! median of the pairs' ratios is the figure: it holds when the machine's
@@ -189,6 +194,22 @@ fn main() {
         advise_from(&at_optimum, &settings, Some(&state)).unwrap()
     });
     rows.push(("advice warm-started, the formation where it was advised", d, r));
+    // Replay cycles: the node's inline budget of 2 SQP iterations a cycle.
+    let inline = settings.step(2);
+    let (mut on_way, mut here) = (advise_from(&cold, &inline, None).unwrap().1, cold.clone());
+    for _ in 0..3 {
+        here = drifted(&here, [0.02, 0.02, 0.01]);
+        on_way = advise_from(&here, &inline, Some(&on_way)).unwrap().1;
+    }
+    let here = drifted(&here, [0.02, 0.02, 0.01]);
+    let (d, r) = timed(runs, &mut unit, || advise_from(&here, &inline, Some(&on_way)).unwrap());
+    rows.push(("a replay cycle (2 SQP iterations), the optimiser on its way", d, r));
+    let (d, r) = timed(runs, &mut unit, || advise_from(&next, &inline, Some(&state)).unwrap());
+    rows.push((
+        "a replay cycle (2 SQP iterations), settled, after one cycle's drift",
+        d,
+        r,
+    ));
     // The previous method in the same run: the geometric trim, its
     // rotations differenced, the direct method.
     let previous = AdviceSettings {

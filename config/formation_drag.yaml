@@ -29,6 +29,7 @@
     input_reliability: best_effort  # (fixed) best_effort (sensor-data QoS) or reliable
     input_depth: 5                # (fixed) keep-last depth of the input subscriptions
     publish_markers: true         # (fixed) visualization_msgs/msg/MarkerArray on topics.markers
+    managed: false                # (fixed) a lifecycle node: starts unconfigured, publishes only while active (~/change_state, lifecycle_msgs)
 
     topics:                       # (fixed) relative to the node's namespace unless absolute; remap with -r from:=to
       pose: pose
@@ -37,6 +38,7 @@
       advice: drag_advice         # formation_drag_msgs/msg/FormationAdvice
       drag_ratio: drag_ratio      # <id>/drag_ratio, std_msgs/msg/Float64
       recommended_offset: recommended_offset   # <id>/recommended_offset, geometry_msgs/msg/Vector3Stamped
+      formation_setpoint: formation_setpoint   # <id>/formation_setpoint, geometry_msgs/msg/PoseStamped in world_frame (ENU): where a trailer is advised to fly, only once settled
       markers: drag_markers
       diagnostics: /diagnostics   # diagnostic_msgs/msg/DiagnosticArray
 
@@ -61,6 +63,8 @@
       alpha_deg: 5.0              # the leader's angle of attack; trailers are trimmed to hold their lift coefficient
       cl_target: 0.0              # a trailer's lift coefficient; 0: the leader's
       aileron_span: 0.25          # each aileron's span, a fraction of the semispan from the tip (model.trim: lift_and_roll)
+      cd0: 0.0                    # drag polar C_D = cd0 + k_viscous*C_L^2 + C_Di, for the total-drag (fuel) ratios; 0: none (NaN)
+      k_viscous: 0.0
 
     # aircraft:                   # per-aircraft wings, any subset of the wing keys, e.g.
     #   left1: {span: 12.0, root_chord: 1.2}
@@ -83,3 +87,7 @@
       background: true            # wall clock: a background task, whose latest result each cycle publishes with its age (read-only);
                                   # with use_sim_time (and in the bag replay) it runs inline, so that the output depends on the inputs only
       iterations_per_cycle: 2     # SQP iterations per step (per cycle inline, per result in the background), each going on from the last
+
+    diagnostic_updater:           # /diagnostics, under diagnostic_updater's parameter names
+      period: 1.0                 # seconds between two /diagnostics messages, on the node's clock (sim time with use_sim_time, bag time in the replay)
+      use_fqn: false              # name the statuses /namespace/node: ... instead of node: ... (the node's name after -r __node:=)

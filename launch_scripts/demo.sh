@@ -2,7 +2,8 @@
 # The quick start: builds formation_drag, then runs formation_drag_node on
 # config/formation_drag.yaml, fed over real DDS by the built-in simulated
 # V formation (`formation-drag sim`), and prints the advice live as it
-# arrives on /drag_advice (`formation-drag echo`). All three run in a
+# arrives on /drag_advice (`formation-drag echo`), trimmed in roll and with
+# a drag polar, so that it predicts fuel. All three run in a
 # private loopback-only network namespace, so no DDS traffic leaves the
 # machine. Ctrl-C stops them. The build is the default one, which has secure
 # DDS: README "Security" runs the same three binaries secured, each with its
@@ -29,7 +30,10 @@ bin=$root/target/release
 pids=()
 cleanup() { kill -INT "${pids[@]}" 2>/dev/null || true; wait 2>/dev/null || true; }
 trap cleanup EXIT
-"$bin/formation_drag_node" --ros-args --params-file "$root/config/formation_drag.yaml" &
+# Trimmed in lift and roll, with a drag polar (C_D0 0.02, k 0.01): the
+# trailers' predicted fuel saving is then their total drag's, ailerons paid.
+"$bin/formation_drag_node" --ros-args --params-file "$root/config/formation_drag.yaml" \
+    -p model.trim:=lift_and_roll -p wing.cd0:=0.02 -p wing.k_viscous:=0.01 &
 pids+=($!)
 "$bin/formation-drag" sim ${duration:+--duration "$duration"} &
 pids+=($!)

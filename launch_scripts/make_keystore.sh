@@ -200,18 +200,20 @@ EOF
 inputs=() outputs=() sim=()
 for id in "${ids[@]}"; do
     inputs+=("rt/$id/pose" "rt/$id/odom" "rt/$id/altitude")
-    outputs+=("rt/$id/drag_ratio" "rt/$id/recommended_offset")
+    outputs+=("rt/$id/drag_ratio" "rt/$id/recommended_offset" "rt/$id/formation_setpoint")
     sim+=("rt/$id/pose" "rt/$id/altitude")
 done
-services=(describe_parameters get_parameter_types get_parameters list_parameters set_parameters set_parameters_atomically)
+# The parameter services, and a managed node's lifecycle services.
+services=(describe_parameters get_parameter_types get_parameters list_parameters set_parameters set_parameters_atomically
+    change_state get_state get_available_states get_available_transitions)
 requests=() replies=()
 for s in "${services[@]}"; do
     requests+=("rq/$node/${s}Request")
     replies+=("rr/$node/${s}Reply")
 done
 
-enclave /formation_drag/node rt/drag_advice rt/drag_markers rt/diagnostics "${outputs[@]}" "${replies[@]}" \
-    -- "${inputs[@]}" "${requests[@]}"
+enclave /formation_drag/node rt/drag_advice rt/drag_markers rt/diagnostics rt/tf "rt/$node/transition_event" \
+    "${outputs[@]}" "${replies[@]}" -- "${inputs[@]}" rt/tf rt/tf_static "${requests[@]}"
 for id in "${ids[@]}"; do
     enclave "/formation_drag/aircraft/$id" "rt/$id/pose" "rt/$id/altitude" --
 done

@@ -8,7 +8,7 @@ mod common;
 use common::*;
 use formation_drag::advice::advise;
 use formation_drag::advice::settings::{AdviceSettings, Objective};
-use formation_drag::advice::sweet_spot::sweet_spots;
+use formation_drag::advice::sweet_spot::{Check, sweet_spots};
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::{Scene, Trim};
@@ -36,8 +36,15 @@ fn the_scanned_region_is_where_full_solves_find_the_level() {
     .unwrap();
     let s = v();
     let advice = advise(&s, &settings).unwrap();
-    let spots = sweet_spots(&s, &settings, &advice, &[0.99, 0.9, 0.5]).unwrap();
+    let spots = sweet_spots(&s, &settings, &advice, &[0.99, 0.9, 0.5], Check::Scan).unwrap();
     assert_eq!(spots.len(), 2);
+    // The ellipses alone are the same ellipses, with no scan.
+    let quick = sweet_spots(&s, &settings, &advice, &[0.99, 0.9, 0.5], Check::Ellipse).unwrap();
+    for (q, full) in quick.iter().zip(&spots) {
+        for (lq, lf) in q.levels.iter().zip(&full.levels) {
+            assert_eq!((lq.axes, lq.ellipse, lq.scanned), (lf.axes, lf.ellipse, None));
+        }
+    }
     // The advice's model of the scene, every trailer at its recommendation.
     let mut model = Scene {
         core_radius: settings.core_radius,
@@ -67,8 +74,9 @@ fn the_scanned_region_is_where_full_solves_find_the_level() {
         assert!((r0 - spot.cd_ratio).abs() < 1e-8, "{r0} {}", spot.cd_ratio);
         let mut previous = [0.0; 4];
         for l in &spot.levels {
+            let scanned = l.scanned.unwrap();
             let level = r0 + (1.0 - l.keep) * (1.0 - r0);
-            for (j, &dist) in l.scanned.iter().enumerate() {
+            for (j, &dist) in scanned.iter().enumerate() {
                 let axis = l.axes[j / 2].map(|c| if j % 2 == 0 { c } else { -c });
                 let got = at([dist * axis[0], dist * axis[1]]);
                 println!(
@@ -79,7 +87,7 @@ fn the_scanned_region_is_where_full_solves_find_the_level() {
                 // A smaller share of the saving reaches further.
                 assert!(dist > previous[j], "{} {j}: {dist} within {}", spot.id, previous[j]);
             }
-            previous = l.scanned;
+            previous = scanned;
             // Near the optimum the quadratic model holds along the stiff,
             // vertical axis: at 99 % the ellipse and the scan agree to a
             // few per cent. Spanwise the landscape is lopsided even there
@@ -89,10 +97,10 @@ fn the_scanned_region_is_where_full_solves_find_the_level() {
                 for j in 0..2 {
                     let e = l.ellipse[j / 2];
                     assert!(
-                        (l.scanned[j] / e - 1.0).abs() < 0.1,
+                        (scanned[j] / e - 1.0).abs() < 0.1,
                         "{} {j}: {} against {e}",
                         spot.id,
-                        l.scanned[j]
+                        scanned[j]
                     );
                 }
             }

@@ -19,6 +19,8 @@ WingAdvice[] wings                # every configured aircraft, leader first
 
 float64 formation_drag_ratio              # sum of induced drags over the sum alone, now
 float64 predicted_formation_drag_ratio    # the same at the recommended offsets
+float64 formation_total_drag_ratio        # sum of total drags (drag polars) over the sum alone, now: the fuel-flow ratio (NaN: no polar)
+float64 predicted_formation_total_drag_ratio  # the same at the recommended offsets
 uint32 evaluations                # trimmed solves the optimiser used for the recommendation
 float64 cycle_time                # wall time of this cycle (its model, and the optimiser's step when inline), s
 builtin_interfaces/Time recommendation_stamp  # header.stamp of the poses the recommendation was computed for (zero: none yet)

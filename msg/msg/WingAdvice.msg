@@ -5,7 +5,12 @@
 # (downstream), y to the leader's right (starboard), z up. The drag
 # ratio is C_D/C_D,s: the aircraft's induced drag in the formation over its
 # induced drag alone, out of ground effect, at the same lift coefficient.
-# Fields that could not be computed this cycle are NaN.
+# The total-drag ratio adds the drag polar's parasite and viscous terms
+# (wing.cd0, wing.k_viscous): at one speed thrust balances drag, so with an
+# unchanged thrust-specific fuel consumption it is the fuel-flow ratio.
+# Fields that could not be computed this cycle are NaN: the total-drag
+# ones without a drag polar (wing.cd0 = 0), the sweet spot until the
+# trailer's recommendation has settled (status OK).
 
 # status values
 uint8 STATUS_OK = 0               # advice converged inside the allowed region
@@ -38,3 +43,12 @@ float64 recommended_dz
 float64 correction_dy             # recommended minus current: the correction to fly, m
 float64 correction_dz
 float64 predicted_drag_ratio      # C_D/C_D,s predicted at the recommended offset
+float64 aileron_deg               # roll-trim aileron where it is now, degrees, starboard trailing edge down (0 unless model.trim is lift_and_roll)
+float64 total_drag_ratio          # total drag (C_D0 + k C_L^2 + C_Di) over the same alone, now: the fuel-flow ratio
+float64 predicted_total_drag_ratio  # the same at the recommended offset
+float64 predicted_fuel_saving     # 1 - predicted_total_drag_ratio: the fuel-flow saving at the recommended offset, a fraction
+float64 sweet_spot_angle          # the sweet spot's long axis, from +y towards +z, rad
+float64 sweet_spot_90_long        # semi-axes of the region around the recommendation that keeps 90 % of the saving, m (local quadratic model)
+float64 sweet_spot_90_short
+float64 sweet_spot_50_long        # the same for 50 % of the saving, m
+float64 sweet_spot_50_short

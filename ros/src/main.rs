@@ -175,7 +175,7 @@ fn main() -> ExitCode {
     // Our warnings; the DDS stack's noise off. `RUST_LOG=formation_drag::advice=debug`
     // shows the optimiser's iterations.
     // No node of the command writes `/rosout`: its sink stays unattached.
-    let _ = formation_drag_ros::node::logging::init("warn");
+    let _ = formation_drag_ros::node::logging::init("warn", &Default::default(), "");
     let args = Args::parse();
     let result = match args.command {
         Command::Solve { scene, json } => cli::solve::run(&scene, json),

@@ -27,12 +27,53 @@ pub struct Mark {
     pub at: (f64, f64),
 }
 
-/// A rectangle to outline on a contour plot, in the axes' values, with
-/// its label (a flight test's region of savings).
+/// A region to outline on a contour plot, in the axes' values, with its
+/// label: a flight test's region of savings, a sweet spot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Region {
     pub label: String,
-    pub corners: [(f64, f64); 2],
+    pub shape: Shape,
+}
+
+/// The outline of a [`Region`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// A rectangle between two corners.
+    Rectangle([(f64, f64); 2]),
+    /// An ellipse: its centre, semi-axes and the first one's direction
+    /// (a unit vector in the axes' values).
+    Ellipse {
+        centre: (f64, f64),
+        semi: [f64; 2],
+        first: (f64, f64),
+    },
+}
+
+impl Shape {
+    /// The outline as a closed polyline (72 sides for an ellipse).
+    fn outline(&self) -> Vec<(f64, f64)> {
+        match *self {
+            Shape::Rectangle([a, b]) => vec![a, (b.0, a.1), b, (a.0, b.1), a],
+            Shape::Ellipse { centre, semi, first } => (0..=72)
+                .map(|k| {
+                    let (s, c) = (k as f64 * std::f64::consts::TAU / 72.0).sin_cos();
+                    let (u, v) = (semi[0] * c, semi[1] * s);
+                    (
+                        centre.0 + u * first.0 - v * first.1,
+                        centre.1 + u * first.1 + v * first.0,
+                    )
+                })
+                .collect(),
+        }
+    }
+
+    /// Where its label goes: the top left of its outline.
+    fn label_at(&self) -> (f64, f64) {
+        let o = self.outline();
+        let left = o.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        let top = o.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+        (left, top)
+    }
 }
 
 /// The axis label of a sweep column, in the paper's notation, lengths
@@ -315,15 +356,13 @@ pub fn contours(
             }
         }
         for r in regions {
-            let [a, b] = r.corners;
-            let (left, top) = (a.0.min(b.0), a.1.max(b.1));
             chart
-                .draw_series([Rectangle::new(r.corners, WHITE.stroke_width(2))])
+                .draw_series(LineSeries::new(r.shape.outline(), WHITE.stroke_width(2)))
                 .map_err(|e| e.to_string())?;
             chart
                 .draw_series([Text::new(
                     r.label.clone(),
-                    (left, top),
+                    r.shape.label_at(),
                     ("sans-serif", 13).into_font().color(&WHITE),
                 )])
                 .map_err(|e| e.to_string())?;

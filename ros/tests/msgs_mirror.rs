@@ -33,7 +33,7 @@ fn struct_fields<T: serde::Serialize>(v: &T) -> Vec<String> {
 fn wing_advice_mirrors_its_msg() {
     let msg = msg_fields(include_str!("../../msg/msg/WingAdvice.msg"));
     assert_eq!(struct_fields(&WingAdvice::default()), msg);
-    assert_eq!(msg.len(), 17);
+    assert_eq!(msg.len(), 26);
 }
 
 #[test]

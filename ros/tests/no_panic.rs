@@ -2,8 +2,9 @@
 //! property tests (proptest, a fixed number of cases, so that CI stays
 //! short; the fuzz targets in `fuzz/` run the same entry points for
 //! longer). Here the node's entry points: the parameter parser (files and
-//! `-p`), CDR decoding of every input type, the bag's metadata, and the
-//! node's cycle on poses anywhere (the scene's are in `tests/no_panic.rs`).
+//! `-p`), CDR decoding of every input type, the bag's metadata, the
+//! node's cycle on poses anywhere, and on poses through transforms of any
+//! values (the scene's are in `tests/no_panic.rs`).
 
 #[path = "../../tests/common/hostile.rs"]
 mod hostile;
@@ -12,8 +13,11 @@ use formation_drag_ros::bag::cdr::decode;
 use formation_drag_ros::node::config::NodeConfig;
 use formation_drag_ros::node::cycle::{Optimiser, run};
 use formation_drag_ros::node::inputs::{InputMsg, Inputs};
-use formation_drag_ros::node::msgs::{Clock, Header, Odometry, PoseStamped, Quaternion, Range, Time};
+use formation_drag_ros::node::msgs::{
+    Clock, Header, Odometry, Point, PoseStamped, Quaternion, Range, TfMessage, Time, Transform, TransformStamped,
+};
 use formation_drag_ros::node::params::Parameters;
+use formation_drag_ros::node::tf::TfBuffer;
 use hostile::{cases, number};
 use proptest::prelude::*;
 
@@ -38,6 +42,7 @@ proptest! {
         let _ = decode::<Odometry>(&data);
         let _ = decode::<Range>(&data);
         let _ = decode::<Clock>(&data);
+        let _ = decode::<TfMessage>(&data);
     }
 
     #[test]
@@ -70,7 +75,7 @@ proptest! {
         for (k, (x, y, z, sec)) in poses.into_iter().enumerate() {
             let stamp = Time { sec, nanosec: 0 };
             let p = PoseStamped::new("world", stamp, [x, y, z], Quaternion::from_yaw(0.0));
-            inputs.apply(k, (&InputMsg::Pose(p), None), now, &c);
+            inputs.apply(k, (&InputMsg::Pose(p), None), now, (&c, &TfBuffer::default()));
         }
         let range = Range {
             header: Header { stamp: now, frame_id: "lead/altimeter".into() },
@@ -78,9 +83,41 @@ proptest! {
             range: height as f32,
             ..Range::default()
         };
-        inputs.apply(0, (&InputMsg::Range(range), None), now, &c);
+        inputs.apply(0, (&InputMsg::Range(range), None), now, (&c, &TfBuffer::default()));
         let settings = c.advice.settings().unwrap();
         let out = run(&c, &settings, &inputs, now, None, Optimiser::Inline { iterations: 3 });
         prop_assert_eq!(out.advice.wings.len(), 3);
+    }
+
+    /// Transforms of any values (the non-finite, the huge, a zero
+    /// rotation), static and dynamic, then a pose through them: each is
+    /// taken or refused, and the cycle returns.
+    #[test]
+    fn poses_through_any_transforms_are_taken_or_refused(
+        t in prop::collection::vec(number(), 7),
+        p in prop::collection::vec(number(), 3),
+        is_static in any::<bool>(),
+    ) {
+        let c = NodeConfig {
+            aircraft_ids: ["lead", "left1"].map(String::from).to_vec(),
+            ..NodeConfig::default()
+        };
+        let now = Time { sec: 100, nanosec: 0 };
+        let mut tf = TfBuffer::default();
+        let edge = TransformStamped {
+            header: Header { stamp: now, frame_id: "world".into() },
+            child_frame_id: "lead/map".into(),
+            transform: Transform {
+                translation: Point { x: t[0], y: t[1], z: t[2] },
+                rotation: Quaternion { x: t[3], y: t[4], z: t[5], w: t[6] },
+            },
+        };
+        let _ = tf.add(&TfMessage { transforms: vec![edge] }, is_static);
+        let pose = PoseStamped::new("lead/map", now, [p[0], p[1], p[2]], Quaternion::from_yaw(0.3));
+        let mut inputs = Inputs::new(&c);
+        inputs.apply(0, (&InputMsg::Pose(pose), None), now, (&c, &tf));
+        let settings = c.advice.settings().unwrap();
+        let out = run(&c, &settings, &inputs, now, None, Optimiser::Inline { iterations: 1 });
+        prop_assert_eq!(out.advice.wings.len(), 2);
     }
 }

@@ -427,6 +427,7 @@ fn a_recommendation_of_earlier_poses_comes_with_its_age() {
             nanosec: 500_000_000,
         },
         advice: direct(&c, Some(HEIGHT)),
+        sweet: Vec::new(),
     };
     let out = run(
         &c,
@@ -486,7 +487,11 @@ fn an_inline_budget_spreads_the_optimisation_over_cycles() {
     assert!(last.advice.wings[1..].iter().all(|w| w.status == WingAdvice::STATUS_OK));
     assert_eq!(last.advice.recommendation_age, 0.0);
     let again = cycles(12);
-    assert!(outs.iter().zip(&again).all(|(a, b)| a.advice == b.advice));
+    // Bit for bit (by their Debug text: NaN fields compare unequal).
+    let text = |o: &[formation_drag_ros::node::cycle::CycleOutput]| {
+        format!("{:?}", o.iter().map(|o| &o.advice).collect::<Vec<_>>())
+    };
+    assert_eq!(text(&outs), text(&again));
 }
 
 /// One bad but finite aircraft never takes the others' advice down: a
@@ -707,4 +712,89 @@ fn a_trailer_through_another_is_left_out() {
         w[2].message
     );
     assert!(w[1].drag_ratio.is_finite() && w[1].recommended_dy.is_finite(), "{w:?}");
+}
+
+/// A drag polar (`wing.cd0`, `wing.k_viscous`) gives every aircraft its
+/// total-drag ratio, which is the polar's arithmetic on the published C_L
+/// and induced ratio, and the library's; once a trailer's recommendation
+/// settles it comes with its sweet spot, the library's ellipses at the
+/// recommendation. Without a polar the total-drag fields are NaN.
+#[test]
+fn the_total_drag_and_the_sweet_spot_are_published() {
+    use formation_drag::advice::sweet_spot::{Check, sweet_spots};
+    use formation_drag_ros::node::sweet_spot::KEEP;
+    let plain = converged(&config(), 0.4);
+    assert!(
+        plain
+            .advice
+            .wings
+            .iter()
+            .all(|w| w.total_drag_ratio.is_nan() && w.predicted_fuel_saving.is_nan())
+    );
+    assert!(plain.advice.formation_total_drag_ratio.is_nan());
+    let mut c = config();
+    c.wing.cd0 = 0.02;
+    c.wing.k_viscous = 0.01;
+    c.validate().unwrap();
+    let truth = direct(&c, Some(HEIGHT));
+    let out = converged(&c, 0.4);
+    assert_matches(&out, &truth);
+    for (k, w) in out.advice.wings.iter().enumerate() {
+        // cd0 + k C_L² + C_Di over the same with the solo C_Di = C_Di/r.
+        let a = &truth.now.aircraft[k];
+        let viscous = 0.02 + 0.01 * w.cl * w.cl;
+        let solo = a.cdi / w.drag_ratio;
+        let want = (viscous + a.cdi) / (viscous + solo);
+        assert!(
+            (w.total_drag_ratio - want).abs() < 1e-9,
+            "{}: {} against {want}",
+            w.id,
+            w.total_drag_ratio
+        );
+        assert_eq!(w.predicted_fuel_saving, 1.0 - w.predicted_total_drag_ratio);
+        if k > 0 {
+            let t = &truth.trailers[k - 1];
+            assert!((w.total_drag_ratio - t.total_drag_ratio.unwrap()).abs() < 1e-9);
+            assert!((w.predicted_total_drag_ratio - t.total_drag_ratio_recommended.unwrap()).abs() < 1e-7);
+            // A trailer saves total drag, less than induced drag.
+            assert!(w.predicted_total_drag_ratio < 1.0 && w.predicted_total_drag_ratio > w.predicted_drag_ratio);
+        }
+    }
+    assert!((out.advice.formation_total_drag_ratio - truth.total_drag_ratio.unwrap()).abs() < 1e-9);
+    let mut surfaces = vec![c.surface("lead", [0.0; 3])];
+    for (k, id) in ["left1", "right1"].iter().enumerate() {
+        surfaces.push(c.surface(id, OFFSETS[k]));
+    }
+    let s = Scene {
+        ground_height: Some(HEIGHT),
+        surfaces,
+        ..scene(&c)
+    };
+    let settings = c.advice.settings().unwrap();
+    let spots = sweet_spots(&s, &settings, &truth, &KEEP, Check::Ellipse).unwrap();
+    for (w, spot) in out.advice.wings[1..].iter().zip(&spots) {
+        assert_eq!(w.status, WingAdvice::STATUS_OK);
+        let long = spot.levels[0].axes[1];
+        let angle = long[1].atan2(long[0]);
+        // The axes' sign is arbitrary: the angle is modulo π.
+        let turn = (w.sweet_spot_angle - angle).rem_euclid(std::f64::consts::PI);
+        assert!(
+            turn.min(std::f64::consts::PI - turn) < 1e-3,
+            "{} {angle}",
+            w.sweet_spot_angle
+        );
+        let [l90, l50] = [&spot.levels[0], &spot.levels[1]];
+        for (got, want) in [
+            (w.sweet_spot_90_long, l90.ellipse[1]),
+            (w.sweet_spot_90_short, l90.ellipse[0]),
+            (w.sweet_spot_50_long, l50.ellipse[1]),
+            (w.sweet_spot_50_short, l50.ellipse[0]),
+        ] {
+            assert!((got / want - 1.0).abs() < 1e-3, "{}: {got} against {want}", w.id);
+        }
+        // Half the saving reaches √5 as far as 90 % of it (a quadratic bowl).
+        assert!((w.sweet_spot_50_long / w.sweet_spot_90_long - 5f64.sqrt()).abs() < 1e-9);
+        assert!(w.sweet_spot_90_short < w.sweet_spot_90_long);
+    }
+    assert!(out.markers.markers.iter().filter(|m| m.ns == "sweet_spot").count() == 4);
 }

@@ -2,10 +2,12 @@
 //! default, files and `-p` are read as rcl reads them, and bad values are
 //! refused naming the parameter.
 
+use formation_drag_ros::node::config::{self as node_config, Range};
 use formation_drag_ros::node::config::{NodeConfig, PoseSource};
-use formation_drag_ros::node::params::{ParamError, Parameters, node_matches};
+use formation_drag_ros::node::params::{ParamError, Parameters, descriptor, node_matches};
 use formation_drag_ros::node::{replay, topics};
 use ros2_client::ParameterValue as P;
+use ros2_client::parameters::NumericRange;
 
 const FQN: &str = "/formation_drag_node";
 
@@ -18,7 +20,9 @@ fn the_shipped_file_lists_every_parameter_at_its_default() {
     let text = shipped();
     let defaults = Parameters::default();
     let mut loaded = Parameters::default();
-    loaded.load_file("formation_drag.yaml", &text, FQN).unwrap();
+    // Its keys are under `/**`, where an unknown one is only ignored: none is.
+    let ignored = loaded.load_file("formation_drag.yaml", &text, FQN).unwrap();
+    assert_eq!(ignored, Vec::<String>::new());
     assert_eq!(loaded, defaults);
     let c = loaded.config().unwrap();
     let d = NodeConfig::default();
@@ -96,7 +100,8 @@ fn bad_parameters_are_refused_by_name() {
         p.load_file("f.yaml", text, FQN).and_then(|_| p.config())
     };
     let wrap = |body: &str| format!("/**:\n  ros__parameters:\n{body}");
-    assert_eq!(load(&wrap("    rate: 3.0\n")), Err(ParamError::Unknown("rate".into())));
+    let named = |body: &str| format!("formation_drag_node:\n  ros__parameters:\n{body}");
+    assert_eq!(load(&named("    rate: 3.0\n")), Err(ParamError::Unknown("rate".into())));
     assert!(matches!(load(&wrap("    rate_hz: fast\n")), Err(ParamError::Type { name, .. }) if name == "rate_hz"));
     let e = load(&wrap("    rate_hz: -1.0\n")).unwrap_err().to_string();
     assert!(e.contains("rate_hz") && e.contains("between 0.01 and 1000"), "{e}");
@@ -159,7 +164,9 @@ fn bad_parameters_are_refused_by_name() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("aircraft.left1"), "{e}");
-    let e = load(&wrap("    aircraft: {ghost: {span: 3.0}}\n"))
+    // An aircraft not listed is a typo under the node's name (under `/**`,
+    // another node's: shared_keys_leave_other_nodes_parameters_and_own_keys_refuse_typos).
+    let e = load(&named("    aircraft: {ghost: {span: 3.0}}\n"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("aircraft.ghost"), "{e}");
@@ -284,4 +291,139 @@ fn a_deeply_nested_params_file_is_refused_unparsed() {
         e.contains("deep.yaml") && e.contains("line 3") && e.contains("nested deeper"),
         "{e}"
     );
+}
+
+/// A file shared by a whole launch: keys under a wildcard that no parameter
+/// of this node has are other nodes', ignored and listed; under the node's
+/// own name they are typos, refused naming the key, wherever they stand.
+#[test]
+fn shared_keys_leave_other_nodes_parameters_and_own_keys_refuse_typos() {
+    let mut p = Parameters::default();
+    let shared = "
+/**:
+  ros__parameters:
+    rate_hz: 5.0
+    robot_description: '<robot/>'
+    controller: {gains: [1, 2]}
+/fleet/*:
+  ros__parameters: {frequency: 30.0}
+";
+    let ignored = p
+        .load_file("launch.yaml", shared, "/fleet/formation_drag_node")
+        .unwrap();
+    // In file order.
+    assert_eq!(ignored, ["robot_description", "controller.gains", "frequency"]);
+    assert_eq!(p.config().unwrap().rate_hz, 5.0);
+    for own in [
+        "formation_drag_node",
+        "/fleet/formation_drag_node",
+        "/**/formation_drag_node",
+    ] {
+        let text =
+            format!("/**:\n  ros__parameters: {{frequency: 30.0}}\n{own}:\n  ros__parameters: {{rate_hzz: 5.0}}\n");
+        assert_eq!(
+            Parameters::default().load_file("f.yaml", &text, "/fleet/formation_drag_node"),
+            Err(ParamError::Unknown("rate_hzz".into())),
+            "{own}"
+        );
+    }
+    // A known name with a wrong type is refused under a shared key too.
+    let bad = "/**:\n  ros__parameters: {rate_hz: fast}\n";
+    assert!(matches!(
+        Parameters::default().load_file("f.yaml", bad, FQN),
+        Err(ParamError::Type { name, .. }) if name == "rate_hz"
+    ));
+}
+
+/// Every parameter the node declares, per-aircraft ones included, is
+/// described by its config field's doc comment, and marked read-only where
+/// a run-time change is refused.
+#[test]
+fn every_parameter_describes_itself() {
+    let mut p = Parameters::default();
+    p.apply_override("aircraft_ids:=[lead, wing_2]").unwrap();
+    for (name, value) in p.iter() {
+        let d = descriptor(name, value);
+        assert!(
+            d.description.len() > 10,
+            "`{name}` has no description: {:?}",
+            d.description
+        );
+        assert!(
+            !d.description.contains('\n') && !d.description.contains("  "),
+            "{name}: {:?}",
+            d.description
+        );
+        let refused = matches!(p.with_runtime_change(name, value), Err(ParamError::ReadOnly(_)));
+        assert_eq!(d.read_only, refused, "{name}");
+    }
+    assert_eq!(
+        descriptor("rate_hz", &P::Double(20.0)).description,
+        "Advice cycles per second."
+    );
+    assert!(
+        descriptor("aircraft.wing_2.span", &P::Double(10.0))
+            .description
+            .starts_with("The wing of aircraft wing_2: Tip-to-tip span, m.")
+    );
+    assert!(descriptor("aircraft_ids", &P::StringArray(vec![])).read_only);
+    assert!(descriptor("topics.pose", &P::String("pose".into())).read_only);
+    assert!(!descriptor("advice.trust_radius", &P::Double(0.25)).read_only);
+    assert_eq!(node_config::description("no_such"), None);
+    assert_eq!(node_config::description("advice.no_such"), None);
+}
+
+/// A described range is the one the node enforces: its ends are accepted
+/// and values just outside refused, at start-up and at run time.
+#[test]
+fn described_ranges_are_the_enforced_ones() {
+    let p = Parameters::default();
+    let mut ranged = 0;
+    for (name, value) in p.iter() {
+        let d = descriptor(name, value);
+        let (inside, outside) = match (node_config::range(name), d.range) {
+            (None, NumericRange::NotSpecified) => continue,
+            (
+                Some(Range::Float([lo, hi])),
+                NumericRange::FloatingPointRange {
+                    from_value,
+                    to_value,
+                    step,
+                },
+            ) => {
+                assert_eq!((from_value, to_value, step), (lo, hi, 0.0), "{name}");
+                (
+                    [P::Double(lo), P::Double(hi)],
+                    [P::Double(lo * 0.999), P::Double(hi * 1.001)],
+                )
+            }
+            (
+                Some(Range::Integer([lo, hi])),
+                NumericRange::IntegerRange {
+                    from_value,
+                    to_value,
+                    step,
+                },
+            ) => {
+                assert_eq!((from_value, to_value, step), (lo, hi, 0), "{name}");
+                (
+                    [P::Integer(lo), P::Integer(hi)],
+                    [P::Integer(lo - 1), P::Integer(hi + 1)],
+                )
+            }
+            (r, d) => panic!("{name}: range {r:?}, described {d:?}"),
+        };
+        ranged += 1;
+        for v in inside {
+            assert!(p.with_runtime_change(name, &v).is_ok(), "{name} = {v:?} refused");
+        }
+        for v in outside {
+            let e = p.with_runtime_change(name, &v).unwrap_err().to_string();
+            assert!(
+                e.contains(name.as_str()) && e.contains("between"),
+                "{name} = {v:?}: {e}"
+            );
+        }
+    }
+    assert_eq!(ranged, 6);
 }

@@ -37,7 +37,7 @@ use crate::solve::sensitivity::{objective_gradient, sensitivities};
 use crate::solve::trim::{Start, TRIM_TOLERANCE, Target, Trimmed, trim, trim_from};
 use crate::solve::{Solution, SolveError, solution, targets};
 use settings::{AdviceSettings, Objective, ValidSettings};
-use sqp::{Derivatives, Problem, SqpResult, SqpSettings, SqpStatus, minimize};
+use sqp::{Derivatives, Problem, Secant, SqpResult, SqpSettings, SqpStatus, minimize_owed};
 
 /// Lift-coefficient error of the optimiser's trims: it moves the drag by
 /// ~3e-11, far below the optimiser's tolerance, and saves an iteration
@@ -127,6 +127,15 @@ pub struct TrailerAdvice {
     pub cd_ratio_recommended: f64,
     /// Predicted rolling-moment coefficient at the recommendation.
     pub cl_roll_recommended: f64,
+    /// Its total-drag (fuel-flow) ratio where it is now, from its drag
+    /// polar ([`crate::solve::AircraftResult::total_drag_ratio`]; absent
+    /// without a polar).
+    pub total_drag_ratio: Option<f64>,
+    /// The same at the recommendation.
+    pub total_drag_ratio_recommended: Option<f64>,
+    /// Its roll-trim aileron at the recommendation, degrees, positive
+    /// starboard trailing edge down (0 unless `trim: lift_and_roll`).
+    pub aileron_deg_recommended: f64,
     /// Whether the recommendation is an optimum, and if not why.
     pub status: AdviceStatus,
 }
@@ -145,6 +154,12 @@ pub struct Advice {
     pub total_cd_ratio: f64,
     /// The same with every trailer at its recommendation.
     pub total_cd_ratio_recommended: f64,
+    /// The formation's total-drag (fuel-flow) ratio `Σ D_total / Σ
+    /// D_total,s` where the aircraft are now (absent unless every aircraft
+    /// has a drag polar).
+    pub total_drag_ratio: Option<f64>,
+    /// The same with every trailer at its recommendation.
+    pub total_drag_ratio_recommended: Option<f64>,
     /// Trimmed solves the optimiser used.
     pub evaluations: usize,
     /// The cored model's trimmed solution where the aircraft are now: every
@@ -171,8 +186,15 @@ pub struct WarmStart {
     /// `dδ/d(offsets)` there, when known.
     slope: Option<DMatrix<f64>>,
     /// The quasi-Newton matrix of each optimisation (one for the formation
-    /// objective, one per trailer for their own).
+    /// objective, one per trailer for their own), and the update the
+    /// formation objective's still owes for its last step (see [`sqp`]).
     hessians: Vec<Vec<Vec<f64>>>,
+    owed: Vec<Option<Secant>>,
+    /// Every surface's position at the recommendation: the owed updates
+    /// are made only where the next advice starts at that same placement
+    /// (the formation has not moved), since across a move the change of
+    /// the gradient is the move's as much as the step's.
+    placed: Vec<[f64; 3]>,
 }
 
 /// The formation as a function of the trailers' offsets.
@@ -630,6 +652,8 @@ pub fn ratios_from(
         jacobian: p.now_trim.jacobian,
         slope: None,
         hessians: warm.map(|w| w.hessians.clone()).unwrap_or_default(),
+        owed: warm.map(|w| w.owed.clone()).unwrap_or_default(),
+        placed: warm.map(|w| w.placed.clone()).unwrap_or_default(),
     };
     Ok((p.now, next))
 }
@@ -701,6 +725,7 @@ pub fn advise_from(
         ..SqpSettings::default()
     };
     let hessian = |k: usize| warm.and_then(|w| w.hessians.get(k)).map(Vec::as_slice);
+    let owed = |k: usize| warm.and_then(|w| w.owed.get(k).cloned().flatten());
     // Warm, the optimiser goes on from the previous recommendation (within
     // this cycle's bounds), so that a few iterations per cycle track the
     // optimum as the formation moves (a real-time iteration scheme).
@@ -740,25 +765,33 @@ pub fn advise_from(
             }
         }
     };
+    let unmoved = warm.is_some_and(|w| w.placed == model.positions_at(&x));
+    let owed = |k: usize| owed(k).filter(|_| unmoved);
     let mut statuses = vec![SqpStatus::Converged; trailers.len()];
     let mut hessians = Vec::new();
+    let mut owes = Vec::new();
     let all: Vec<usize> = (0..trailers.len()).collect();
     match settings.objective {
         Objective::Formation => {
-            let r = run(&mut model, &x, (&all, None), (&lower, &upper), hessian(0), &sqp)?;
+            let start = (hessian(0), owed(0));
+            let r = run(&mut model, &x, (&all, None), (&lower, &upper), start, &sqp)?;
             statuses.iter_mut().for_each(|s| *s = r.status);
             x = r.x_full;
             hessians.push(r.hessian);
+            owes.push(r.owed);
         }
         Objective::Own => {
             hessians = (0..trailers.len())
                 .map(|k| hessian(k).map_or(Vec::new(), <[_]>::to_vec))
                 .collect();
+            // Each turn changes the others' problems: no update is owed
+            // from one turn to the next (see `sqp`).
             for _round in 0..settings.max_iterations {
                 let before = x.clone();
                 for k in 0..trailers.len() {
                     let who = (&[k][..], Some(trailers[k]));
-                    let r = run(&mut model, &x, who, (&lower, &upper), Some(&hessians[k]), &sqp)?;
+                    let start = (Some(&hessians[k][..]), None);
+                    let r = run(&mut model, &x, who, (&lower, &upper), start, &sqp)?;
                     statuses[k] = r.status;
                     x = r.x_full;
                     hessians[k] = r.hessian;
@@ -773,6 +806,7 @@ pub fn advise_from(
     let slope = model.here.as_ref().filter(|h| h.x == x).and_then(|h| h.slope.clone());
     let (rec, rec_trim) = recommendation(&cored, &mut model, &x, (&now, &x0))?;
     let advice = report(&model, &x, (&x0, &lower, &upper), (&now, &rec), &statuses, &sqp);
+    let placed = model.positions_at(&x);
     let warm_out = WarmStart {
         aircraft: model.base.aircraft_ids.clone(),
         unknowns,
@@ -782,6 +816,8 @@ pub fn advise_from(
         jacobian: rec_trim.jacobian,
         slope,
         hessians,
+        owed: owes,
+        placed,
     };
     Ok((advice, warm_out))
 }
@@ -969,6 +1005,9 @@ fn report(
                 correction: [dy - x0[2 * k], dz - x0[2 * k + 1]],
                 cd_ratio_recommended: rec.aircraft[a].cd_ratio.unwrap_or(f64::NAN),
                 cl_roll_recommended: rec.aircraft[a].cl_roll,
+                total_drag_ratio: now.aircraft[a].total_drag_ratio,
+                total_drag_ratio_recommended: rec.aircraft[a].total_drag_ratio,
+                aileron_deg_recommended: rec.aircraft[a].aileron_deg,
                 status,
             }
         })
@@ -979,6 +1018,8 @@ fn report(
         trailers: out,
         total_cd_ratio: now.total_cd_ratio.unwrap_or(f64::NAN),
         total_cd_ratio_recommended: rec.total_cd_ratio.unwrap_or(f64::NAN),
+        total_drag_ratio: now.total_drag_ratio,
+        total_drag_ratio_recommended: rec.total_drag_ratio,
         evaluations: model.solves,
         now: now.clone(),
     }
@@ -989,17 +1030,19 @@ struct Run {
     x_full: Vec<f64>,
     status: SqpStatus,
     hessian: Vec<Vec<f64>>,
+    owed: Option<Secant>,
 }
 
 /// One optimisation of the offsets of `movers` (indices into the
 /// trailers) for the ratio of `who` (the formation's if `None`), the
-/// other offsets held at `x`.
+/// other offsets held at `x`, from the quasi-Newton matrix and the update
+/// it owes of the previous run (`start`).
 fn run(
     model: &mut Model,
     x: &[f64],
     (movers, who): (&[usize], Option<usize>),
     (lower, upper): (&[f64], &[f64]),
-    hessian: Option<&[Vec<f64>]>,
+    (hessian, owed): (Option<&[Vec<f64>]>, Option<Secant>),
     s: &SqpSettings,
 ) -> Result<Run, SolveError> {
     let pick = |v: &[f64]| {
@@ -1014,10 +1057,12 @@ fn run(
         movers: movers.to_vec(),
         who,
     };
-    let r: SqpResult = minimize(&mut sub, &pick(x), (&pick(lower), &pick(upper)), hessian, s)?;
+    let bounds = (&pick(lower)[..], &pick(upper)[..]);
+    let r: SqpResult = minimize_owed(&mut sub, &pick(x), bounds, (hessian, owed.as_ref()), s)?;
     Ok(Run {
         x_full: sub.full(&r.x),
         status: r.status,
         hessian: r.hessian,
+        owed: r.owed,
     })
 }

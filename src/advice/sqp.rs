@@ -9,6 +9,19 @@
 //! starts from a given matrix (a previous run's, for a warm start) or from
 //! the identity scaled at the first update by `yᵀy/sᵀy` (Shanno and Phua),
 //! so that the first steps are not at the scale of the gradient alone.
+//!
+//! A run that ends on its iteration limit right after a step does not take
+//! the derivatives there just to update `B`: it returns the update it owes
+//! ([`Secant`]), and the next run, which takes the derivatives at its start
+//! anyway, may make it with them. An optimisation spread over cycles of a
+//! few iterations each (the node's inline optimiser, 2 a cycle) saves a
+//! gradient per cycle that way, its largest cost after the placements. The
+//! caller passes the update on only where the problem has not changed in
+//! between (the advice: the formation has not moved): across a change the
+//! difference of the gradients is the change's as much as the step's, and
+//! near an optimum, where the steps are short, it ruins `B` (on a drifting
+//! 5 × 40 replay the optimiser then never settled; without the update it
+//! settles where it did with it made at the old point).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
@@ -71,7 +84,17 @@ impl Default for SqpSettings {
     }
 }
 
-/// The result of [`minimize`].
+/// The quasi-Newton update a run owes for its last step, made by the next
+/// run from its own start: the point the step left, the Lagrangian's
+/// gradient there and the multipliers it was taken with.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Secant {
+    x: Vec<f64>,
+    lagrangian: Vec<f64>,
+    lambda: Vec<f64>,
+}
+
+/// The result of [`minimize_owed`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SqpResult {
     pub x: Vec<f64>,
@@ -83,6 +106,9 @@ pub struct SqpResult {
     pub status: SqpStatus,
     /// The quasi-Newton matrix at the end, to start a nearby run from.
     pub hessian: Vec<Vec<f64>>,
+    /// The update of `hessian` still owed for the last step, when the run
+    /// stopped on its iteration limit right after it.
+    pub owed: Option<Secant>,
 }
 
 /// `∇f` and the Jacobian of `g`, one row per constraint.
@@ -171,15 +197,28 @@ fn violation(g: &[f64]) -> f64 {
     g.iter().map(|v| v.max(0.0)).sum()
 }
 
-/// Minimises `p` from `x0` within `[lower, upper]`, the quasi-Newton matrix
-/// starting from `hessian` when one of the right size is given. Errors of
-/// the problem's evaluation at the start are returned; during a line search
-/// a failed evaluation counts as a rejected step.
+/// [`minimize_owed`] owing no update.
+#[cfg(test)]
 pub fn minimize<P: Problem>(
     p: &mut P,
     x0: &[f64],
-    (lower, upper): (&[f64], &[f64]),
+    bounds: (&[f64], &[f64]),
     hessian: Option<&[Vec<f64>]>,
+    s: &SqpSettings,
+) -> Result<SqpResult, P::Error> {
+    minimize_owed(p, x0, bounds, (hessian, None), s)
+}
+
+/// Minimises `p` from `x0` within `[lower, upper]`, the quasi-Newton matrix
+/// starting from `hessian` when one of the right size is given, updated
+/// first by the update `owed` by the run it came from (if it fits).
+/// Errors of the problem's evaluation at the start are returned; during a
+/// line search a failed evaluation counts as a rejected step.
+pub fn minimize_owed<P: Problem>(
+    p: &mut P,
+    x0: &[f64],
+    (lower, upper): (&[f64], &[f64]),
+    (hessian, owed): (Option<&[Vec<f64>]>, Option<&Secant>),
     s: &SqpSettings,
 ) -> Result<SqpResult, P::Error> {
     let n = p.dim();
@@ -193,8 +232,11 @@ pub fn minimize<P: Problem>(
             .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
             .collect(),
     };
-    let mut it = Iterate { x, f, g, b };
-    let (status, iterations) = iterate(&mut c, &mut it, (lower, upper), start.is_some(), s)?;
+    // An update owed by a run of another size, or without its matrix, is
+    // dropped.
+    let owed = owed.filter(|o| start.is_some() && o.x.len() == n);
+    let mut it = Iterate { x, f, g, b, owed: None };
+    let (status, iterations) = iterate(&mut c, &mut it, (lower, upper), (start.is_some(), owed), s)?;
     Ok(SqpResult {
         x: it.x,
         f: it.f,
@@ -203,30 +245,67 @@ pub fn minimize<P: Problem>(
         evaluations: c.count,
         status,
         hessian: it.b,
+        owed: it.owed,
     })
 }
 
 /// Where the iteration stands: the point, its objective and constraints,
-/// and the quasi-Newton matrix.
+/// the quasi-Newton matrix and the update it owes.
 struct Iterate {
     x: Vec<f64>,
     f: f64,
     g: Vec<f64>,
     b: Vec<Vec<f64>>,
+    owed: Option<Secant>,
+}
+
+/// `∇f + Jᵀλ`: the Lagrangian's gradient.
+fn lagrangian(grad: &[f64], jac: &[Vec<f64>], lambda: &[f64]) -> Vec<f64> {
+    (0..grad.len())
+        .map(|i| grad[i] + jac.iter().zip(lambda).map(|(row, l)| l * row[i]).sum::<f64>())
+        .collect()
+}
+
+/// Powell's damped BFGS update of `b` for the step `sv` and the change
+/// `yv` of the Lagrangian's gradient; the first one scales `b` by
+/// `yᵀy/sᵀy` unless it is `scaled` already.
+fn damped_bfgs(b: &mut [Vec<f64>], sv: &[f64], yv: &[f64], scaled: &mut bool) {
+    let n = sv.len();
+    let sy: f64 = sv.iter().zip(yv).map(|(a, b)| a * b).sum();
+    if !*scaled && sy > 0.0 {
+        let yy: f64 = yv.iter().map(|v| v * v).sum();
+        b.iter_mut().flatten().for_each(|v| *v *= yy / sy);
+        *scaled = true;
+    }
+    let bs: Vec<f64> = (0..n).map(|i| (0..n).map(|j| b[i][j] * sv[j]).sum()).collect();
+    let sbs: f64 = sv.iter().zip(&bs).map(|(a, b)| a * b).sum();
+    if sbs > 1e-300 {
+        let theta = if sy >= 0.2 * sbs { 1.0 } else { 0.8 * sbs / (sbs - sy) };
+        let r: Vec<f64> = (0..n).map(|i| theta * yv[i] + (1.0 - theta) * bs[i]).collect();
+        let sr: f64 = sv.iter().zip(&r).map(|(a, b)| a * b).sum();
+        if sr > 1e-300 {
+            for i in 0..n {
+                for j in 0..n {
+                    b[i][j] += r[i] * r[j] / sr - bs[i] * bs[j] / sbs;
+                }
+            }
+        }
+    }
 }
 
 /// The SQP iterations from `it`, which they leave at the best point; how
 /// they ended, and after how many. `scaled`: `B` needs no first scaling
-/// (it was given).
+/// (it was given); `owed`: the update the run it came from owes, made with
+/// the derivatives at the start.
 fn iterate<P: Problem>(
     c: &mut Counted<'_, P>,
     it: &mut Iterate,
     (lower, upper): (&[f64], &[f64]),
-    mut scaled: bool,
+    (mut scaled, owed): (bool, Option<&Secant>),
     s: &SqpSettings,
 ) -> Result<(SqpStatus, usize), P::Error> {
     let n = it.x.len();
-    let Iterate { x, f, g, b } = it;
+    let Iterate { x, f, g, b, owed: owes } = it;
     if n == 0 || (0..n).all(|i| lower[i] >= upper[i]) {
         // Nothing can move: the start is the answer.
         let status = if violation(g) <= s.feasibility_tolerance {
@@ -237,6 +316,12 @@ fn iterate<P: Problem>(
         return Ok((status, 0));
     }
     let (mut grad, mut jac) = c.p.derivatives(x)?;
+    if let Some(o) = owed.filter(|o| o.lambda.len() == jac.len()) {
+        let sv: Vec<f64> = (0..n).map(|i| x[i] - o.x[i]).collect();
+        let l1 = lagrangian(&grad, &jac, &o.lambda);
+        let yv: Vec<f64> = (0..n).map(|i| l1[i] - o.lagrangian[i]).collect();
+        damped_bfgs(b, &sv, &yv, &mut scaled);
+    }
     let mut mu = 1.0;
     for iteration in 1..=s.max_iterations {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
@@ -286,36 +371,23 @@ fn iterate<P: Problem>(
             };
             return Ok((status, iteration));
         };
+        let l0 = lagrangian(&grad, &jac, &lambda);
+        if iteration == s.max_iterations {
+            // The last step: the next run makes its update.
+            *owes = Some(Secant {
+                x: std::mem::replace(x, xn),
+                lagrangian: l0,
+                lambda,
+            });
+            (*f, *g) = (fn_, gn);
+            break;
+        }
         let (grad_n, jac_n) = c.p.derivatives(&xn)?;
         // Damped BFGS on the Lagrangian gradient.
-        let lag = |gr: &[f64], jc: &[Vec<f64>]| -> Vec<f64> {
-            (0..n)
-                .map(|i| gr[i] + jc.iter().zip(&lambda).map(|(row, l)| l * row[i]).sum::<f64>())
-                .collect()
-        };
-        let (l0, l1) = (lag(&grad, &jac), lag(&grad_n, &jac_n));
+        let l1 = lagrangian(&grad_n, &jac_n, &lambda);
         let sv: Vec<f64> = (0..n).map(|i| xn[i] - x[i]).collect();
         let yv: Vec<f64> = (0..n).map(|i| l1[i] - l0[i]).collect();
-        let sy: f64 = sv.iter().zip(&yv).map(|(a, b)| a * b).sum();
-        if !scaled && sy > 0.0 {
-            let yy: f64 = yv.iter().map(|v| v * v).sum();
-            b.iter_mut().flatten().for_each(|v| *v *= yy / sy);
-            scaled = true;
-        }
-        let bs: Vec<f64> = (0..n).map(|i| (0..n).map(|j| b[i][j] * sv[j]).sum()).collect();
-        let sbs: f64 = sv.iter().zip(&bs).map(|(a, b)| a * b).sum();
-        if sbs > 1e-300 {
-            let theta = if sy >= 0.2 * sbs { 1.0 } else { 0.8 * sbs / (sbs - sy) };
-            let r: Vec<f64> = (0..n).map(|i| theta * yv[i] + (1.0 - theta) * bs[i]).collect();
-            let sr: f64 = sv.iter().zip(&r).map(|(a, b)| a * b).sum();
-            if sr > 1e-300 {
-                for i in 0..n {
-                    for j in 0..n {
-                        b[i][j] += r[i] * r[j] / sr - bs[i] * bs[j] / sbs;
-                    }
-                }
-            }
-        }
+        damped_bfgs(b, &sv, &yv, &mut scaled);
         (*x, *f, *g, grad, jac) = (xn, fn_, gn, grad_n, jac_n);
     }
     Ok((SqpStatus::MaxIterations, s.max_iterations))

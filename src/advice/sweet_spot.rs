@@ -45,8 +45,21 @@ pub struct SpotLevel {
     pub ellipse: [f64; 2],
     /// Where trimmed solves find the level crossed from the recommendation:
     /// along `+axes[0]`, `−axes[0]`, `+axes[1]`, `−axes[1]` (infinite when
-    /// not within two leader spans).
-    pub scanned: [f64; 4],
+    /// not within two leader spans); absent when the scan was not asked for
+    /// ([`Check::Ellipse`]).
+    pub scanned: Option<[f64; 4]>,
+}
+
+/// How far [`sweet_spots`] goes beyond the quadratic model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Check {
+    /// The Hessian's ellipses only: nine trimmed solves a trailer (what the
+    /// node publishes each time a recommendation settles).
+    Ellipse,
+    /// The ellipses and the scan along their axes: a few hundred trimmed
+    /// solves a trailer (what `formation-drag optimize --sweet-spot`
+    /// prints).
+    Scan,
 }
 
 /// A trailer's sweet spot at each share asked for.
@@ -121,12 +134,14 @@ fn eigen(h: [[f64; 2]; 2]) -> ([[f64; 2]; 2], [f64; 2]) {
 }
 
 /// The sweet spots of every trailer of `advice` (given for `scene` under
-/// `settings`) for each share of the saving in `keep` (each in (0, 1)).
+/// `settings`) for each share of the saving in `keep` (each in (0, 1)),
+/// scanned or not as `check` says.
 pub fn sweet_spots(
     scene: &Scene,
     settings: &ValidSettings,
     advice: &Advice,
     keep: &[f64],
+    check: Check,
 ) -> Result<Vec<SweetSpot>, AdviceError> {
     let land = Landscape::new(scene, settings, advice)?;
     let f = &land.base;
@@ -162,11 +177,17 @@ pub fn sweet_spots(
         for &k in keep {
             let rise = (1.0 - k) * saving;
             let ellipse = lambda.map(|l| if l > 0.0 { (2.0 * rise / l).sqrt() } else { f64::NAN });
-            let mut scanned = [f64::INFINITY; 4];
-            for (j, slot) in scanned.iter_mut().enumerate() {
-                let dir = axes[j / 2].map(|c| if j % 2 == 0 { c } else { -c });
-                *slot = crossing(&r, r0 + rise, dir, ellipse[j / 2], MAX_REACH * span)?;
-            }
+            let scanned = match check {
+                Check::Ellipse => None,
+                Check::Scan => {
+                    let mut scanned = [f64::INFINITY; 4];
+                    for (j, slot) in scanned.iter_mut().enumerate() {
+                        let dir = axes[j / 2].map(|c| if j % 2 == 0 { c } else { -c });
+                        *slot = crossing(&r, r0 + rise, dir, ellipse[j / 2], MAX_REACH * span)?;
+                    }
+                    Some(scanned)
+                }
+            };
             levels.push(SpotLevel {
                 keep: k,
                 axes,

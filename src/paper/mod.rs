@@ -7,8 +7,10 @@
 //! 240 to show how much of the answer is the mesh, and the cored model the
 //! advice uses (core 0.1 chord, cosine spacing). Each optimum is found by a
 //! scan of Δz with both trailers moved together, refined by a parabola.
-//! [`wakes`] compares the three wakes where the advice puts a trailer.
+//! [`wakes`] compares the three wakes where the advice puts a trailer,
+//! [`flight_tests`] the model with four formation flight tests.
 
+pub mod flight_tests;
 pub mod wakes;
 
 use rayon::prelude::*;

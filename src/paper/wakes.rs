@@ -27,6 +27,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::advice::settings::{AdviceSettings, Objective};
+use crate::advice::sweet_spot::{Check, SweetSpot, sweet_spots};
 use crate::advice::{AdviceError, advise};
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::{Spacing, SurfaceSpec};
@@ -110,7 +111,7 @@ pub struct WakeOptimum {
 /// The optimiser's settings for the comparison: each trailer its own drag,
 /// Δy and Δz free, the cores of every model 5 % of the span (the rolled-up
 /// pair's default).
-fn settings(core_chords: f64) -> AdviceSettings {
+pub(crate) fn own_settings(core_chords: f64) -> AdviceSettings {
     AdviceSettings {
         objective: Objective::Own,
         dy_range: [-2.5, 2.5],
@@ -124,7 +125,7 @@ fn settings(core_chords: f64) -> AdviceSettings {
 /// The advice flown until it stands: each round moves every trailer to
 /// its recommendation (a round moves at most the trust radius), until none
 /// moves by more than 1e-6 span, at most 40 rounds.
-fn flown(
+pub(crate) fn flown(
     scene: &Scene,
     settings: &crate::advice::settings::ValidSettings,
 ) -> Result<crate::advice::Advice, AdviceError> {
@@ -150,7 +151,7 @@ fn flown(
 /// `scene`'s positions.
 fn optima(case: &str, scene: &Scene, wake: Wake, core_chords: f64) -> Result<Vec<WakeOptimum>, AdviceError> {
     let s = Scene { wake, ..scene.clone() };
-    let a = flown(&s, &settings(core_chords).validated()?)?;
+    let a = flown(&s, &own_settings(core_chords).validated()?)?;
     let b = s.surfaces[0].span;
     let x = |id: &str| s.main_surface(id).map_or(0.0, |w| w.position[0]);
     // Every aircraft where the advice puts it, relative to the leader.
@@ -186,6 +187,18 @@ pub fn f16_optima() -> Result<Vec<WakeOptimum>, AdviceError> {
         .map(|&(dx, wake)| optima("F-16 pair", &f16_pair(wake, dx, 0.85, -0.05), wake, core))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(rows.into_iter().flatten().collect())
+}
+
+/// The F-16-like trailer's optimum `dx` spans behind in `wake` (its own
+/// drag, flown until it stands) and its sweet spot there: the quadratic
+/// model's ellipses keeping 90 % and 50 % of its saving. The optimum's
+/// (Δy, Δz) in metres.
+pub fn f16_sweet_spot(wake: Wake, dx: f64) -> Result<([f64; 2], SweetSpot), AdviceError> {
+    let s = f16_pair(wake, dx, 0.86, -0.05);
+    let settings = own_settings(f16_core()).validated()?;
+    let a = flown(&s, &settings)?;
+    let mut spots = sweet_spots(&s, &settings, &a, &[0.9, 0.5], Check::Ellipse)?;
+    Ok((a.trailers[0].recommended, spots.remove(0)))
 }
 
 /// The paper's five-wing V (AR 10, span 10, Δx = 1.1 spans between rows,
@@ -243,7 +256,7 @@ pub fn descent(dxs: &[f64]) -> Result<Vec<DescentRow>, AdviceError> {
     let mut rows = Vec::with_capacity(dxs.len());
     for &dx in dxs {
         let s = f16_pair(Wake::Rollup, dx, dy, dz);
-        let a = flown(&s, &settings(core).validated()?)?;
+        let a = flown(&s, &own_settings(core).validated()?)?;
         let t = &a.trailers[0];
         (dy, dz) = (t.recommended[0] / b, t.recommended[1] / b);
         let f = Formation::new(&s);
@@ -291,7 +304,7 @@ pub fn core_sensitivity(cores: &[f64]) -> Result<Vec<CoreRow>, AdviceError> {
         .map(|&c| {
             let mut s = f16_pair(Wake::Rollup, 5.0, 0.86, -0.09);
             s.rollup.core = c;
-            let a = flown(&s, &settings(core).validated()?)?;
+            let a = flown(&s, &own_settings(core).validated()?)?;
             let t = &a.trailers[0];
             Ok(CoreRow {
                 core: c,

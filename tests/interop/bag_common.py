@@ -14,7 +14,7 @@ import tempfile
 from pathlib import Path
 
 from interop_common import ROOT, SKIP, check
-from node_common import CLI, STATUS, close, library
+from node_common import CLI, STATUS, close, library, scene_yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 MSG_DIR = os.path.join(ROOT, 'msg', 'msg')
@@ -104,14 +104,17 @@ def ns_of(stamp):
     return stamp.sec * NS + stamp.nanosec
 
 
-def expected_topics(ids):
-    """What replay writes: topic -> type."""
+def expected_topics(ids, setpoints=()):
+    """What replay writes: topic -> type; `setpoints`: the trailers that
+    settled at least once."""
     t = {'/drag_advice': 'formation_drag_msgs/msg/FormationAdvice',
          '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
          '/drag_markers': 'visualization_msgs/msg/MarkerArray'}
     for i in ids:
         t[f'/{i}/drag_ratio'] = 'std_msgs/msg/Float64'
         t[f'/{i}/recommended_offset'] = 'geometry_msgs/msg/Vector3Stamped'
+    for i in setpoints:
+        t[f'/{i}/formation_setpoint'] = 'geometry_msgs/msg/PoseStamped'
     return t
 
 
@@ -159,21 +162,6 @@ def flight_path_offsets(positions, leader, q_leader):
         r = [p[k] - lp[k] for k in range(3)]
         out[i] = (r[0] * aft[0] + r[1] * aft[1], r[0] * stbd[0] + r[1] * stbd[1], r[2])
     return out
-
-
-def scene_yaml(ids, offsets, height, panels, core):
-    """A scene of the node's default wing (span 10, chord 1, alpha 5) per
-    aircraft, as test_node_advice.py writes it."""
-    # The advice's model: its core and its trim, which turns the normals.
-    lines = ['wake: freestream', f'core_radius: {core}', 'trim_rotation: normals']
-    if height is not None:
-        lines.append(f'ground_height: {height!r}')
-    lines.append('surfaces:')
-    for i in ids:
-        o = offsets[i]
-        lines.append(f'  - {{id: {i}, span: 10, root_chord: 1, panels: {panels}, alpha_deg: 5, '
-                     f'position: [{o[0]!r}, {o[1]!r}, {o[2]!r}]}}')
-    return '\n'.join(lines) + '\n'
 
 
 def by_topic(messages):
@@ -249,8 +237,8 @@ def library_check(a, clock_ns, seen, ids, panels, rec_tol, what):
     check(ns_of(a.header.stamp) == newest, f'{what}: header stamp {ns_of(a.header.stamp)}, the newest input '
           f'applied before the cycle at {clock_ns} is stamped {newest}')
     offsets = flight_path_offsets(pos, lead, quat[lead])
-    now = library('solve', scene_yaml(ids, offsets, height, panels, 0.25))
-    opt = library('optimize', scene_yaml(ids, offsets, height, panels, 0.0))
+    now = library('solve', scene_yaml({i: offsets[i] for i in ids}, panels, 0.25, height))
+    opt = library('optimize', scene_yaml({i: offsets[i] for i in ids}, panels, 0.0, height))
     for k, i in enumerate(ids):
         w = a.wings[k]
         check(w.id == i, f'{what}: wing {k} is {w.id}')

@@ -27,6 +27,11 @@ Deliberate defects, for the error tests (ID:STEP picks one message):
                           and /chatter (std_msgs/msg/String), every step
   --wrong-type ID         /<ID>/pose carries geometry_msgs/msg/PointStamped
 
+With --map-frames, aircraft k's pose is in its own frame `<id>/map`
+(map_frame(k): moved and turned in world), and /tf_static
+(tf2_msgs/msg/TFMessage, written first, at step 0) places every map in
+`world`: the same flight as without it, in other frames.
+
 Storage: --storage mcap (default) or sqlite3; rosbag2 format --bag-version
 9 (default) or 8. Both embed the message definitions (MCAP schemas,
 `ros2msg`; the db3's message_definitions table) and RIHS01 type hashes.
@@ -93,7 +98,15 @@ def parse_args(argv):
     p.add_argument('--unknown-frame', action='append', default=[], metavar='ID:STEP')
     p.add_argument('--unknown-topic', action='store_true')
     p.add_argument('--wrong-type', action='append', default=[], metavar='ID')
+    p.add_argument('--map-frames', action='store_true',
+                   help='each pose in <id>/map, placed in world by /tf_static (map_frame)')
     return p.parse_args(argv)
+
+
+def map_frame(k):
+    """Aircraft k's map in world (--map-frames): origin (150 k, -70 k, 2 k) m,
+    turned 0.4 k rad about z."""
+    return (150.0 * k, -70.0 * k, 2.0 * k), 0.4 * k
 
 
 def write_bag(out, **options):
@@ -175,17 +188,36 @@ def make(a):
         if a.unknown_topic:
             conn('/lead/telemetry', 'acme_msgs/msg/Telemetry')
             conn('/chatter', 'std_msgs/msg/String')
+        if a.map_frames:
+            maps = []
+            for k, aid in enumerate(ids):
+                (ox, oy, oz), turn = map_frame(k)
+                rx, ry, rz, rw = sim_formation.yaw_quaternion(turn)
+                maps.append(T['geometry_msgs/msg/TransformStamped'](
+                    header=Header(stamp=stamp(stamps[0]), frame_id='world'), child_frame_id=f'{aid}/map',
+                    transform=T['geometry_msgs/msg/Transform'](translation=Vector3(x=ox, y=oy, z=oz),
+                                                               rotation=Quat(x=rx, y=ry, z=rz, w=rw))))
+            put('/tf_static', 'tf2_msgs/msg/TFMessage', T['tf2_msgs/msg/TFMessage'](transforms=maps), stamps[0])
 
         for i, ns in enumerate(stamps):
             t = (ns - start_ns) * 1e-9
             if a.clock:
                 put('/clock', 'rosgraph_msgs/msg/Clock', T['rosgraph_msgs/msg/Clock'](clock=stamp(ns)), ns)
-            for aid, (p, height) in formation.step(t).items():
+            for k, (aid, (p, height)) in enumerate(formation.step(t).items()):
                 kind = defects.get((aid, i))
                 hstamp = stamp(stamps[max(i - 2, 0)] if kind == 'out_of_order' else ns)
                 frame = 'map' if kind == 'unknown_frame' else 'world'
+                q = (qx, qy, qz, qw)
+                if a.map_frames:
+                    # World -> the aircraft's map: R(-turn)(p - origin).
+                    (ox, oy, oz), turn = map_frame(k)
+                    c, n = math.cos(turn), math.sin(turn)
+                    dx, dy = p[0] - ox, p[1] - oy
+                    p = (c * dx + n * dy, -n * dx + c * dy, p[2] - oz)
+                    q = sim_formation.yaw_quaternion(formation.heading - turn)
+                    frame = f'{aid}/map'
                 x = math.nan if kind == 'nan_pose' else p[0]
-                pose = Pose(position=Point(x=x, y=p[1], z=p[2]), orientation=Quat(x=qx, y=qy, z=qz, w=qw))
+                pose = Pose(position=Point(x=x, y=p[1], z=p[2]), orientation=Quat(x=q[0], y=q[1], z=q[2], w=q[3]))
                 header = Header(stamp=hstamp, frame_id=frame)
                 if aid in a.wrong_type:
                     put(f'/{aid}/pose', 'geometry_msgs/msg/PointStamped',

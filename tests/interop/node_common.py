@@ -24,10 +24,12 @@ GOOD = {0, 1, 2, 5}
 class Node:
     """formation_drag_node in a subprocess; its stderr goes to a file."""
 
-    def __init__(self, *ros_args, params_file=CONFIG, env=None):
+    def __init__(self, *ros_args, params_file=CONFIG, env=None, cmd=None):
+        """`cmd`, when given, is the whole command (e.g. a launch file's),
+        in place of NODE, `params_file` and `ros_args`."""
         check(os.path.exists(NODE), f'{NODE} is not built (cargo build --release)')
         self.log = tempfile.NamedTemporaryFile('w+', prefix='formation_drag_node.', suffix='.log', delete=False)
-        args = [NODE, '--ros-args', '--params-file', params_file, *ros_args]
+        args = cmd or [NODE, '--ros-args', '--params-file', params_file, *ros_args]
         self.proc = subprocess.Popen(args, stdout=self.log, stderr=self.log, text=True,
                                      env={**os.environ, **(env or {})})
 
@@ -71,6 +73,11 @@ def script_args(*defaults):
     import sys
     given = sys.argv[1:]
     return [type(d)(given[k]) if k < len(given) else d for k, d in enumerate(defaults)]
+
+
+def ns(stamp):
+    """A builtin_interfaces/msg/Time in nanoseconds."""
+    return stamp.sec * 10**9 + stamp.nanosec
 
 
 def ids_of(count):
@@ -162,6 +169,73 @@ class SimClock:
         return stamp
 
 
+def rclpy_spin_once(node, timeout):
+    import rclpy
+    rclpy.spin_once(node, timeout_sec=timeout)
+
+
+class StepClock:
+    """Publishes /clock (reliable) in exact steps of `step_ns` from `t0_ns`,
+    each after the poses of `world` (id -> ENU position, heading `yaw`) and
+    the leader's height stamped with it: integer nanoseconds, so that every
+    step is a whole cycle period of the node's."""
+
+    def __init__(self, node, feeder, world, step_ns=50_000_000, t0_ns=1000 * 10**9, yaw=0.0):
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from rosgraph_msgs.msg import Clock
+        self.pub = node.create_publisher(Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        self.feeder, self.world, self.step_ns, self.ns, self.yaw = feeder, world, step_ns, t0_ns, yaw
+
+    def tick(self):
+        """Publishes the next step; its stamp."""
+        self.ns += self.step_ns
+        return self.again()
+
+    def again(self):
+        """Publishes the current step once more (a node's /clock reader may
+        not have matched yet: a step the node has seen already is no new
+        cycle); its stamp."""
+        from builtin_interfaces.msg import Time
+        from rosgraph_msgs.msg import Clock
+        stamp = Time(sec=self.ns // 10**9, nanosec=self.ns % 10**9)
+        for i, p in self.world.items():
+            self.feeder.pose(i, p, yaw=self.yaw, stamp=stamp)
+        self.feeder.height('lead', 20.0, stamp=stamp)
+        self.pub.publish(Clock(clock=stamp))
+        return stamp
+
+    def warm_up(self, node, ready, what, describe=None):
+        """Steps until `ready()`, each step given a second at most to be
+        cycled on (the nodes' readers and writers may still be matching:
+        a step or an advice may be lost)."""
+        import time
+        for _ in range(120):
+            self.tick()
+            end = time.monotonic() + 1.0
+            while time.monotonic() < end:
+                rclpy_spin_once(node, 0.01)
+                if ready():
+                    return
+        fail(f'{what} never came{f" ({describe()})" if describe else ""}')
+
+    def step(self, node, cycled, what, describe=None):
+        """Publishes the next step and spins `node` until `cycled()`,
+        publishing it again every half second of waiting; its stamp."""
+        import time
+        stamp = self.tick()
+        sent = [time.monotonic()]
+
+        def done():
+            if cycled():
+                return True
+            if time.monotonic() - sent[0] > 0.5:
+                self.again()
+                sent[0] = time.monotonic()
+            return False
+        wait_until(done, 30, what, nodes=[node], describe=describe)
+        return stamp
+
+
 class Advice:
     """Collects formation_drag_msgs/msg/FormationAdvice from drag_advice."""
 
@@ -174,6 +248,16 @@ class Advice:
 
     def last(self):
         return self.msgs[-1] if self.msgs else None
+
+    def wait_for(self, node, publish, what, cond, timeout=30):
+        """Calls publish() and spins `node` until the newest advice meets
+        cond(advice); returns that advice."""
+        def ok():
+            publish()
+            m = self.last()
+            return m is not None and cond(m)
+        wait_until(ok, timeout, what, nodes=[node], describe=self.describe)
+        return self.last()
 
     def describe(self):
         m = self.last()
@@ -197,12 +281,31 @@ def call(node, client, request, what):
     return future.result()
 
 
-def library(command, scene_yaml):
-    """Runs `formation-drag COMMAND scene --json` on a scene and returns
-    the parsed output: the library itself, called directly."""
+def scene_yaml(offsets, panels, core=None, height=None, head=(), wing=''):
+    """A scene of the node's default wing (span 10, chord 1, alpha 5) per
+    aircraft at its offset (id -> (aft, starboard, up), m), freestream wake:
+    with `core` the advice's model (its core, and its trim, which turns the
+    normals), `height` the ground's, `head` more top-level lines and `wing`
+    more keys of every surface ('cd0: 0.02', say)."""
+    lines = ['wake: freestream', *head]
+    if core is not None:
+        lines += [f'core_radius: {core}', 'trim_rotation: normals']
+    if height is not None:
+        lines.append(f'ground_height: {height!r}')
+    lines.append('surfaces:')
+    extra = f', {wing}' if wing else ''
+    for i, o in offsets.items():
+        lines.append(f'  - {{id: {i}, span: 10, root_chord: 1, panels: {panels}, alpha_deg: 5{extra}, '
+                     f'position: [{float(o[0])!r}, {float(o[1])!r}, {float(o[2])!r}]}}')
+    return '\n'.join(lines) + '\n'
+
+
+def library(command, scene_yaml, *flags):
+    """Runs `formation-drag COMMAND scene --json [FLAGS]` on a scene and
+    returns the parsed output: the library itself, called directly."""
     with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as f:
         f.write(scene_yaml)
-    out = subprocess.run([CLI, command, f.name, '--json'], capture_output=True, text=True, timeout=300)
+    out = subprocess.run([CLI, command, f.name, '--json', *flags], capture_output=True, text=True, timeout=300)
     os.unlink(f.name)
     check(out.returncode == 0, f'formation-drag {command} failed: {out.stderr}')
     return json.loads(out.stdout)

@@ -10,7 +10,8 @@
 #   FORMATION_DRAG_ROS_DISTRO=kilted bash tests/interop/run.sh   # vs. Kilted
 #
 # A test passes with exit 0, is skipped with exit 77, fails otherwise or
-# after INTEROP_TIMEOUT seconds (default 180). Each test's output is in
+# after INTEROP_TIMEOUT seconds (default 180; a test's own
+# `# interop-timeout: SECONDS` line may give it more). Each test's output is in
 # target/interop-logs/NAME.log (target/interop-logs-kilted/ for Kilted) and is
 # printed when it fails (or always with INTEROP_VERBOSE=1). Ends with "interop: N passed, N failed[, N skipped]";
 # exits 1 if any failed.
@@ -52,7 +53,12 @@ for t in "${tests[@]}"; do
     name=$(basename "$t" .py)
     log=$logs/$name.log
     start=$(date +%s%N)
-    timeout --kill-after=10 "$timeout_s" \
+    # A test that builds (test_colcon.py) may ask for more with a line
+    # `# interop-timeout: SECONDS`; INTEROP_TIMEOUT, when larger, wins.
+    own=$(sed -n 's/^# interop-timeout: \([0-9]*\)$/\1/p' "$t" | head -1)
+    limit=$timeout_s
+    [ -n "$own" ] && [ "$own" -gt "$limit" ] && limit=$own
+    timeout --kill-after=10 "$limit" \
         "$root/launch_scripts/netns.sh" python "$t" >"$log" 2>&1 </dev/null
     rc=$?
     ds=$((($(date +%s%N) - start) / 100000000))
@@ -60,7 +66,7 @@ for t in "${tests[@]}"; do
     case $rc in
         0) passed=$((passed + 1)); status=PASS ;;
         77) skipped=$((skipped + 1)); status=SKIP ;;
-        124|137) failed=$((failed + 1)); status="FAIL (timed out after $timeout_s s)"; failures+=("$name") ;;
+        124|137) failed=$((failed + 1)); status="FAIL (timed out after $limit s)"; failures+=("$name") ;;
         *) failed=$((failed + 1)); status="FAIL (exit $rc)"; failures+=("$name") ;;
     esac
     echo "interop: $status $name (${secs} s)"

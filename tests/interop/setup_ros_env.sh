@@ -10,8 +10,8 @@
 #      and constraints-kilted.txt);
 #   3. rewrites the wheel builder's /opt/python/cp311-cp311 paths in the
 #      exported CMake configs and ament index to this machine's;
-#   4. builds msg/ (formation_drag_msgs) with plain cmake into an install
-#      prefix;
+#   4. builds msg/ (formation_drag_msgs) and tests/interop/tf2_msgs
+#      (TFMessage, not on PyPI) with plain cmake into an install prefix;
 #   5. writes $VENV/env.sh, which a test sources.
 #
 # Idempotent: a second run with nothing changed only checks stamps (~1 s).
@@ -153,27 +153,34 @@ export RCUTILS_COLORIZED_OUTPUT=0
 export PYTHONUNBUFFERED=1
 EOF
 
-# --- 4. build msg/ -----------------------------------------------------------
-msg_stamp=$( (cd "$root/msg" && find . -type f | LC_ALL=C sort | xargs cat; echo "$pip_stamp $install") | sha256sum | cut -c1-16)
+# --- 4. build msg/ and tests/interop/tf2_msgs --------------------------------
+# Both into one prefix: formation_drag_msgs (msg/), and tf2_msgs/msg/TFMessage
+# (not on PyPI; tests/interop/tf2_msgs/README.md), which the /tf tests
+# publish. The prefix is rebuilt whole when either changes.
+msg_stamp=$( (for d in "$root/msg" "$here/tf2_msgs"; do (cd "$d" && find . -type f | LC_ALL=C sort | xargs cat); done
+    echo "$pip_stamp $install") | sha256sum | cut -c1-16)
 if [ "$(cat "$install/.msg-stamp" 2>/dev/null)" != "$msg_stamp" ]; then
-    log "building formation_drag_msgs into $install"
     rm -rf "$msgs/build" "$install"
-    mkdir -p "$msgs/build"
-    (
-        # shellcheck disable=SC1091
-        . "$venv/env.sh"
-        export AMENT_PREFIX_PATH=$venv CMAKE_PREFIX_PATH=$venv
-        cd "$msgs/build"
-        cmake "$root/msg" \
-            -DCMAKE_INSTALL_PREFIX="$install" \
-            -DCMAKE_BUILD_TYPE=Release \
-            -DBUILD_TESTING=OFF \
-            -DPython3_EXECUTABLE="$venv/bin/python" \
-            -DPYTHON_EXECUTABLE="$venv/bin/python" >configure.log 2>&1 ||
-            { tail -40 configure.log >&2; exit 1; }
-        cmake --build . -j "$jobs" >build.log 2>&1 || { tail -40 build.log >&2; exit 1; }
-        cmake --install . >install.log 2>&1 || { tail -40 install.log >&2; exit 1; }
-    ) || die "msg build failed (logs in $msgs/build)"
+    for src in "$root/msg" "$here/tf2_msgs"; do
+        name=$(sed -n 's#.*<name>\(.*\)</name>.*#\1#p' "$src/package.xml")
+        log "building $name into $install"
+        mkdir -p "$msgs/build/$name"
+        (
+            # shellcheck disable=SC1091
+            . "$venv/env.sh"
+            export AMENT_PREFIX_PATH=$venv CMAKE_PREFIX_PATH=$venv
+            cd "$msgs/build/$name"
+            cmake "$src" \
+                -DCMAKE_INSTALL_PREFIX="$install" \
+                -DCMAKE_BUILD_TYPE=Release \
+                -DBUILD_TESTING=OFF \
+                -DPython3_EXECUTABLE="$venv/bin/python" \
+                -DPYTHON_EXECUTABLE="$venv/bin/python" >configure.log 2>&1 ||
+                { tail -40 configure.log >&2; exit 1; }
+            cmake --build . -j "$jobs" >build.log 2>&1 || { tail -40 build.log >&2; exit 1; }
+            cmake --install . >install.log 2>&1 || { tail -40 install.log >&2; exit 1; }
+        ) || die "$name build failed (logs in $msgs/build/$name)"
+    done
     echo "$msg_stamp" >"$install/.msg-stamp"
 fi
 
@@ -184,13 +191,14 @@ fi
     python - <<'EOF'
 import rclpy
 from formation_drag_msgs.msg import FormationAdvice, WingAdvice
+from tf2_msgs.msg import TFMessage
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import Range
 from rosgraph_msgs.msg import Clock
 from rclpy.type_support import check_for_type_support
-for t in (FormationAdvice, WingAdvice, PoseStamped, Range, Clock):
+for t in (FormationAdvice, WingAdvice, TFMessage, PoseStamped, Range, Clock):
     check_for_type_support(t)
 import rosbags  # noqa: F401
 EOF
-) || die "smoke check failed: rclpy or formation_drag_msgs do not import"
+) || die "smoke check failed: rclpy, formation_drag_msgs or tf2_msgs do not import"
 log "ready in $(($(date +%s) - t0)) s: . $venv/env.sh"

@@ -87,7 +87,8 @@ def slot(step):
 def test():
     skip_unless_replay()
     tmp = tempfile.mkdtemp(prefix='bag_errors.')
-    params = params_file(IDS, 12, 20.0)
+    # /diagnostics every cycle (1 s by default), to be read at each slot.
+    params = params_file(IDS, 12, 20.0, diagnostic_updater='{period: 0.05}')
     good, _ = make(tmp, 'good', count=3, steps=30, seed=2)
     good_db3, _ = make(tmp, 'good_db3', count=3, steps=30, seed=2, storage='sqlite3')
     n = [0]

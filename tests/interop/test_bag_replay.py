@@ -14,8 +14,14 @@ v9) and sqlite3 (v8) of the same flight. What the output must be:
   /<id>/drag_ratio (std_msgs/msg/Float64), /<id>/recommended_offset
   (geometry_msgs/msg/Vector3Stamped), /diagnostics
   (diagnostic_msgs/msg/DiagnosticArray), /drag_markers
-  (visualization_msgs/msg/MarkerArray), and no others;
+  (visualization_msgs/msg/MarkerArray), /<trailer>/formation_setpoint
+  (geometry_msgs/msg/PoseStamped) for a trailer that settled, and no others;
 - one message per topic per cycle, each logged at the cycle's clock time;
+  but /diagnostics once per second of bag time (diagnostic_updater.period),
+  named `formation_drag_node: <task>`, hardware_id the leader's for the
+  cycle, stamped with the clock; and a setpoint only at the cycles its
+  trailer is settled in (ok or at_bound), where the offset advised lands
+  in `world` from the leader's recorded pose;
   the cycles are those of bag_common.expected_cycles: the messages logged
   at t are applied, then the clock moves to t and a cycle runs if
   t >= last + period; so the cycle at t sees the inputs logged at or
@@ -37,6 +43,7 @@ v9) and sqlite3 (v8) of the same flight. What the output must be:
 
 import filecmp
 import glob
+import math
 import os
 import shutil
 import tempfile
@@ -68,14 +75,27 @@ def check_structure(out, in_msgs):
     topics = {}
     for t, ty, _, _ in msgs:
         topics.setdefault(t, ty)
-    check(topics == expected_topics(IDS), f'output topics {topics}, want {expected_topics(IDS)}')
     cycles = expected_cycles([log for t, _, log, _ in in_msgs if t != '/clock'], PERIOD)
     per = by_topic(msgs)
+    advice = [m for _, _, m in per['/drag_advice']]
+    settled = {i: [log for log, a in zip(cycles, advice) if a.wings[j].status in (0, 1)]
+               for j, i in enumerate(IDS) if j > 0}
+    want = expected_topics(IDS, [i for i in IDS[1:] if settled[i]])
+    check(topics == want, f'output topics {topics}, want {want}')
     for t, rows in per.items():
         logs = [log for log, _, _ in rows]
-        check(logs == cycles, f'{t}: log times {logs[:4]}... ({len(logs)}), want the cycles '
-              f'{cycles[:4]}... ({len(cycles)})')
-    advice = [m for _, _, m in per['/drag_advice']]
+        # /diagnostics once a second of bag time (diagnostic_updater.period);
+        # a setpoint at the cycles its trailer is settled in.
+        if t == '/diagnostics':
+            want = expected_cycles(cycles, 10**9)
+        elif t.endswith('/formation_setpoint'):
+            want = settled[t.split('/')[1]]
+        else:
+            want = cycles
+        check(logs == want, f'{t}: log times {logs[:4]}... ({len(logs)}), want {want[:4]}... ({len(want)})')
+    check(len(per['/diagnostics']) < len(cycles) / 10, 'diagnostics at the cycle rate')
+    for i in IDS[1:]:
+        check_setpoints(per.get(f'/{i}/formation_setpoint', []), dict(zip(cycles, advice)), in_msgs, i)
     for k, a in enumerate(advice):
         check(a.cycle_time == 0.0, f'cycle {k}: cycle_time {a.cycle_time}, want 0 offline')
         check(a.header.frame_id == 'lead/flight_path', f'cycle {k}: frame {a.header.frame_id}')
@@ -89,9 +109,35 @@ def check_structure(out, in_msgs):
             for got, want, what in ((o.vector.x, w.dx, 'x'), (o.vector.y, w.recommended_dy, 'y'),
                                     (o.vector.z, w.recommended_dz, 'z')):
                 check(same_float(got, want, 0.0), f'cycle {k} {i}/recommended_offset {what} {got} vs {want}')
-        d = per['/diagnostics'][k][2]
-        check(d.status and d.status[0].name == 'formation_drag_node: cycle', f'cycle {k}: diagnostics {d.status[:1]}')
+    for log, _, d in per['/diagnostics']:
+        check(d.status and d.status[0].name == 'formation_drag_node: cycle' and d.status[0].hardware_id == 'lead',
+              f'diagnostics at {log}: {d.status[:1]}')
+        check(ns_of(d.header.stamp) == log, f'diagnostics at {log} stamped {ns_of(d.header.stamp)}')
     return per, cycles
+
+
+def check_setpoints(rows, advice_at, in_msgs, i):
+    """Each setpoint of trailer `i`: its advised offset (dx now, the
+    recommended dy, dz) in `world` from the leader's recorded pose, by
+    Python's trigonometry, level, heading with the leader, stamped as the
+    advice of its cycle."""
+    j = IDS.index(i)
+    for log, _, s in rows:
+        a = advice_at[log]
+        w = a.wings[j]
+        lead = inputs_until(in_msgs, log)['/lead/pose'][1].pose
+        q = lead.orientation
+        yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+        c, n = math.cos(yaw), math.sin(yaw)
+        p = lead.position
+        want = (p.x - w.dx * c + w.recommended_dy * n, p.y - w.dx * n - w.recommended_dy * c, p.z + w.recommended_dz)
+        got = (s.pose.position.x, s.pose.position.y, s.pose.position.z)
+        check(s.header.frame_id == 'world' and ns_of(s.header.stamp) == ns_of(a.header.stamp),
+              f'{i} setpoint at {log}: header {s.header}, advice stamped {a.header.stamp}')
+        check(all(abs(x - y) < 1e-6 for x, y in zip(got, want)), f'{i} setpoint at {log}: {got}, want {want}')
+        o = s.pose.orientation
+        check(abs(o.z - math.sin(yaw / 2)) < 1e-9 and abs(o.w - math.cos(yaw / 2)) < 1e-9,
+              f'{i} setpoint at {log}: orientation {o}, want yaw {yaw}')
 
 
 def same_messages(a, b, what):

@@ -42,6 +42,15 @@ wings:
   correction_dy: .nan
   correction_dz: .nan
   predicted_drag_ratio: .nan
+  aileron_deg: 0.0
+  total_drag_ratio: 0.99
+  predicted_total_drag_ratio: 0.99
+  predicted_fuel_saving: 0.01
+  sweet_spot_angle: .nan
+  sweet_spot_90_long: .nan
+  sweet_spot_90_short: .nan
+  sweet_spot_50_long: .nan
+  sweet_spot_50_short: .nan
 - id: left1
   status: 2
   message: 'trust region: fly 1.5 m, then re-advise'
@@ -59,8 +68,19 @@ wings:
   correction_dy: -1.5
   correction_dz: 0.0
   predicted_drag_ratio: 0.79
+  aileron_deg: 1.25
+  total_drag_ratio: 0.93
+  predicted_total_drag_ratio: 0.91
+  predicted_fuel_saving: 0.09
+  sweet_spot_angle: 0.05
+  sweet_spot_90_long: 0.8
+  sweet_spot_90_short: 0.4
+  sweet_spot_50_long: 1.8
+  sweet_spot_50_short: 0.9
 formation_drag_ratio: 0.8774
 predicted_formation_drag_ratio: 0.85
+formation_total_drag_ratio: 0.96
+predicted_formation_total_drag_ratio: 0.95
 evaluations: 12
 cycle_time: 0.0015
 recommendation_stamp:
@@ -77,6 +97,7 @@ def advice():
 
     m = FormationAdvice(leader_id='lead', objective=FormationAdvice.OBJECTIVE_FORMATION,
                         formation_drag_ratio=0.8774, predicted_formation_drag_ratio=0.85,
+                        formation_total_drag_ratio=0.96, predicted_formation_total_drag_ratio=0.95,
                         evaluations=12, cycle_time=0.0015, recommendation_age=0.5, skipped_ticks=1)
     m.header.stamp.sec = 1700000000
     m.header.stamp.nanosec = 5
@@ -88,12 +109,17 @@ def advice():
         WingAdvice(id='lead', status=WingAdvice.STATUS_LEADER, drag_ratio=0.9877, cl=0.42223,
                    alpha_deg=5.0, height=nan, input_age=0.01, recommended_dy=nan,
                    recommended_dz=nan, correction_dy=nan, correction_dz=nan,
-                   predicted_drag_ratio=nan),
+                   predicted_drag_ratio=nan, total_drag_ratio=0.99, predicted_total_drag_ratio=0.99,
+                   predicted_fuel_saving=0.01, sweet_spot_angle=nan, sweet_spot_90_long=nan,
+                   sweet_spot_90_short=nan, sweet_spot_50_long=nan, sweet_spot_50_short=nan),
         WingAdvice(id='left1', status=WingAdvice.STATUS_TRUST_REGION,
                    message='trust region: fly 1.5 m, then re-advise', drag_ratio=0.8223,
                    cl=0.42223, alpha_deg=4.686, roll_moment=-5.794e-3, height=20.0,
                    input_age=0.05, dx=11.0, dy=-8.0, recommended_dy=-9.5, correction_dy=-1.5,
-                   predicted_drag_ratio=0.79),
+                   predicted_drag_ratio=0.79, aileron_deg=1.25, total_drag_ratio=0.93,
+                   predicted_total_drag_ratio=0.91, predicted_fuel_saving=0.09, sweet_spot_angle=0.05,
+                   sweet_spot_90_long=0.8, sweet_spot_90_short=0.4, sweet_spot_50_long=1.8,
+                   sweet_spot_50_short=0.9),
     ]
     return m
 

@@ -22,7 +22,7 @@ from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, Advice, Feeder, Node, close, flight_to_world, library, stopped_after, wing
+from node_common import GOOD, Advice, Feeder, Node, close, flight_to_world, library, scene_yaml, stopped_after, wing
 
 IDS = ['lead', 'left1', 'right1']
 OFFSETS = {'lead': (0.0, 0.0, 0.0), 'left1': (11.0, -8.2, 0.3), 'right1': (11.6, 7.9, -0.2)}
@@ -30,16 +30,6 @@ YAW = math.radians(30.0)
 LEAD = (1000.0, -250.0, 120.0)
 HEIGHT = 20.0
 PANELS = 16
-
-
-def scene(core):
-    # The advice's model: its core and its trim, which turns the normals.
-    lines = [f'wake: freestream\nground_height: {HEIGHT}\ncore_radius: {core}\ntrim_rotation: normals\nsurfaces:']
-    for i in IDS:
-        o = OFFSETS[i]
-        lines.append(f'  - {{id: {i}, span: 10, root_chord: 1, panels: {PANELS}, alpha_deg: 5, '
-                     f'position: [{o[0]!r}, {o[1]!r}, {o[2]!r}]}}')
-    return '\n'.join(lines) + '\n'
 
 
 def test():
@@ -72,8 +62,8 @@ def test():
         msg = advice.last()
         check(fd.alive(), 'the node exited')
 
-        now = library('solve', scene(0.25))
-        opt = library('optimize', scene(0.0))
+        now = library('solve', scene_yaml(OFFSETS, PANELS, 0.25, HEIGHT))
+        opt = library('optimize', scene_yaml(OFFSETS, PANELS, 0.0, HEIGHT))
         check(msg.leader_id == 'lead' and [w.id for w in msg.wings] == IDS, f'wings {[w.id for w in msg.wings]}')
         check(msg.header.frame_id == 'lead/flight_path', msg.header.frame_id)
         for k, i in enumerate(IDS):

@@ -21,7 +21,7 @@ import rclpy
 from std_msgs.msg import Float64
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, STATUS, Advice, Feeder, Node, close, flight_to_world, ids_of, library, v_offset
+from node_common import GOOD, STATUS, Advice, Feeder, Node, close, flight_to_world, ids_of, library, scene_yaml, v_offset
 
 LEAD = (0.0, 0.0, 60.0)
 HEIGHT = 20.0
@@ -110,13 +110,7 @@ def slow_optimiser(node):
         print(f'slow optimiser: {len(msgs)} advice messages in 6 s, {len(old)} with a recommendation older '
               f'than a period, cycle time median {sorted(m.cycle_time for m in msgs)[len(msgs) // 2]:.3f} s')
         # The ratios are the library's, on the advice's model.
-        scene = ['wake: freestream', 'core_radius: 0.25', 'trim_rotation: normals', f'ground_height: {HEIGHT}',
-                 'surfaces:']
-        for i in ids:
-            o = offsets[i]
-            scene.append(f'  - {{id: {i}, span: 10, root_chord: 1, panels: 240, alpha_deg: 5, '
-                         f'position: [{o[0]!r}, {o[1]!r}, {o[2]!r}]}}')
-        now = library('solve', '\n'.join(scene) + '\n')
+        now = library('solve', scene_yaml(offsets, 240, 0.25, HEIGHT))
         for k, w in enumerate(msgs[-1].wings):
             close(w.drag_ratio, now['aircraft'][k]['cd_ratio'], 1e-6, f'{w.id} drag ratio')
 

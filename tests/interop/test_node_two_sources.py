@@ -49,12 +49,7 @@ def test():
         feeder.height('lead', 20.0)
 
     def wait_for(what, cond):
-        def ok():
-            publish()
-            m = advice.last()
-            return m is not None and cond(m)
-        wait_until(ok, 30, what, nodes=[node], describe=advice.describe)
-        return advice.last()
+        return advice.wait_for(node, publish, what, cond)
 
     invalid = STATUS.index('invalid_input')
     modelled = GOOD | {STATUS.index('not_converged')}

@@ -11,18 +11,10 @@ the library's for the nominal V (left1 at 11 m aft, 8 m to port; right1 at
 import rclpy
 
 from interop_common import check, finish, run, start_script, wait_until
-from node_common import GOOD, Advice, Node, close, library, stopped_after, wing
+from node_common import GOOD, Advice, Node, close, library, scene_yaml, stopped_after, wing
 
 PANELS = 16
 OFFSETS = {'lead': (0, 0, 0), 'left1': (11, -8, 0), 'right1': (11, 8, 0)}
-
-
-def scene(core):
-    # The advice's model: its core and its trim, which turns the normals.
-    s = f'wake: freestream\nground_height: 20\ncore_radius: {core}\ntrim_rotation: normals\nsurfaces:\n'
-    for i, o in OFFSETS.items():
-        s += f'  - {{id: {i}, span: 10, root_chord: 1, panels: {PANELS}, alpha_deg: 5, position: {list(o)}}}\n'
-    return s
 
 
 def test():
@@ -48,8 +40,8 @@ def test():
             wait_until(good, 60, 'good advice for the simulated V', nodes=[node],
                        describe=advice.describe)
             msg = advice.last()
-            now = library('solve', scene(0.25))
-            opt = library('optimize', scene(0.0))
+            now = library('solve', scene_yaml(OFFSETS, PANELS, 0.25, 20))
+            opt = library('optimize', scene_yaml(OFFSETS, PANELS, 0.0, 20))
             for k, i in enumerate(OFFSETS):
                 w = wing(msg, i)
                 for got, want, axis in zip((w.dx, w.dy, w.dz), OFFSETS[i], 'xyz'):

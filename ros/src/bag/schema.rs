@@ -24,6 +24,7 @@ const DEFINITIONS: &[(&str, &str)] = &[
         "geometry_msgs/msg/Vector3Stamped",
         "std_msgs/Header header\nVector3 vector\n",
     ),
+    ("geometry_msgs/msg/PoseStamped", "std_msgs/Header header\nPose pose\n"),
     ("diagnostic_msgs/msg/KeyValue", "string key\nstring value\n"),
     (
         "diagnostic_msgs/msg/DiagnosticStatus",

@@ -210,18 +210,26 @@ pub fn printable(mut a: FormationAdvice) -> (FormationAdvice, usize) {
 
 /// One advice as a table: a line per wing.
 pub fn table(a: &FormationAdvice) -> String {
+    let fuel_line = match a.formation_total_drag_ratio.is_finite() {
+        true => format!(
+            ", fuel saved {:.1} % → {:.1} %",
+            100.0 * (1.0 - a.formation_total_drag_ratio),
+            100.0 * (1.0 - a.predicted_formation_total_drag_ratio)
+        ),
+        false => String::new(),
+    };
     let mut s = format!(
-        "t = {:.2} s  formation C_D/C_D,s {:.4} → {:.4}  ({} solves, {:.0} ms)\n",
+        "t = {:.2} s  formation C_D/C_D,s {:.4} → {:.4}{fuel_line}  ({} solves, {:.0} ms)\n",
         a.header.stamp.to_nanos() as f64 * 1e-9,
         a.formation_drag_ratio,
         a.predicted_formation_drag_ratio,
         a.evaluations,
         a.cycle_time * 1e3
     );
-    s += "  id        status         ratio   dx      dy → rec      dz → rec     predicted\n";
+    s += "  id        status         ratio   dx      dy → rec      dz → rec     predicted  fuel  90 % spot\n";
     for w in &a.wings {
         s += &format!(
-            "  {:<9} {:<13} {:>7.4} {:>6.2} {:>7.2} → {:>6.2} {:>6.2} → {:>6.2} {:>8.4}{}\n",
+            "  {:<9} {:<13} {:>7.4} {:>6.2} {:>7.2} → {:>6.2} {:>6.2} → {:>6.2} {:>8.4} {} {}{}\n",
             w.id,
             STATUS.get(usize::from(w.status)).unwrap_or(&"?"),
             w.drag_ratio,
@@ -231,6 +239,8 @@ pub fn table(a: &FormationAdvice) -> String {
             w.dz,
             w.recommended_dz,
             w.predicted_drag_ratio,
+            fuel(w.predicted_fuel_saving),
+            spot(w.sweet_spot_90_long, w.sweet_spot_90_short),
             if w.message.is_empty() || w.status == WingAdvice::STATUS_OK {
                 String::new()
             } else {
@@ -239,6 +249,23 @@ pub fn table(a: &FormationAdvice) -> String {
         );
     }
     s
+}
+
+/// A fuel-flow saving as a percentage, five wide ("    –" without a drag
+/// polar).
+fn fuel(saving: f64) -> String {
+    match saving.is_finite() {
+        true => format!("{:>4.1}%", 100.0 * saving),
+        false => "    –".into(),
+    }
+}
+
+/// A sweet spot's semi-axes, m ("–" before the recommendation settles).
+fn spot(long: f64, short: f64) -> String {
+    match long.is_finite() && short.is_finite() {
+        true => format!("±{long:.2} × ±{short:.2} m"),
+        false => "–".into(),
+    }
 }
 
 /// Prints `count` advice messages from `topic_name` (all: `None`), as a

@@ -3,6 +3,7 @@
 pub mod live;
 pub mod optimize;
 pub mod paper;
+mod paper_flight_tests;
 pub mod replay;
 pub mod solve;
 pub mod sweep;

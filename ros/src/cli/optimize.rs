@@ -7,7 +7,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::{CliError, read_scene_file, render};
-use formation_drag::advice::sweet_spot::{SweetSpot, sweet_spots};
+use formation_drag::advice::sweet_spot::{Check, SweetSpot, sweet_spots};
 use formation_drag::advice::{Advice, advise};
 
 /// The shares of the saving whose regions `--sweet-spot` gives.
@@ -33,7 +33,7 @@ pub fn run(path: &Path, json: bool, sweet_spot: bool) -> Result<String, CliError
     };
     let advice = advise(&file.scene, &file.advice).map_err(advice_error)?;
     let sweet_spots = match sweet_spot {
-        true => Some(sweet_spots(&file.scene, &file.advice, &advice, &KEEP).map_err(advice_error)?),
+        true => Some(sweet_spots(&file.scene, &file.advice, &advice, &KEEP, Check::Scan).map_err(advice_error)?),
         false => None,
     };
     render(&Optimized { advice, sweet_spots }, json, |o| {
@@ -48,18 +48,19 @@ fn spot_lines(s: &SweetSpot) -> String {
     let mut out = String::new();
     for l in &s.levels {
         let [a, b] = l.axes;
+        let Some(scanned) = l.scanned else { continue };
         let angle = a[1].atan2(a[0]).to_degrees();
         let _ = writeln!(
             out,
             "sweet spot of `{}`, {:.0} % of its saving kept: {:.3} / {:.3} along ({:+.2}, {:+.2}) at {angle:+.0}° to y, {:.3} / {:.3} along ({:+.2}, {:+.2}) (quadratic model: ±{:.3}, ±{:.3})",
             s.id,
             100.0 * l.keep,
-            l.scanned[0],
-            l.scanned[1],
+            scanned[0],
+            scanned[1],
             a[0],
             a[1],
-            l.scanned[2],
-            l.scanned[3],
+            scanned[2],
+            scanned[3],
             b[0],
             b[1],
             l.ellipse[0],

@@ -278,10 +278,10 @@ fn wakes(out: &Path, md: &mut String) -> Result<(), CliError> {
     let b = F16_SPAN;
     let region = crate::plot::Region {
         label: "flight test".into(),
-        corners: [
+        shape: crate::plot::Shape::Rectangle([
             ((1.0 - FLIGHT_TEST_OVERLAP[1]) * b, -FLIGHT_TEST_BELOW[1] * b),
             ((1.0 - FLIGHT_TEST_OVERLAP[0]) * b, -FLIGHT_TEST_BELOW[0] * b),
-        ],
+        ]),
     };
     for (wake, name) in [
         (Wake::Rollup, "wakes_f16_rollup"),
@@ -293,10 +293,17 @@ fn wakes(out: &Path, md: &mut String) -> Result<(), CliError> {
             Axis::new(Param::Dy, 6.5, 10.0, 36, &[]),
             Axis::new(Param::Dz, -1.5, 0.5, 26, &[]),
         ];
-        let caption =
-            format!("F-16-like pair, Δx = 3 spans, {wake:?} wake: formation C_D/C_D,s over the trailer's y, z (m)");
-        figure_with(out, md, (name, &caption, "m"), &s, &axes, vec![region.clone()])?;
+        let caption = format!("F-16 pair, Δx = 3 spans, {wake:?} wake: formation C_D/C_D,s; the trailer's sweet spot");
+        let mut outlines = vec![region.clone()];
+        outlines.extend(sweet_spot_outlines(wake).map_err(fail)?);
+        figure_with(out, md, (name, &caption, "m"), &s, &axes, outlines)?;
     }
+    let _ = writeln!(
+        md,
+        "The ellipses are the trailer's own sweet spot (the local quadratic model of its own C_D/C_D,s, keeping 90 % \
+         and 50 % of its saving) around its own optimum; the map is the formation's total, whose minimum lies a \
+         little apart. Untrimmed in roll, no drag polar: the flight-test section below trims and adds both.\n"
+    );
     let _ = writeln!(md, "### The paper's five-wing V\n");
     let _ = writeln!(
         md,
@@ -358,6 +365,26 @@ fn wakes(out: &Path, md: &mut String) -> Result<(), CliError> {
          the rolled-up 13.6 %, continuously.\n"
     );
     Ok(())
+}
+
+/// The F-16-like trailer's sweet-spot ellipses at its optimum 3 spans
+/// behind, in `wake` (`paper::wakes::f16_sweet_spot`), in metres.
+fn sweet_spot_outlines(
+    wake: formation_drag::geometry::lattice::Wake,
+) -> Result<Vec<crate::plot::Region>, formation_drag::advice::AdviceError> {
+    let (at, spot) = formation_drag::paper::wakes::f16_sweet_spot(wake, 3.0)?;
+    Ok(spot
+        .levels
+        .iter()
+        .map(|l| crate::plot::Region {
+            label: format!("{:.0} %", 100.0 * l.keep),
+            shape: crate::plot::Shape::Ellipse {
+                centre: (at[0], at[1]),
+                semi: l.ellipse,
+                first: (l.axes[0][0], l.axes[0][1]),
+            },
+        })
+        .collect())
 }
 
 /// Writes the report and returns a one-line summary.
@@ -514,6 +541,7 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
     }
     figures(out, &mut md)?;
     wakes(out, &mut md)?;
+    super::paper_flight_tests::section(&mut md)?;
     let path = super::write_file(out, "report.md", &md)?;
     Ok(format!("wrote {}\n", path.display()))
 }

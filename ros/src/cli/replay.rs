@@ -16,7 +16,10 @@ use std::time::Instant;
 use super::CliError;
 use crate::bag::writer::{BagWriter, io_why};
 use crate::bag::{BagError, BagReader};
+use crate::node::config::NodeConfig;
 use crate::node::cycle::{CycleOutput, NODE_NAME};
+use crate::node::diagnostics::Updater;
+use crate::node::msgs::Time;
 use crate::node::params::{LoadError, ParamError, Parameters};
 use crate::node::replay::{naming, replay};
 use crate::node::topics::{self, OutputTopics, type_name};
@@ -116,8 +119,14 @@ impl Csv {
     }
 }
 
-/// Writes one cycle's messages.
-fn write_cycle(w: &mut BagWriter, names: &OutputTopics, t: u64, out: &CycleOutput) -> Result<(), BagError> {
+/// Writes one cycle's messages, and `/diagnostics` when `updater` says
+/// they are due.
+fn write_cycle(
+    w: &mut BagWriter,
+    (names, updater, config): (&OutputTopics, &mut Updater, &NodeConfig),
+    t: u64,
+    out: &CycleOutput,
+) -> Result<(), BagError> {
     w.write(&names.advice, &type_name(topics::ADVICE), t, &out.advice)?;
     for (name, m) in names.drag_ratio.iter().zip(&out.drag_ratios) {
         w.write(name, &type_name(topics::FLOAT64), t, m)?;
@@ -125,7 +134,14 @@ fn write_cycle(w: &mut BagWriter, names: &OutputTopics, t: u64, out: &CycleOutpu
     for (name, m) in names.offset.iter().zip(&out.offsets) {
         w.write(name, &type_name(topics::VECTOR3_STAMPED), t, m)?;
     }
-    w.write(&names.diagnostics, &type_name(topics::DIAGNOSTICS), t, &out.diagnostics)?;
+    for (name, m) in names.setpoint.iter().zip(&out.setpoints) {
+        if let Some(m) = m {
+            w.write(name, &type_name(topics::POSE), t, m)?;
+        }
+    }
+    if let Some(d) = updater.due(&out.diagnostics, Time::from_nanos(t as i64), config) {
+        w.write(&names.diagnostics, &type_name(topics::DIAGNOSTICS), t, &d)?;
+    }
     if let Some(name) = &names.markers {
         w.write(name, &type_name(topics::MARKERS), t, &out.markers)?;
     }
@@ -150,6 +166,7 @@ pub fn run(
     topics::check(&config, &naming()).map_err(|e| CliError::Usage(e.to_string()))?;
     let mut bag = BagReader::open(input)?;
     let topics = OutputTopics::new(&config, &naming());
+    let mut updater = Updater::new(&naming());
     let mut writer = BagWriter::create(out)?;
     let mut table = match csv.map(Csv::create).transpose() {
         Ok(t) => t,
@@ -172,7 +189,7 @@ pub fn run(
             if let Some(csv) = table.as_mut() {
                 csv.append(t, o)?;
             }
-            write_cycle(&mut writer, &topics, t, o)
+            write_cycle(&mut writer, (&topics, &mut updater, &config), t, o)
         },
         |done| bar.set_position(done as u64),
     );
@@ -212,6 +229,13 @@ pub fn run(
             s,
             "  {} messages were further out of log-time order than the reader's window, and were applied late",
             summary.late
+        );
+    }
+    if summary.transforms_refused > 0 {
+        let _ = writeln!(
+            s,
+            "  {} transforms of /tf and /tf_static were refused (a NaN, a loop, a frame given two parents)",
+            summary.transforms_refused
         );
     }
     for (topic, why) in &summary.ignored {

@@ -5,8 +5,12 @@
 //! - `-r`/`--remap from:=to`, with `__ns:=/ns` and `__node:=name`
 //!   (`__name` too), optionally prefixed `node:` to target one node
 //! - `-e`/`--enclave /path`: the SROS2 enclave ([`super::security`])
-//! - `--log-level` and the log switches are accepted and ignored (this node
-//!   logs with `tracing` to stderr).
+//! - `--log-level LEVEL` (every logger's) and `--log-level NAME:=LEVEL`
+//!   (one logger's), as rcl takes them: [`LogLevels`], which
+//!   [`super::logging`] applies
+//! - `--log-config-file`, `--log-file-name` and the log switches are
+//!   accepted and ignored (this node logs with `tracing` to stderr and
+//!   `/rosout`).
 
 /// A command line that cannot be used.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -19,6 +23,8 @@ pub enum ArgsError {
     Remap(String),
     #[error("`{0}` is not a valid {1}")]
     Name(String, &'static str),
+    #[error("`--log-level {0}`: expected LEVEL or LOGGER:=LEVEL, a level being debug, info, warn, error or fatal")]
+    LogLevel(String),
     #[error(
         "remap `{rule}`: `{name}` is not a valid topic name (tokens of letters, digits and _, not starting with a digit, joined by /)"
     )]
@@ -37,11 +43,65 @@ pub struct RosArgs {
     pub remaps: Vec<(String, String)>,
     /// The SROS2 enclave, checked when security is on.
     pub enclave: Option<String>,
+    /// `--log-level`.
+    pub log_levels: LogLevels,
     /// The arguments that are not ROS's.
     pub rest: Vec<String>,
 }
 
-const IGNORED_WITH_VALUE: [&str; 3] = ["--log-level", "--log-config-file", "--log-file-name"];
+/// rcl's log severities (rcutils's names, any case).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LogLevel {
+    Debug,
+    Info,
+    Warn,
+    Error,
+    Fatal,
+}
+
+impl std::str::FromStr for LogLevel {
+    type Err = ();
+
+    fn from_str(s: &str) -> Result<Self, ()> {
+        Ok(match s.to_ascii_lowercase().as_str() {
+            "debug" => LogLevel::Debug,
+            "info" => LogLevel::Info,
+            "warn" | "warning" => LogLevel::Warn,
+            "error" => LogLevel::Error,
+            "fatal" => LogLevel::Fatal,
+            _ => return Err(()),
+        })
+    }
+}
+
+/// What `--log-level` said: the default level of every logger (the last
+/// given), and levels of single loggers, in order (a later one for the
+/// same logger wins).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LogLevels {
+    pub default: Option<LogLevel>,
+    pub loggers: Vec<(String, LogLevel)>,
+}
+
+impl LogLevels {
+    /// Reads one `--log-level` value: `LEVEL` or `NAME:=LEVEL`, the name
+    /// of `.`-separated tokens as rcl's logger names are.
+    fn add(&mut self, value: &str) -> Result<(), ArgsError> {
+        let bad = || ArgsError::LogLevel(value.into());
+        match value.split_once(":=") {
+            None => self.default = Some(value.parse().map_err(|_| bad())?),
+            Some((name, level)) => {
+                if !name.split('.').all(valid_token) {
+                    return Err(bad());
+                }
+                self.loggers.push((name.into(), level.parse().map_err(|_| bad())?));
+            }
+        }
+        Ok(())
+    }
+}
+
+const IGNORED_WITH_VALUE: [&str; 2] = ["--log-config-file", "--log-file-name"];
 const IGNORED_FLAGS: [&str; 6] = [
     "--enable-rosout-logs",
     "--disable-rosout-logs",
@@ -76,6 +136,10 @@ impl RosArgs {
                 "--params-file" => out.params_files.push(value(&a)?),
                 "-p" | "--param" => out.overrides.push(value(&a)?),
                 "-e" | "--enclave" => out.enclave = Some(value(&a)?),
+                "--log-level" => {
+                    let level = value(&a)?;
+                    out.log_levels.add(&level)?;
+                }
                 "-r" | "--remap" => {
                     let rule = value(&a)?;
                     out.remap(&rule, node)?;
@@ -192,6 +256,12 @@ impl Naming {
         expand("~", &self.namespace, &self.node)
     }
 
+    /// The node's logger name as rcl forms it: `ns.node` (`/ns/node`
+    /// without its leading `/`, `.` for the others).
+    pub fn logger(&self) -> String {
+        self.fqn().trim_start_matches('/').replace('/', ".")
+    }
+
     /// The topic `name` resolves to: expanded, then the first remap whose
     /// expanded `from` equals it, applied.
     pub fn resolve(&self, name: &str) -> String {
@@ -231,6 +301,7 @@ mod tests {
         assert_eq!(a.node_name.as_deref(), Some("fd"));
         assert_eq!(a.remaps, [("lead/pose".to_string(), "/mocap/lead".to_string())]);
         assert_eq!(a.enclave.as_deref(), Some("/fd/node"));
+        assert_eq!(a.log_levels.default, Some(LogLevel::Debug));
         assert_eq!(a.rest, ["--rate", "3", "tail"]);
         let n = Naming::new(&a, "formation_drag_node");
         assert_eq!(n.fqn(), "/sq/fd");
@@ -238,6 +309,39 @@ mod tests {
         assert_eq!(n.resolve("left1/pose"), "/sq/left1/pose");
         assert_eq!(n.resolve("/diagnostics"), "/diagnostics");
         assert_eq!(n.resolve("~/status"), "/sq/fd/status");
+        assert_eq!(n.logger(), "sq.fd");
+        assert_eq!(
+            Naming::new(&RosArgs::default(), "formation_drag_node").logger(),
+            "formation_drag_node"
+        );
+    }
+
+    #[test]
+    fn log_levels_as_rcl_takes_them() {
+        let a = parse(
+            "--ros-args --log-level WARN --log-level formation_drag_node:=debug --log-level rcl.logging:=Error \
+             --log-level info",
+        )
+        .unwrap();
+        assert_eq!(a.log_levels.default, Some(LogLevel::Info));
+        assert_eq!(
+            a.log_levels.loggers,
+            [
+                ("formation_drag_node".to_string(), LogLevel::Debug),
+                ("rcl.logging".to_string(), LogLevel::Error)
+            ]
+        );
+        for bad in ["verbose", "node:=loud", ":=debug", "a..b:=info", "x:="] {
+            assert_eq!(
+                parse(&format!("--ros-args --log-level {bad}")),
+                Err(ArgsError::LogLevel(bad.into())),
+                "{bad}"
+            );
+        }
+        assert_eq!(
+            parse("--ros-args --log-level"),
+            Err(ArgsError::Missing("--log-level".into()))
+        );
     }
 
     #[test]

@@ -7,6 +7,7 @@
 
 use std::collections::BTreeMap;
 
+use documented::DocumentedFields;
 use serde::{Deserialize, Serialize};
 
 use formation_drag::InvalidValue;
@@ -50,8 +51,10 @@ pub enum PoseSource {
 #[serde(rename_all = "snake_case")]
 pub enum AltitudeSource {
     /// The leader's `sensor_msgs/msg/Range` on `<id>/<topics.altitude>` (a
-    /// radar altimeter). `+inf` or beyond `max_range` (REP 117): out of
-    /// ground effect.
+    /// radar altimeter), read as REP 117 says: `+inf` is no return (out of
+    /// ground effect), `-inf` closer than the sensor measures (its
+    /// `min_range`, flagged), a finite reading outside [`min_range`,
+    /// `max_range`] invalid (discarded, flagged).
     #[default]
     Range,
     /// The leader's pose `z` above `ground_elevation` (world poses only).
@@ -86,16 +89,26 @@ pub enum InputReliability {
 
 /// Topic names, relative to the node's namespace unless they start with
 /// `/`. Per-aircraft topics are `<id>/<name>`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
 pub struct Topics {
+    /// Each aircraft's pose input (geometry_msgs/msg/PoseStamped), under `<id>/`.
     pub pose: String,
+    /// Each aircraft's odometry input (nav_msgs/msg/Odometry, `pose_source: odom`), under `<id>/`.
     pub odom: String,
+    /// The leader's height above ground input (sensor_msgs/msg/Range), under `<id>/`.
     pub altitude: String,
+    /// The formation's advice output (formation_drag_msgs/msg/FormationAdvice).
     pub advice: String,
+    /// Each aircraft's drag ratio output (std_msgs/msg/Float64), under `<id>/`.
     pub drag_ratio: String,
+    /// Each trailer's recommended offset output (geometry_msgs/msg/Vector3Stamped), under `<id>/`.
     pub recommended_offset: String,
+    /// `<id>/<name>`: where a trailer is advised to fly, geometry_msgs/msg/PoseStamped in world_frame (ENU).
+    pub formation_setpoint: String,
+    /// The RViz markers output (visualization_msgs/msg/MarkerArray).
     pub markers: String,
+    /// The diagnostics output (diagnostic_msgs/msg/DiagnosticArray).
     pub diagnostics: String,
 }
 
@@ -108,6 +121,7 @@ impl Default for Topics {
             advice: "drag_advice".into(),
             drag_ratio: "drag_ratio".into(),
             recommended_offset: "recommended_offset".into(),
+            formation_setpoint: "formation_setpoint".into(),
             markers: "drag_markers".into(),
             diagnostics: "/diagnostics".into(),
         }
@@ -116,7 +130,7 @@ impl Default for Topics {
 
 /// One aircraft's wing: a single straight-tapered (or elliptic) lifting
 /// surface whose root quarter chord is the point the pose gives.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
 pub struct Wing {
     /// Tip-to-tip span, m.
@@ -133,6 +147,8 @@ pub struct Wing {
     pub twist_deg: f64,
     /// Zero-lift angle of the sections (camber), degrees.
     pub zero_lift_alpha_deg: f64,
+    /// The chord's spanwise law: `trapezoidal` (root to tip chord, linear)
+    /// or `elliptic` (the root chord's ellipse; taper unused).
     pub planform: Planform,
     /// Angle of attack the leader flies at, degrees; a trailer's is trimmed
     /// to hold its lift coefficient, and this is the trim's start.
@@ -142,6 +158,12 @@ pub struct Wing {
     /// Span of each aileron, a fraction of the semispan from the tip: what
     /// `model.trim: lift_and_roll` holds the wings level with.
     pub aileron_span: f64,
+    /// Parasite drag coefficient of the aircraft's drag polar `C_D = C_D0 +
+    /// k·C_L² + C_Di`, on the wing's area; 0: no polar (the total-drag and
+    /// fuel fields are then NaN).
+    pub cd0: f64,
+    /// The polar's lift-dependent viscous factor `k` (with `cd0`).
+    pub k_viscous: f64,
 }
 
 impl Default for Wing {
@@ -158,17 +180,26 @@ impl Default for Wing {
             alpha_deg: 5.0,
             cl_target: 0.0,
             aileron_span: 0.25,
+            cd0: 0.0,
+            k_viscous: 0.0,
         }
     }
 }
 
 /// The lattice every wing is modelled with.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
 pub struct Model {
     /// Spanwise strips per wing.
     pub panels: usize,
+    /// How the strips are spread along the span: `cosine` (dense at the
+    /// tips), `cosine_midspan` (the same nodes, control points midway in y)
+    /// or `uniform`.
     pub spacing: Spacing,
+    /// The trailing vortices' path: `freestream` (along the chord to the
+    /// trailing edge, then the free stream), `chord` (along the chord) or
+    /// `rollup` (rolled up into two tip vortices: `rollup_distance`,
+    /// `rollup_core`).
     pub wake: Wake,
     /// With `wake: rollup`, the roll-up distance behind each wing's
     /// trailing edge, spans; 0: Spreiter and Sacks's `0.28·A/C_L`.
@@ -225,23 +256,42 @@ impl Model {
 /// The optimiser's settings as ROS parameters (which have no null: 0
 /// switches the optional limits off). Lengths in leader spans, the core in
 /// leader root chords; see [`AdviceSettings`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
 pub struct Advice {
+    /// What the advice minimises: `formation` (the total induced drag) or
+    /// `own` (each trailer its own drag, the others held).
     pub objective: Objective,
+    /// The lateral offsets a trailer may be advised to, [min, max], leader
+    /// spans from the leader, positive starboard.
     pub dy_range: Vec<f64>,
+    /// The vertical offsets a trailer may be advised to, [min, max], leader
+    /// spans from the leader, positive up.
     pub dz_range: Vec<f64>,
+    /// Keep every trailer's lateral offset and advise its height alone.
     pub hold_dy: bool,
+    /// The farthest one advice moves a trailer, laterally and vertically
+    /// each, leader spans (> 0).
     pub trust_radius: f64,
+    /// The closest two aircraft's root quarter chords may be advised to,
+    /// leader spans.
     pub min_separation: f64,
     /// Largest |rolling-moment coefficient| a trailer may be advised into;
     /// 0: no limit.
     pub max_roll: f64,
     /// Position error σ of the robust objective, spans; 0: nominal.
     pub robust_sigma: f64,
+    /// The vortex core radius of the optimiser's model, leader root chords:
+    /// it keeps a trailer's drag mesh-independent where the leader's wake
+    /// crosses its wing.
     pub core_radius: f64,
+    /// What the optimiser's trim turns: `normals` (the boundary condition,
+    /// lattices held) or `geometry` (the lattices pitched).
     pub trim_rotation: TrimRotation,
+    /// SQP iterations per optimisation (with `objective: own`, also the
+    /// most rounds of the trailers' turns).
     pub max_iterations: usize,
+    /// Converged when no offset changes by more than this, leader spans (> 0).
     pub tolerance: f64,
 }
 
@@ -291,7 +341,7 @@ impl Advice {
 }
 
 /// Everything the node is told.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
 pub struct NodeConfig {
     /// Advice cycles per second.
@@ -305,10 +355,18 @@ pub struct NodeConfig {
     pub aircraft_ids: Vec<String>,
     /// The id of the aircraft the others fly relative to.
     pub leader: String,
+    /// The message each aircraft's pose comes in: `pose`
+    /// (geometry_msgs/msg/PoseStamped on `<id>/<topics.pose>`) or `odom`
+    /// (nav_msgs/msg/Odometry on `<id>/<topics.odom>`).
     pub pose_source: PoseSource,
+    /// Where the leader's height above ground comes from: `range` (its
+    /// sensor_msgs/msg/Range on `<id>/<topics.altitude>`), `pose_z` (its
+    /// pose's z above `ground_elevation`) or `none` (out of ground effect).
     pub altitude_source: AltitudeSource,
     /// Height of the ground in the world frame (`altitude_source: pose_z`), m.
     pub ground_elevation: f64,
+    /// How poses are expressed: `world` (every pose in `world_frame`) or
+    /// `leader` (each trailer's in the leader's body frame, `leader_frame`).
     pub pose_reference: PoseReference,
     /// The frame world poses must be in (`_ned` appended: NED).
     pub world_frame: String,
@@ -333,24 +391,53 @@ pub struct NodeConfig {
     /// different instants give the offsets of one instant: at 50 m/s, poses
     /// 50 ms apart otherwise put Δx 2.5 m off.
     pub time_align: bool,
+    /// Reliability of the input subscriptions: `best_effort` (sensor-data
+    /// QoS) or `reliable`.
     pub input_reliability: InputReliability,
     /// Depth of the keep-last history of the input subscriptions.
     pub input_depth: usize,
     /// Publish a `visualization_msgs/msg/MarkerArray` for RViz.
     pub publish_markers: bool,
+    /// Topic names.
     pub topics: Topics,
+    /// The lattice every wing is modelled with.
     pub model: Model,
     /// Every aircraft's wing, unless `aircraft.<id>` overrides it.
     pub wing: Wing,
     /// Per-aircraft wings, keyed by id; keys not given come from `wing`.
     pub aircraft: BTreeMap<String, Wing>,
+    /// What the optimiser may advise.
     pub advice: Advice,
+    /// How the optimiser runs beside the cycles.
     pub optimizer: Optimizer,
+    /// `/diagnostics`, under diagnostic_updater's parameter names.
+    pub diagnostic_updater: DiagnosticUpdater,
+    /// Start as a managed (lifecycle) node: unconfigured, publishing only once activated through ~/change_state.
+    pub managed: bool,
+}
+
+/// How `/diagnostics` go out, as diagnostic_updater's parameters say it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
+#[serde(deny_unknown_fields, default)]
+pub struct DiagnosticUpdater {
+    /// Seconds between two /diagnostics messages, on the node's clock (sim time with use_sim_time, bag time in the replay).
+    pub period: f64,
+    /// Prefix the status names with the node's fully qualified name (/namespace/name) instead of its name.
+    pub use_fqn: bool,
+}
+
+impl Default for DiagnosticUpdater {
+    fn default() -> Self {
+        DiagnosticUpdater {
+            period: 1.0,
+            use_fqn: false,
+        }
+    }
 }
 
 /// How the optimiser runs beside the cycles, which publish every
 /// aircraft's drag ratio at `rate_hz` whatever it does.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
 pub struct Optimizer {
     /// On the wall clock, run the optimiser in a background task that
@@ -403,6 +490,8 @@ impl Default for NodeConfig {
             aircraft: BTreeMap::new(),
             advice: Advice::default(),
             optimizer: Optimizer::default(),
+            diagnostic_updater: DiagnosticUpdater::default(),
+            managed: false,
         }
     }
 }
@@ -428,6 +517,58 @@ pub const MAX_BANK_DEG_RANGE: [f64; 2] = [1.0, 180.0];
 
 /// The track-speed limits the node accepts, m/s.
 pub const MAX_TRACK_SPEED_RANGE: [f64; 2] = [1.0, 1e5];
+
+/// The SQP iterations per step the node accepts.
+pub const ITERATIONS_PER_CYCLE_RANGE: [i64; 2] = [1, 1000];
+
+/// The bounds of a parameter that has both, as its descriptor gives them to
+/// `ros2 param describe`: the same constants [`NodeConfig::validate`]
+/// checks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Range {
+    Float([f64; 2]),
+    Integer([i64; 2]),
+}
+
+/// The range of the parameter `name`, where it is bounded at both ends.
+pub fn range(name: &str) -> Option<Range> {
+    Some(match name {
+        "rate_hz" => Range::Float(RATE_HZ_RANGE),
+        "stale_timeout_s" => Range::Float(STALE_TIMEOUT_S_RANGE),
+        "max_bank_deg" => Range::Float(MAX_BANK_DEG_RANGE),
+        "max_track_speed" => Range::Float(MAX_TRACK_SPEED_RANGE),
+        "optimizer.iterations_per_cycle" => Range::Integer(ITERATIONS_PER_CYCLE_RANGE),
+        "diagnostic_updater.period" => Range::Float(DIAGNOSTIC_PERIOD_RANGE),
+        _ => return None,
+    })
+}
+
+/// The description of the parameter `name` (dotted, as
+/// [`super::params`] declares it): the doc comment of its field here, on
+/// one line, so that the two cannot drift apart. `None` for a name no field
+/// has.
+pub fn description(name: &str) -> Option<String> {
+    let docs = |found: Result<&'static str, documented::Error>| found.ok().map(str::to_owned);
+    let doc = match name.split_once('.') {
+        None => docs(NodeConfig::get_field_docs(name)),
+        Some(("topics", key)) => docs(Topics::get_field_docs(key)),
+        Some(("model", key)) => docs(Model::get_field_docs(key)),
+        Some(("advice", key)) => docs(Advice::get_field_docs(key)),
+        Some(("optimizer", key)) => docs(Optimizer::get_field_docs(key)),
+        Some(("diagnostic_updater", key)) => docs(DiagnosticUpdater::get_field_docs(key)),
+        Some(("wing", key)) => docs(Wing::get_field_docs(key))
+            .map(|d| format!("Every aircraft's wing, unless aircraft.<id> overrides it: {d}")),
+        Some(("aircraft", rest)) => {
+            let (id, key) = rest.split_once('.')?;
+            docs(Wing::get_field_docs(key)).map(|d| format!("The wing of aircraft {id}: {d}"))
+        }
+        Some(_) => None,
+    }?;
+    Some(doc.split_whitespace().collect::<Vec<_>>().join(" "))
+}
+
+/// The diagnostics periods the node accepts, seconds.
+pub const DIAGNOSTIC_PERIOD_RANGE: [f64; 2] = [1e-3, 3600.0];
 
 /// `Ok` when `v` lies in `range`, else an error naming `key`.
 pub fn within(key: &str, v: f64, [lo, hi]: [f64; 2]) -> Result<(), ConfigError> {
@@ -458,13 +599,12 @@ impl NodeConfig {
             _ => {}
         }
         within("stale_timeout_s", self.stale_timeout_s, STALE_TIMEOUT_S_RANGE)?;
-        if !(1..=1000).contains(&self.optimizer.iterations_per_cycle) {
+        let [lo, hi] = ITERATIONS_PER_CYCLE_RANGE;
+        let n = self.optimizer.iterations_per_cycle;
+        if !i64::try_from(n).is_ok_and(|n| (lo..=hi).contains(&n)) {
             return bad(
                 "optimizer.iterations_per_cycle",
-                format!(
-                    "must be between 1 and 1000, got {}",
-                    self.optimizer.iterations_per_cycle
-                ),
+                format!("must be between {lo} and {hi}, got {n}"),
             );
         }
         if !(self.min_heading_speed.is_finite() && self.min_heading_speed >= 0.0) {
@@ -475,6 +615,11 @@ impl NodeConfig {
         }
         within("max_bank_deg", self.max_bank_deg, MAX_BANK_DEG_RANGE)?;
         within("max_track_speed", self.max_track_speed, MAX_TRACK_SPEED_RANGE)?;
+        within(
+            "diagnostic_updater.period",
+            self.diagnostic_updater.period,
+            DIAGNOSTIC_PERIOD_RANGE,
+        )?;
         if !self.ground_elevation.is_finite() {
             return bad("ground_elevation", "must be finite");
         }
@@ -517,6 +662,7 @@ impl NodeConfig {
             ("advice", &t.advice),
             ("drag_ratio", &t.drag_ratio),
             ("recommended_offset", &t.recommended_offset),
+            ("formation_setpoint", &t.formation_setpoint),
             ("markers", &t.markers),
             ("diagnostics", &t.diagnostics),
         ] {
@@ -545,6 +691,12 @@ impl NodeConfig {
             if !(w.cl_target.is_finite()) {
                 return bad(format!("aircraft.{id}.cl_target"), "must be finite");
             }
+            if w.cd0 == 0.0 && w.k_viscous != 0.0 {
+                return bad(
+                    format!("aircraft.{id}.k_viscous"),
+                    "is a term of the drag polar: it needs a cd0 above 0",
+                );
+            }
         }
         self.advice.settings()?;
         Ok(())
@@ -571,6 +723,8 @@ impl NodeConfig {
             position,
             cl_target: (w.cl_target != 0.0).then_some(w.cl_target),
             aileron_span: w.aileron_span,
+            cd0: (w.cd0 != 0.0).then_some(w.cd0),
+            k_viscous: w.k_viscous,
             ..SurfaceSpec::rectangular(id, w.span, w.root_chord, self.model.panels)
         }
     }

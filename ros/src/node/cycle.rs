@@ -17,15 +17,19 @@
 //! faster than `min_heading_speed` (odometry), else its body x axis's.
 
 use super::config::{AltitudeSource, NodeConfig, PoseReference};
+use super::flight_path::{FlightPath, setpoint, world_frame};
 use super::inputs::{InputError, Inputs, PoseState, Track, age, ahead};
 use super::msgs::{
     ColorRgba, DiagnosticArray, DiagnosticStatus, Float64, FormationAdvice, Header, KeyValue, Marker, MarkerArray,
-    Point, Pose, Quaternion, Time, Vector3Stamped, WingAdvice,
+    Point, Pose, PoseStamped, Quaternion, Time, TransformStamped, Vector3Stamped, WingAdvice,
 };
+use super::tf::flight_path_transform;
 use formation_drag::advice::settings::{Objective, ValidSettings};
 use formation_drag::advice::{Advice, AdviceStatus, WarmStart, advise_from, ratios_from};
 use formation_drag::scene::Scene;
 use formation_drag::solve::Solution;
+
+use super::sweet_spot::{KEEP, Spot, spots};
 
 /// Where a cycle's recommendation comes from.
 #[derive(Clone, Copy, Debug)]
@@ -43,6 +47,18 @@ pub struct Recommendation {
     /// The header stamp of the cycle whose poses it was computed for.
     pub stamp: Time,
     pub advice: Advice,
+    /// The settled trailers' sweet spots ([`super::sweet_spot::spots`]).
+    pub sweet: Vec<Spot>,
+}
+
+impl Recommendation {
+    /// The result `advice` of the optimiser for the poses stamped `stamp`
+    /// (the formation `scene` under `settings`), with its sweet spots,
+    /// carried from `last` where they still hold.
+    pub fn new(stamp: Time, advice: Advice, scene: &Scene, settings: &ValidSettings, last: Option<&Self>) -> Self {
+        let sweet = spots(scene, settings, &advice, last);
+        Recommendation { stamp, advice, sweet }
+    }
 }
 
 /// What one cycle leaves for the next.
@@ -70,6 +86,14 @@ pub struct CycleOutput {
     pub drag_ratios: Vec<Float64>,
     /// Per aircraft: `<id>/recommended_offset` (the leader's is zero).
     pub offsets: Vec<Vector3Stamped>,
+    /// Per aircraft: `<id>/formation_setpoint`, where a trailer is advised
+    /// to fly in the world (none for the leader, with relative poses, and
+    /// while its recommendation is not settled).
+    pub setpoints: Vec<Option<PoseStamped>>,
+    /// `/tf`: the leader's flight-path frame in the world this cycle
+    /// (none with relative poses, or when the leader could not be placed).
+    /// The live node broadcasts it; the replay writes no `/tf`.
+    pub flight_path: Option<TransformStamped>,
     pub diagnostics: DiagnosticArray,
     pub markers: MarkerArray,
     /// What the next cycle starts from.
@@ -120,7 +144,7 @@ impl Ticker {
     }
 }
 
-/// The name the diagnostics and the flight-path frame are known by.
+/// The node's name unless `__node` renames it.
 pub const NODE_NAME: &str = "formation_drag_node";
 
 /// The frame id of the offsets: the leader's flight-path frame.
@@ -257,6 +281,15 @@ fn nan_wing(id: &str, status: u8, message: String) -> WingAdvice {
         correction_dy: n,
         correction_dz: n,
         predicted_drag_ratio: n,
+        aileron_deg: n,
+        total_drag_ratio: n,
+        predicted_total_drag_ratio: n,
+        predicted_fuel_saving: n,
+        sweet_spot_angle: n,
+        sweet_spot_90_long: n,
+        sweet_spot_90_short: n,
+        sweet_spot_50_long: n,
+        sweet_spot_50_short: n,
     }
 }
 
@@ -335,6 +368,8 @@ struct Observed {
     members: Vec<Member>,
     height: Option<f64>,
     newest: Time,
+    /// With world poses, where the flight-path frame is.
+    path: Option<FlightPath>,
 }
 
 /// What the model made of the members (the `model` stage): the ratios now
@@ -384,11 +419,18 @@ pub fn run(
     let total = fill(&mut wings, modelled.as_ref(), recommendation, lead);
     let model_warnings =
         (modelled.as_ref().and_then(|m| m.present.as_ref())).map_or_else(Vec::new, |s| s.warnings.clone());
+    let path = modelled.as_ref().and_then(|m| m.observed.path);
+    let setpoints = wings
+        .iter()
+        .enumerate()
+        .map(|(i, w)| path.and_then(|p| setpoint(&p, w, i == lead, config)))
+        .collect();
+    let frame = flight_path_frame(config);
+    let flight_path = path.map(|p| flight_path_transform(&p, world_frame(config), &frame));
     let (newest, present, job) = match modelled {
         Some(m) => (m.observed.newest, m.present.is_some(), m.job),
         None => (Time::default(), false, None),
     };
-    let frame = flight_path_frame(config);
     let header = Header {
         stamp: newest,
         frame_id: frame.clone(),
@@ -409,8 +451,8 @@ pub fn run(
     let rec_age = recommendation.map_or(f64::NAN, |r| age(header.stamp, r.stamp));
     let summary = Summary {
         model: present,
-        ratio: total.0,
-        evaluations: total.2,
+        ratio: total.ratio,
+        evaluations: total.evaluations,
         recommendation_age: rec_age,
         warnings: model_warnings,
     };
@@ -425,9 +467,11 @@ pub fn run(
                 Objective::Own => FormationAdvice::OBJECTIVE_OWN,
             },
             wings,
-            formation_drag_ratio: total.0,
-            predicted_formation_drag_ratio: total.1,
-            evaluations: total.2,
+            formation_drag_ratio: total.ratio,
+            predicted_formation_drag_ratio: total.predicted,
+            formation_total_drag_ratio: total.total_drag,
+            predicted_formation_total_drag_ratio: total.predicted_total_drag,
+            evaluations: total.evaluations,
             cycle_time: 0.0,
             recommendation_stamp: rec_stamp,
             recommendation_age: rec_age,
@@ -435,6 +479,8 @@ pub fn run(
         },
         drag_ratios,
         offsets,
+        setpoints,
+        flight_path,
         diagnostics,
         markers,
         state,
@@ -534,10 +580,17 @@ fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: 
         newest = newest.max(p.stamp);
         members.push(Member { index: i, offset: o });
     }
+    let path = (!relative).then_some(FlightPath {
+        origin: lp.position,
+        aft: axes.0,
+        starboard: axes.1,
+        stamp: instant,
+    });
     Some(Observed {
         members,
         height,
         newest,
+        path,
     })
 }
 
@@ -564,15 +617,15 @@ fn model(
             members,
             height,
             newest,
+            ..
         } = &mut observed;
         let scene = scene_of(config, members, *height);
         let modelled = match optimiser {
             Optimiser::Inline { iterations } => advise_from(&scene, &settings.step(iterations), warm).map(|(a, w)| {
-                state.latest = Some(Recommendation {
-                    stamp: *newest,
-                    advice: a.clone(),
-                });
-                (a.now, w)
+                let now = a.now.clone();
+                let last = state.latest.take();
+                state.latest = Some(Recommendation::new(*newest, a, &scene, settings, last.as_ref()));
+                (now, w)
             }),
             Optimiser::Beside(_) => ratios_from(&scene, settings, warm),
         };
@@ -619,24 +672,45 @@ fn model(
     }
 }
 
+/// The formation's figures of one cycle (the `fill` stage's result).
+#[derive(Clone, Copy, Debug)]
+struct Totals {
+    /// `Σ D / Σ D_s` now, and at the recommended offsets.
+    ratio: f64,
+    predicted: f64,
+    /// The total-drag (fuel-flow) ratio now, and at the recommended
+    /// offsets (NaN without drag polars).
+    total_drag: f64,
+    predicted_total_drag: f64,
+    /// Trimmed solves the optimiser used for the recommendation.
+    evaluations: u32,
+}
+
 /// Fills in the members' numbers: the ratios now, and the latest
-/// recommendation for each trailer it has, matched by aircraft id. Returns
-/// the formation's ratio now, its recommended ratio and the optimiser's
-/// trimmed solves.
+/// recommendation for each trailer it has, matched by aircraft id, with its
+/// sweet spot once it has settled. Returns the formation's figures.
 fn fill(
     wings: &mut [WingAdvice],
     modelled: Option<&Modelled>,
     recommendation: Option<&Recommendation>,
     lead: usize,
-) -> (f64, f64, u32) {
-    let mut total = (f64::NAN, f64::NAN, 0u32);
+) -> Totals {
+    let mut total = Totals {
+        ratio: f64::NAN,
+        predicted: f64::NAN,
+        total_drag: f64::NAN,
+        predicted_total_drag: f64::NAN,
+        evaluations: 0,
+    };
     let Some((m, now_solution)) = modelled.and_then(|m| Some((m, m.present.as_ref()?))) else {
         return total;
     };
-    total.0 = now_solution.total_cd_ratio.unwrap_or(f64::NAN);
+    total.ratio = now_solution.total_cd_ratio.unwrap_or(f64::NAN);
+    total.total_drag = now_solution.total_drag_ratio.unwrap_or(f64::NAN);
     if let Some(r) = recommendation {
-        total.1 = r.advice.total_cd_ratio_recommended;
-        total.2 = r.advice.evaluations as u32;
+        total.predicted = r.advice.total_cd_ratio_recommended;
+        total.predicted_total_drag = r.advice.total_drag_ratio_recommended.unwrap_or(f64::NAN);
+        total.evaluations = r.advice.evaluations as u32;
     }
     let height = m.observed.height;
     for member in &m.observed.members {
@@ -650,24 +724,55 @@ fn fill(
         w.cl = now_a.cl;
         w.alpha_deg = now_s.alpha_deg;
         w.roll_moment = now_a.cl_roll;
+        w.aileron_deg = now_a.aileron_deg;
+        w.total_drag_ratio = now_a.total_drag_ratio.unwrap_or(f64::NAN);
         w.height = height.map_or(f64::NAN, |h| h + member.offset[2]);
         [w.dx, w.dy, w.dz] = member.offset;
         if member.index == lead {
             [w.recommended_dy, w.recommended_dz, w.correction_dy, w.correction_dz] = [0.0; 4];
             w.predicted_drag_ratio = w.drag_ratio;
-        } else if let Some(t) = recommendation.and_then(|r| r.advice.trailers.iter().find(|t| t.id == w.id)) {
+            w.predicted_total_drag_ratio = w.total_drag_ratio;
+            w.predicted_fuel_saving = 1.0 - w.total_drag_ratio;
+        } else if let Some((r, t)) =
+            recommendation.and_then(|r| Some((r, r.advice.trailers.iter().find(|t| t.id == w.id)?)))
+        {
             [w.recommended_dy, w.recommended_dz] = t.recommended;
             [w.correction_dy, w.correction_dz] =
                 [t.recommended[0] - member.offset[1], t.recommended[1] - member.offset[2]];
             w.predicted_drag_ratio = t.cd_ratio_recommended;
+            w.predicted_total_drag_ratio = t.total_drag_ratio_recommended.unwrap_or(f64::NAN);
+            w.predicted_fuel_saving = 1.0 - w.predicted_total_drag_ratio;
             w.status = status_code(t.status);
             w.message = t.status.describe().into();
+            if let Some(s) = r.sweet.iter().find(|s| s.spot.id == w.id) {
+                fill_sweet_spot(w, s);
+            }
         } else {
             w.status = WingAdvice::STATUS_NOT_CONVERGED;
             w.message = "no recommendation yet: the optimiser is still at work".into();
         }
     }
     total
+}
+
+/// A trailer's sweet spot on its wing: the long axis's angle and the
+/// semi-axes of each share in [`KEEP`] (NaN where the quadratic model has
+/// no ellipse).
+fn fill_sweet_spot(w: &mut WingAdvice, s: &Spot) {
+    let Some(first) = s.spot.levels.first() else {
+        return;
+    };
+    // `axes` are the stiffer first: the long axis is the second.
+    let long = first.axes[1];
+    w.sweet_spot_angle = long[1].atan2(long[0]);
+    for l in &s.spot.levels {
+        let semi = [l.ellipse[1], l.ellipse[0]];
+        if l.keep == KEEP[0] {
+            [w.sweet_spot_90_long, w.sweet_spot_90_short] = semi;
+        } else if l.keep == KEEP[1] {
+            [w.sweet_spot_50_long, w.sweet_spot_50_short] = semi;
+        }
+    }
 }
 
 fn kv(key: &str, value: impl std::fmt::Display) -> KeyValue {
@@ -693,7 +798,9 @@ struct Summary {
     warnings: Vec<String>,
 }
 
-/// `/diagnostics`: the cycle, then one status per aircraft's inputs.
+/// `/diagnostics`: the cycle, then one status per aircraft's inputs, named
+/// by task ([`super::diagnostics::Updater`] prefixes the node's name), the
+/// hardware the aircraft (the cycle's: the leader, whose formation it is).
 fn diagnostics(
     config: &NodeConfig,
     inputs: &Inputs,
@@ -713,7 +820,7 @@ fn diagnostics(
     };
     let mut status = vec![DiagnosticStatus {
         level,
-        name: format!("{NODE_NAME}: cycle"),
+        name: "cycle".into(),
         message: match level {
             DiagnosticStatus::OK => "every aircraft modelled".into(),
             DiagnosticStatus::WARN if modelled < wings.len() => {
@@ -725,7 +832,7 @@ fn diagnostics(
             ),
             _ => "no advice this cycle".into(),
         },
-        hardware_id: String::new(),
+        hardware_id: config.leader.clone(),
         values: vec![
             kv("cycle_time_s", "0"),
             kv("aircraft_modelled", modelled),
@@ -740,12 +847,21 @@ fn diagnostics(
         .values
         .extend(summary.warnings.iter().map(|w| kv("model_warning", w)));
     for ((id, t), w) in config.aircraft_ids.iter().zip(&inputs.tracks).zip(wings) {
+        // A height from a −inf range, clamped to the sensor's minimum.
+        let clamped = t
+            .height
+            .filter(|h| h.clamped && t.height_rejected.is_none())
+            .and_then(|h| h.height);
         let level = match w.status {
             WingAdvice::STATUS_STALE | WingAdvice::STATUS_NO_DATA => DiagnosticStatus::STALE,
             WingAdvice::STATUS_INVALID_INPUT | WingAdvice::STATUS_MODEL_FAILED => DiagnosticStatus::ERROR,
             // A refused sample the aircraft goes on without (an
             // out-of-order pose, a refused height) is a warning.
-            _ if !w.message.is_empty() || t.pose_rejected.is_some() || t.height_rejected.is_some() => {
+            _ if !w.message.is_empty()
+                || t.pose_rejected.is_some()
+                || t.height_rejected.is_some()
+                || clamped.is_some() =>
+            {
                 DiagnosticStatus::WARN
             }
             _ => DiagnosticStatus::OK,
@@ -765,13 +881,18 @@ fn diagnostics(
         if let Some(r) = t.pose_rejected.as_ref().or(t.height_rejected.as_ref()) {
             values.push(kv("last_refusal", &r.why));
         }
+        let clamp_note = clamped.map(|h| {
+            values.push(kv("altitude_clamped_m", h));
+            format!("the altitude reads -inf (closer than its sensor measures): height clamped to min_range {h} m")
+        });
         status.push(DiagnosticStatus {
             level,
-            name: format!("{NODE_NAME}: {id} inputs"),
-            message: if w.message.is_empty() {
-                "ok".into()
-            } else {
-                w.message.clone()
+            name: format!("{id} inputs"),
+            message: match (w.message.is_empty(), clamp_note) {
+                (true, None) => "ok".into(),
+                (true, Some(note)) => note,
+                (false, None) => w.message.clone(),
+                (false, Some(note)) => format!("{}; {note}", w.message),
             },
             hardware_id: id.clone(),
             values,
@@ -784,7 +905,8 @@ fn diagnostics(
 }
 
 /// RViz markers in the flight-path frame: each wing now (solid) and where
-/// it is advised to fly (translucent), with its drag ratio as text.
+/// it is advised to fly (translucent), with its drag ratio as text, and
+/// around the recommendation its sweet spot's 50 % and 90 % ellipses.
 fn markers(config: &NodeConfig, wings: &[WingAdvice], lead: usize, header: &Header) -> MarkerArray {
     let mut out = vec![Marker {
         header: header.clone(),
@@ -837,6 +959,9 @@ fn markers(config: &NodeConfig, wings: &[WingAdvice], lead: usize, header: &Head
                 0.35,
             ));
         }
+        if k as usize != lead {
+            out.extend(sweet_spot_markers(w, 2 * k, header));
+        }
         out.push(Marker {
             header: header.clone(),
             ns: "labels".into(),
@@ -863,4 +988,57 @@ fn markers(config: &NodeConfig, wings: &[WingAdvice], lead: usize, header: &Head
         });
     }
     MarkerArray { markers: out }
+}
+
+/// A trailer's sweet-spot ellipses (ids `id` and `id + 1` of the
+/// `sweet_spot` namespace), flat discs across the flight path around its
+/// recommendation: none until it has settled.
+fn sweet_spot_markers(w: &WingAdvice, id: i32, header: &Header) -> Vec<Marker> {
+    // A cylinder's axis is its z: turned a quarter about y onto the flight
+    // path (x), then by the long axis's angle about x, so that its y is
+    // the long axis.
+    let (s, c) = (0.5 * w.sweet_spot_angle).sin_cos();
+    let r = std::f64::consts::FRAC_1_SQRT_2;
+    let orientation = Quaternion {
+        x: r * s,
+        y: r * c,
+        z: r * s,
+        w: r * c,
+    };
+    let levels = [
+        (w.sweet_spot_50_long, w.sweet_spot_50_short, 0.2, 0),
+        (w.sweet_spot_90_long, w.sweet_spot_90_short, 0.45, 1),
+    ];
+    let drawn = levels
+        .into_iter()
+        .filter(|(long, short, ..)| long.is_finite() && short.is_finite());
+    drawn
+        .map(|(long, short, alpha, k)| Marker {
+            header: header.clone(),
+            ns: "sweet_spot".into(),
+            id: id + k,
+            r#type: Marker::CYLINDER,
+            action: Marker::ADD,
+            pose: Pose {
+                position: Point {
+                    x: w.dx,
+                    y: w.recommended_dy,
+                    z: w.recommended_dz,
+                },
+                orientation,
+            },
+            scale: Point {
+                x: 2.0 * short,
+                y: 2.0 * long,
+                z: 0.02 * long,
+            },
+            color: ColorRgba {
+                r: 0.1,
+                g: 0.8,
+                b: 0.3,
+                a: alpha,
+            },
+            ..Marker::default()
+        })
+        .collect()
 }

@@ -20,6 +20,7 @@ use nalgebra::{Quaternion as NQuat, UnitQuaternion, Vector3};
 
 use super::config::{NodeConfig, PoseReference};
 use super::msgs::{Odometry, Pose, PoseStamped, Range, Time};
+use super::tf::{TfBuffer, TfError};
 use crate::bounded::echo;
 
 /// The largest |coordinate| of a position, m. f64 resolves 1e9 m to
@@ -46,10 +47,12 @@ pub enum InputError {
     ZeroQuaternion,
     #[error("frame `{got}` is not the expected `{expected}` or `{expected}_ned`")]
     UnknownFrame { got: String, expected: String },
-    #[error("range {range} m is below min_range {min} m or not positive (REP 117: invalid)")]
+    #[error("range {range} m is below min_range {min} m or not positive (REP 117: invalid, discarded)")]
     BelowMinRange { range: f32, min: f32 },
-    #[error("range reads -inf: closer than the sensor's minimum")]
-    TooClose,
+    #[error("range {range} m is above max_range {max} m (REP 117: invalid, discarded)")]
+    AboveMaxRange { range: f32, max: f32 },
+    #[error("range reads -inf (closer than the sensor measures) but min_range is {0} m: no height to clamp it to")]
+    NoMinRange(f32),
     #[error("stamp {got:.3} s is older than the last accepted {last:.3} s")]
     OutOfOrder { got: f64, last: f64 },
     #[error("stamped {0:.3} s ahead of the node's clock (a wall stamp under sim time, or the reverse?)")]
@@ -72,6 +75,8 @@ pub enum InputError {
     Jump { jump: f64, dt: f64, limit: f64 },
     #[error("a second publisher sends this aircraft's poses while the first still does: two sources for one aircraft")]
     TwoWriters,
+    #[error("{0}")]
+    NoTransform(TfError),
 }
 
 /// A pose accepted: position and body axes in ENU (world poses) or in the
@@ -96,6 +101,10 @@ pub struct PoseState {
 pub struct HeightState {
     pub stamp: Time,
     pub height: Option<f64>,
+    /// The reading was −inf, closer than the sensor measures (REP 117):
+    /// `height` is the sensor's `min_range`, an upper bound of the true
+    /// height, said as a warning in `/diagnostics`.
+    pub clamped: bool,
 }
 
 /// An input refused, when.
@@ -122,6 +131,9 @@ pub struct Track {
     last_pose_in: Option<(Time, [f64; 3])>,
     /// The last publisher of a pose, and the node's clock then.
     last_writer: Option<([u8; 16], Time)>,
+    /// Whether the log said already that a −inf range was clamped: it says
+    /// so once, `/diagnostics` every time it reports the height.
+    clamp_logged: bool,
 }
 
 fn secs(t: Time) -> f64 {
@@ -373,26 +385,23 @@ impl Track {
         self.accept_pose(s, (stamp, writer), received, config);
     }
 
-    /// A `sensor_msgs/msg/Range` arrived.
+    /// A `sensor_msgs/msg/Range` arrived. REP 117: −inf is closer than the
+    /// sensor measures, taken as `min_range` (clamped, and flagged); +inf
+    /// is no return (out of ground effect); a finite reading outside
+    /// [`min_range`, `max_range`] (`max_range` 0: unbounded), or not
+    /// positive, is discarded and flagged.
     pub fn on_range(&mut self, msg: &Range, received: Time, config: &NodeConfig) {
         let stamp = stamp_or(msg.header.stamp, received);
-        let r = msg.range;
-        let got = if r.is_nan() {
-            Err(InputError::NonFinite("range"))
-        } else if r == f32::NEG_INFINITY {
-            Err(InputError::TooClose)
-        } else if r <= 0.0 || r < msg.min_range {
-            Err(InputError::BelowMinRange {
-                range: r,
-                min: msg.min_range,
-            })
-        } else {
-            let beyond = r == f32::INFINITY || (msg.max_range > 0.0 && r > msg.max_range);
-            Ok(HeightState {
-                stamp,
-                height: (!beyond).then_some(f64::from(r)),
-            })
-        };
+        let got = height_of(msg).map(|(height, clamped)| HeightState { stamp, height, clamped });
+        if let Ok(h) = &got
+            && h.clamped
+            && !std::mem::replace(&mut self.clamp_logged, true)
+        {
+            tracing::warn!(
+                "an altitude reads -inf (closer than its sensor measures): the height is clamped to its min_range {} m",
+                msg.min_range
+            );
+        }
         let last = self.height.map(|h| h.stamp);
         let got = got.and_then(|h| in_order(h.stamp, last, received, config.stale_timeout_s).map(|_| h));
         self.rejections += u64::from(settle(got, (&mut self.height, &mut self.height_rejected), stamp, false));
@@ -412,6 +421,29 @@ impl Track {
             self.height_rejected = r;
         }
         self.rejections += 1;
+    }
+}
+
+/// The height a Range gives (REP 117), m, `None` beyond the sensor's
+/// reach, and whether it was clamped to `min_range` from −inf.
+fn height_of(msg: &Range) -> Result<(Option<f64>, bool), InputError> {
+    let (r, min, max) = (msg.range, msg.min_range, msg.max_range);
+    if r.is_nan() {
+        Err(InputError::NonFinite("range"))
+    } else if r == f32::NEG_INFINITY {
+        if min > 0.0 && min.is_finite() {
+            Ok((Some(f64::from(min)), true))
+        } else {
+            Err(InputError::NoMinRange(min))
+        }
+    } else if r == f32::INFINITY {
+        Ok((None, false))
+    } else if r <= 0.0 || r < min {
+        Err(InputError::BelowMinRange { range: r, min })
+    } else if max > 0.0 && r > max {
+        Err(InputError::AboveMaxRange { range: r, max })
+    } else {
+        Ok((Some(f64::from(r)), false))
     }
 }
 
@@ -448,15 +480,60 @@ impl Inputs {
     }
 
     /// Hands `msg`, published by `writer`, to the track of `aircraft`;
-    /// `received` is the node's clock at arrival.
-    pub fn apply(&mut self, aircraft: usize, (msg, writer): (&InputMsg, Writer), received: Time, config: &NodeConfig) {
+    /// `received` is the node's clock at arrival. A world pose in a frame
+    /// other than `world_frame` is brought into it through `tf` first, or
+    /// refused naming the frame.
+    pub fn apply(
+        &mut self,
+        aircraft: usize,
+        (msg, writer): (&InputMsg, Writer),
+        received: Time,
+        (config, tf): (&NodeConfig, &TfBuffer),
+    ) {
         let t = &mut self.tracks[aircraft];
-        match msg {
+        let moved = match in_world(msg, tf, received, config) {
+            Ok(moved) => moved,
+            Err(why) => return t.refuse(true, received, why),
+        };
+        match moved.as_ref().unwrap_or(msg) {
             InputMsg::Pose(m) => t.on_pose_from(m, writer, received, config),
             InputMsg::Odometry(m) => t.on_odometry_from(m, writer, received, config),
             InputMsg::Range(m) => t.on_range(m, received, config),
         }
     }
+}
+
+/// `msg` with its pose in `world_frame` (ENU) when it is a world pose in
+/// another frame, through `tf` at its stamp; `None`: as it is (in
+/// `world_frame` or its `_ned` twin, relative, or a range).
+fn in_world(
+    msg: &InputMsg,
+    tf: &TfBuffer,
+    received: Time,
+    config: &NodeConfig,
+) -> Result<Option<InputMsg>, InputError> {
+    let (header, pose) = match msg {
+        InputMsg::Pose(m) => (&m.header, &m.pose),
+        InputMsg::Odometry(m) => (&m.header, &m.pose.pose),
+        InputMsg::Range(_) => return Ok(None),
+    };
+    if config.pose_reference != PoseReference::World || frame_is_ned(&header.frame_id, &config.world_frame).is_ok() {
+        return Ok(None);
+    }
+    let world = config.world_frame.strip_suffix("_ned").unwrap_or(&config.world_frame);
+    let stamp = stamp_or(header.stamp, received);
+    let moved = tf
+        .to_world(world, &header.frame_id, stamp, pose)
+        .map_err(InputError::NoTransform)?;
+    let mut msg = msg.clone();
+    let (header, pose) = match &mut msg {
+        InputMsg::Pose(m) => (&mut m.header, &mut m.pose),
+        InputMsg::Odometry(m) => (&mut m.header, &mut m.pose.pose),
+        InputMsg::Range(_) => return Ok(None),
+    };
+    header.frame_id = world.into();
+    *pose = moved;
+    Ok(Some(msg))
 }
 
 #[cfg(test)]
@@ -553,6 +630,68 @@ mod tests {
         ));
         t.on_range(&r(6.0, 3), now, &c);
         assert_eq!(t.height.unwrap().height, Some(6.0));
+    }
+
+    /// REP 117's other readings: −inf is at or below the sensor's minimum
+    /// (clamped to it, and said; refused when the sensor gives none), a
+    /// finite reading above `max_range` is discarded and flagged, the last
+    /// good height kept; `max_range` 0 bounds nothing.
+    #[test]
+    fn ranges_beyond_the_sensor_follow_rep_117() {
+        let (c, now) = (NodeConfig::default(), Time { sec: 9, nanosec: 0 });
+        let r = |range: f32, min: f32, max: f32, sec: i32| Range {
+            header: Header {
+                stamp: Time { sec, nanosec: 0 },
+                frame_id: "alt".into(),
+            },
+            min_range: min,
+            max_range: max,
+            range,
+            ..Range::default()
+        };
+        let mut t = Track::default();
+        t.on_range(&r(f32::NEG_INFINITY, 0.25, 100.0, 1), now, &c);
+        assert_eq!(
+            (t.height, t.height_rejected.clone()),
+            (
+                Some(HeightState {
+                    stamp: Time { sec: 1, nanosec: 0 },
+                    height: Some(0.25),
+                    clamped: true
+                }),
+                None
+            )
+        );
+        t.on_range(&r(40.0, 0.25, 100.0, 2), now, &c);
+        assert_eq!(
+            (t.height.unwrap().height, t.height.unwrap().clamped),
+            (Some(40.0), false)
+        );
+        t.on_range(&r(100.5, 0.25, 100.0, 3), now, &c);
+        assert_eq!(
+            t.height_rejected.as_ref().unwrap().why,
+            InputError::AboveMaxRange {
+                range: 100.5,
+                max: 100.0
+            }
+        );
+        assert_eq!(t.height.unwrap().height, Some(40.0));
+        assert!(
+            t.height_rejected
+                .as_ref()
+                .unwrap()
+                .why
+                .to_string()
+                .contains("discarded")
+        );
+        t.on_range(&r(f32::NEG_INFINITY, 0.0, 100.0, 4), now, &c);
+        assert_eq!(t.height_rejected.as_ref().unwrap().why, InputError::NoMinRange(0.0));
+        t.on_range(&r(500.0, 0.25, 0.0, 5), now, &c);
+        assert_eq!(
+            (t.height.unwrap().height, t.height_rejected.clone()),
+            (Some(500.0), None)
+        );
+        assert_eq!(t.rejections, 2);
     }
 
     fn at(sec: i32, nanosec: u32) -> Time {

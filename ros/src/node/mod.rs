@@ -1,16 +1,22 @@
 //! The ROS 2 node: parameters and the ROS command line ([`params`],
 //! [`args`], [`config`]), the messages ([`msgs`]), the inputs and their
-//! checks ([`inputs`]), the pure cycle that turns them into advice
-//! ([`cycle`]), and its life on DDS ([`ros`]), secured or not
-//! ([`security`]): its clock ([`clock`]), the threads its cycles run on
+//! checks ([`inputs`]), the frames tf2 connects ([`tf`]), the pure cycle
+//! that turns them into advice ([`cycle`]) and the sweet spots it is
+//! published with ([`sweet_spot`]), its [`diagnostics`], its [`lifecycle`]
+//! when managed ([`managed`]), and its life on DDS ([`ros`]), secured or
+//! not ([`security`]): its clock ([`clock`]), the threads its cycles run on
 //! ([`worker`]), what they cost ([`scale`]) and its [`watchdog`].
 
 pub mod args;
 pub mod clock;
 pub mod config;
 pub mod cycle;
+pub mod diagnostics;
+pub mod flight_path;
 pub mod inputs;
+pub mod lifecycle;
 pub mod logging;
+pub mod managed;
 pub mod msgs;
 pub mod optimizer;
 pub mod params;
@@ -19,6 +25,8 @@ pub mod ros;
 pub mod scale;
 pub mod security;
 pub mod sim;
+pub mod sweet_spot;
+pub mod tf;
 pub mod topics;
 pub mod watchdog;
 pub mod worker;

@@ -141,6 +141,28 @@ pub struct Vector3Stamped {
     pub vector: Vector3,
 }
 
+/// `geometry_msgs/msg/Transform`: a child frame's origin and axes in its
+/// parent's.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Transform {
+    pub translation: Vector3,
+    pub rotation: Quaternion,
+}
+
+/// `geometry_msgs/msg/TransformStamped`: `header.frame_id` the parent.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TransformStamped {
+    pub header: Header,
+    pub child_frame_id: String,
+    pub transform: Transform,
+}
+
+/// `tf2_msgs/msg/TFMessage`, on `/tf` and `/tf_static`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TfMessage {
+    pub transforms: Vec<TransformStamped>,
+}
+
 /// `geometry_msgs/msg/Twist`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Twist {
@@ -315,6 +337,7 @@ pub struct Marker {
 impl Marker {
     pub const ARROW: i32 = 0;
     pub const CUBE: i32 = 1;
+    pub const CYLINDER: i32 = 3;
     pub const LINE_LIST: i32 = 5;
     pub const TEXT_VIEW_FACING: i32 = 9;
     pub const ADD: i32 = 0;
@@ -347,6 +370,15 @@ pub struct WingAdvice {
     pub correction_dy: f64,
     pub correction_dz: f64,
     pub predicted_drag_ratio: f64,
+    pub aileron_deg: f64,
+    pub total_drag_ratio: f64,
+    pub predicted_total_drag_ratio: f64,
+    pub predicted_fuel_saving: f64,
+    pub sweet_spot_angle: f64,
+    pub sweet_spot_90_long: f64,
+    pub sweet_spot_90_short: f64,
+    pub sweet_spot_50_long: f64,
+    pub sweet_spot_50_short: f64,
 }
 
 impl WingAdvice {
@@ -372,6 +404,8 @@ pub struct FormationAdvice {
     pub wings: Vec<WingAdvice>,
     pub formation_drag_ratio: f64,
     pub predicted_formation_drag_ratio: f64,
+    pub formation_total_drag_ratio: f64,
+    pub predicted_formation_total_drag_ratio: f64,
     pub evaluations: u32,
     pub cycle_time: f64,
     pub recommendation_stamp: Time,
@@ -398,4 +432,5 @@ messages!(
     DiagnosticArray,
     MarkerArray,
     FormationAdvice,
+    TfMessage,
 );

@@ -2,7 +2,8 @@
 //! newest cycle's formation, runs the next few SQP iterations on it from
 //! its own state ([`advise_from`] with a small iteration budget), stores
 //! the result for the next cycle to publish, and starts again on whatever
-//! formation is newest then. Cycles never wait for it; formations it had no
+//! formation is newest then, with the sweet spots of what has settled
+//! ([`super::sweet_spot`]). Cycles never wait for it; formations it had no
 //! time for are passed over, not queued. Its steps run on a [`Worker`], so
 //! that a step of a large formation does not hold the node's exit.
 
@@ -37,18 +38,28 @@ impl Background {
         let sink = latest.clone();
         rt.spawn(async move {
             let mut warm: Option<WarmStart> = None;
+            let mut last: Option<Recommendation> = None;
             while rx.changed().await.is_ok() {
                 let Some(step) = rx.borrow_and_update().clone() else {
                     continue;
                 };
                 let from = warm.take();
-                let settings = step.settings.step(step.iterations);
-                let job = step.job;
-                let run = move || advise_from(&job.scene, &settings, from.as_ref()).map(|r| (job.stamp, r));
+                let before = last.take();
+                let Step {
+                    job,
+                    settings,
+                    iterations,
+                } = step;
+                let run = move || {
+                    let (advice, next) = advise_from(&job.scene, &settings.step(iterations), from.as_ref())?;
+                    let r = Recommendation::new(job.stamp, advice, &job.scene, &settings, before.as_ref());
+                    Ok::<_, formation_drag::advice::AdviceError>((r, next))
+                };
                 match worker.run(run).await {
-                    Ok(Ok((stamp, (advice, next)))) => {
+                    Ok(Ok((recommendation, next))) => {
                         warm = Some(next);
-                        *sink.lock().unwrap_or_else(|e| e.into_inner()) = Some(Recommendation { stamp, advice });
+                        last = Some(recommendation.clone());
+                        *sink.lock().unwrap_or_else(|e| e.into_inner()) = Some(recommendation);
                     }
                     // The cycle reports the model's failure for the same
                     // formation; the optimiser starts cold on the next.

@@ -4,17 +4,27 @@
 //! `-p name:=value`, served to `ros2 param`, and assembled into a
 //! [`NodeConfig`] by [`Parameters::config`].
 //!
-//! Every parameter is declared with the type of its default. Files and
+//! Every parameter is declared with the type of its default and a
+//! descriptor ([`descriptor`]): its config field's doc comment, its range
+//! where bounded, and `read_only` where the node refuses changes. Files and
 //! `-p` may give an integer for a double (as YAML writes `20` for `20.0`);
 //! any other type change is an error naming the parameter.
+//!
+//! A file's keys for this node by name (`formation_drag_node`, `/ns/node`)
+//! must all be parameters of it: an unknown one is a typo, refused. Keys
+//! under a wildcard (`/**`, `/ns/*`) are shared with other nodes, as one
+//! file for a whole launch is: those this node does not declare are left
+//! to the others, with one warning per file, as rcl ignores overrides no
+//! one declares.
 
 use std::collections::BTreeMap;
 
 use ros2_client::ParameterValue;
+use ros2_client::parameters::{NumericRange, ParameterDescriptor};
 use serde_json::{Map, Number, Value as Json};
 use serde_norway::Value as Yaml;
 
-use super::config::{ConfigError, NodeConfig};
+use super::config::{self, ConfigError, NodeConfig, Range};
 
 /// A parameters file that cannot be read, or parameters that cannot be
 /// loaded.
@@ -73,10 +83,41 @@ fn read_only(name: &str) -> bool {
         "input_depth",
         "publish_markers",
         "optimizer.background",
+        "managed",
     ]
     .contains(&name)
         || name.starts_with("topics.")
         || name.starts_with("wing.")
+}
+
+/// What `ros2 param describe` shows of the parameter `name` (declared as
+/// `value`): [`config::description`], [`config::range`] and [`read_only`].
+pub fn descriptor(name: &str, value: &ParameterValue) -> ParameterDescriptor {
+    let range = match config::range(name) {
+        Some(Range::Float([from_value, to_value])) => NumericRange::FloatingPointRange {
+            from_value,
+            to_value,
+            step: 0.0,
+        },
+        Some(Range::Integer([from_value, to_value])) => NumericRange::IntegerRange {
+            from_value,
+            to_value,
+            step: 0,
+        },
+        None => NumericRange::NotSpecified,
+    };
+    ParameterDescriptor {
+        description: config::description(name).unwrap_or_default(),
+        read_only: read_only(name),
+        range,
+        ..ParameterDescriptor::from_value(name, value)
+    }
+}
+
+/// Whether a parameters-file key is shared with other nodes (its last
+/// token a wildcard: `/**`, `/*`, `/ns/*`) rather than naming one.
+fn shared_key(pattern: &str) -> bool {
+    matches!(pattern.rsplit('/').next(), Some("*" | "**"))
 }
 
 /// The longest string and the most array elements a parameter may take:
@@ -367,8 +408,9 @@ impl Parameters {
     }
 
     /// Reads a parameters file for the node `fqn`: every top-level key
-    /// that matches it, in file order, later keys winning.
-    pub fn load_file(&mut self, path: &str, text: &str, fqn: &str) -> Result<(), ParamError> {
+    /// that matches it, in file order, later keys winning. Returns the
+    /// names under shared keys that this node does not declare, ignored.
+    pub fn load_file(&mut self, path: &str, text: &str, fqn: &str) -> Result<Vec<String>, ParamError> {
         let file_err = |why: String| ParamError::File { path: path.into(), why };
         formation_drag::scene::check_yaml_depth(text).map_err(file_err)?;
         let doc: Yaml = serde_norway::from_str(text).map_err(|e| file_err(e.to_string()))?;
@@ -378,6 +420,7 @@ impl Parameters {
             ));
         };
         let mut leaves = Vec::new();
+        let mut ignored = Vec::new();
         for (key, body) in &nodes {
             let Some(pattern) = key.as_str() else {
                 return Err(file_err(format!("node key {key:?} is not a string")));
@@ -389,15 +432,27 @@ impl Parameters {
                 .as_mapping()
                 .and_then(|m| m.get("ros__parameters"))
                 .ok_or_else(|| file_err(format!("`{pattern}` has no `ros__parameters` mapping")))?;
-            flatten_yaml("", params, &mut leaves);
+            let mut these = Vec::new();
+            flatten_yaml("", params, &mut these);
+            leaves.extend(these.into_iter().map(|(name, y)| (name, y, shared_key(pattern))));
         }
         // Aircraft ids first: they declare `aircraft.<id>.*`.
-        leaves.sort_by_key(|(name, _)| name != "aircraft_ids" && !name.starts_with("wing."));
-        for (name, y) in leaves {
+        leaves.sort_by_key(|(name, ..)| name != "aircraft_ids" && !name.starts_with("wing."));
+        for (name, y, shared) in leaves {
             let v = from_yaml(&name, &y)?;
-            self.set_loading(&name, v)?;
+            match self.set_loading(&name, v) {
+                Err(ParamError::Unknown(_)) if shared => ignored.push(name),
+                done => done?,
+            }
         }
-        Ok(())
+        if !ignored.is_empty() {
+            tracing::warn!(
+                "{path}: ignoring {} parameter(s) this node does not declare, under a key shared with other nodes: {}",
+                ignored.len(),
+                crate::bounded::echo(&ignored.join(", "))
+            );
+        }
+        Ok(ignored)
     }
 
     /// Applies `-p name:=value` (the value parsed as YAML, as rcl does).

@@ -5,13 +5,17 @@
 //! applied, then the clock moves to it and a cycle runs if one is due
 //! ([`Ticker`]): what the live node sees when a player publishes a time
 //! slot's messages and then its `/clock` tick. `cycle_time` stays 0.
+//! `/tf` and `/tf_static` in the bag place poses in other frames, as they
+//! do live; a bag without them replays as before, bit for bit, and the
+//! output has no `/tf` (the replay writes the advice, not the frames).
 
 use super::args::{Naming, RosArgs};
 use super::config::NodeConfig;
 use super::cycle::{self, CycleOutput, NODE_NAME, Ticker};
 use super::inputs::{InputError, InputMsg, Inputs};
-use super::msgs::{Odometry, PoseStamped, Range, Time};
-use super::topics::{self, InputTopic, Kind, type_name};
+use super::msgs::{Odometry, PoseStamped, Range, TfMessage, Time};
+use super::tf::TfBuffer;
+use super::topics::{self, InputTopic, Kind, TF, TF_STATIC_TOPIC, TF_TOPIC, type_name};
 use crate::bag::{BagError, BagReader, Topic, cdr};
 use formation_drag::advice::settings::ValidSettings;
 
@@ -25,6 +29,9 @@ pub struct Summary {
     pub inputs: usize,
     /// Messages that did not decode as their topic's type.
     pub undecodable: usize,
+    /// Transforms of `/tf` and `/tf_static` the frames refused (a NaN, a
+    /// loop, a frame given two parents).
+    pub transforms_refused: usize,
     /// Messages applied late, at the clock of the message before them,
     /// because they were further out of log-time order than the reader's
     /// window ([`BagReader`]).
@@ -38,25 +45,36 @@ pub fn naming() -> Naming {
     Naming::new(&RosArgs::default(), NODE_NAME)
 }
 
+/// Where a bag topic's messages go.
+#[derive(Clone, Debug)]
+enum Route {
+    Input(InputTopic),
+    /// `/tf` (or with `true`, `/tf_static`): into the frames.
+    Tf(bool),
+}
+
 /// Which input each bag topic is, and notes on the others: routes the
 /// topics of `topics` past those already in `routes`.
-fn route(
-    topics: &[Topic],
-    wanted: &[InputTopic],
-    routes: &mut Vec<Option<InputTopic>>,
-    notes: &mut Vec<(String, String)>,
-) {
+fn route(topics: &[Topic], wanted: &[InputTopic], routes: &mut Vec<Option<Route>>, notes: &mut Vec<(String, String)>) {
     for t in &topics[routes.len().min(topics.len())..] {
-        let route = match wanted.iter().find(|w| w.name == t.name) {
-            Some(w) if t.ty == type_name(w.kind.ros_type()) && t.serialization_format == "cdr" => Some(w.clone()),
-            Some(w) => {
+        let tf = [(TF_TOPIC, false), (TF_STATIC_TOPIC, true)]
+            .into_iter()
+            .find(|(name, _)| t.name == *name)
+            .map(|(_, is_static)| (Route::Tf(is_static), TF));
+        let found = tf.or_else(|| {
+            let w = wanted.iter().find(|w| w.name == t.name)?;
+            Some((Route::Input(w.clone()), w.kind.ros_type()))
+        });
+        let route = match found {
+            Some((r, ty)) if t.ty == type_name(ty) && t.serialization_format == "cdr" => Some(r),
+            Some((_, ty)) => {
                 notes.push((
                     t.name.clone(),
                     format!(
                         "type {} ({}), expected {} (cdr): not used",
                         t.ty,
                         t.serialization_format,
-                        type_name(w.kind.ros_type())
+                        type_name(ty)
                     ),
                 ));
                 None
@@ -99,6 +117,7 @@ pub fn replay<E: From<BagError>>(
     let mut summary = Summary::default();
     route(bag.topics(), &wanted, &mut routes, &mut summary.ignored);
     let mut inputs = Inputs::new(config);
+    let mut tf = TfBuffer::default();
     let mut ticker = Ticker::default();
     let period = cycle::period_ns(config.rate_hz);
     let mut state = None;
@@ -115,16 +134,26 @@ pub fn replay<E: From<BagError>>(
             if msg.topic >= routes.len() {
                 route(bag.topics(), &wanted, &mut routes, &mut summary.ignored);
             }
-            if let Some(input) = &routes[msg.topic] {
-                summary.inputs += 1;
-                match decode(input.kind, &msg.data) {
-                    Ok(decoded) => inputs.apply(input.aircraft, (&decoded, None), now, config),
-                    Err(e) => {
-                        summary.undecodable += 1;
-                        let why = InputError::Undecodable(e.to_string());
-                        inputs.tracks[input.aircraft].refuse(input.kind != Kind::Range, now, why);
+            match &routes[msg.topic] {
+                Some(Route::Input(input)) => {
+                    summary.inputs += 1;
+                    match decode(input.kind, &msg.data) {
+                        Ok(decoded) => inputs.apply(input.aircraft, (&decoded, None), now, (config, &tf)),
+                        Err(e) => {
+                            summary.undecodable += 1;
+                            let why = InputError::Undecodable(e.to_string());
+                            inputs.tracks[input.aircraft].refuse(input.kind != Kind::Range, now, why);
+                        }
                     }
                 }
+                Some(Route::Tf(is_static)) => {
+                    summary.inputs += 1;
+                    match cdr::decode::<TfMessage>(&msg.data) {
+                        Ok(m) => summary.transforms_refused += tf.add(&m, *is_static).len(),
+                        Err(_) => summary.undecodable += 1,
+                    }
+                }
+                None => {}
             }
             match bag.next().transpose()? {
                 Some(n) if n.log_time.max(clock) == t => m = Some(n),

@@ -1,7 +1,10 @@
 //! The node on ROS 2: ros2-client (RustDDS) under tokio. It subscribes to
 //! every aircraft's inputs, runs [`cycle::run`] on a timer (wall time, or
 //! `/clock` with `use_sim_time`), publishes the outputs and serves its
-//! parameters, validating every change before it is applied.
+//! parameters, validating every change before it is applied. It takes
+//! `/tf` and `/tf_static` ([`super::tf`]), broadcasts the leader's
+//! flight-path frame, and, managed, follows its lifecycle
+//! ([`super::managed`]).
 //!
 //! The tick loop never waits on anything but its wake-ups: a cycle runs on
 //! a [`Worker`] while the loop goes on listening, so that a signal ends the
@@ -26,15 +29,20 @@ use super::args::{ArgsError, Naming, RosArgs};
 use super::clock::{Jump, NodeClock};
 use super::config::{InputReliability, NodeConfig};
 use super::cycle::{self, CycleOutput, NODE_NAME};
+use super::diagnostics::Updater;
 use super::inputs::{InputError, InputMsg, Inputs, Writer};
+use super::lifecycle::Lifecycle;
 use super::logging::Rosout;
+use super::managed;
 use super::msgs::{
-    Clock, DiagnosticArray, DiagnosticStatus, Float64, FormationAdvice, Header, MarkerArray, Time, Vector3Stamped,
+    Clock, DiagnosticArray, DiagnosticStatus, Float64, FormationAdvice, Header, MarkerArray, PoseStamped, TfMessage,
+    Time, Vector3Stamped,
 };
 use super::optimizer::Background;
-use super::params::{LoadError, ParamError, Parameters};
+use super::params::{self, LoadError, ParamError, Parameters};
 use super::scale;
 use super::security::{self, SecurityEnv, SecurityError};
+use super::tf::TfBuffer;
 use super::topics::{self, Kind, OutputTopics, RosType};
 use super::watchdog::{Stalled, Watchdog};
 use super::worker::{Worker, WorkerError};
@@ -256,6 +264,9 @@ struct Outputs {
     advice: Publisher<FormationAdvice>,
     drag_ratio: Vec<Publisher<Float64>>,
     offset: Vec<Publisher<Vector3Stamped>>,
+    setpoint: Vec<Publisher<PoseStamped>>,
+    /// `/tf`: the leader's flight-path frame.
+    tf: Publisher<TfMessage>,
     diagnostics: Publisher<DiagnosticArray>,
     markers: Option<Publisher<MarkerArray>>,
 }
@@ -277,6 +288,12 @@ impl Outputs {
                 .iter()
                 .map(|n| publisher(node, n, topics::VECTOR3_STAMPED, &q))
                 .collect::<Result<_, _>>()?,
+            setpoint: names
+                .setpoint
+                .iter()
+                .map(|n| publisher(node, n, topics::POSE, &q))
+                .collect::<Result<_, _>>()?,
+            tf: publisher(node, topics::TF_TOPIC, topics::TF, &tf_qos(false))?,
             diagnostics: publisher(node, &names.diagnostics, topics::DIAGNOSTICS, &q)?,
             markers: match &names.markers {
                 Some(n) => Some(publisher(node, n, topics::MARKERS, &q)?),
@@ -285,8 +302,9 @@ impl Outputs {
         })
     }
 
-    /// Publishes a cycle's messages; whether its advice went out.
-    fn publish(&self, out: CycleOutput) -> bool {
+    /// Publishes a cycle's messages, and `/diagnostics` when they are
+    /// due; whether its advice went out.
+    fn publish(&self, out: CycleOutput, diagnostics: Option<DiagnosticArray>) -> bool {
         fn send<M: Serialize + std::fmt::Debug>(p: &Publisher<M>, m: M, what: &str) -> bool {
             p.publish(m)
                 .map_err(|e| tracing::warn!("cannot publish {what}: {e:?}"))
@@ -298,7 +316,17 @@ impl Outputs {
         for (p, m) in self.offset.iter().zip(out.offsets) {
             send(p, m, "an offset");
         }
-        send(&self.diagnostics, out.diagnostics, "diagnostics");
+        if let Some(t) = out.flight_path {
+            send(&self.tf, TfMessage { transforms: vec![t] }, "the flight-path frame");
+        }
+        for (p, m) in self.setpoint.iter().zip(out.setpoints) {
+            if let Some(m) = m {
+                send(p, m, "a setpoint");
+            }
+        }
+        if let Some(d) = diagnostics {
+            send(&self.diagnostics, d, "diagnostics");
+        }
         if let Some(p) = &self.markers {
             send(p, out.markers, "markers");
         }
@@ -312,13 +340,14 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// The node's options: its parameters declared, and the callbacks that
+/// The node's options: its parameters declared with their descriptors
+/// ([`params::descriptor`]), and the callbacks that
 /// validate a change (`validator`) and apply it, waking the cycle loop
 /// (`changed`) so that a new rate applies at once.
 fn node_options(params: &Parameters, shared: &Arc<Mutex<Shared>>, changed: &Arc<tokio::sync::Notify>) -> NodeOptions {
     let mut options = NodeOptions::new().enable_rosout(true);
     for (name, value) in params.iter() {
-        options = options.declare_parameter(name, value.clone());
+        options = options.declare_parameter_with_descriptor(name, value.clone(), params::descriptor(name, value));
     }
     let (v, a, notify) = (shared.clone(), shared.clone(), changed.clone());
     options
@@ -352,6 +381,8 @@ fn node_options(params: &Parameters, shared: &Arc<Mutex<Shared>>, changed: &Arc<
 struct Live {
     shared: Arc<Mutex<Shared>>,
     inputs: Arc<Mutex<Inputs>>,
+    /// What `/tf` and `/tf_static` told.
+    tf: Arc<Mutex<TfBuffer>>,
     clock: Arc<Mutex<NodeClock>>,
     watchdog: Arc<Mutex<Watchdog>>,
 }
@@ -363,6 +394,7 @@ impl Live {
         tracing::warn!("{jump}: the input history is cleared");
         let config = lock(&self.shared).config.clone();
         *lock(&self.inputs) = Inputs::new(&config);
+        lock(&self.tf).restart();
         lock(&self.watchdog).time_jumped();
     }
 }
@@ -382,19 +414,20 @@ fn subscribe_inputs(
         let a = input.aircraft;
         // Runs `f` on the inputs at the node's time now, with the
         // configuration as it is now.
-        let with_inputs = Arc::new(move |f: &dyn Fn(&mut Inputs, Time, &NodeConfig)| {
+        let with_inputs = Arc::new(move |f: &dyn Fn(&mut Inputs, Time, &NodeConfig, &TfBuffer)| {
             let config = lock(&l.shared).config.clone();
             let clock = *lock(&l.clock);
             if !clock.sim() {
                 lock(&l.watchdog).input(Instant::now());
             }
-            f(&mut lock(&l.inputs), clock.now(wall_now()).unwrap_or_default(), &config);
+            let now = clock.now(wall_now()).unwrap_or_default();
+            f(&mut lock(&l.inputs), now, &config, &lock(&l.tf));
         });
         let apply = with_inputs.clone();
-        let feed = move |m: InputMsg, w: Writer| apply(&|i, t, c| i.apply(a, (&m, w), t, c));
+        let feed = move |m: InputMsg, w: Writer| apply(&|i, t, c, tf| i.apply(a, (&m, w), t, (c, tf)));
         let pose = input.kind != Kind::Range;
         let refuse = move |why: String| {
-            with_inputs(&|i, t, _| i.tracks[a].refuse(pose, t, InputError::Undecodable(why.clone())))
+            with_inputs(&|i, t, _, _| i.tracks[a].refuse(pose, t, InputError::Undecodable(why.clone())))
         };
         let (name, ty) = (&input.name, input.kind.ros_type());
         match input.kind {
@@ -458,6 +491,41 @@ fn subscribe_clock(
     Ok(clock_rx)
 }
 
+/// Subscribes to `/tf` and `/tf_static` with tf2's listener QoS (reliable,
+/// keep last 100; the static ones transient local): each transform goes to
+/// the buffer, one it refuses is said in the log (at most every ten
+/// seconds).
+fn subscribe_tf(rt: &tokio::runtime::Handle, node: &mut Node, live: &Live) -> Result<(), NodeError> {
+    for (name, is_static) in [(topics::TF_TOPIC, false), (topics::TF_STATIC_TOPIC, true)] {
+        let tf = live.tf.clone();
+        let mut warnings = RateLimited::new(Duration::from_secs(10));
+        let take = move |m: TfMessage, _: Writer| {
+            let refused = lock(&tf).add(&m, is_static);
+            if let Some(first) = refused.first()
+                && warnings.allow(Instant::now()).is_some()
+            {
+                tracing::warn!("{name}: {first} (refused; {} in this message)", refused.len());
+            }
+        };
+        subscribe::<TfMessage, _, _>(rt, node, name, topics::TF, &tf_qos(is_static), (take, |_| ()))?;
+    }
+    Ok(())
+}
+
+/// tf2's QoS: reliable, keep last 100; `/tf_static` transient local.
+fn tf_qos(is_static: bool) -> QosProfile {
+    let q = QosProfile::publisher_default()
+        .reliability(Reliability::Reliable {
+            when_full: WhenFull::DEFAULT,
+        })
+        .history(History::KeepLast { depth: 100 });
+    if is_static {
+        q.durability(Durability::TransientLocal)
+    } else {
+        q.durability(Durability::Volatile)
+    }
+}
+
 /// Runs the node until Ctrl-C (SIGINT) or SIGTERM: sets up its entities
 /// (its log then also on `/rosout`), then runs the tick loop. Ends with
 /// [`NodeError::Stalled`] when the watchdog finds it silent.
@@ -502,6 +570,7 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
     let live = Live {
         shared,
         inputs: Arc::new(Mutex::new(Inputs::new(&config))),
+        tf: Arc::new(Mutex::new(TfBuffer::default())),
         clock: Arc::new(Mutex::new(NodeClock::new(config.use_sim_time))),
         watchdog: Arc::new(Mutex::new(Watchdog::new(
             Instant::now(),
@@ -512,7 +581,12 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
     let handle = rt.handle().clone();
     subscribe_inputs(&handle, &mut node, (&config, &naming), &live)?;
     let clock = subscribe_clock(&handle, &mut node, &live)?;
+    subscribe_tf(&handle, &mut node, &live)?;
     let outputs = Outputs::new(&mut node, &config, &naming)?;
+    let lifecycle = config.managed.then(|| Arc::new(Mutex::new(Lifecycle::default())));
+    if let Some(l) = &lifecycle {
+        managed::start(&handle, &mut node, &naming.fqn(), l, &changed)?;
+    }
 
     let spinner = node.spinner().map_err(ros("spinner"))?;
     rt.spawn(async move {
@@ -537,6 +611,8 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
         changed,
         clock,
         outputs,
+        updater: Updater::new(&naming),
+        lifecycle,
         worker: Worker::spawn("formation_drag cycle")?,
         background: Background::spawn(&rt, Worker::spawn("formation_drag optimiser")?),
     };
@@ -563,6 +639,10 @@ struct Ticks {
     /// `/clock`'s ticks.
     clock: tokio::sync::watch::Receiver<Option<Time>>,
     outputs: Outputs,
+    /// Which cycles publish `/diagnostics`, named how.
+    updater: Updater,
+    /// A managed node's lifecycle: it cycles only while active.
+    lifecycle: Option<Arc<Mutex<Lifecycle>>>,
     /// Where cycles run.
     worker: Worker,
     background: Background,
@@ -612,7 +692,13 @@ impl Ticks {
         let listen = |kind| tokio::signal::unix::signal(kind).map_err(|e| NodeError::Ros(format!("signal: {e}")));
         let mut sigterm = listen(tokio::signal::unix::SignalKind::terminate())?;
         let mut sigint = listen(tokio::signal::unix::SignalKind::interrupt())?;
+        let mut was_active = true;
         loop {
+            let active = self.active();
+            if active && !was_active {
+                lock(&self.live.watchdog).resumed(Instant::now());
+            }
+            was_active = active;
             let config = lock(&self.live.shared).config.clone();
             let rate_hz = config.rate_hz;
             let use_sim = matches!(node.get_parameter("use_sim_time"), Some(ParameterValue::Boolean(true)));
@@ -659,6 +745,8 @@ impl Ticks {
                 }
             };
             match wake {
+                // Inactive: no cycle, nothing published.
+                Wake::Tick(_) if !active => timing.last_tick = None,
                 Wake::Tick(now) => {
                     // Ticks that passed since the last cycle without one: a
                     // cycle overran, and the timer skipped them rather than
@@ -678,7 +766,11 @@ impl Ticks {
                 Wake::Again => {}
             }
             let dds_alive = self.participant.threads_alive();
-            let stalled = lock(&self.live.watchdog).stalled(Instant::now(), dds_alive);
+            let stalled = if active {
+                lock(&self.live.watchdog).stalled(Instant::now(), dds_alive)
+            } else {
+                (!dds_alive).then_some(Stalled::DdsStopped)
+            };
             if let Some(stalled) = stalled {
                 self.report(&stalled);
                 return Err(stalled.into());
@@ -690,6 +782,12 @@ impl Ticks {
             tracing::info!("shutting down");
         }
         Ok(())
+    }
+
+    /// Whether the node publishes: always, unless it is a managed node not
+    /// active.
+    fn active(&self) -> bool {
+        self.lifecycle.as_ref().is_none_or(|l| lock(l).active())
     }
 
     /// Starts a cycle at `now` on the worker, on the inputs and the
@@ -723,7 +821,7 @@ impl Ticks {
 
     /// Publishes a cycle's messages and hands its formation to the
     /// background optimiser. Returns the state for the next.
-    fn finish(&self, p: Pending, out: Result<CycleOutput, WorkerError>) -> Option<cycle::CycleState> {
+    fn finish(&mut self, p: Pending, out: Result<CycleOutput, WorkerError>) -> Option<cycle::CycleState> {
         let mut out = match out {
             Ok(out) => out,
             Err(e) => {
@@ -732,6 +830,11 @@ impl Ticks {
             }
         };
         let state = std::mem::take(&mut out.state);
+        if !self.active() {
+            // Deactivated while the cycle ran: a managed node's inactive
+            // publishers drop what they are given.
+            return Some(state);
+        }
         if let (Some(job), Some((settings, iterations))) = (out.job.take(), &p.beside) {
             self.background.submit(job, settings, *iterations);
         }
@@ -741,7 +844,9 @@ impl Ticks {
             p.now.to_nanos() as f64 * 1e-9,
             out.advice.cycle_time
         );
-        if self.outputs.publish(out) {
+        let config = lock(&self.live.shared).config.clone();
+        let diagnostics = self.updater.due(&out.diagnostics, p.now, &config);
+        if self.outputs.publish(out, diagnostics) {
             lock(&self.live.watchdog).published(Instant::now(), p.now);
         }
         Some(state)
@@ -750,11 +855,12 @@ impl Ticks {
     /// Says in the log and on `/diagnostics` that the node stalled.
     fn report(&self, stalled: &Stalled) {
         tracing::error!("{stalled}");
+        let config = lock(&self.live.shared).config.clone();
         let status = DiagnosticStatus {
             level: DiagnosticStatus::ERROR,
-            name: format!("{NODE_NAME}: watchdog"),
+            name: self.updater.name("watchdog", &config),
             message: stalled.to_string(),
-            hardware_id: String::new(),
+            hardware_id: config.leader.clone(),
             values: Vec::new(),
         };
         let diagnostics = DiagnosticArray {

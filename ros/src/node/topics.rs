@@ -1,8 +1,8 @@
 //! The node's topics, resolved once for the live node and the replay: which
 //! input each name carries, and where each output goes, with their ROS types.
 //! [`check`] refuses a configuration in which two of them, or one of them
-//! and a topic every node has (`/rosout`, `/parameter_events`, `/clock`),
-//! resolve to one name: two types on one topic fail in DDS, and one type
+//! and a topic every node has (`/rosout`, `/parameter_events`, `/clock`,
+//! tf2's `/tf` and `/tf_static`), resolve to one name: two types on one topic fail in DDS, and one type
 //! twice (two aircraft's poses on one topic, an output on an input) would
 //! mix what should stay apart.
 
@@ -23,6 +23,11 @@ pub const DIAGNOSTICS: RosType = ("diagnostic_msgs", "DiagnosticArray");
 pub const MARKERS: RosType = ("visualization_msgs", "MarkerArray");
 pub const LOG: RosType = ("rcl_interfaces", "Log");
 pub const PARAMETER_EVENT: RosType = ("rcl_interfaces", "ParameterEvent");
+pub const TF: RosType = ("tf2_msgs", "TFMessage");
+
+/// tf2's topics: the transforms that change, and those that do not.
+pub const TF_TOPIC: &str = "/tf";
+pub const TF_STATIC_TOPIC: &str = "/tf_static";
 
 /// Two of the node's topics resolve to one name.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -90,10 +95,27 @@ pub fn inputs(config: &NodeConfig, naming: &Naming) -> Vec<InputTopic> {
 /// The output topics, resolved.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct OutputTopics {
+    /// `formation_drag_msgs/msg/FormationAdvice`: everything below, and more.
     pub advice: String,
-    /// Per aircraft, in `aircraft_ids` order.
+    /// Per aircraft, in `aircraft_ids` order: `<id>/drag_ratio`,
+    /// `std_msgs/msg/Float64`, its induced-drag ratio to flying solo now.
     pub drag_ratio: Vec<String>,
+    /// `<id>/recommended_offset`, `geometry_msgs/msg/Vector3Stamped` in the
+    /// leader's flight-path frame `<leader>/flight_path` (origin the
+    /// leader's root quarter chord; x aft along its horizontal heading,
+    /// y starboard, z up; m): x is the aircraft's *current* distance aft
+    /// (the advice never moves it), y and z the *recommended* lateral and
+    /// vertical offsets. The leader's is (0, 0, 0); NaN where unknown.
     pub offset: Vec<String>,
+    /// `<id>/formation_setpoint`, `geometry_msgs/msg/PoseStamped` in
+    /// `world_frame` (ENU, m): the world position of the recommended offset
+    /// above (current x, recommended y and z), level and heading with the
+    /// leader, stamped with the poses it was computed from. Trailers only,
+    /// only while their recommendation is settled (status `ok` or
+    /// `at_bound`), and only with world poses.
+    pub setpoint: Vec<String>,
+    /// `diagnostic_msgs/msg/DiagnosticArray`, every
+    /// `diagnostic_updater.period`.
     pub diagnostics: String,
     /// Absent unless `publish_markers`.
     pub markers: Option<String>,
@@ -112,6 +134,7 @@ impl OutputTopics {
             advice: naming.resolve(&config.topics.advice),
             drag_ratio: per(&config.topics.drag_ratio),
             offset: per(&config.topics.recommended_offset),
+            setpoint: per(&config.topics.formation_setpoint),
             diagnostics: naming.resolve(&config.topics.diagnostics),
             markers: config.publish_markers.then(|| naming.resolve(&config.topics.markers)),
         }
@@ -132,6 +155,8 @@ pub fn check(config: &NodeConfig, naming: &Naming) -> Result<(), Collision> {
             "the parameter events".into(),
         ),
         ("/clock".into(), CLOCK, "the clock (use_sim_time)".into()),
+        (TF_TOPIC.into(), TF, "tf2's transforms".into()),
+        (TF_STATIC_TOPIC.into(), TF, "tf2's static transforms".into()),
     ];
     let mut add = |name: String, ty: RosType, what: String| {
         let note = match naming.remap_of(&name) {
@@ -162,6 +187,8 @@ pub fn check(config: &NodeConfig, naming: &Naming) -> Result<(), Collision> {
         );
         let what = format!("{id}'s recommended offset (topics.recommended_offset");
         add(format!("{id}/{}", t.recommended_offset), VECTOR3_STAMPED, what);
+        let what = format!("{id}'s setpoint (topics.formation_setpoint");
+        add(format!("{id}/{}", t.formation_setpoint), POSE, what);
     }
     add(
         t.diagnostics.clone(),

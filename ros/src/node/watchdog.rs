@@ -92,6 +92,14 @@ impl Watchdog {
         self.published_at = None;
     }
 
+    /// The node starts advising again at `now` (a managed node activated):
+    /// its silence before was asked for.
+    pub fn resumed(&mut self, now: Instant) {
+        self.published = now;
+        self.published_at = None;
+        self.activity = None;
+    }
+
     /// An input arrived at `now` (on wall time).
     pub fn input(&mut self, now: Instant) {
         self.activity = Some(now);

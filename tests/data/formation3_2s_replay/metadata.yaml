@@ -7,7 +7,7 @@ rosbag2_bagfile_information:
     nanoseconds: 1950000000
   starting_time:
     nanoseconds_since_epoch: 1000000000
-  message_count: 360
+  message_count: 402
   topics_with_message_count:
   - topic_metadata:
       name: /drag_advice
@@ -59,12 +59,26 @@ rosbag2_bagfile_information:
       type_description_hash: ''
     message_count: 40
   - topic_metadata:
+      name: /left1/formation_setpoint
+      type: geometry_msgs/msg/PoseStamped
+      serialization_format: cdr
+      offered_qos_profiles: ''
+      type_description_hash: ''
+    message_count: 40
+  - topic_metadata:
+      name: /right1/formation_setpoint
+      type: geometry_msgs/msg/PoseStamped
+      serialization_format: cdr
+      offered_qos_profiles: ''
+      type_description_hash: ''
+    message_count: 40
+  - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
       serialization_format: cdr
       offered_qos_profiles: ''
       type_description_hash: ''
-    message_count: 40
+    message_count: 2
   - topic_metadata:
       name: /drag_markers
       type: visualization_msgs/msg/MarkerArray
@@ -80,6 +94,6 @@ rosbag2_bagfile_information:
       nanoseconds_since_epoch: 1000000000
     duration:
       nanoseconds: 1950000000
-    message_count: 360
+    message_count: 402
   custom_data: null
   ros_distro: jazzy

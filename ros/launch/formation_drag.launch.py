@@ -1,0 +1,1 @@
+../../launch_scripts/formation_drag.launch.py

@@ -1,0 +1,115 @@
+//! The leader's flight-path frame in the world, as one cycle placed it:
+//! what turns an offset (x aft, y starboard, z up, from the leader's root
+//! quarter chord, m) into a world position, for the setpoints
+//! (`<id>/formation_setpoint`).
+//!
+//! The frame's origin is the leader's position at the cycle's pose
+//! instant (every pose moved to it, `time_align`), its x axis aft along
+//! the leader's horizontal heading, z up, y starboard; world positions are
+//! ENU (REP 103), in `world_frame` without a `_ned` suffix.
+
+use super::config::NodeConfig;
+use super::msgs::{PoseStamped, Quaternion, Time, WingAdvice};
+
+/// The flight-path frame of one cycle, in world ENU.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlightPath {
+    /// The leader's position, m.
+    pub origin: [f64; 3],
+    /// Unit horizontal vectors of the frame's x (aft) and y (starboard).
+    pub aft: [f64; 2],
+    pub starboard: [f64; 2],
+    /// The instant of the poses it was placed from.
+    pub stamp: Time,
+}
+
+impl FlightPath {
+    /// The world position of `offset` (aft, starboard, up), m.
+    pub fn to_world(&self, [x, y, z]: [f64; 3]) -> [f64; 3] {
+        let (a, s, o) = (self.aft, self.starboard, self.origin);
+        [o[0] + x * a[0] + y * s[0], o[1] + x * a[1] + y * s[1], o[2] + z]
+    }
+
+    /// The heading the frame flies, rad from east toward north (ENU yaw).
+    pub fn yaw(&self) -> f64 {
+        (-self.aft[1]).atan2(-self.aft[0])
+    }
+}
+
+/// Whether a trailer's recommendation is settled: an optimum, converged
+/// or on a bound of the allowed offsets (not one trust-region step on the
+/// way to one, nor the best point of an optimiser that stopped).
+pub fn is_settled(status: u8) -> bool {
+    matches!(status, WingAdvice::STATUS_OK | WingAdvice::STATUS_AT_BOUND)
+}
+
+/// The world frame the node's world outputs are in: `world_frame`, ENU.
+pub fn world_frame(config: &NodeConfig) -> &str {
+    config.world_frame.strip_suffix("_ned").unwrap_or(&config.world_frame)
+}
+
+/// Where trailer `w` is advised to fly: the offset it is advised (its
+/// `dx` now, the recommended `dy`, `dz`) in the world, level, heading
+/// with the leader, stamped with the poses `path` was placed from;
+/// `None` for the leader, and while its recommendation is not settled (an
+/// optimum: converged, or on a bound of the allowed offsets).
+pub fn setpoint(path: &FlightPath, w: &WingAdvice, leader: bool, config: &NodeConfig) -> Option<PoseStamped> {
+    let offset = [w.dx, w.recommended_dy, w.recommended_dz];
+    if leader || !is_settled(w.status) || !offset.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    Some(PoseStamped::new(
+        world_frame(config),
+        path.stamp,
+        path.to_world(offset),
+        Quaternion::from_yaw(path.yaw()),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A leader at (100, 200, 50) heading north (aft is south, starboard
+    /// east): 11 m aft, 8 m starboard, 1 m up is (108, 189, 51), heading
+    /// 90°.
+    #[test]
+    fn offsets_land_where_the_flight_path_frame_puts_them() {
+        let path = FlightPath {
+            origin: [100.0, 200.0, 50.0],
+            aft: [0.0, -1.0],
+            starboard: [1.0, 0.0],
+            stamp: Time { sec: 3, nanosec: 0 },
+        };
+        assert_eq!(path.to_world([11.0, 8.0, 1.0]), [108.0, 189.0, 51.0]);
+        assert!((path.yaw() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        let c = NodeConfig {
+            world_frame: "earth_ned".into(),
+            ..NodeConfig::default()
+        };
+        let mut w = WingAdvice {
+            status: WingAdvice::STATUS_AT_BOUND,
+            dx: 11.0,
+            recommended_dy: 8.0,
+            recommended_dz: 1.0,
+            ..WingAdvice::default()
+        };
+        let s = setpoint(&path, &w, false, &c).unwrap();
+        assert_eq!(s.header.frame_id, "earth");
+        assert_eq!(s.header.stamp, path.stamp);
+        assert_eq!(
+            [s.pose.position.x, s.pose.position.y, s.pose.position.z],
+            [108.0, 189.0, 51.0]
+        );
+        let h = std::f64::consts::FRAC_PI_4;
+        assert!((s.pose.orientation.z - h.sin()).abs() < 1e-15 && (s.pose.orientation.w - h.cos()).abs() < 1e-15);
+        assert_eq!(setpoint(&path, &w, true, &c), None);
+        for status in [WingAdvice::STATUS_TRUST_REGION, WingAdvice::STATUS_NOT_CONVERGED] {
+            w.status = status;
+            assert_eq!(setpoint(&path, &w, false, &c), None);
+        }
+        w.status = WingAdvice::STATUS_OK;
+        w.recommended_dz = f64::NAN;
+        assert_eq!(setpoint(&path, &w, false, &c), None);
+    }
+}
