@@ -149,7 +149,18 @@ impl SceneFile {
             Some(section) => typed::<AdviceSettings>(section, "advice.")?,
             None => AdviceSettings::default(),
         };
-        let scene: Scene = typed(doc, "")?;
+        // `advice` was taken out above, so serde's list of the keys a
+        // mistyped one could have meant lacks it: put it back.
+        let top_level_typo = |m: &str| {
+            m.split_once(": ")
+                .is_some_and(|(at, why)| !at.contains(['.', '[']) && why.starts_with("unknown field"))
+        };
+        let scene: Scene = typed(doc, "").map_err(|e| match e {
+            SceneError::Parse(m) if top_level_typo(&m) => {
+                SceneError::Parse(format!("{m}, or `advice` (the optimiser's settings)"))
+            }
+            e => e,
+        })?;
         scene.validate()?;
         scene.check_panel_floor()?;
         Ok(SceneFile {

@@ -146,3 +146,23 @@ fn no_lift_no_ratio_and_a_warning() {
         r.warnings
     );
 }
+
+/// A mistyped top-level key is refused with every key it could have meant,
+/// the `advice` section included (serde's own list lacked it).
+#[test]
+fn a_mistyped_top_level_key_lists_advice_among_the_valid_ones() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/config/scenes/fig11_three_wings.yaml"
+    ))
+    .unwrap();
+    let e = formation_drag::scene::SceneFile::from_yaml(&format!("{text}\nadvise:\n  max_dy: 1.0\n")).unwrap_err();
+    let m = e.to_string();
+    assert!(
+        m.contains("unknown field `advise`") && m.contains("`surfaces`") && m.contains("`advice`"),
+        "{m}"
+    );
+    // A nested key's list is its own struct's, unchanged.
+    let e = formation_drag::scene::SceneFile::from_yaml(&format!("{text}\nadvice:\n  max_dyy: 1.0\n")).unwrap_err();
+    assert!(!e.to_string().contains("or `advice`"), "{e}");
+}

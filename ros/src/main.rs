@@ -46,7 +46,7 @@ enum Command {
     },
     /// Recompute the paper's Table 1 and figures into DIR/report.md.
     Paper {
-        /// Output directory.
+        /// Output directory (relative: under the current directory).
         #[arg(long, default_value = "out/paper")]
         out: PathBuf,
         /// Δz scan step of Table 1, root chords.
@@ -126,8 +126,8 @@ enum Command {
         #[arg(long)]
         csv: Option<PathBuf>,
     },
-    /// Sweep a scene over one or two of Δx, Δy, Δz, h, α; write CSV and an
-    /// SVG line or contour plot of every aircraft's C_D/C_D,s.
+    /// Sweep a scene over one or two of Δx, Δy, Δz, h, α; write CSV, and an
+    /// SVG and PNG line or contour plot of every aircraft's C_D/C_D,s.
     Sweep {
         /// Scene YAML file.
         scene: PathBuf,
@@ -159,7 +159,7 @@ enum Command {
         /// them Δy/c; any other (`m`) labels them Δy (m).
         #[arg(long, default_value = "c")]
         unit: String,
-        /// Output directory.
+        /// Output directory (relative: under the current directory).
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
     },

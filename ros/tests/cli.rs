@@ -90,7 +90,10 @@ fn sweep_writes_csv_svg_and_png() {
         dir.to_str().unwrap(),
     ]);
     assert!(ok, "{err}");
-    assert!(out.contains("4 points"), "{out}");
+    assert!(
+        out.contains("4 points: wrote sweep.csv, sweep.svg and sweep.png in /"),
+        "{out}"
+    );
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5);
     assert!(csv.starts_with("dz,lead_cd_ratio,"));
@@ -188,4 +191,77 @@ fn replay_outputs_are_claimed_first_and_foreign_files_kept() {
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 1 + 40 * 3);
     assert!(out.join("out_0.mcap").is_file() && !dir.join("x.csv.partial").exists());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Replay says what a user would otherwise miss: a scene given as its
+/// parameters is refused (it once ran on the defaults), and aircraft of
+/// `aircraft_ids` the bag holds no pose of are named.
+#[test]
+fn replay_names_a_scene_given_as_params_and_the_aircraft_the_bag_lacks() {
+    let dir = std::env::temp_dir().join(format!("fd-cli-traps-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let replay = |out: &str, params: &str, extra: &[&str]| {
+        let out = dir.join(out);
+        let mut args = vec![
+            "replay",
+            "tests/data/formation3_2s",
+            "--params",
+            params,
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        run(&args)
+    };
+    let (ok, _, err) = replay("scene", "config/scenes/fig11_three_wings.yaml", &[]);
+    assert!(
+        !ok && err.contains("fig11_three_wings.yaml") && err.contains("this is a scene"),
+        "{err}"
+    );
+    assert!(!dir.join("scene").exists());
+    let (ok, text, err) = replay(
+        "ghost",
+        "tests/data/replay_params.yaml",
+        &["-p", "aircraft_ids:=[lead, left1, right1, ghost]"],
+    );
+    assert!(ok, "{err}");
+    assert!(
+        text.contains("the bag holds no pose of ghost: its row said no_data"),
+        "{text}"
+    );
+    let (ok, text, err) = replay("all", "tests/data/replay_params.yaml", &[]);
+    assert!(ok && !text.contains("holds no pose"), "{text}{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The node prints its usage for `--help` and refuses a ROS argument put
+/// before `--ros-args` (it once ran on the defaults): both before it joins
+/// any DDS domain.
+#[test]
+fn the_node_answers_help_and_refuses_a_misplaced_params_file() {
+    let node = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_formation_drag_node"))
+            .current_dir(TOP)
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.success(),
+            String::from_utf8(out.stdout).unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let (ok, out, _) = node(&["--help"]);
+    assert!(
+        ok && out.starts_with("formation_drag_node:") && out.contains("--params-file FILE"),
+        "{out}"
+    );
+    let (ok, _, err) = node(&["--params-file", "config/formation_drag.yaml"]);
+    assert!(
+        !ok && err.contains("`--params-file` is a ROS argument: give it after `--ros-args`"),
+        "{err}"
+    );
+    let (ok, _, err) = node(&["--rate", "3", "--ros-args"]);
+    assert!(!ok && err.contains("unexpected argument `--rate`"), "{err}");
 }

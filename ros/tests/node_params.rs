@@ -335,6 +335,42 @@ fn shared_keys_leave_other_nodes_parameters_and_own_keys_refuse_typos() {
     ));
 }
 
+/// A file that is not a parameters file is refused, not read as one that
+/// sets nothing: a scene (the CLI's input) named as such, and any key that
+/// maps to no `ros__parameters`, this node's or another's.
+#[test]
+fn a_scene_or_a_file_of_other_keys_is_not_a_parameters_file() {
+    let scene = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../config/scenes/fig11_three_wings.yaml"
+    ))
+    .unwrap();
+    let e = Parameters::default().load_file("fig11.yaml", &scene, FQN).unwrap_err();
+    assert!(
+        e.to_string().contains("fig11.yaml") && e.to_string().contains("this is a scene"),
+        "{e}"
+    );
+    for text in [
+        "rate_hz: 5.0\n",
+        "formation_drag_node:\n  rate_hz: 5.0\n",
+        "other_node:\n  params: {a: 1}\nformation_drag_node:\n  ros__parameters: {rate_hz: 5.0}\n",
+    ] {
+        let e = Parameters::default().load_file("f.yaml", text, FQN).unwrap_err();
+        assert!(
+            e.to_string().contains("has no `ros__parameters` mapping"),
+            "{text}: {e}"
+        );
+    }
+    // Another node's file is a parameters file: nothing of it applies.
+    let mut p = Parameters::default();
+    let other = "other_node:\n  ros__parameters: {rate_hz: 5.0}\n";
+    assert_eq!(p.load_file("f.yaml", other, FQN), Ok(vec![]));
+    assert_eq!(
+        p.config().unwrap().rate_hz,
+        Parameters::default().config().unwrap().rate_hz
+    );
+}
+
 /// Every parameter the node declares, per-aircraft ones included, is
 /// described by its config field's doc comment, and marked read-only where
 /// a run-time change is refused.

@@ -268,6 +268,22 @@ fn spot(long: f64, short: f64) -> String {
     }
 }
 
+/// How long `echo` waits in silence before it says what it is waiting for.
+const WAIT_NOTICE: Duration = Duration::from_secs(3);
+
+/// What `echo` says when no advice has come: what it listens to, and the
+/// usual reasons nothing comes.
+fn waiting_notice(topic_name: &str) -> String {
+    let domain = std::env::var("ROS_DOMAIN_ID").unwrap_or_else(|_| "0".into());
+    format!(
+        "echo: waiting for advice on {} (domain {}): no node has published there yet. Is formation_drag_node \
+         running, on this ROS_DOMAIN_ID, and in this namespace? (A node started with -r __ns:=/NS publishes \
+         on /NS/drag_advice: give --topic /NS/drag_advice.)",
+        escaped(topic_name),
+        escaped(&domain)
+    )
+}
+
 /// Prints `count` advice messages from `topic_name` (all: `None`), as a
 /// table or as YAML like `ros2 topic echo`.
 pub fn echo(
@@ -289,13 +305,24 @@ pub fn echo(
         futures::pin_mut!(stream);
         let mut seen = 0;
         let deadline = timeout.map(|s| tokio::time::Instant::now() + Duration::from_secs_f64(s));
+        let mut told = false;
         while count.is_none_or(|c| seen < c) {
-            let next = stream.next();
-            let got = match deadline {
-                Some(d) => tokio::time::timeout_at(d, next)
-                    .await
-                    .map_err(|_| CliError::Usage(format!("no advice on {topic_name} within the timeout")))?,
-                None => next.await,
+            let mut next = std::pin::pin!(stream.next());
+            let got = loop {
+                let expire = async {
+                    match deadline {
+                        Some(d) => tokio::time::sleep_until(d).await,
+                        None => std::future::pending().await,
+                    }
+                };
+                tokio::select! {
+                    got = &mut next => break got,
+                    () = expire => return Err(CliError::Usage(format!("no advice on {topic_name} within the timeout"))),
+                    () = tokio::time::sleep(WAIT_NOTICE), if seen == 0 && !told => {
+                        told = true;
+                        eprintln!("{}", waiting_notice(topic_name));
+                    }
+                }
             };
             match got {
                 Some(Ok((a, _))) => {

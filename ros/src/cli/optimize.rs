@@ -7,15 +7,71 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::{CliError, read_scene_file, render};
+use formation_drag::advice::settings::ValidSettings;
 use formation_drag::advice::sweet_spot::{Check, SweetSpot, sweet_spots};
 use formation_drag::advice::{Advice, advise};
+use formation_drag::geometry::lattice::Wake;
+use formation_drag::scene::{Scene, Trim, TrimRotation};
+use formation_drag::vortex::core::CoreKind;
 
 /// The shares of the saving whose regions `--sweet-spot` gives.
 const KEEP: [f64; 2] = [0.9, 0.5];
 
+/// The model the optimiser flies, which is not the scene's own: its core
+/// and trim rotation come from the `advice` section, so its "now" ratios
+/// differ from `solve`'s on the same scene.
+#[derive(Serialize)]
+struct Flown {
+    wake: Wake,
+    /// The core radius, leader chords (`advice.core_radius`).
+    core_radius_chords: f64,
+    core_model: CoreKind,
+    trim: Trim,
+    trim_rotation: TrimRotation,
+    /// The scene's own core radius, as `solve` flies it, scene units.
+    scene_core_radius: f64,
+}
+
+impl Flown {
+    fn new(scene: &Scene, settings: &ValidSettings) -> Self {
+        Flown {
+            wake: scene.wake,
+            core_radius_chords: settings.core_radius,
+            core_model: scene.core_model,
+            trim: scene.trim,
+            trim_rotation: settings.trim_rotation,
+            scene_core_radius: scene.core_radius,
+        }
+    }
+
+    /// One line for the table.
+    fn line(&self) -> String {
+        format!(
+            "model: {} wake, {} core of {} leader chords, trim {}, trim rotation {} (the scene's own core, as `solve` flies it: {}): the ratios below are this model's\n",
+            snake(&self.wake),
+            snake(&self.core_model),
+            self.core_radius_chords,
+            snake(&self.trim),
+            snake(&self.trim_rotation),
+            self.scene_core_radius
+        )
+    }
+}
+
+/// A setting's name as a scene spells it (`lift_and_roll`).
+fn snake<T: Serialize>(v: &T) -> String {
+    match serde_json::to_value(v) {
+        Ok(serde_json::Value::String(s)) => s,
+        Ok(other) => other.to_string(),
+        Err(e) => e.to_string(),
+    }
+}
+
 /// The advice and, when asked for, each trailer's sweet spot.
 #[derive(Serialize)]
 struct Optimized {
+    /// What the optimiser flies.
+    model: Flown,
     #[serde(flatten)]
     advice: Advice,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -36,11 +92,20 @@ pub fn run(path: &Path, json: bool, sweet_spot: bool) -> Result<String, CliError
         true => Some(sweet_spots(&file.scene, &file.advice, &advice, &KEEP, Check::Scan).map_err(advice_error)?),
         false => None,
     };
-    render(&Optimized { advice, sweet_spots }, json, |o| {
-        let mut out = table(&o.advice);
-        o.sweet_spots.iter().flatten().for_each(|s| out += &spot_lines(s));
-        out
-    })
+    let model = Flown::new(&file.scene, &file.advice);
+    render(
+        &Optimized {
+            model,
+            advice,
+            sweet_spots,
+        },
+        json,
+        |o| {
+            let mut out = o.model.line() + &table(&o.advice);
+            o.sweet_spots.iter().flatten().for_each(|s| out += &spot_lines(s));
+            out
+        },
+    )
 }
 
 /// A trailer's sweet spot, one line per share of its saving.
@@ -82,7 +147,7 @@ pub fn table(a: &Advice) -> String {
     for t in &a.trailers {
         let _ = writeln!(
             out,
-            "{:<w$}  {:>8.3} {:>8.3} {:>8.3}  {:>7.4}  {:>8.3} {:>8.3}  {:>+8.3} {:>+8.3}  {:>7.4}  {:>9.2e}  {:?}",
+            "{:<w$}  {:>8.3} {:>8.3} {:>8.3}  {:>7.4}  {:>8.3} {:>8.3}  {:>+8.3} {:>+8.3}  {:>7.4}  {:>9.2e}  {}",
             t.id,
             t.offset[0],
             t.offset[1],
@@ -94,13 +159,17 @@ pub fn table(a: &Advice) -> String {
             t.correction[1],
             t.cd_ratio_recommended,
             t.cl_roll_recommended,
-            t.status
+            snake(&t.status)
         );
     }
     let _ = writeln!(
         out,
-        "\nformation CD/CDs: {:.4} now, {:.4} at the recommendation ({:?} objective, leader `{}`, {} trimmed solves)",
-        a.total_cd_ratio, a.total_cd_ratio_recommended, a.objective, a.leader, a.evaluations
+        "\nformation CD/CDs: {:.4} now, {:.4} at the recommendation ({} objective, leader `{}`, {} trimmed solves)",
+        a.total_cd_ratio,
+        a.total_cd_ratio_recommended,
+        snake(&a.objective),
+        a.leader,
+        a.evaluations
     );
     out
 }

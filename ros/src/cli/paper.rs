@@ -543,5 +543,7 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
     wakes(out, &mut md)?;
     super::paper_flight_tests::section(&mut md)?;
     let path = super::write_file(out, "report.md", &md)?;
-    Ok(format!("wrote {}\n", path.display()))
+    // In full: the default `out/paper` is under wherever the command ran.
+    let path = std::path::absolute(&path).unwrap_or(path);
+    Ok(format!("wrote {} and the figures beside it\n", path.display()))
 }

@@ -238,6 +238,18 @@ pub fn run(
             summary.transforms_refused
         );
     }
+    if !summary.no_pose.is_empty() {
+        let _ = writeln!(
+            s,
+            "  the bag holds no pose of {}: {} every cycle",
+            crate::bounded::echo(&summary.no_pose.join(", ")),
+            if summary.no_pose.len() == 1 {
+                "its row said no_data"
+            } else {
+                "their rows said no_data"
+            }
+        );
+    }
     for (topic, why) in &summary.ignored {
         let _ = writeln!(s, "  ignored {topic}: {why}");
     }

@@ -65,7 +65,7 @@ pub fn write_outputs(
     Ok((csv, svg))
 }
 
-/// Runs the sweep, writes `DIR/sweep.csv` and `DIR/sweep.svg`.
+/// Runs the sweep, writes `DIR/sweep.csv`, `DIR/sweep.svg` and `DIR/sweep.png`.
 pub fn run(path: &Path, axes: &[Axis], unit: &str, out: &Path) -> Result<String, CliError> {
     let scene = read_scene(path)?;
     let points: usize = axes.iter().map(|a| a.steps.max(1)).product();
@@ -83,8 +83,16 @@ pub fn run(path: &Path, axes: &[Axis], unit: &str, out: &Path) -> Result<String,
         now: current(&scene, axes),
         regions: Vec::new(),
     };
-    let (csv, svg_path) = write_outputs(&table, axes.len(), &figure, out, "sweep")?;
-    let mut report = format!("{points} points: wrote {} and {}\n", csv.display(), svg_path.display());
+    let (csv, _) = write_outputs(&table, axes.len(), &figure, out, "sweep")?;
+    // The directory in full: the default `out/sweep` is under wherever the
+    // command ran.
+    let dir = csv
+        .parent()
+        .map(|d| std::path::absolute(d).unwrap_or_else(|_| d.to_owned()));
+    let mut report = format!(
+        "{points} points: wrote sweep.csv, sweep.svg and sweep.png in {}\n",
+        dir.unwrap_or_default().display()
+    );
     if let Some(first) = table.failures.first() {
         report += &format!(
             "warning: {} points could not be solved (NaN in the CSV), first {first}\n",

@@ -29,6 +29,68 @@ pub enum ArgsError {
         "remap `{rule}`: `{name}` is not a valid topic name (tokens of letters, digits and _, not starting with a digit, joined by /)"
     )]
     RemapName { rule: String, name: String },
+    #[error("`{0}` is a ROS argument: give it after `--ros-args` (as in `--ros-args {0} ...`)")]
+    BeforeRosArgs(String),
+    #[error("unexpected argument `{0}` (the node takes only ROS arguments, after `--ros-args`; see --help)")]
+    Unexpected(String),
+}
+
+/// What the node's own arguments (those before `--ros-args`) ask for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NodeCommand {
+    /// Run the node.
+    Run,
+    /// Print the usage and exit (`-h`, `--help`).
+    Help,
+}
+
+/// The node's usage, for `--help`.
+pub const NODE_USAGE: &str = "\
+formation_drag_node: tells the aircraft of a formation where to fly to cut induced drag.
+
+usage: formation_drag_node [--help] [--ros-args [ROS ARGUMENTS]...]
+
+ROS arguments, as rcl takes them:
+  --params-file FILE         a parameters file (node names mapping to ros__parameters),
+                             e.g. config/formation_drag.yaml
+  -p, --param NAME:=VALUE    one parameter (`ros2 param list` names them all)
+  -r, --remap FROM:=TO       a topic remap; __ns:=/NS and __node:=NAME move and rename the node
+  -e, --enclave PATH         the SROS2 enclave (with ROS_SECURITY_ENABLE=true)
+  --log-level [LOGGER:=]LEVEL   debug, info, warn, error or fatal
+
+Environment: ROS_DOMAIN_ID, ROS_SECURITY_ENABLE, ROS_SECURITY_KEYSTORE, ROS_SECURITY_STRATEGY,
+ROS_LOCALHOST_ONLY, RUST_LOG.
+";
+
+/// The ROS arguments that a user may write before `--ros-args` by
+/// mistake (rcl would take them as the program's own and ignore them).
+const ROS_ONLY: [&str; 9] = [
+    "--params-file",
+    "-p",
+    "--param",
+    "-r",
+    "--remap",
+    "-e",
+    "--enclave",
+    "--log-level",
+    "--ros-args",
+];
+
+impl NodeCommand {
+    /// Reads the node's own arguments ([`RosArgs::rest`]): `--help`, or
+    /// nothing. A ROS argument before `--ros-args`, or anything else, is
+    /// refused: run on the defaults, it would look like a run on the
+    /// file or the values the user meant.
+    pub fn from_rest(rest: &[String]) -> Result<Self, ArgsError> {
+        if rest.iter().any(|a| a == "-h" || a == "--help") {
+            return Ok(NodeCommand::Help);
+        }
+        match rest.first() {
+            None => Ok(NodeCommand::Run),
+            Some(a) if ROS_ONLY.contains(&a.as_str()) => Err(ArgsError::BeforeRosArgs(a.clone())),
+            Some(a) => Err(ArgsError::Unexpected(a.clone())),
+        }
+    }
 }
 
 /// What the ROS arguments say.
@@ -351,6 +413,22 @@ mod tests {
         assert_eq!(parse("--ros-args -r nothing"), Err(ArgsError::Remap("nothing".into())));
         assert!(matches!(parse("--ros-args -r __ns:=bad"), Err(ArgsError::Name(..))));
         assert!(matches!(parse("--ros-args -r __node:=9x"), Err(ArgsError::Name(..))));
+    }
+
+    #[test]
+    fn the_node_takes_help_and_refuses_its_other_own_arguments() {
+        let rest = |s: &str| NodeCommand::from_rest(&parse(s).unwrap().rest);
+        assert_eq!(rest("--ros-args -p rate_hz:=5"), Ok(NodeCommand::Run));
+        assert_eq!(rest("--help"), Ok(NodeCommand::Help));
+        assert_eq!(rest("-h --ros-args -p rate_hz:=5"), Ok(NodeCommand::Help));
+        assert_eq!(
+            rest("--params-file config/formation_drag.yaml"),
+            Err(ArgsError::BeforeRosArgs("--params-file".into()))
+        );
+        assert_eq!(rest("-p rate_hz:=5"), Err(ArgsError::BeforeRosArgs("-p".into())));
+        assert_eq!(rest("--rate 3"), Err(ArgsError::Unexpected("--rate".into())));
+        let e = rest("--params-file f.yaml").unwrap_err().to_string();
+        assert!(e.contains("after `--ros-args`"), "{e}");
     }
 
     /// A remap to a name no topic can have is refused naming the rule (it

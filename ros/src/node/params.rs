@@ -419,19 +419,37 @@ impl Parameters {
                 "the top level must map node names to `ros__parameters`".into(),
             ));
         };
+        if nodes.contains_key("surfaces") {
+            return Err(file_err(
+                "this is a scene (for `formation-drag solve`/`optimize`), not a parameters file: \
+                 a parameters file maps node names to `ros__parameters` (config/formation_drag.yaml)"
+                    .into(),
+            ));
+        }
         let mut leaves = Vec::new();
         let mut ignored = Vec::new();
+        let mut matched = false;
         for (key, body) in &nodes {
             let Some(pattern) = key.as_str() else {
                 return Err(file_err(format!("node key {key:?} is not a string")));
             };
-            if !node_matches(pattern, fqn) {
-                continue;
-            }
+            // Every key, this node's or not, must be a node's: a file of
+            // other keys is not a parameters file (rcl refuses it too).
             let params = body
                 .as_mapping()
                 .and_then(|m| m.get("ros__parameters"))
-                .ok_or_else(|| file_err(format!("`{pattern}` has no `ros__parameters` mapping")))?;
+                .ok_or_else(|| {
+                    file_err(format!(
+                        "`{}` has no `ros__parameters` mapping (a parameters file maps node names, \
+                     such as `/**` or `{}`, to `ros__parameters`)",
+                        crate::bounded::echo(pattern),
+                        fqn.rsplit('/').next().unwrap_or(fqn)
+                    ))
+                })?;
+            if !node_matches(pattern, fqn) {
+                continue;
+            }
+            matched = true;
             let mut these = Vec::new();
             flatten_yaml("", params, &mut these);
             leaves.extend(these.into_iter().map(|(name, y)| (name, y, shared_key(pattern))));
@@ -444,6 +462,12 @@ impl Parameters {
                 Err(ParamError::Unknown(_)) if shared => ignored.push(name),
                 done => done?,
             }
+        }
+        if !matched {
+            tracing::warn!(
+                "{path}: no key names this node ({fqn}): nothing in it applies, and the node runs on its defaults \
+                 for every parameter this file meant to set"
+            );
         }
         if !ignored.is_empty() {
             tracing::warn!(

@@ -38,6 +38,9 @@ pub struct Summary {
     pub late: usize,
     /// Topics not used, each with why.
     pub ignored: Vec<(String, String)>,
+    /// The aircraft of `aircraft_ids` of which the bag holds no pose: their
+    /// rows said `no_data` in every cycle.
+    pub no_pose: Vec<String>,
 }
 
 /// The names a replay reads and writes: the node's, without ROS arguments.
@@ -124,6 +127,7 @@ pub fn replay<E: From<BagError>>(
     // The clock: the log time of the messages last applied. A late
     // message is applied at it, never before it.
     let mut clock = 0;
+    let mut posed = vec![false; config.aircraft_ids.len()];
     let mut next = bag.next().transpose()?;
     while let Some(first) = next.take() {
         let t = first.log_time.max(clock);
@@ -137,6 +141,7 @@ pub fn replay<E: From<BagError>>(
             match &routes[msg.topic] {
                 Some(Route::Input(input)) => {
                     summary.inputs += 1;
+                    posed[input.aircraft] |= input.kind != Kind::Range;
                     match decode(input.kind, &msg.data) {
                         Ok(decoded) => inputs.apply(input.aircraft, (&decoded, None), now, (config, &tf)),
                         Err(e) => {
@@ -174,5 +179,11 @@ pub fn replay<E: From<BagError>>(
     }
     route(bag.topics(), &wanted, &mut routes, &mut summary.ignored);
     summary.late = bag.late();
+    summary.no_pose = posed
+        .iter()
+        .zip(&config.aircraft_ids)
+        .filter(|(posed, _)| !**posed)
+        .map(|(_, id)| id.clone())
+        .collect();
     Ok(summary)
 }
