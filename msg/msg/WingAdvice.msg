@@ -17,12 +17,14 @@ uint8 STATUS_OK = 0               # advice converged inside the allowed region
 uint8 STATUS_AT_BOUND = 1         # the optimum lies on a dy/dz bound
 uint8 STATUS_TRUST_REGION = 2     # the optimum is further than one step: fly the correction, then re-advise
 uint8 STATUS_INFEASIBLE = 3       # no offset meets the separation and roll limits
-uint8 STATUS_NOT_CONVERGED = 4    # the optimiser stopped early; the recommendation is its best point
+uint8 STATUS_NOT_CONVERGED = 4    # the optimiser failed to converge (stalled, or a numerical failure); the recommendation is its best point
 uint8 STATUS_LEADER = 5           # the leader: no recommendation, its drag ratio only
 uint8 STATUS_STALE = 6            # no pose within stale_timeout_s: left out of the model
 uint8 STATUS_INVALID_INPUT = 7    # the latest input was rejected (see message): left out of the model
 uint8 STATUS_NO_DATA = 8          # no pose received yet
 uint8 STATUS_MODEL_FAILED = 9     # the model could not be solved for this geometry (see message)
+uint8 STATUS_SETTLING = 10        # the optimiser is still moving the recommendation, as it does while the formation moves: fly it (message: its last step)
+uint8 STATUS_WAITING = 11         # nothing to advise yet: waiting for the leader's pose, or for the optimiser's first recommendation (see message)
 
 string id                         # aircraft id, as in the parameters
 uint8 status

@@ -6,11 +6,12 @@ use std::process::Command;
 const TOP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_formation-drag"))
-        .current_dir(TOP)
-        .args(args)
-        .output()
-        .unwrap();
+    run_exe(env!("CARGO_BIN_EXE_formation-drag"), args)
+}
+
+/// Runs `exe` with `args` in [`TOP`]: success, stdout, stderr.
+fn run_exe(exe: &str, args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(exe).current_dir(TOP).args(args).output().unwrap();
     (
         out.status.success(),
         String::from_utf8(out.stdout).unwrap(),
@@ -240,18 +241,7 @@ fn replay_names_a_scene_given_as_params_and_the_aircraft_the_bag_lacks() {
 /// any DDS domain.
 #[test]
 fn the_node_answers_help_and_refuses_a_misplaced_params_file() {
-    let node = |args: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_formation_drag_node"))
-            .current_dir(TOP)
-            .args(args)
-            .output()
-            .unwrap();
-        (
-            out.status.success(),
-            String::from_utf8(out.stdout).unwrap(),
-            String::from_utf8(out.stderr).unwrap(),
-        )
-    };
+    let node = |args: &[&str]| run_exe(env!("CARGO_BIN_EXE_formation_drag_node"), args);
     let (ok, out, _) = node(&["--help"]);
     assert!(
         ok && out.starts_with("formation_drag_node:") && out.contains("--params-file FILE"),

@@ -56,6 +56,8 @@ fn status_constants_match() {
         ("STATUS_INVALID_INPUT", WingAdvice::STATUS_INVALID_INPUT),
         ("STATUS_NO_DATA", WingAdvice::STATUS_NO_DATA),
         ("STATUS_MODEL_FAILED", WingAdvice::STATUS_MODEL_FAILED),
+        ("STATUS_SETTLING", WingAdvice::STATUS_SETTLING),
+        ("STATUS_WAITING", WingAdvice::STATUS_WAITING),
     ] {
         assert!(
             text.contains(&format!("uint8 {name} = {value} ")),

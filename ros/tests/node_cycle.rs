@@ -375,11 +375,11 @@ fn no_leader_no_model() {
     inputs.tracks[0].pose = None;
     let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
     assert_eq!(out.advice.wings[0].status, WingAdvice::STATUS_NO_DATA);
-    assert!(
-        out.advice.wings[1..]
-            .iter()
-            .all(|w| w.status == WingAdvice::STATUS_MODEL_FAILED)
-    );
+    // Nothing failed: the trailers wait for their leader (they once said
+    // `model_failed`).
+    assert!(out.advice.wings[1..].iter().all(
+        |w| w.status == WingAdvice::STATUS_WAITING && w.message == "waiting for the leader lead: no pose received"
+    ));
     assert!(out.advice.formation_drag_ratio.is_nan());
     assert_eq!(out.diagnostics.status[0].level, 2);
 }
@@ -398,9 +398,11 @@ fn ratios_do_not_wait_for_the_optimiser() {
     assert!((w[0].drag_ratio - truth.now.aircraft[0].cd_ratio.unwrap()).abs() < 1e-9);
     for (k, t) in truth.trailers.iter().enumerate() {
         assert!((w[k + 1].drag_ratio - t.cd_ratio).abs() < 1e-9, "{:?}", w[k + 1]);
-        assert_eq!(w[k + 1].status, WingAdvice::STATUS_NOT_CONVERGED);
+        assert_eq!(w[k + 1].status, WingAdvice::STATUS_WAITING);
         assert!(
-            w[k + 1].message.contains("no recommendation yet"),
+            w[k + 1]
+                .message
+                .contains("waiting for the optimiser's first recommendation"),
             "{}",
             w[k + 1].message
         );
@@ -428,6 +430,7 @@ fn a_recommendation_of_earlier_poses_comes_with_its_age() {
         },
         advice: direct(&c, Some(HEIGHT)),
         sweet: Vec::new(),
+        moved: Vec::new(),
     };
     let out = run(
         &c,
@@ -458,25 +461,36 @@ fn an_inline_budget_spreads_the_optimisation_over_cycles() {
     let s = c.advice.settings().unwrap();
     let truth = direct(&c, Some(HEIGHT));
     let inputs = enu_inputs(&c, 0.3);
-    let cycles = |n: usize| {
+    let budgeted = |n: usize, iterations: usize| {
         let mut state: Option<CycleState> = None;
         let mut outs = Vec::new();
         for _ in 0..n {
-            let mut out = run(
-                &c,
-                &s,
-                &inputs,
-                NOW,
-                state.as_ref(),
-                Optimiser::Inline { iterations: 2 },
-            );
+            let mut out = run(&c, &s, &inputs, NOW, state.as_ref(), Optimiser::Inline { iterations });
             state = Some(std::mem::take(&mut out.state));
             outs.push(out);
         }
         outs
     };
+    let cycles = |n| budgeted(n, 2);
     let outs = cycles(12);
-    assert_eq!(outs[0].advice.wings[1].status, WingAdvice::STATUS_NOT_CONVERGED);
+    // Stopped at the step's budget: settling, its message the step.
+    assert_eq!(outs[0].advice.wings[1].status, WingAdvice::STATUS_SETTLING);
+    assert_eq!(
+        outs[0].advice.wings[1].message,
+        "settling: the optimiser's first steps for this trailer"
+    );
+    // One iteration a cycle: the second cycle's message is how far its
+    // step moved the recommendation, what separates the two cycles'
+    // recommended offsets.
+    let slow = budgeted(2, 1);
+    let w = [&slow[0].advice.wings[1], &slow[1].advice.wings[1]];
+    assert_eq!(w[1].status, WingAdvice::STATUS_SETTLING);
+    let moved = (w[1].recommended_dy - w[0].recommended_dy).hypot(w[1].recommended_dz - w[0].recommended_dz);
+    assert!(moved > 0.005, "{moved}");
+    assert_eq!(
+        w[1].message,
+        format!("settling: the optimiser's last step moved the recommendation {moved:.2} m")
+    );
     assert!(
         outs[0].advice.evaluations < truth.evaluations as u32,
         "{}",

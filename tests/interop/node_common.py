@@ -17,7 +17,7 @@ CLI = os.environ.get('FORMATION_DRAG_CLI', os.path.join(ROOT, 'target', 'release
 CONFIG = os.path.join(ROOT, 'config', 'formation_drag.yaml')
 
 STATUS = ['ok', 'at_bound', 'trust_region', 'infeasible', 'not_converged', 'leader', 'stale',
-          'invalid_input', 'no_data', 'model_failed']
+          'invalid_input', 'no_data', 'model_failed', 'settling', 'waiting']
 GOOD = {0, 1, 2, 5}
 
 

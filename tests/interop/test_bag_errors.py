@@ -166,7 +166,7 @@ def test():
         check('PointStamped' in said, f'the wrong type is not named:\n{said}')
         for log, a in sorted(advice_by_time(out).items()):
             if wing(a, 'lead').status != 5:
-                continue   # no leader yet: every trailer is model_failed
+                continue   # no leader yet: every trailer is waiting
             w = wing(a, 'left1')
             check(w.status in (7, 8), f'cycle at {log}: left1 {STATUS[w.status]} from a PointStamped topic')
     else:

@@ -88,8 +88,8 @@ def test():
             m = wait_for(f'left1 flagged for a {name}', lambda m: wing(m, 'left1').status == invalid
                          and reason in wing(m, 'left1').message)
             # Modelled: a drag ratio, and advice that may still be settling
-            # for the formation without left1 (not_converged).
-            modelled = GOOD | {STATUS.index('not_converged')}
+            # for the formation without left1 (settling, or waiting for its first).
+            modelled = GOOD | {STATUS.index('settling'), STATUS.index('waiting')}
             check(wing(m, 'right1').status in modelled and wing(m, 'lead').status in GOOD
                   and math.isfinite(wing(m, 'right1').drag_ratio),
                   f'the others must still be modelled: {advice.describe()}')

@@ -13,7 +13,7 @@ are near the optimum, then settles there. For every cycle, in order:
   position of its offset (dx now, recommended dy and dz; x aft, y
   starboard, z up from the leader) by Python's trigonometry, level and
   heading with the leader;
-- a trailer that is not settled (trust_region, not_converged) has none;
+- a trailer that is not settled (trust_region, settling, waiting) has none;
 - the leader never has one;
 and both kinds of cycle occur.
 """
@@ -31,7 +31,8 @@ IDS = ['lead', 'left1', 'right1']
 LEAD, YAW = (100.0, -50.0, 60.0), 0.6
 OFFSETS = {'lead': (0.0, 0.0, 0.0), 'left1': (11.0, -13.0, 1.0), 'right1': (11.0, 13.0, -1.0)}
 SETTLED = {STATUS.index('ok'), STATUS.index('at_bound')}
-UNSETTLED = {STATUS.index('trust_region'), STATUS.index('not_converged')}
+UNSETTLED = {STATUS.index('trust_region'), STATUS.index('settling'), STATUS.index('waiting'),
+             STATUS.index('not_converged')}
 CYCLES = 80
 
 

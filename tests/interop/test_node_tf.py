@@ -95,7 +95,7 @@ def test():
         return advice.wait_for(node, publish, what, cond)
 
     def at_the_v(m):
-        return all(w.status in GOOD | {STATUS.index('not_converged')}
+        return all(w.status in GOOD | {STATUS.index('settling'), STATUS.index('waiting')}
                    and all(abs(a - b) < 1e-6 for a, b in zip((w.dx, w.dy, w.dz), OFFSETS[w.id])) for w in m.wings)
 
     with stopped_after(fd, node):

@@ -52,7 +52,7 @@ def test():
         return advice.wait_for(node, publish, what, cond)
 
     invalid = STATUS.index('invalid_input')
-    modelled = GOOD | {STATUS.index('not_converged')}
+    modelled = GOOD | {STATUS.index('settling'), STATUS.index('waiting')}
     with stopped_after(fd, node):
         wait_until(lambda: feeder.matched() and second.matched(), 30, 'the node to subscribe', nodes=[node])
         wait_for('every aircraft modelled', lambda m: all(w.status in GOOD for w in m.wings))

@@ -176,7 +176,7 @@ pub fn sim(run: SimRun) -> Result<String, CliError> {
     Ok(String::new())
 }
 
-const STATUS: [&str; 10] = [
+const STATUS: [&str; 12] = [
     "ok",
     "at_bound",
     "trust_region",
@@ -187,6 +187,8 @@ const STATUS: [&str; 10] = [
     "invalid_input",
     "no_data",
     "model_failed",
+    "settling",
+    "waiting",
 ];
 
 /// The most wings `echo` prints of one advice: far more than a formation
@@ -210,19 +212,28 @@ pub fn printable(mut a: FormationAdvice) -> (FormationAdvice, usize) {
 
 /// One advice as a table: a line per wing.
 pub fn table(a: &FormationAdvice) -> String {
+    // "–" for what has no value yet (no recommendation: nothing predicted).
+    let or_dash = |v: f64, f: &dyn Fn(f64) -> String| if v.is_finite() { f(v) } else { "–".into() };
     let fuel_line = match a.formation_total_drag_ratio.is_finite() {
         true => format!(
-            ", fuel saved {:.1} % → {:.1} %",
+            ", fuel saved {:.1} % → {}",
             100.0 * (1.0 - a.formation_total_drag_ratio),
-            100.0 * (1.0 - a.predicted_formation_total_drag_ratio)
+            or_dash(a.predicted_formation_total_drag_ratio, &|r| format!(
+                "{:.1} %",
+                100.0 * (1.0 - r)
+            ))
         ),
         false => String::new(),
     };
+    let age = match a.recommendation_age.is_finite() {
+        true => format!(", recommendation {:.2} s old", a.recommendation_age),
+        false => String::new(),
+    };
     let mut s = format!(
-        "t = {:.2} s  formation C_D/C_D,s {:.4} → {:.4}{fuel_line}  ({} solves, {:.0} ms)\n",
+        "t = {:.2} s  formation C_D/C_D,s {:.4} → {}{fuel_line}  ({} solves, {:.0} ms{age})\n",
         a.header.stamp.to_nanos() as f64 * 1e-9,
         a.formation_drag_ratio,
-        a.predicted_formation_drag_ratio,
+        or_dash(a.predicted_formation_drag_ratio, &|r| format!("{r:.4}")),
         a.evaluations,
         a.cycle_time * 1e3
     );
@@ -376,5 +387,51 @@ mod tests {
         );
         assert!(text.contains("\\u{1b}]2;pwned"), "the escape is shown, not lost");
         assert!(text.len() < 2 * ECHO_WINGS * 1024, "{} bytes", text.len());
+    }
+
+    /// The table says what state each trailer is in, by the same names as
+    /// the message's constants, and how old the recommendation is; what has
+    /// no value yet is a dash, not NaN.
+    #[test]
+    fn the_table_names_the_anytime_states_and_the_recommendation_age() {
+        let wing = |id: &str, status: u8, message: &str| WingAdvice {
+            id: id.into(),
+            status,
+            message: message.into(),
+            ..WingAdvice::default()
+        };
+        let mut a = FormationAdvice {
+            wings: vec![
+                wing(
+                    "a",
+                    WingAdvice::STATUS_WAITING,
+                    "waiting for the leader lead: no pose received",
+                ),
+                wing("b", WingAdvice::STATUS_SETTLING, "settling: moved"),
+            ],
+            formation_drag_ratio: 0.5,
+            predicted_formation_drag_ratio: f64::NAN,
+            formation_total_drag_ratio: 0.9,
+            predicted_formation_total_drag_ratio: f64::NAN,
+            recommendation_age: f64::NAN,
+            ..FormationAdvice::default()
+        };
+        let t = table(&a);
+        assert!(
+            t.contains("formation C_D/C_D,s 0.5000 → –, fuel saved 10.0 % → –  (0 solves, 0 ms)"),
+            "{t}"
+        );
+        assert!(
+            t.contains("  a         waiting  ") && t.contains("(waiting for the leader lead"),
+            "{t}"
+        );
+        assert!(
+            t.contains("  b         settling ") && t.contains("(settling: moved)"),
+            "{t}"
+        );
+        a.recommendation_age = 0.25;
+        assert!(table(&a).contains("(0 solves, 0 ms, recommendation 0.25 s old)"));
+        assert_eq!(STATUS[usize::from(WingAdvice::STATUS_SETTLING)], "settling");
+        assert_eq!(STATUS[usize::from(WingAdvice::STATUS_WAITING)], "waiting");
     }
 }

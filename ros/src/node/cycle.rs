@@ -49,6 +49,9 @@ pub struct Recommendation {
     pub advice: Advice,
     /// The settled trailers' sweet spots ([`super::sweet_spot::spots`]).
     pub sweet: Vec<Spot>,
+    /// Per trailer of `advice`, how far its recommendation moved from the
+    /// last one, m (NaN: no last one for it).
+    pub moved: Vec<f64>,
 }
 
 impl Recommendation {
@@ -57,7 +60,22 @@ impl Recommendation {
     /// carried from `last` where they still hold.
     pub fn new(stamp: Time, advice: Advice, scene: &Scene, settings: &ValidSettings, last: Option<&Self>) -> Self {
         let sweet = spots(scene, settings, &advice, last);
-        Recommendation { stamp, advice, sweet }
+        let moved = advice
+            .trailers
+            .iter()
+            .map(|t| {
+                let before = last.and_then(|l| l.advice.trailers.iter().find(|b| b.id == t.id));
+                before.map_or(f64::NAN, |b| {
+                    (t.recommended[0] - b.recommended[0]).hypot(t.recommended[1] - b.recommended[1])
+                })
+            })
+            .collect();
+        Recommendation {
+            stamp,
+            advice,
+            sweet,
+            moved,
+        }
     }
 }
 
@@ -293,15 +311,25 @@ fn nan_wing(id: &str, status: u8, message: String) -> WingAdvice {
     }
 }
 
+/// A settling trailer's message: how far the optimiser's last step moved
+/// its recommendation.
+fn settling(moved: f64) -> String {
+    match moved.is_finite() {
+        true => format!("settling: the optimiser's last step moved the recommendation {moved:.2} m"),
+        false => "settling: the optimiser's first steps for this trailer".into(),
+    }
+}
+
 fn status_code(s: AdviceStatus) -> u8 {
     match s {
         AdviceStatus::Converged => WingAdvice::STATUS_OK,
         AdviceStatus::AtBound => WingAdvice::STATUS_AT_BOUND,
         AdviceStatus::TrustRegion => WingAdvice::STATUS_TRUST_REGION,
         AdviceStatus::Infeasible => WingAdvice::STATUS_INFEASIBLE,
-        AdviceStatus::NotConverged | AdviceStatus::Stalled | AdviceStatus::NumericalFailure => {
-            WingAdvice::STATUS_NOT_CONVERGED
-        }
+        // The node's optimiser runs a few iterations per step: stopping at
+        // that budget is its anytime state, not a failure.
+        AdviceStatus::NotConverged => WingAdvice::STATUS_SETTLING,
+        AdviceStatus::Stalled | AdviceStatus::NumericalFailure => WingAdvice::STATUS_NOT_CONVERGED,
     }
 }
 
@@ -524,8 +552,9 @@ fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: 
                 *w = if i == lead {
                     nan_wing(&config.leader, code, why.clone())
                 } else {
-                    let why = format!("leader {}: {why}", config.leader);
-                    nan_wing(&ids[i], WingAdvice::STATUS_MODEL_FAILED, why)
+                    // Nothing failed: there is no formation to model yet.
+                    let why = format!("waiting for the leader {}: {why}", config.leader);
+                    nan_wing(&ids[i], WingAdvice::STATUS_WAITING, why)
                 };
             }
             return None;
@@ -733,9 +762,10 @@ fn fill(
             w.predicted_drag_ratio = w.drag_ratio;
             w.predicted_total_drag_ratio = w.total_drag_ratio;
             w.predicted_fuel_saving = 1.0 - w.total_drag_ratio;
-        } else if let Some((r, t)) =
-            recommendation.and_then(|r| Some((r, r.advice.trailers.iter().find(|t| t.id == w.id)?)))
-        {
+        } else if let Some((r, k, t)) = recommendation.and_then(|r| {
+            let (k, t) = r.advice.trailers.iter().enumerate().find(|(_, t)| t.id == w.id)?;
+            Some((r, k, t))
+        }) {
             [w.recommended_dy, w.recommended_dz] = t.recommended;
             [w.correction_dy, w.correction_dz] =
                 [t.recommended[0] - member.offset[1], t.recommended[1] - member.offset[2]];
@@ -743,13 +773,16 @@ fn fill(
             w.predicted_total_drag_ratio = t.total_drag_ratio_recommended.unwrap_or(f64::NAN);
             w.predicted_fuel_saving = 1.0 - w.predicted_total_drag_ratio;
             w.status = status_code(t.status);
-            w.message = t.status.describe().into();
+            w.message = match w.status {
+                WingAdvice::STATUS_SETTLING => settling(r.moved.get(k).copied().unwrap_or(f64::NAN)),
+                _ => t.status.describe().into(),
+            };
             if let Some(s) = r.sweet.iter().find(|s| s.spot.id == w.id) {
                 fill_sweet_spot(w, s);
             }
         } else {
-            w.status = WingAdvice::STATUS_NOT_CONVERGED;
-            w.message = "no recommendation yet: the optimiser is still at work".into();
+            w.status = WingAdvice::STATUS_WAITING;
+            w.message = "waiting for the optimiser's first recommendation for this formation".into();
         }
     }
     total
@@ -857,13 +890,13 @@ fn diagnostics(
             WingAdvice::STATUS_INVALID_INPUT | WingAdvice::STATUS_MODEL_FAILED => DiagnosticStatus::ERROR,
             // A refused sample the aircraft goes on without (an
             // out-of-order pose, a refused height) is a warning.
-            _ if !w.message.is_empty()
-                || t.pose_rejected.is_some()
-                || t.height_rejected.is_some()
-                || clamped.is_some() =>
-            {
+            _ if t.pose_rejected.is_some() || t.height_rejected.is_some() || clamped.is_some() => {
                 DiagnosticStatus::WARN
             }
+            // The optimiser's normal states, whose message says how it is
+            // getting on.
+            WingAdvice::STATUS_SETTLING | WingAdvice::STATUS_WAITING => DiagnosticStatus::OK,
+            _ if !w.message.is_empty() => DiagnosticStatus::WARN,
             _ => DiagnosticStatus::OK,
         };
         let ages = |s: Option<Time>| s.map_or("none".to_string(), |s| format!("{:.3}", age(now, s)));

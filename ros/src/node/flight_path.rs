@@ -104,7 +104,12 @@ mod tests {
         let h = std::f64::consts::FRAC_PI_4;
         assert!((s.pose.orientation.z - h.sin()).abs() < 1e-15 && (s.pose.orientation.w - h.cos()).abs() < 1e-15);
         assert_eq!(setpoint(&path, &w, true, &c), None);
-        for status in [WingAdvice::STATUS_TRUST_REGION, WingAdvice::STATUS_NOT_CONVERGED] {
+        for status in [
+            WingAdvice::STATUS_TRUST_REGION,
+            WingAdvice::STATUS_NOT_CONVERGED,
+            WingAdvice::STATUS_SETTLING,
+            WingAdvice::STATUS_WAITING,
+        ] {
             w.status = status;
             assert_eq!(setpoint(&path, &w, false, &c), None);
         }

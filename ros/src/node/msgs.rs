@@ -392,6 +392,8 @@ impl WingAdvice {
     pub const STATUS_INVALID_INPUT: u8 = 7;
     pub const STATUS_NO_DATA: u8 = 8;
     pub const STATUS_MODEL_FAILED: u8 = 9;
+    pub const STATUS_SETTLING: u8 = 10;
+    pub const STATUS_WAITING: u8 = 11;
 }
 
 /// `formation_drag_msgs/msg/FormationAdvice` (see
