@@ -227,6 +227,13 @@ fn bilinear(xs: &[f64], ys: &[f64], z: &[f64], x: f64, y: f64) -> f64 {
     bottom * (1.0 - w) + top * w
 }
 
+/// `title`, and where each of `outside` (marks off the grid) is.
+fn outside_caption(title: &str, outside: &[&Mark]) -> String {
+    outside.iter().fold(title.to_owned(), |c, m| {
+        format!("{c} ({} outside the grid, at {:.3}, {:.3})", m.label, m.at.0, m.at.1)
+    })
+}
+
 /// Filled contours of column `value` over the two axes in columns 0 and
 /// 1: bands between iso-levels in viridis, each iso-line drawn and
 /// labelled, the grid's minimum and `marks` (the current point) marked,
@@ -279,13 +286,19 @@ pub fn contours(
         .filter(|r| r[value].is_finite())
         .min_by(|a, b| a[value].total_cmp(&b[value]));
 
+    // A mark off the grid is not drawn (the chart would pin it to an
+    // edge, where it reads as a point of the grid): the caption says where
+    // it is.
+    let inside = |m: &&Mark| (x0..=x1).contains(&m.at.0) && (y0..=y1).contains(&m.at.1);
+    let (marks, outside): (Vec<&Mark>, Vec<&Mark>) = marks.iter().partition(inside);
+    let caption = outside_caption(title, &outside);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 640)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let (area, bar) = root.split_horizontally(760);
         let mut chart = ChartBuilder::on(&area)
-            .caption(title, ("sans-serif", 18))
+            .caption(&caption, ("sans-serif", 18))
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(64)
@@ -374,7 +387,7 @@ pub fn contours(
             })
             .into_iter()
             .collect();
-        points.extend(marks.iter().cloned());
+        points.extend(marks.iter().map(|m| (*m).clone()));
         for (k, m) in points.iter().enumerate() {
             let style = if k == 0 {
                 RED.stroke_width(2)
@@ -516,5 +529,16 @@ mod tests {
             assert!(svg.contains(&format!(">\n{level}\n</text>")), "iso-line {level}");
         }
         assert!(png(&svg, 1.0).unwrap().starts_with(b"\x89PNG"));
+        // A mark inside is drawn with its label; one outside the grid is
+        // not drawn (it once sat at the corner), the caption says where.
+        let mark = |x, y| Mark {
+            label: "now".into(),
+            at: (x, y),
+        };
+        let svg = contours(&t, 2, "bowl", "c", &[mark(1.5, 2.5)], &[]).unwrap();
+        assert!(svg.contains(">\nnow\n</text>") && !svg.contains("outside the grid"));
+        let svg = contours(&t, 2, "bowl", "c", &[mark(5.0, 0.0)], &[]).unwrap();
+        assert!(!svg.contains(">\nnow\n</text>"), "a mark off the grid is not drawn");
+        assert!(svg.contains("bowl (now outside the grid, at 5.000, 0.000)"));
     }
 }
