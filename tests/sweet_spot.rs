@@ -94,14 +94,10 @@ fn the_scanned_region_is_where_full_solves_find_the_level() {
             // (steep towards more overlap, flat away from it), which only
             // the scan shows.
             if l.keep == 0.99 {
-                for j in 0..2 {
-                    let e = l.ellipse[j / 2];
-                    assert!(
-                        (scanned[j] / e - 1.0).abs() < 0.1,
-                        "{} {j}: {} against {e}",
-                        spot.id,
-                        scanned[j]
-                    );
+                // The two half-axes along the long axis, each against it.
+                for (j, half) in scanned[..2].iter().enumerate() {
+                    let e = l.ellipse[0];
+                    assert!((half / e - 1.0).abs() < 0.1, "{} {j}: {half} against {e}", spot.id);
                 }
             }
         }

@@ -534,9 +534,9 @@ impl Formation {
     /// `lattices` with each aircraft's main surface's ailerons deflected as
     /// the trim variables `delta` say.
     fn with_ailerons(&self, mut lattices: Vec<Lattice>, delta: &[f64]) -> Vec<Lattice> {
-        for s in 0..lattices.len() {
+        for (s, lattice) in lattices.iter_mut().enumerate() {
             if let Some(eta) = self.deflection(s, delta) {
-                lattices[s] = lattices[s].with_aileron(eta);
+                *lattice = lattice.with_aileron(eta);
             }
         }
         lattices

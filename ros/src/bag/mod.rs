@@ -102,7 +102,7 @@ impl Ord for Pending {
 
 /// A bag opened for reading: its storage files one after the other, their
 /// messages put in log-time order through a window of
-/// [`WINDOW_MESSAGES`] messages (at most [`WINDOW_BYTES`]); memory stays
+/// `WINDOW_MESSAGES` messages (at most `WINDOW_BYTES`); memory stays
 /// within the window and one storage record, whatever the bag's size.
 ///
 /// A message that comes later than the window can reorder it (older than

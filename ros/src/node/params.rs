@@ -91,7 +91,7 @@ fn read_only(name: &str) -> bool {
 }
 
 /// What `ros2 param describe` shows of the parameter `name` (declared as
-/// `value`): [`config::description`], [`config::range`] and [`read_only`].
+/// `value`): [`config::description`], [`config::range`] and whether it is read-only.
 pub fn descriptor(name: &str, value: &ParameterValue) -> ParameterDescriptor {
     let range = match config::range(name) {
         Some(Range::Float([from_value, to_value])) => NumericRange::FloatingPointRange {

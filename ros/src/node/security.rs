@@ -3,7 +3,7 @@
 //! be (`ROS_SECURITY_STRATEGY`), and which enclave's files to use
 //! (`ROS_SECURITY_KEYSTORE`, the enclave from `--ros-args --enclave` or
 //! `ROS_SECURITY_ENCLAVE_OVERRIDE`). The node, `sim` and `echo` all make their
-//! DDS participant through [`context_options`].
+//! DDS participant through `context_options`.
 //!
 //! The enclave's files are checked here before RustDDS gets them, so that a
 //! missing, unreadable or tampered one is named: RustDDS reports a bad
