@@ -45,11 +45,11 @@
     model:                        # the vortex lattice of every wing
       panels: 40                  # spanwise strips per wing, at least 12 (fewer: a trailer's ratio at tip overlap can lose its sign; tests/panel_floor.rs)
       spacing: cosine             # cosine (converges fastest), uniform, cosine_midspan
-      wake: freestream            # freestream: trailing legs along the flight path; chord: along each chord (the paper's); rollup: rolling up into a sinking pair (README, "Wakes")
+      wake: freestream            # freestream: trailing legs along the flight path; chord: along each chord (the paper's); rollup: rolling up into a sinking pair (docs/model.md, "Wakes")
       rollup_distance: 0.0        # wake: rollup: roll-up distance behind the trailing edge, spans; 0: Spreiter & Sacks's 0.28 A/C_L
       rollup_core: 0.05           # wake: rollup: core radius of the rolled-up vortices, spans
       trim: constant_lift         # constant_lift: trailers pitched to hold their lift (the paper's); lift_and_roll: also held level by their ailerons, which costs induced drag (advice.max_roll must then be 0)
-      near_field: lifting_line    # lifting_line: a wing's own bound vortices' chordwise wash left out (no kink artefact on dihedral or winglets); all_vortices: the paper's and AVL's (README, "Drag figures")
+      near_field: lifting_line    # lifting_line: a wing's own bound vortices' chordwise wash left out (no kink artefact on dihedral or winglets); all_vortices: the paper's and AVL's (docs/model.md, "Drag figures")
 
     wing:                         # (fixed) every aircraft's wing unless aircraft.<id>.* says otherwise
       span: 10.0                  # tip to tip

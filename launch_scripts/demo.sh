@@ -6,7 +6,7 @@
 # a drag polar, so that it predicts fuel. All three run in a
 # private loopback-only network namespace, so no DDS traffic leaves the
 # machine. Ctrl-C stops them. The build is the default one, which has secure
-# DDS: README "Security" runs the same three binaries secured, each with its
+# DDS: docs/security.md runs the same three binaries secured, each with its
 # enclave.
 #
 #   bash launch_scripts/demo.sh [SECONDS]     # default: until Ctrl-C

@@ -1,7 +1,7 @@
 """Helpers for the secure DDS (SROS2) tests: a keystore made by
 launch_scripts/make_keystore.sh, the ROS_SECURITY_* environment of an
 enclave, and the secured RustDDS peers (`formation-drag sim` and `echo`;
-the PyPI rclpy has no DDS security, README "Security").
+the PyPI rclpy has no DDS security, docs/security.md).
 
 The tests skip (77) when the binaries were built without the `security`
 feature (`--no-default-features`); the default build has it.

@@ -2,8 +2,8 @@
 """Soak of formation_drag_node: COUNT aircraft (default 10) in a drifting
 V publishing poses at RATE Hz (default 100) and the lead's height at 10 Hz,
 for SECONDS (default 600), on the default configuration. Not a test and not
-in CI (no timed assertions): run it to measure, and put the figures in the
-README ("Checks").
+in CI (no timed assertions): run it to measure, and put the figures in
+docs/speed.md ("Soak").
 
     bash tests/interop/setup_ros_env.sh && . target/ros-venv/env.sh
     launch_scripts/netns.sh python3 tests/interop/soak.py [SECONDS [COUNT [RATE]]]

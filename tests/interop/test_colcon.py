@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # interop-timeout: 600
-"""The README's "As a ROS package", for real: a fresh colcon workspace
+"""docs/ros_package.md's "As a ROS package", for real: a fresh colcon workspace
 whose src/ links this whole repository; colcon (from PyPI, in the ROS venv)
 builds formation_drag_msgs (ament_cmake) against the PyPI ROS wheels and
 formation_drag_ros (ament_cargo: colcon-ros-cargo and cargo-ament-build);

@@ -6,7 +6,7 @@ aircraft is under way, then sent SIGINT. The node must exit 0, say that it
 abandoned the cycle in flight, and exit within 3 s: a bound three times the
 1 s aimed at, under the issue's fastest exit before the fix. The node warns
 at start that this size cannot hold its rate. The exit time is printed
-(the figure is in the README, "Scale").
+(the figure is in docs/node.md, "Pauses, signals, stalls").
 """
 
 import signal

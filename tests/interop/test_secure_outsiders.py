@@ -63,7 +63,7 @@ def test():
     # The control, first: the noisy V from the formation's own simulator
     # enclave moves the advice off nominal. (Alone on the topics: a secured
     # participant joining while another secured one publishes the same
-    # topics took up to ~50 s to match, README "Security".)
+    # topics took up to ~50 s to match, docs/security.md.)
     authorised, flying = fly(*NOISY), None
     with stopped_after(fd, node):
         try:

@@ -8,7 +8,7 @@ every sample's payload: unsecured they are on the wire (the control: the
 capture sees the samples), secured neither appears once while the echo
 still gets its advice, so the data went encrypted. (Topic and type names
 do still appear secured, in the DCPSTopic announcements and in the
-permissions documents of the authentication handshake: README "Security".)
+permissions documents of the authentication handshake: docs/security.md.)
 """
 
 import socket
