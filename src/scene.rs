@@ -52,7 +52,7 @@ pub enum TrimRotation {
     /// and the trim is a Newton iteration on values already known; the
     /// model differs from [`TrimRotation::Geometry`] by the lattice's
     /// displacement under the trim angle (a few tenths of a degree), well
-    /// below the mesh error (see the README).
+    /// below the mesh error (docs/model.md, "Trim").
     Normals,
 }
 
@@ -67,7 +67,7 @@ pub enum NearField {
     /// velocity along the chord that grows like 1/distance from the kink,
     /// which Kutta–Joukowski turns into a spurious force: the near-field
     /// lift and, at geometric incidence, the drag come out too high, by an
-    /// amount that grows like log N (README, "Drag figures").
+    /// amount that grows like log N (docs/model.md, "Drag figures").
     #[default]
     AllVortices,
     /// Classical lifting-line theory's force: the component along a
@@ -76,7 +76,7 @@ pub enum NearField {
     /// the normal wash of its own bound vortices, which a swept wing
     /// needs, the other surfaces' vortices, the images). Without the kink
     /// artefact: against AVL's Trefftz plane a V or a wing with winglets
-    /// then comes out as a flat wing does (README, "Drag figures"). A
+    /// then comes out as a flat wing does (docs/model.md, "Drag figures"). A
     /// straight surface is unchanged to the bit; the boundary condition is
     /// the same.
     LiftingLine,

@@ -159,6 +159,26 @@ fn normalised(text: &str) -> String {
     lines[..end].join("\n")
 }
 
+/// Values below this are the round-off of a zero (a symmetric formation's
+/// leader's rolling moment, −6.9e-17 here): their digits depend on the
+/// machine's kernels (AVX2, AVX-512, generic), so any two such are equal.
+const ROUND_OFF: f64 = 1e-12;
+
+/// Whether `actual` prints what `expected` says: the same lines, after
+/// [`normalised`], word for word, but that two round-off zeros are equal
+/// whatever their digits (the columns' spacing is then not compared).
+fn same_output(expected: &str, actual: &str) -> bool {
+    let (e, a) = (normalised(expected), normalised(actual));
+    let tiny = |w: &str| w.parse::<f64>().is_ok_and(|v| v.abs() < ROUND_OFF && v != 0.0);
+    e == a
+        || (e.lines().count() == a.lines().count()
+            && e.lines().zip(a.lines()).all(|(le, la)| {
+                let (we, wa): (Vec<&str>, Vec<&str>) =
+                    (le.split_whitespace().collect(), la.split_whitespace().collect());
+                we.len() == wa.len() && we.iter().zip(&wa).all(|(x, y)| x == y || (tiny(x) && tiny(y)))
+            }))
+}
+
 /// `command` with the documented ways of running the CLI pointed at the
 /// binary under test.
 fn with_binary(command: &str) -> String {
@@ -218,7 +238,7 @@ fn run(block: &Block) -> Result<(), String> {
     fs::remove_dir_all(&dir).unwrap();
     result?;
     match &block.output {
-        Some(expected) if normalised(expected) != normalised(&stdout) => Err(format!(
+        Some(expected) if !same_output(expected, &stdout) => Err(format!(
             "{}: the output differs from the document's.\n--- the document says:\n{}\n--- the commands print:\n{}",
             block.at,
             normalised(expected),
@@ -314,4 +334,14 @@ fn a_wrong_output_fails() {
         output: None,
     };
     assert!(run(&failing).is_err());
+}
+
+/// Round-off zeros match whatever their digits; nothing else does.
+#[test]
+fn round_off_zeros_compare_equal_and_nothing_else_does() {
+    let e = "lead   5.0000  -6.876e-17\nleft   4.6860  -5.794e-3";
+    assert!(same_output(e, "lead   5.0000  1.2e-16\nleft   4.6860  -5.794e-3\n"));
+    assert!(!same_output(e, "lead   5.0000  -6.876e-17\nleft   4.6860  -5.795e-3"));
+    assert!(!same_output(e, "lead   5.0000  0.5\nleft   4.6860  -5.794e-3"));
+    assert!(!same_output(e, "lead   5.0000  -6.876e-17"));
 }

@@ -14,8 +14,11 @@
 //! ([`crate::scene::TrimRotation::Normals`]): each placement of the
 //! formation computes its influence coefficients once
 //! (`solve::frame`) and every trim iteration on it is linear
-//! algebra. The optimiser's gradients are exact derivatives of the trimmed
-//! model ([`crate::solve::sensitivity`]): by the adjoint method (one solve
+//! algebra. The optimiser's gradients are then exact derivatives of the
+//! trimmed model ([`crate::solve::sensitivity`]; with `trim_rotation:
+//! geometry` the trim rotation's terms are central differences, as is one
+//! term of a rolled-up wake over a ground: docs/advice.md, "Gradients"):
+//! by the adjoint method (one solve
 //! for the objective, one per trim rotation) unless a roll limit needs the
 //! derivatives of every trailer's roll too, then by the direct method.
 //! [`advise_from`] starts from the previous cycle's [`WarmStart`].

@@ -117,7 +117,7 @@ pub struct SurfaceResult {
     /// For a surface whose quarter-chord line bends (dihedral, sweep, a V,
     /// sections), how far its own near-field drag (its own vortices on it)
     /// departs from its own Trefftz-plane figure, as a fraction: the kink
-    /// artefact of the near field (see the README's "Drag figures").
+    /// artefact of the near field (see docs/model.md, "Drag figures").
     /// Absent for a straight surface. Beyond 1 % a warning says so.
     pub kink_excess: Option<f64>,
     /// Side-force coefficient (positive to starboard).
@@ -465,7 +465,7 @@ fn kink_warnings(surfaces: &[SurfaceResult]) -> Vec<String> {
             let x = s.kink_excess.filter(|x| x.abs() > kink::KINK_TOLERANCE)?;
             let (size, way) = (100.0 * x.abs(), if x > 0.0 { "above" } else { "below" });
             Some(format!(
-                "surface `{}` is kinked (sweep, dihedral or sections), and its own near-field induced drag is {size:.1} % {way} its own Trefftz-plane figure (README, \"Drag figures\"): trust the Trefftz figure for its drag",
+                "surface `{}` is kinked (sweep, dihedral or sections), and its own near-field induced drag is {size:.1} % {way} its own Trefftz-plane figure (docs/model.md, \"Drag figures\"): trust the Trefftz figure for its drag",
                 s.id
             ))
         })

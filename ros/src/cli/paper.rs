@@ -192,7 +192,7 @@ fn wakes(out: &Path, md: &mut String) -> Result<(), CliError> {
          trailing edge, then along the free stream; `rollup`: from the trailing edge converging over Spreiter and \
          Sacks's roll-up distance 0.28 A/C_L spans onto two vortices at the centroids of the half sheets, which sink \
          at Γ₀/(2π b′) (and spread over a ground) under their own and their images' induction, core 5 % of the span \
-         (README, \"Wakes\"). Each trailer minimises its own drag over Δy and Δz (the advice, flown until it stands), \
+         (docs/model.md, \"Wakes\"). Each trailer minimises its own drag over Δy and Δz (the advice, flown until it stands), \
          trimmed to the leader's C_L; the sheets' core is 5 % of the span in every wake.\n"
     );
     let _ = writeln!(md, "### A two-ship F-16-like pair\n");

@@ -209,7 +209,7 @@ pub struct Model {
     /// Which vortices' wash the near-field forces take: the node's default
     /// is the classical lifting line's, free of the kink artefact on a
     /// dihedral wing or winglets (a flat wing's figures are the same to
-    /// the bit either way; README, "Drag figures").
+    /// the bit either way; docs/model.md, "Drag figures").
     pub near_field: NearField,
     /// How the trailers are trimmed: `constant_lift` (the paper's: pitched
     /// to hold their lift) or `lift_and_roll` (also held level by their

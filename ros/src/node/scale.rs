@@ -10,7 +10,7 @@
 //! cycle times measured on the development machine (2 shared x86 cores,
 //! release build, the optimiser beside the cycles, a drifting formation):
 //! 50 × 40 strips and the soak's 10 × 40, which holds 20 Hz; the other
-//! sizes measured took up to 1.6 times longer (README "Scale"). It is a
+//! sizes measured took up to 1.6 times longer (docs/speed.md, "Scale"). It is a
 //! low estimate on purpose: the node warns only of a rate that even a
 //! quiet machine of that speed cannot hold.
 
@@ -94,7 +94,7 @@ mod tests {
     }
 
     /// The cost grows a little faster than the square of the strips; it
-    /// is at most the medians measured (README "Scale"), and at least 0.5
+    /// is at most the medians measured (docs/speed.md, "Scale"), and at least 0.5
     /// of each (the shipped size's is mostly fixed costs).
     #[test]
     fn cost_is_a_low_estimate_of_the_measured() {
