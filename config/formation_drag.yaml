@@ -43,7 +43,7 @@
       diagnostics: /diagnostics   # diagnostic_msgs/msg/DiagnosticArray
 
     model:                        # the vortex lattice of every wing
-      panels: 40                  # spanwise strips per wing, at least 12 (fewer: a trailer's ratio at tip overlap can lose its sign; tests/panel_floor.rs)
+      panels: 40                  # spanwise strips per wing, at least 12 (fewer: a trailer's ratio at tip overlap can lose its sign; tests/model/panel_floor.rs)
       spacing: cosine             # cosine (converges fastest), uniform, cosine_midspan
       wake: freestream            # freestream: trailing legs along the flight path; chord: along each chord (the paper's); rollup: rolling up into a sinking pair (docs/model.md, "Wakes")
       rollup_distance: 0.0        # wake: rollup: roll-up distance behind the trailing edge, spans; 0: Spreiter & Sacks's 0.28 A/C_L

@@ -235,7 +235,7 @@ pub fn check_yaml_depth(text: &str) -> Result<(), String> {
 /// The fewest spanwise strips of each aircraft's main wing in a scene of
 /// more than one aircraft (and of the node's `model.panels`): with fewer, a
 /// trailer's drag ratio at 20 % tip overlap loses its sign or strays far
-/// from 40 strips' (8 strips: −0.50 against 0.50). `tests/panel_floor.rs`
+/// from 40 strips' (8 strips: −0.50 against 0.50). `tests/model/panel_floor.rs`
 /// is the study that sets it.
 pub const MIN_FORMATION_PANELS: usize = 12;
 
@@ -421,7 +421,7 @@ impl Scene {
                 return Err(SceneError::Invalid(InvalidValue::new(
                     format!("surfaces[{i}].panels"),
                     format!(
-                        "{} strips are fewer than the {MIN_FORMATION_PANELS} a wing of a formation needs (below, a trailer's ratio at tip overlap can lose its sign: tests/panel_floor.rs)",
+                        "{} strips are fewer than the {MIN_FORMATION_PANELS} a wing of a formation needs (below, a trailer's ratio at tip overlap can lose its sign: tests/model/panel_floor.rs)",
                         s.strips()
                     ),
                 )));

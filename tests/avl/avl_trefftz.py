@@ -4,7 +4,7 @@
 Run with a venv that has optvl (`python3 -m venv V && V/bin/pip install optvl numpy`), from
 outside the repository's tests/avl directory's parent being sys.path[0] (as avl_reference.py):
     V/bin/python tests/avl/avl_trefftz.py
-Writes tests/avl/avl_trefftz.json (read by tests/trefftz.rs) and prints it.
+Writes tests/avl/avl_trefftz.json (read by tests/model/trefftz.rs) and prints it.
 
 Cases (conventions of avl_reference.py: flat plates, Nchord = 1, Mach 0, Sref = one wing's
 planform area, default CORE, one SURFACE per wing, tip to tip, no YDUPLICATE):

@@ -451,7 +451,7 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
          by at most {spread:.4} between N = 60 and 240 at these Δy = 5 positions; the cored model gives higher \
          minima still. None comes near the paper's 0.27–0.45, while AVL on the same lattice gives about 0.6 to 0.85. \
          The singular artefact is real but local: a trailer whose control or force points fall a fraction of a strip \
-         from the leader's legs gets a drag set by that fraction (`tests/wake_plane_trap.rs`: Δy = 7.85 gives 0.58, \
+         from the leader's legs gets a drag set by that fraction (`tests/model/wake_plane_trap.rs`: Δy = 7.85 gives 0.58, \
          0.76 and 1.37 at N = 60, 120 and 240, as AVL does with one component, and negative values with cosine \
          spacing). At the Table 1 positions the trailers' nodes, not their control points, lie on the legs, and the \
          artefact is small. So the mesh artefact makes numbers like the paper's only at special positions, and the \

@@ -31,20 +31,20 @@ fn struct_fields<T: serde::Serialize>(v: &T) -> Vec<String> {
 
 #[test]
 fn wing_advice_mirrors_its_msg() {
-    let msg = msg_fields(include_str!("../../msg/msg/WingAdvice.msg"));
+    let msg = msg_fields(include_str!("../../../msg/msg/WingAdvice.msg"));
     assert_eq!(struct_fields(&WingAdvice::default()), msg);
     assert_eq!(msg.len(), 26);
 }
 
 #[test]
 fn formation_advice_mirrors_its_msg() {
-    let msg = msg_fields(include_str!("../../msg/msg/FormationAdvice.msg"));
+    let msg = msg_fields(include_str!("../../../msg/msg/FormationAdvice.msg"));
     assert_eq!(struct_fields(&FormationAdvice::default()), msg);
 }
 
 #[test]
 fn status_constants_match() {
-    let text = include_str!("../../msg/msg/WingAdvice.msg");
+    let text = include_str!("../../../msg/msg/WingAdvice.msg");
     for (name, value) in [
         ("STATUS_OK", WingAdvice::STATUS_OK),
         ("STATUS_AT_BOUND", WingAdvice::STATUS_AT_BOUND),

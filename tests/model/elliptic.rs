@@ -9,8 +9,7 @@
 //! e = 0.99922 and C_Lα = 5.047 /rad for every N from 60 up, a few per cent
 //! below Prandtl's 2π/(1 + 2/AR) = 5.236, as a three-quarter-chord method is.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
 use formation_drag::scene::Trim;

@@ -1,8 +1,7 @@
 //! Bad and singular input gives a clear error or a documented finite value,
 //! never a panic or NaN.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::{Scene, Trim};

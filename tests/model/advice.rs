@@ -2,8 +2,7 @@
 //! constraint, symmetric where the formation is, mesh-converged, and
 //! deterministic.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::advice::settings::{AdviceSettings, Objective, ValidSettings};
 use formation_drag::advice::{AdviceStatus, advise};
 use formation_drag::geometry::lattice::Wake;
@@ -257,7 +256,7 @@ fn nothing_to_advise_is_an_empty_answer() {
 /// References recorded from commit 8a6b7be, with the geometric trim. With
 /// the geometric trim the optimum is the same to that optimiser's scatter;
 /// with the trim that turns the normals (a slightly different model, see
-/// `tests/trim_rotation.rs`) the Table 1 offsets stay within 1e-4 span
+/// `tests/model/trim_rotation.rs`) the Table 1 offsets stay within 1e-4 span
 /// (1e-3 chord here) and the ratios within 1e-3, and the five-wing V's
 /// offsets move by less than the mesh error.
 #[test]

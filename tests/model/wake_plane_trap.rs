@@ -9,8 +9,7 @@
 //! gives 0.583 at N = 60 and 0.764 at N = 120, and so do we. With a vortex
 //! core it converges.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::Trim;

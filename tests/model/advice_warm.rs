@@ -3,8 +3,7 @@
 //! the optimiser's tolerance; it is deterministic; and a state that does
 //! not fit the scene is ignored.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::advice::settings::ValidSettings;
 use formation_drag::advice::{Advice, advise, advise_from};
 use formation_drag::geometry::lattice::Wake;

@@ -24,8 +24,7 @@
 //! the singular model's, not the floor's, and why the tolerance is stated
 //! from 0.2 chords on.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::{MIN_FORMATION_PANELS, Scene, Trim};

@@ -6,8 +6,7 @@
 //! through the trim's rotation of its placed normals), and against what
 //! the roll trim must cost: the trailer's induced drag goes up.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::{Scene, Trim, TrimRotation};

@@ -124,7 +124,7 @@ fn bad_parameters_are_refused_by_name() {
     assert!(e.contains("pose_source") && e.contains("gps"), "{e}");
     let e = load(&wrap("    leader: nobody\n")).unwrap_err().to_string();
     assert!(e.contains("leader") && e.contains("nobody"), "{e}");
-    // The floor tests/panel_floor.rs sets (8 strips once published -0.15,
+    // The floor tests/model/panel_floor.rs sets (8 strips once published -0.15,
     // status ok, for a trailer at tip overlap).
     for panels in [1, 8, 11] {
         let e = load(&wrap(&format!("    model: {{panels: {panels}}}\n")))

@@ -1,7 +1,6 @@
 //! Ground effect by the image method, AR 10 rectangular wing, 120 panels.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::Trim;

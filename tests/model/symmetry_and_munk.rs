@@ -1,7 +1,6 @@
 //! Symmetry of a V formation, and Munk's stagger theorem.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::Trim;

@@ -6,8 +6,7 @@
 //! §155: `1/y² + 1/h²` constant), and continuity in a trailer's `Δx`
 //! across the roll-up distance.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
 use formation_drag::scene::{Scene, Trim};

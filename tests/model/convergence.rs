@@ -7,8 +7,7 @@
 //! between N = 120 and 240, so the paper's claim holds only for a
 //! tip-clustered distribution.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::Trim;

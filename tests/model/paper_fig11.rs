@@ -3,8 +3,7 @@
 //! quarter chords are 31 apart), Δy = 5, Δz = 0, α₁ = 5°, constant lift, no
 //! ground. The paper gives a formation total C_D/C_D,s of 0.87 for h → ∞.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::Trim;

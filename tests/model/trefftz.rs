@@ -6,8 +6,7 @@
 //! geometric incidence and with the incidence as a normal rotation, and a
 //! staggered formation of dihedral wings, all with legs along the chord.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{SectionSpec, Spacing, SurfaceSpec};
 use formation_drag::scene::{NearField, Scene, Trim};

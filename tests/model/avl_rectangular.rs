@@ -2,8 +2,7 @@
 //! (one chordwise panel, legs along the chord). Reference numbers from
 //! `tests/avl/avl_reference.py` (optvl 2.5.0), see `tests/avl/avl_reference.json`.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
 use formation_drag::scene::Trim;

@@ -4,8 +4,7 @@
 //! there (their own trims and solo flights), against the quadratic model
 //! where that must hold (close to the optimum), and for nesting.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::advice::advise;
 use formation_drag::advice::settings::{AdviceSettings, Objective};
 use formation_drag::advice::sweet_spot::{Check, sweet_spots};

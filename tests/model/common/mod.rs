@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod hostile;
+
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
 use formation_drag::scene::{Scene, Trim};

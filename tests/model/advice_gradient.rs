@@ -8,8 +8,7 @@
 //! every drag, roll and trim rotation, and the adjoint gradient of one
 //! weighted drag.
 
-mod common;
-use common::*;
+use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
 use formation_drag::scene::{Scene, Trim, TrimRotation};

@@ -4,11 +4,9 @@
 //! longer). Here the node's entry points: the parameter parser (files and
 //! `-p`), CDR decoding of every input type, the bag's metadata, the
 //! node's cycle on poses anywhere, and on poses through transforms of any
-//! values (the scene's are in `tests/no_panic.rs`).
+//! values (the scene's are in `tests/model/no_panic.rs`).
 
-#[path = "../../tests/common/hostile.rs"]
-mod hostile;
-
+use crate::hostile::{cases, number};
 use formation_drag_ros::bag::cdr::decode;
 use formation_drag_ros::node::config::NodeConfig;
 use formation_drag_ros::node::cycle::{Optimiser, run};
@@ -18,7 +16,6 @@ use formation_drag_ros::node::msgs::{
 };
 use formation_drag_ros::node::params::Parameters;
 use formation_drag_ros::node::tf::TfBuffer;
-use hostile::{cases, number};
 use proptest::prelude::*;
 
 proptest! {

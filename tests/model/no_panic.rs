@@ -2,14 +2,11 @@
 //! property tests (proptest, a fixed number of cases, so that CI stays
 //! short; the fuzz targets in `fuzz/` run the same entry points for
 //! longer). Here the model's entry points: the scene parser and the solve
-//! of what it accepts (the node's are in `ros/tests/no_panic.rs`).
+//! of what it accepts (the node's are in `ros/tests/integration/no_panic.rs`).
 
-#[path = "common/hostile.rs"]
-mod hostile;
-
+use crate::common::hostile::{cases, number_in};
 use formation_drag::scene::Scene;
 use formation_drag::solve::solve;
-use hostile::{cases, number_in};
 use proptest::prelude::*;
 
 /// A scene of one to three surfaces, with now and then a special number
