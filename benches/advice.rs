@@ -33,8 +33,9 @@ use std::time::{Duration, Instant};
 
 use formation_drag::advice::settings::{AdviceSettings, ValidSettings};
 use formation_drag::advice::{advise, advise_from};
-use formation_drag::scene::{Scene, TrimRotation};
+use formation_drag::scene::Scene;
 use formation_drag::solve::sensitivity::{objective_gradient, sensitivities};
+use formation_drag::solve::trim_rotation::TrimRotation;
 use formation_drag::solve::{targets, trimmed};
 
 fn scene() -> Scene {

@@ -17,6 +17,26 @@
 //! are built on them; [`solve::model`], [`solve::trim`] and
 //! [`solve::sensitivity`] give the formation, its trim and its exact
 //! derivatives for callers that want more than a [`Solution`].
+//!
+//! A wing alone, out of ground effect, is its own reference, so its ratio
+//! is one. Beside a second wing at the same height, abreast (a wing-tip
+//! gap of one chord), each gains from the other's upwash:
+//!
+//! ```
+//! use formation_drag::{Scene, solve};
+//!
+//! let alone = Scene::from_yaml("surfaces:\n  - {id: a, span: 10, root_chord: 1, panels: 20, alpha_deg: 5}\n")?;
+//! let ratio = solve(&alone)?.surfaces[0].cd_ratio.unwrap();
+//! assert!((ratio - 1.0).abs() < 1e-9);
+//!
+//! let abreast = Scene::from_yaml(
+//!     "surfaces:\n  - {id: a, span: 10, root_chord: 1, panels: 20, alpha_deg: 5}\n  \
+//!      - {id: b, span: 10, root_chord: 1, panels: 20, alpha_deg: 5, position: [0, 11, 0]}\n",
+//! )?;
+//! let pair = solve(&abreast)?;
+//! assert!(pair.surfaces.iter().all(|s| s.cd_ratio.unwrap() < 0.95));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod advice;
@@ -24,6 +44,7 @@ mod error;
 pub mod geometry;
 pub mod paper;
 pub mod scene;
+pub mod scene_file;
 pub mod solve;
 pub mod sweep;
 mod util;
@@ -32,5 +53,6 @@ pub mod vortex;
 pub use advice::settings::{AdviceSettings, ValidSettings};
 pub use advice::{Advice, AdviceError, WarmStart, advise, advise_from};
 pub use error::InvalidValue;
-pub use scene::{Scene, SceneError, SceneFile};
+pub use scene::{Scene, SceneError};
+pub use scene_file::SceneFile;
 pub use solve::{Solution, SolveError, solve};

@@ -1,7 +1,8 @@
 //! A scene: the surfaces of a formation and the modelling choices, as read
 //! from YAML. Unknown keys are rejected; [`Scene::validate`] checks values.
 //! A scene file may also say what the optimiser may do (an `advice`
-//! section, [`SceneFile`]); the scene itself knows nothing of advice.
+//! section, [`crate::scene_file::SceneFile`]); the scene itself knows
+//! nothing of advice.
 //!
 //! What a scene may ask is bounded by what it means: YAML nested deeper
 //! than [`MAX_YAML_DEPTH`] is refused before it is parsed (100 000 nested
@@ -12,10 +13,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::InvalidValue;
-use crate::advice::settings::{AdviceSettings, ValidSettings};
 use crate::geometry::GeometryError;
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::{LENGTH_RANGE, MAX_POSITION, SurfaceSpec};
+use crate::solve::trim_rotation::TrimRotation;
 use crate::vortex::core::CoreKind;
 use crate::vortex::rollup::RollupSettings;
 
@@ -35,25 +36,6 @@ pub enum Trim {
     /// leader's upwash gradient pays for that in induced drag, as a pilot
     /// does.
     LiftAndRoll,
-}
-
-/// How a trim rotation acts on a surface.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum TrimRotation {
-    /// The lattice turns about the aircraft's pivot: bound vortices,
-    /// control points and legs move with the pitch (the paper's trim).
-    #[default]
-    Geometry,
-    /// The lattice stays at its incidence and only the control-point
-    /// normals turn, as AVL applies an incidence change (`AINC`): the
-    /// boundary condition pitches, the geometry does not. With the geometry
-    /// fixed, every influence coefficient is computed once per placement
-    /// and the trim is a Newton iteration on values already known; the
-    /// model differs from [`TrimRotation::Geometry`] by the lattice's
-    /// displacement under the trim angle (a few tenths of a degree), well
-    /// below the mesh error (docs/model.md, "Trim").
-    Normals,
 }
 
 /// Which vortices' wash the near-field forces (Kutta–Joukowski on each
@@ -128,50 +110,8 @@ pub struct Scene {
     pub surfaces: Vec<SurfaceSpec>,
 }
 
-/// A scene file: the scene, and what the optimiser of the recommended
-/// offsets may do with it (its `advice` section, validated).
-#[derive(Clone, Debug, PartialEq)]
-pub struct SceneFile {
-    /// The surfaces and the modelling choices.
-    pub scene: Scene,
-    /// The `advice` section (defaults where absent).
-    pub advice: ValidSettings,
-}
-
-impl SceneFile {
-    /// Parses and validates a YAML scene file. A value of the wrong type
-    /// or an unknown key is named by its path (`surfaces[1].span`).
-    pub fn from_yaml(text: &str) -> Result<Self, SceneError> {
-        check_yaml_depth(text).map_err(SceneError::Parse)?;
-        let mut doc: serde_norway::Value =
-            serde_norway::from_str(text).map_err(|e| SceneError::Parse(e.to_string()))?;
-        let advice = match doc.as_mapping_mut().and_then(|m| m.remove("advice")) {
-            Some(section) => typed::<AdviceSettings>(section, "advice.")?,
-            None => AdviceSettings::default(),
-        };
-        // `advice` was taken out above, so serde's list of the keys a
-        // mistyped one could have meant lacks it: put it back.
-        let top_level_typo = |m: &str| {
-            m.split_once(": ")
-                .is_some_and(|(at, why)| !at.contains(['.', '[']) && why.starts_with("unknown field"))
-        };
-        let scene: Scene = typed(doc, "").map_err(|e| match e {
-            SceneError::Parse(m) if top_level_typo(&m) => {
-                SceneError::Parse(format!("{m}, or `advice` (the optimiser's settings)"))
-            }
-            e => e,
-        })?;
-        scene.validate()?;
-        scene.check_panel_floor()?;
-        Ok(SceneFile {
-            scene,
-            advice: advice.validated()?,
-        })
-    }
-}
-
 /// `value` as a `T`; an error names its path, after `prefix`.
-fn typed<T: serde::de::DeserializeOwned>(value: serde_norway::Value, prefix: &str) -> Result<T, SceneError> {
+pub(crate) fn typed<T: serde::de::DeserializeOwned>(value: serde_norway::Value, prefix: &str) -> Result<T, SceneError> {
     serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
         let at = if path == "." {
@@ -257,6 +197,7 @@ const MATRICES: f64 = 12.0;
 
 /// A scene that cannot be solved as written.
 #[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
 pub enum SceneError {
     /// Not YAML, or not the scene format.
     #[error("cannot parse the scene: {0}")]
@@ -302,12 +243,6 @@ impl Scene {
             leader: None,
             surfaces,
         }
-    }
-
-    /// Parses and validates a YAML scene (its file's `advice` section
-    /// checked, and left out: see [`SceneFile`]).
-    pub fn from_yaml(text: &str) -> Result<Self, SceneError> {
-        SceneFile::from_yaml(text).map(|f| f.scene)
     }
 
     /// The leader's aircraft id.

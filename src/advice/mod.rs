@@ -11,7 +11,7 @@
 //! Every number in an [`Advice`] is of that cored model.
 //!
 //! By default the model's trim turns the normals, not the lattices
-//! ([`crate::scene::TrimRotation::Normals`]): each placement of the
+//! ([`crate::solve::trim_rotation::TrimRotation::Normals`]): each placement of the
 //! formation computes its influence coefficients once
 //! (`solve::frame`) and every trim iteration on it is linear
 //! algebra. The optimiser's gradients are then exact derivatives of the
@@ -37,7 +37,8 @@ use crate::geometry::lattice::Wake;
 use crate::scene::Scene;
 use crate::solve::model::Formation;
 use crate::solve::sensitivity::{objective_gradient, sensitivities};
-use crate::solve::trim::{Start, TRIM_TOLERANCE, Target, Trimmed, trim, trim_from};
+use crate::solve::target::Target;
+use crate::solve::trim::{Start, TRIM_TOLERANCE, Trimmed, trim, trim_from};
 use crate::solve::{Solution, SolveError, solution, targets};
 use settings::{AdviceSettings, Objective, ValidSettings};
 use sqp::{Derivatives, Problem, Secant, SqpResult, SqpSettings, SqpStatus, minimize_owed};
@@ -56,6 +57,7 @@ const SENSITIVITY_STEP: f64 = 1e-5;
 
 /// Advice could not be given.
 #[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
 pub enum AdviceError {
     /// The optimiser's (cored) model of the scene could not be solved,
     /// where the aircraft are or at a point the optimiser needed.
@@ -71,6 +73,7 @@ pub enum AdviceError {
 /// Where a trailer's recommendation stands.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum AdviceStatus {
     /// An optimum inside the allowed region.
     Converged,

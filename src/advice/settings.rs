@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::InvalidValue;
-use crate::scene::TrimRotation;
+use crate::solve::trim_rotation::TrimRotation;
 
 /// What the recommended offsets minimise.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

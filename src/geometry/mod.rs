@@ -9,6 +9,7 @@ use crate::InvalidValue;
 
 /// A surface description that cannot be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
 pub enum GeometryError {
     /// A value of surface `surface` is not allowed.
     #[error("surface `{surface}`: {value}")]

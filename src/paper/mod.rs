@@ -18,7 +18,8 @@ use serde::Serialize;
 
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::{Spacing, SurfaceSpec};
-use crate::scene::{Scene, Trim, TrimRotation};
+use crate::scene::{Scene, Trim};
+use crate::solve::trim_rotation::TrimRotation;
 use crate::solve::{SolveError, solve};
 
 /// A lattice-and-core choice of the comparison.

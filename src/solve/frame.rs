@@ -18,7 +18,7 @@
 //! control point `i` changes with its aircraft's `δ` by
 //! `t_i · (x̂ + V_i Γ)`, `t_i = ∂n_i/∂δ`, and the loads not at all.
 //!
-//! [`TrimRotation::Normals`]: crate::scene::TrimRotation::Normals
+//! [`TrimRotation::Normals`]: crate::solve::trim_rotation::TrimRotation::Normals
 
 use std::sync::Arc;
 

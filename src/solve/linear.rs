@@ -28,6 +28,7 @@ const MAX_SWEEPS: usize = 60;
 
 /// The system has no unique solution.
 #[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
 pub enum LinearError {
     /// Neither block Gauss–Seidel nor an LU of the whole system gives an
     /// answer to the residual required: two surfaces coincide, or a

@@ -16,8 +16,10 @@ pub mod linear;
 pub mod model;
 pub(crate) mod self_block;
 pub mod sensitivity;
+pub mod target;
 pub(crate) mod trefftz;
 pub mod trim;
+pub mod trim_rotation;
 
 use std::collections::HashMap;
 
@@ -28,10 +30,12 @@ use crate::geometry::spec::SurfaceSpec;
 use crate::scene::{Scene, SceneError, Trim};
 use linear::{LinearError, Method};
 use model::{Evaluation, Formation};
-use trim::{Target, Trimmed, trim};
+use target::Target;
+use trim::{Trimmed, trim};
 
 /// A scene that could not be solved.
 #[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
 pub enum SolveError {
     /// The scene is not valid (checked again before every solve).
     #[error(transparent)]
@@ -289,14 +293,7 @@ const SOLO_MIN_CL: f64 = 1e-9;
 
 /// What each aircraft of `f` is trimmed to under the scene's trim.
 pub fn targets(scene: &Scene, f: &Formation) -> Vec<Target> {
-    (0..f.aircraft_count())
-        .map(|a| match (scene.trim, f.specs[f.aircraft_main[a]].cl_target) {
-            (Trim::None, _) => Target::Free,
-            (Trim::ConstantLift | Trim::LiftAndRoll, Some(cl)) => Target::Fixed(cl),
-            (Trim::ConstantLift | Trim::LiftAndRoll, None) if a == f.leader => Target::Free,
-            (Trim::ConstantLift | Trim::LiftAndRoll, None) => Target::Leader,
-        })
-        .collect()
+    target::of(scene.trim, &f.main_cl_targets(), f.leader)
 }
 
 /// An aircraft flying alone out of ground effect at a lift coefficient.

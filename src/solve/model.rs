@@ -4,7 +4,8 @@
 use crate::geometry::lattice::{Lattice, Pose, Wake};
 use crate::geometry::planform::BodyStrips;
 use crate::geometry::spec::SurfaceSpec;
-use crate::scene::{NearField, Scene, Trim, TrimRotation};
+use crate::scene::{NearField, Scene, Trim};
+use crate::solve::trim_rotation::TrimRotation;
 use crate::util::Slots;
 use crate::vortex::core::{Core, CoreKind};
 use crate::vortex::rollup::{Design, FarPair, Merge, RollupSettings};
@@ -19,7 +20,7 @@ use super::forces::{SurfaceLoads, loads, loads_at};
 use super::frame::Frame;
 use super::linear::BlockSolver;
 use super::self_block::{DesignCache, SelfBlock, SelfBlockCache};
-use super::trim::Target;
+use super::target::{self, Target};
 
 /// The rolled-up pairs of each surface, keyed by the bits of their merge
 /// points, strength and ground (NaN: none).
@@ -222,7 +223,7 @@ impl Formation {
             self_cache: Arc::default(),
             frame: OnceLock::new(),
         };
-        let targets = super::targets(scene, &f);
+        let targets = target::of(scene.trim, &f.main_cl_targets(), f.leader);
         let fixed = |t: Target| match t {
             Target::Fixed(cl) => Some(cl),
             _ => None,
@@ -290,6 +291,12 @@ impl Formation {
     /// Number of aircraft.
     pub fn aircraft_count(&self) -> usize {
         self.aircraft_ids.len()
+    }
+
+    /// Each aircraft's own lift-coefficient target (its main surface's
+    /// `cl_target`), in aircraft order.
+    pub(crate) fn main_cl_targets(&self) -> Vec<Option<f64>> {
+        self.aircraft_main.iter().map(|&s| self.specs[s].cl_target).collect()
     }
 
     /// Surfaces of aircraft `a`.

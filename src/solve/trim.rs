@@ -14,6 +14,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::SolveError;
 use super::model::{Evaluation, Formation};
+use super::target::Target;
 
 /// Lift-coefficient error at which trim stops.
 pub const TRIM_TOLERANCE: f64 = 1e-11;
@@ -62,31 +63,6 @@ pub(crate) fn unknowns(f: &Formation, targets: &[Target]) -> Vec<Unknown> {
         .collect();
     let ailerons = trimmed.iter().filter(|_| f.roll_trim).map(|&a| Unknown::Aileron(a));
     trimmed.iter().map(|&a| Unknown::Pitch(a)).chain(ailerons).collect()
-}
-
-/// What an aircraft's lift coefficient is held at.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Target {
-    /// Not trimmed: flies at its own incidence.
-    Free,
-    /// A given lift coefficient.
-    Fixed(f64),
-    /// The leader's lift coefficient, whatever it is.
-    Leader,
-}
-
-impl Target {
-    /// The trim residual `C_L − target` of aircraft `a`, from `cl` of every
-    /// aircraft (`leader` the leader's index). For a change of the lifts
-    /// (`change`), a fixed target's constant drops out.
-    pub(crate) fn residual(self, a: usize, leader: usize, cl: impl Fn(usize) -> f64, change: bool) -> f64 {
-        match self {
-            Target::Fixed(t) if !change => cl(a) - t,
-            Target::Fixed(_) => cl(a),
-            Target::Leader => cl(a) - cl(leader),
-            Target::Free => 0.0,
-        }
-    }
 }
 
 /// A trimmed evaluation.

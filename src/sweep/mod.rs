@@ -171,6 +171,7 @@ pub const MAX_TABLE_BYTES: usize = 1 << 30;
 
 /// A sweep that cannot run as asked.
 #[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
 pub enum SweepError {
     /// Not one or two axes, an axis without finite bounds or steps, or an
     /// aircraft the scene does not have; the message says which.

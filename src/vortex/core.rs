@@ -7,7 +7,7 @@
 //! line vortex into one with a viscous-like core of radius `r_c` (same length
 //! unit as the scene). The far field (`h ≫ r_c`) is unchanged.
 
-use super::kernel::CoreFn;
+use super::real::Real;
 use serde::{Deserialize, Serialize};
 
 /// Relative distance below which a point counts as lying *on* a singular
@@ -48,6 +48,69 @@ pub enum Core {
     },
 }
 
+/// The core models as types, so that the hot loops are compiled once per
+/// model with no branch on the model inside.
+pub(crate) trait CoreFn: Copy {
+    /// [`Core::ratio`].
+    fn ratio<T: Real>(self, h2: T) -> T;
+    /// A kernel's numerator and denominator times the ratio at `h2`, the
+    /// ratio's own division folded into the kernel's (see [`Parts`]).
+    #[inline(always)]
+    fn fold<T: Real>(self, num: T, den: T, h2: T) -> (T, T) {
+        (num * self.ratio(h2), den)
+    }
+    /// Whether the ratio needs `h²` at all (not for the singular vortex).
+    const CORED: bool;
+}
+#[derive(Clone, Copy)]
+pub(crate) struct SingularCore;
+#[derive(Clone, Copy)]
+pub(crate) struct VatistasCore(pub f64);
+#[derive(Clone, Copy)]
+pub(crate) struct LambOseenCore(pub f64);
+impl CoreFn for SingularCore {
+    const CORED: bool = false;
+    #[inline(always)]
+    fn ratio<T: Real>(self, _: T) -> T {
+        T::cst(1.0)
+    }
+}
+impl CoreFn for VatistasCore {
+    const CORED: bool = true;
+    /// `h² / sqrt(h⁴ + r_c⁴)`.
+    #[inline(always)]
+    fn ratio<T: Real>(self, h2: T) -> T {
+        let d = (h2 * h2 + T::cst(self.0)).sqrt();
+        if d.val() > 0.0 { h2 / d } else { T::cst(0.0) }
+    }
+    /// `r_c⁴ > 0`, so the square root is never zero.
+    #[inline(always)]
+    fn fold<T: Real>(self, num: T, den: T, h2: T) -> (T, T) {
+        (num * h2, den * (h2 * h2 + T::cst(self.0)).sqrt())
+    }
+}
+impl CoreFn for LambOseenCore {
+    const CORED: bool = true;
+    /// `1 − exp(−α h²/r_c²)`.
+    #[inline(always)]
+    fn ratio<T: Real>(self, h2: T) -> T {
+        -(h2 * -self.0).exp_m1()
+    }
+}
+
+/// Calls `$f` with the core `$core` as its [`CoreFn`] type, so that the
+/// hot loop `$f` is compiled once per core model.
+macro_rules! dispatch_core {
+    ($core:expr, $f:ident, $($arg:expr),*) => {
+        match $core {
+            $crate::vortex::core::Core::Singular => $f($crate::vortex::core::SingularCore, $($arg),*),
+            $crate::vortex::core::Core::Vatistas { rc4 } => $f($crate::vortex::core::VatistasCore(rc4), $($arg),*),
+            $crate::vortex::core::Core::LambOseen { a_over_rc2 } => $f($crate::vortex::core::LambOseenCore(a_over_rc2), $($arg),*),
+        }
+    };
+}
+pub(crate) use dispatch_core;
+
 impl Core {
     /// Builds the core for a radius `radius ≥ 0` (0 gives [`Core::Singular`]).
     pub fn new(kind: CoreKind, radius: f64) -> Self {
@@ -67,7 +130,7 @@ impl Core {
     /// line (1 for the singular vortex).
     #[inline(always)]
     pub fn ratio(self, h2: f64) -> f64 {
-        crate::dispatch_core!(self, ratio_of, h2)
+        dispatch_core!(self, ratio_of, h2)
     }
 }
 

@@ -17,12 +17,12 @@
 //! segment's extension, where every station of a swept wing lies for its
 //! neighbours' bound vortices, and AVL's form alone loses them near the
 //! segment. A core multiplies the result by `K(h²)`, see [`Core::ratio`].
-//! Evaluated on dual numbers (`Dual`), the same kernels give the velocity's
+//! Evaluated on dual numbers (`real::Dual`), the same kernels give the velocity's
 //! derivatives in the field point.
 
-use super::core::{Core, ON_LINE_TOLERANCE};
+use super::core::{Core, CoreFn, ON_LINE_TOLERANCE, dispatch_core};
+use super::real::Real;
 use nalgebra::Vector3;
-use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// `1/(4π)`.
 pub(crate) const INV_4PI: f64 = 0.25 * std::f64::consts::FRAC_1_PI;
@@ -32,7 +32,7 @@ pub fn segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, core: Core)
     let (r1, r2) = (p - a, p - b);
     let len = SegLen::new((b - a).norm_squared());
     let (r1, n1, r2, n2) = ([r1.x, r1.y, r1.z], r1.norm(), [r2.x, r2.y, r2.z], r2.norm());
-    Vector3::from(crate::dispatch_core!(core, segment_alone, r1, n1, r2, n2, len))
+    Vector3::from(dispatch_core!(core, segment_alone, r1, n1, r2, n2, len))
 }
 
 /// Velocity at `p` of the semi-infinite line that starts at `a` and runs to
@@ -40,7 +40,7 @@ pub fn segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, core: Core)
 pub fn semi_infinite(p: &Vector3<f64>, a: &Vector3<f64>, d: &Vector3<f64>, core: Core) -> Vector3<f64> {
     let r = p - a;
     let (r, n, d) = ([r.x, r.y, r.z], r.norm(), [d.x, d.y, d.z]);
-    Vector3::from(crate::dispatch_core!(core, semi_alone, r, n, d))
+    Vector3::from(dispatch_core!(core, semi_alone, r, n, d))
 }
 
 fn segment_alone<C: CoreFn>(c: C, r1: [f64; 3], n1: f64, r2: [f64; 3], n2: f64, len: SegLen) -> [f64; 3] {
@@ -54,225 +54,6 @@ fn semi_alone<C: CoreFn>(c: C, r: [f64; 3], n: f64, d: [f64; 3]) -> [f64; 3] {
 }
 
 const TOL2: f64 = ON_LINE_TOLERANCE * ON_LINE_TOLERANCE;
-
-/// The arithmetic the kernels run on: `f64` for velocities, [`Dual`] for
-/// velocities together with their gradient in the field point.
-pub(crate) trait Real:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Mul<f64, Output = Self>
-    + Neg<Output = Self>
-{
-    /// A constant.
-    fn cst(x: f64) -> Self;
-    /// The value (of a dual number, without its derivative).
-    fn val(self) -> f64;
-    fn sqrt(self) -> Self;
-    fn recip(self) -> Self;
-    fn exp_m1(self) -> Self;
-}
-
-impl Real for f64 {
-    #[inline(always)]
-    fn cst(x: f64) -> Self {
-        x
-    }
-    #[inline(always)]
-    fn val(self) -> f64 {
-        self
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
-    #[inline(always)]
-    fn recip(self) -> Self {
-        1.0 / self
-    }
-    #[inline(always)]
-    fn exp_m1(self) -> Self {
-        f64::exp_m1(self)
-    }
-}
-
-/// A value with its derivatives along the `y` and `z` axes of the field
-/// point (forward-mode differentiation; the advice moves aircraft only
-/// there): the kernels evaluated on it give those columns of the velocity
-/// gradient exactly, in the same cancellation-free forms as the velocity.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Dual {
-    pub v: f64,
-    pub d: [f64; 2],
-}
-
-impl Dual {
-    /// The field point's coordinate `axis` (0, 1, 2 for `x`, `y`, `z`),
-    /// offset to `v`.
-    #[inline(always)]
-    pub fn coordinate(v: f64, axis: usize) -> Self {
-        Dual {
-            v,
-            d: [(axis == 1) as u8 as f64, (axis == 2) as u8 as f64],
-        }
-    }
-    #[inline(always)]
-    fn chain(self, v: f64, slope: f64) -> Self {
-        Dual {
-            v,
-            d: self.d.map(|d| d * slope),
-        }
-    }
-}
-
-impl Add for Dual {
-    type Output = Dual;
-    #[inline(always)]
-    fn add(self, o: Dual) -> Dual {
-        Dual {
-            v: self.v + o.v,
-            d: std::array::from_fn(|k| self.d[k] + o.d[k]),
-        }
-    }
-}
-impl Sub for Dual {
-    type Output = Dual;
-    #[inline(always)]
-    fn sub(self, o: Dual) -> Dual {
-        Dual {
-            v: self.v - o.v,
-            d: std::array::from_fn(|k| self.d[k] - o.d[k]),
-        }
-    }
-}
-impl Mul for Dual {
-    type Output = Dual;
-    /// The product rule.
-    #[allow(clippy::suspicious_arithmetic_impl)]
-    #[inline(always)]
-    fn mul(self, o: Dual) -> Dual {
-        Dual {
-            v: self.v * o.v,
-            d: std::array::from_fn(|k| self.d[k] * o.v + self.v * o.d[k]),
-        }
-    }
-}
-impl Div for Dual {
-    type Output = Dual;
-    /// The quotient rule.
-    #[allow(clippy::suspicious_arithmetic_impl)]
-    #[inline(always)]
-    fn div(self, o: Dual) -> Dual {
-        let (v, r) = (self.v / o.v, 1.0 / o.v);
-        Dual {
-            v,
-            d: std::array::from_fn(|k| (self.d[k] - v * o.d[k]) * r),
-        }
-    }
-}
-impl Mul<f64> for Dual {
-    type Output = Dual;
-    #[inline(always)]
-    fn mul(self, o: f64) -> Dual {
-        self.chain(self.v * o, o)
-    }
-}
-impl Neg for Dual {
-    type Output = Dual;
-    #[inline(always)]
-    fn neg(self) -> Dual {
-        self.chain(-self.v, -1.0)
-    }
-}
-impl Real for Dual {
-    #[inline(always)]
-    fn cst(v: f64) -> Self {
-        Dual { v, d: [0.0; 2] }
-    }
-    #[inline(always)]
-    fn val(self) -> f64 {
-        self.v
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        let s = self.v.sqrt();
-        self.chain(s, 0.5 / s)
-    }
-    #[inline(always)]
-    fn recip(self) -> Self {
-        let r = 1.0 / self.v;
-        self.chain(r, -r * r)
-    }
-    #[inline(always)]
-    fn exp_m1(self) -> Self {
-        let e = self.v.exp_m1();
-        self.chain(e, e + 1.0)
-    }
-}
-
-/// The core models as types, so that the hot loops are compiled once per
-/// model with no branch on the model inside.
-pub(crate) trait CoreFn: Copy {
-    /// [`Core::ratio`].
-    fn ratio<T: Real>(self, h2: T) -> T;
-    /// A kernel's numerator and denominator times the ratio at `h2`, the
-    /// ratio's own division folded into the kernel's (see [`Parts`]).
-    #[inline(always)]
-    fn fold<T: Real>(self, num: T, den: T, h2: T) -> (T, T) {
-        (num * self.ratio(h2), den)
-    }
-    /// Whether the ratio needs `h²` at all (not for the singular vortex).
-    const CORED: bool;
-}
-#[derive(Clone, Copy)]
-pub(crate) struct SingularCore;
-#[derive(Clone, Copy)]
-pub(crate) struct VatistasCore(pub f64);
-#[derive(Clone, Copy)]
-pub(crate) struct LambOseenCore(pub f64);
-impl CoreFn for SingularCore {
-    const CORED: bool = false;
-    #[inline(always)]
-    fn ratio<T: Real>(self, _: T) -> T {
-        T::cst(1.0)
-    }
-}
-impl CoreFn for VatistasCore {
-    const CORED: bool = true;
-    /// `h² / sqrt(h⁴ + r_c⁴)`.
-    #[inline(always)]
-    fn ratio<T: Real>(self, h2: T) -> T {
-        let d = (h2 * h2 + T::cst(self.0)).sqrt();
-        if d.val() > 0.0 { h2 / d } else { T::cst(0.0) }
-    }
-    /// `r_c⁴ > 0`, so the square root is never zero.
-    #[inline(always)]
-    fn fold<T: Real>(self, num: T, den: T, h2: T) -> (T, T) {
-        (num * h2, den * (h2 * h2 + T::cst(self.0)).sqrt())
-    }
-}
-impl CoreFn for LambOseenCore {
-    const CORED: bool = true;
-    /// `1 − exp(−α h²/r_c²)`.
-    #[inline(always)]
-    fn ratio<T: Real>(self, h2: T) -> T {
-        -(h2 * -self.0).exp_m1()
-    }
-}
-
-#[macro_export]
-#[doc(hidden)]
-macro_rules! dispatch_core {
-    ($core:expr, $f:ident, $($arg:expr),*) => {
-        match $core {
-            $crate::vortex::core::Core::Singular => $f($crate::vortex::kernel::SingularCore, $($arg),*),
-            $crate::vortex::core::Core::Vatistas { rc4 } => $f($crate::vortex::kernel::VatistasCore(rc4), $($arg),*),
-            $crate::vortex::core::Core::LambOseen { a_over_rc2 } => $f($crate::vortex::kernel::LambOseenCore(a_over_rc2), $($arg),*),
-        }
-    };
-}
 
 /// A segment's squared length and its reciprocal (0 for a zero-length
 /// segment), precomputed once per segment.

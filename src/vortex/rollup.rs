@@ -70,7 +70,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::core::Core;
-use super::kernel::{CoreFn, Dual, Real, finish, semi_parts};
+use super::core::{CoreFn, dispatch_core};
+use super::kernel::{finish, semi_parts};
+use super::real::{Dual, Real};
 use super::sheet::{Legs, Points, Scratch, Sheet};
 use crate::InvalidValue;
 
@@ -412,7 +414,7 @@ impl Line {
     /// sign of an image).
     fn velocity(&self, p: [f64; 3], core: Core, ones: &[f64], s: &mut Scratch) -> [f64; 3] {
         let mut v = self.segments.velocity(p, ones, core, s);
-        let w = crate::dispatch_core!(core, tail_velocity, self, p);
+        let w = dispatch_core!(core, tail_velocity, self, p);
         (0..3).for_each(|d| v[d] += self.segments.sign() * w[d]);
         v
     }
@@ -421,7 +423,7 @@ impl Line {
     fn velocity_gradient(&self, p: [f64; 3], core: Core, ones: &[f64], s: &mut Scratch) -> [[f64; 2]; 3] {
         let mut g = self.segments.velocity_gradient(p, ones, core, s);
         let q: [Dual; 3] = std::array::from_fn(|d| Dual::coordinate(p[d], d));
-        let w = crate::dispatch_core!(core, tail_velocity, self, q);
+        let w = dispatch_core!(core, tail_velocity, self, q);
         (0..3).for_each(|d| (0..2).for_each(|e| g[d][e] += self.segments.sign() * w[d].d[e]));
         g
     }

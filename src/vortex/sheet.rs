@@ -9,8 +9,9 @@
 //! bound segments and the leg of a node, is what makes assembly cheap.
 
 use super::core::Core;
-use super::kernel::{CoreFn, Dual, Parts, Real, SegLen, finish, seg_parts, semi_parts};
-use crate::dispatch_core;
+use super::core::{CoreFn, dispatch_core};
+use super::kernel::{Parts, SegLen, finish, seg_parts, semi_parts};
+use super::real::{Dual, Real};
 use crate::util::dot;
 
 /// Points in structure-of-arrays form.

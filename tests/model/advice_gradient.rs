@@ -11,11 +11,12 @@
 use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
-use formation_drag::scene::{Scene, Trim, TrimRotation};
+use formation_drag::scene::{Scene, Trim};
 use formation_drag::solve::model::Formation;
 use formation_drag::solve::sensitivity::{objective_gradient, sensitivities};
 use formation_drag::solve::targets;
 use formation_drag::solve::trim::trim;
+use formation_drag::solve::trim_rotation::TrimRotation;
 use formation_drag::vortex::core::CoreKind;
 
 /// Drag, roll and trim rotation of every aircraft with aircraft `m` moved

@@ -2,8 +2,8 @@
 //! reference (the paper's own numbers, classical estimates).
 
 use formation_drag::paper::{Model, fig7, fig16, scan_min};
-use formation_drag::scene::TrimRotation;
 use formation_drag::solve::solve;
+use formation_drag::solve::trim_rotation::TrimRotation;
 
 /// Fig. 16's wing: the zero-lift angle we chose gives this lattice the
 /// paper's out-of-ground C_L at both incidences.

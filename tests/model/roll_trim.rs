@@ -9,7 +9,8 @@
 use crate::common::*;
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::Spacing;
-use formation_drag::scene::{Scene, Trim, TrimRotation};
+use formation_drag::scene::{Scene, Trim};
+use formation_drag::solve::trim_rotation::TrimRotation;
 use formation_drag::solve::{Solution, SolveError, solve};
 
 /// A leader and one trailer behind its starboard tip (10 % overlap), in the

@@ -9,7 +9,8 @@
 //! against 2.7e-3 (Fig. 11 at h = 10).
 
 use formation_drag::paper::{Model, three_wings};
-use formation_drag::scene::{Scene, TrimRotation};
+use formation_drag::scene::Scene;
+use formation_drag::solve::trim_rotation::TrimRotation;
 use formation_drag::solve::{Solution, solve};
 
 /// The five-wing V of the advice bench, `panels` strips, core 0.25 chord.

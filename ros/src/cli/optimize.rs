@@ -11,7 +11,8 @@ use formation_drag::advice::settings::ValidSettings;
 use formation_drag::advice::sweet_spot::{Check, SweetSpot, sweet_spots};
 use formation_drag::advice::{Advice, advise};
 use formation_drag::geometry::lattice::Wake;
-use formation_drag::scene::{Scene, Trim, TrimRotation};
+use formation_drag::scene::{Scene, Trim};
+use formation_drag::solve::trim_rotation::TrimRotation;
 use formation_drag::vortex::core::CoreKind;
 
 /// The shares of the saving whose regions `--sweet-spot` gives.

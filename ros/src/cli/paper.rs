@@ -470,12 +470,10 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
         "| α₁ | Δx | Δy_opt | Δz_opt | trailer min | paper min (at Δy = 5) |"
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|");
-    let free =
-        formation_drag::paper::table1_free(60, formation_drag::scene::TrimRotation::Normals).map_err(|source| {
-            CliError::Advice {
-                path: "paper".into(),
-                source,
-            }
+    let free = formation_drag::paper::table1_free(60, formation_drag::solve::trim_rotation::TrimRotation::Normals)
+        .map_err(|source| CliError::Advice {
+            path: "paper".into(),
+            source,
         })?;
     for r in &free {
         let _ = writeln!(

@@ -14,7 +14,8 @@ use formation_drag::InvalidValue;
 use formation_drag::advice::settings::{AdviceSettings, Objective, ValidSettings};
 use formation_drag::geometry::lattice::Wake;
 use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
-use formation_drag::scene::{MIN_FORMATION_PANELS, NearField, Trim, TrimRotation};
+use formation_drag::scene::{MIN_FORMATION_PANELS, NearField, Trim};
+use formation_drag::solve::trim_rotation::TrimRotation;
 use formation_drag::vortex::rollup::RollupSettings;
 
 /// A configuration value that cannot be used: the model's

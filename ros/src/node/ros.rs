@@ -62,7 +62,7 @@ pub enum NodeError {
     #[error("ROS_DOMAIN_ID `{0}` is not a domain id (0–232)")]
     DomainId(String),
     #[error("secure DDS: {0}")]
-    Security(#[from] SecurityError),
+    Security(SecurityError),
     #[error("ROS 2: {0}")]
     Ros(String),
     #[error("cannot start the cycle's thread: {0}")]
@@ -89,6 +89,17 @@ pub struct Launch {
     pub security: SecurityEnv,
     /// `--enclave`, if given.
     pub enclave: Option<String>,
+}
+
+impl From<SecurityError> for NodeError {
+    /// A participant refused unsecured is a ROS error; the rest are secure
+    /// DDS's.
+    fn from(e: SecurityError) -> Self {
+        match e {
+            SecurityError::Participant(why) => NodeError::Ros(format!("DDS participant: {why}")),
+            e => NodeError::Security(e),
+        }
+    }
 }
 
 /// The domain from `ROS_DOMAIN_ID` (default 0).

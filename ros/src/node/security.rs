@@ -13,8 +13,6 @@ use std::path::PathBuf;
 
 use ros2_client::{Context, ContextOptions};
 
-use super::ros::NodeError;
-
 /// The files of an enclave, in the SROS2 keystore layout
 /// (`<keystore>/enclaves/<enclave>/`), as rmw_dds_common names them.
 pub const ENCLAVE_FILES: [&str; 6] = [
@@ -56,6 +54,10 @@ pub enum SecurityError {
          or set ROS_SECURITY_STRATEGY=Permissive to run unsecured"
     )]
     NotBuilt,
+    /// RustDDS refused an unsecured participant: not a security matter,
+    /// which the node reports as a ROS error.
+    #[error("DDS participant: {0}")]
+    Participant(String),
 }
 
 /// What to do when the participant cannot be secured.
@@ -178,15 +180,15 @@ impl Secured {
 /// A participant that RustDDS refuses on the enclave's files (a
 /// permissions document of another subject, say) is a
 /// [`SecurityError::Refused`] naming the enclave.
-pub fn context(domain_id: u16, env: &SecurityEnv, enclave: Option<&str>) -> Result<(Context, Secured), NodeError> {
+pub fn context(domain_id: u16, env: &SecurityEnv, enclave: Option<&str>) -> Result<(Context, Secured), SecurityError> {
     let (options, secured) = context_options(domain_id, env, enclave)?;
     let context = Context::with_options(options).map_err(|e| match &secured {
-        Secured::Enclave(en) => NodeError::Security(SecurityError::Refused {
+        Secured::Enclave(en) => SecurityError::Refused {
             enclave: en.name.clone(),
             dir: en.dir.clone(),
             reason: e.to_string(),
-        }),
-        _ => NodeError::Ros(format!("DDS participant: {e}")),
+        },
+        _ => SecurityError::Participant(e.to_string()),
     })?;
     Ok((context, secured))
 }

@@ -5,7 +5,8 @@
 //! age, and the inline budget that spreads an optimisation over cycles.
 
 use formation_drag::advice::advise;
-use formation_drag::scene::{Scene, Trim, TrimRotation};
+use formation_drag::scene::{Scene, Trim};
+use formation_drag::solve::trim_rotation::TrimRotation;
 use formation_drag_ros::node::config::{AltitudeSource, NodeConfig, PoseReference, PoseSource};
 use formation_drag_ros::node::cycle::{CycleState, Optimiser, Recommendation, run};
 use formation_drag_ros::node::inputs::Inputs;
