@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs every test of formation_drag: the Rust unit and integration tests
-# (release build: the validation cases solve 120-panel lattices), the
+# Runs every test of formation_drag: the formatting, the Rust unit,
+# integration and doc tests (release build: the validation cases solve
+# 120-panel lattices), clippy and rustdoc with warnings denied, the
 # model's again on its generic kernels, a check of the aarch64 build, then the
 # interop tests, which drive the release binaries against real rclpy peers
 # (tests/interop/run.sh sets up their Python venv on first use), first ROS 2
@@ -15,8 +16,17 @@
 # build again for it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The habits first, as they fail in seconds: the tree is formatted.
+cargo fmt --all --check
 cargo build --release --bins
 cargo test --release --all-targets
+# The doctests of the crates' entry points (the workspace's, so that the
+# dependencies are the ones just built), then clippy and rustdoc with their
+# warnings denied, on the same release profile so that rustdoc reuses the
+# dependencies clippy checked.
+cargo test --release --doc --workspace
+cargo clippy --release --workspace --all-targets -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace --lib
 cargo test --release -p formation_drag_ros --no-default-features --lib node::security
 # The portable path: the model's tests on its generic kernels (no AVX2 or
 # AVX-512 versions), what an aarch64 flight computer runs; and the model
