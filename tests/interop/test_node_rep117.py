@@ -21,7 +21,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from interop_common import check, run, wait_until
-from node_common import GOOD, Advice, Feeder, Node, flight_to_world, stopped_after, wing
+from node_common import GOOD, STATUS, Advice, Feeder, Node, flight_to_world, stopped_after, wing
 
 IDS = ['lead', 'left1']
 LEAD = (0.0, 0.0, 60.0)
@@ -93,7 +93,7 @@ def test():
         reading[0] = math.inf
         w = wait_for('+inf: no return', lambda m: wing(m, 'lead').message == '' and math.isnan(wing(m, 'lead').height))
         check(w.status == 5, f'lead status {w.status} at +inf')
-        check(wing(advice.last(), 'left1').status in GOOD | {4}, advice.describe())
+        check(wing(advice.last(), 'left1').status in GOOD | {STATUS.index('settling')}, advice.describe())
 
         reading[0] = 20.0
         wait_for('20 m again', lambda m: wing(m, 'lead').height == 20.0)

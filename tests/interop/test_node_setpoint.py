@@ -15,7 +15,8 @@ are near the optimum, then settles there. For every cycle, in order:
   heading with the leader;
 - a trailer that is not settled (trust_region, settling, waiting) has none;
 - the leader never has one;
-and both kinds of cycle occur.
+and both kinds of cycle occur. Setpoints and advice are matched by stamp:
+under load the subscription may miss an advice whose setpoint arrives.
 """
 
 import math
@@ -68,35 +69,50 @@ def test():
                     world[i] = flight_to_world(LEAD, YAW, (w.dx, w.recommended_dy, w.recommended_dz))
         cycles = advice.msgs[start:]
         first = ns(cycles[0].header.stamp)
-        want = {i: [] for i in IDS}
+        # Per trailer, what each received advice says, by its stamp: the
+        # settled ones with where they put it, the others None. (Under load
+        # the subscription may miss an advice whose setpoint it receives;
+        # matching by stamp, not by position in the lists, says that apart
+        # from a wrong setpoint.)
+        want = {i: {} for i in IDS}
         kinds = set()
         for m in cycles:
             for j, w in enumerate(m.wings):
                 check(w.id == IDS[j], f'wing {j} is {w.id}')
                 if j == 0 or w.status not in SETTLED:
                     kinds.add('leader' if j == 0 else 'unsettled' if w.status in UNSETTLED else 'other')
+                    want[w.id][ns(m.header.stamp)] = None
                     continue
                 kinds.add('settled')
-                want[w.id].append((ns(m.header.stamp), flight_to_world(LEAD, YAW, (w.dx, w.recommended_dy,
-                                                                                   w.recommended_dz))))
-        wait_until(lambda: all(len([s for s in setpoints[i] if ns(s.header.stamp) >= first]) >= len(want[i])
-                               for i in IDS), 30, 'the setpoints of the last cycles', nodes=[node])
+                want[w.id][ns(m.header.stamp)] = flight_to_world(LEAD, YAW, (w.dx, w.recommended_dy, w.recommended_dz))
+
+        def settled(i):
+            return [t for t, p in want[i].items() if p is not None]
+
+        def stamps(i):
+            return {ns(s.header.stamp) for s in setpoints[i]}
+        wait_until(lambda: all(set(settled(i)) <= stamps(i) for i in IDS), 30, 'the setpoints of the settled cycles',
+                   nodes=[node], describe=lambda: '; '.join(f'{i}: {sorted(set(settled(i)) - stamps(i))} of {sorted(stamps(i))}' for i in IDS))
         check({'leader', 'settled', 'unsettled'} <= kinds,
               f"cycles seen: {kinds}; left1: {[STATUS[m.wings[1].status] for m in cycles]}")
         for i in IDS:
             got = [s for s in setpoints[i] if ns(s.header.stamp) >= first]
-            check(len(got) == len(want[i]), f'{i}: {len(got)} setpoints, want {len(want[i])} (one per settled cycle)')
-            for s, (stamp, p) in zip(got, want[i]):
+            for s in got:
+                stamp = ns(s.header.stamp)
+                if stamp not in want[i]:
+                    continue   # its advice was not received: nothing to compare
+                p = want[i][stamp]
+                check(p is not None, f'{i}: a setpoint stamped {stamp}, whose advice was not settled')
                 check(s.header.frame_id == 'world', f'{i}: frame {s.header.frame_id!r}')
-                check(ns(s.header.stamp) == stamp, f'{i}: setpoint stamped {ns(s.header.stamp)}, advice {stamp}')
                 q = s.pose.position
                 check(all(abs(a - b) < 1e-6 for a, b in zip((q.x, q.y, q.z), p)),
                       f'{i}: setpoint at {(q.x, q.y, q.z)}, want {p}')
                 o = s.pose.orientation
                 check(abs(o.x) < 1e-12 and abs(o.y) < 1e-12 and abs(o.z - math.sin(YAW / 2)) < 1e-9
                       and abs(o.w - math.cos(YAW / 2)) < 1e-9, f'{i}: orientation {o}, want yaw {YAW}')
+            check(len(got) == len({ns(s.header.stamp) for s in got}), f'{i}: two setpoints of one cycle')
         check(not setpoints['lead'], f"the leader has {len(setpoints['lead'])} setpoints")
-        print(f"setpoints: left1 {len(want['left1'])}, right1 {len(want['right1'])} of {len(cycles)} cycles")
+        print(f"setpoints: left1 {len(settled('left1'))}, right1 {len(settled('right1'))} of {len(cycles)} cycles")
 
 
 run(test)

@@ -176,21 +176,6 @@ pub fn sim(run: SimRun) -> Result<String, CliError> {
     Ok(String::new())
 }
 
-const STATUS: [&str; 12] = [
-    "ok",
-    "at_bound",
-    "trust_region",
-    "infeasible",
-    "not_converged",
-    "leader",
-    "stale",
-    "invalid_input",
-    "no_data",
-    "model_failed",
-    "settling",
-    "waiting",
-];
-
 /// The most wings `echo` prints of one advice: far more than a formation
 /// the node can model at its rate; a forged advice of 3000 wings printed
 /// megabytes.
@@ -242,7 +227,7 @@ pub fn table(a: &FormationAdvice) -> String {
         s += &format!(
             "  {:<9} {:<13} {:>7.4} {:>6.2} {:>7.2} → {:>6.2} {:>6.2} → {:>6.2} {:>8.4} {} {}{}\n",
             w.id,
-            STATUS.get(usize::from(w.status)).unwrap_or(&"?"),
+            WingAdvice::status_name(w.status),
             w.drag_ratio,
             w.dx,
             w.dy,
@@ -431,7 +416,7 @@ mod tests {
         );
         a.recommendation_age = 0.25;
         assert!(table(&a).contains("(0 solves, 0 ms, recommendation 0.25 s old)"));
-        assert_eq!(STATUS[usize::from(WingAdvice::STATUS_SETTLING)], "settling");
-        assert_eq!(STATUS[usize::from(WingAdvice::STATUS_WAITING)], "waiting");
+        assert_eq!(WingAdvice::status_name(WingAdvice::STATUS_SETTLING), "settling");
+        assert_eq!(WingAdvice::status_name(200), "unknown");
     }
 }

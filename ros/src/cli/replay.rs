@@ -19,7 +19,7 @@ use crate::bag::{BagError, BagReader};
 use crate::node::config::NodeConfig;
 use crate::node::cycle::{CycleOutput, NODE_NAME};
 use crate::node::diagnostics::Updater;
-use crate::node::msgs::Time;
+use crate::node::msgs::{Time, WingAdvice};
 use crate::node::params::{LoadError, ParamError, Parameters};
 use crate::node::replay::{naming, replay};
 use crate::node::topics::{self, OutputTopics, type_name};
@@ -35,7 +35,7 @@ fn csv_rows(t: u64, out: &CycleOutput, csv: &mut String) {
             "{:.9},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
             t as f64 * 1e-9,
             w.id,
-            w.status,
+            WingAdvice::status_name(w.status),
             w.drag_ratio,
             w.cl,
             w.alpha_deg,

@@ -330,6 +330,9 @@ fn status_code(s: AdviceStatus) -> u8 {
         // that budget is its anytime state, not a failure.
         AdviceStatus::NotConverged => WingAdvice::STATUS_SETTLING,
         AdviceStatus::Stalled | AdviceStatus::NumericalFailure => WingAdvice::STATUS_NOT_CONVERGED,
+        // A status this node does not know yet (the enum is non-exhaustive):
+        // its recommendation is no optimum it can vouch for.
+        _ => WingAdvice::STATUS_NOT_CONVERGED,
     }
 }
 
@@ -564,12 +567,11 @@ fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: 
     if !relative {
         newest = newest.max(lp.stamp);
     }
-    if let Some(hs) = inputs.tracks[lead]
-        .height
+    // The leader's height, when used, is an input of this instant too.
+    let height_stamp = (inputs.tracks[lead].height)
         .filter(|_| note.is_none() && height.is_some())
-    {
-        newest = newest.max(hs.stamp);
-    }
+        .map_or(Time::default(), |hs| hs.stamp);
+    newest = newest.max(height_stamp);
     let mut members = vec![Member {
         index: lead,
         offset: [0.0; 3],
@@ -592,10 +594,12 @@ fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: 
         wings[i].input_age = age(now, p.stamp);
         trailers.push((i, p));
     }
-    // Every position at the newest pose's instant (the leader's counts
-    // with world poses; a relative one is made up, at `now`).
+    // Every position at the newest input's instant (the leader's pose
+    // counts with world poses, a relative one being made up at `now`; its
+    // height counts when used), so that the advice's stamp and its
+    // setpoints' and frame's are one instant.
     let first = if relative { Time::default() } else { lp.stamp };
-    let instant = trailers.iter().map(|(_, p)| p.stamp).fold(first, Time::max);
+    let instant = (trailers.iter().map(|(_, p)| p.stamp)).fold(first.max(height_stamp), Time::max);
     let lp = aligned(&lp, instant, config);
     let reach = MAX_OFFSET_SPANS * config.wing_of(&config.leader).span;
     for (i, p) in trailers {

@@ -394,6 +394,33 @@ impl WingAdvice {
     pub const STATUS_MODEL_FAILED: u8 = 9;
     pub const STATUS_SETTLING: u8 = 10;
     pub const STATUS_WAITING: u8 = 11;
+
+    /// Each status's name: its constant's, without `STATUS_`, in lower
+    /// case. The one spelling of a status outside the message (echo's
+    /// table, the replay's CSV, the docs).
+    pub const STATUS_NAMES: [&'static str; 12] = [
+        "ok",
+        "at_bound",
+        "trust_region",
+        "infeasible",
+        "not_converged",
+        "leader",
+        "stale",
+        "invalid_input",
+        "no_data",
+        "model_failed",
+        "settling",
+        "waiting",
+    ];
+
+    /// The name of status code `status` (`unknown` for a code the message
+    /// does not define, as from a newer node).
+    pub fn status_name(status: u8) -> &'static str {
+        Self::STATUS_NAMES
+            .get(usize::from(status))
+            .copied()
+            .unwrap_or("unknown")
+    }
 }
 
 /// `formation_drag_msgs/msg/FormationAdvice` (see

@@ -63,5 +63,8 @@ fn status_constants_match() {
             text.contains(&format!("uint8 {name} = {value} ")),
             "{name} = {value} is not in the .msg"
         );
+        // Its name everywhere else is the constant's.
+        assert_eq!(WingAdvice::status_name(value), name["STATUS_".len()..].to_lowercase());
     }
+    assert_eq!(text.matches("uint8 STATUS_").count(), WingAdvice::STATUS_NAMES.len());
 }
