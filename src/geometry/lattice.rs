@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::planform::BodyStrips;
-use crate::util::cross;
+use crate::util::{cross, dot};
 use crate::vortex::rollup::Merge;
 use crate::vortex::sheet::{Legs, Points, Sheet};
 
@@ -110,7 +110,22 @@ fn rotate(v: [f64; 3], k: [f64; 3], theta: f64) -> [f64; 3] {
     std::array::from_fn(|i| v[i] * c + kxv[i] * s + k[i] * kv * (1.0 - c))
 }
 
+/// Below this angle (rad) between two neighbouring bound vortices a
+/// quarter-chord line counts as straight.
+const STRAIGHT: f64 = 1e-6;
+
 impl Lattice {
+    /// Whether the quarter-chord line bends anywhere (dihedral, a V, sweep,
+    /// winglets, `sections`): where the near field's kink artefact can
+    /// arise (`solve::kink`).
+    pub(crate) fn is_kinked(&self) -> bool {
+        self.bound.windows(2).any(|w| {
+            let (a, b) = (w[0], w[1]);
+            let sin = dot(&cross(a, b), &cross(a, b)).sqrt();
+            sin.atan2(dot(&a, &b)) > STRAIGHT
+        })
+    }
+
     /// Places the body-frame strips at a pose.
     pub fn new(body: &BodyStrips, pose: &Pose) -> Self {
         let x_body = [1.0, 0.0, 0.0];

@@ -23,25 +23,12 @@
 use super::assembly::VortexSystem;
 use super::trefftz::TrefftzDrag;
 use crate::geometry::lattice::Lattice;
-use crate::util::{cross, dot};
+use crate::util::cross;
 use crate::vortex::sheet::Scratch;
 
 /// Relative departure of a kinked surface's own near-field drag from its
 /// own Trefftz figure beyond which it is flagged.
 pub const KINK_TOLERANCE: f64 = 0.01;
-
-/// Below this angle (rad) between two neighbouring bound vortices a
-/// quarter-chord line counts as straight.
-const STRAIGHT: f64 = 1e-6;
-
-/// Whether a lattice's quarter-chord line bends anywhere.
-pub(crate) fn is_kinked(lattice: &Lattice) -> bool {
-    lattice.bound.windows(2).any(|w| {
-        let (a, b) = (w[0], w[1]);
-        let sin = dot(&cross(a, b), &cross(a, b)).sqrt();
-        sin.atan2(dot(&a, &b)) > STRAIGHT
-    })
-}
 
 /// Surface `t`'s near-field drag `D/(ρV∞²)` from its own vortices alone.
 fn own_near_field_drag(system: &VortexSystem, lattices: &[Lattice], t: usize, gamma: &[f64]) -> f64 {
@@ -67,7 +54,7 @@ pub(crate) fn kink_excess(
     (0..lattices.len())
         .map(|t| {
             let own = trefftz.own[t];
-            (is_kinked(&lattices[t]) && own.abs() > 0.0)
+            (lattices[t].is_kinked() && own.abs() > 0.0)
                 .then(|| own_near_field_drag(system, lattices, t, gamma) / own - 1.0)
         })
         .collect()

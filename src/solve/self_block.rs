@@ -13,7 +13,6 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use super::kink::is_kinked;
 use super::linear::LinearError;
 use crate::geometry::lattice::{Lattice, Pose, Wake};
 use crate::geometry::planform::BodyStrips;
@@ -112,7 +111,7 @@ impl SelfBlock {
             })
             .collect();
         let mut velocity = velocity_matrices(sheet, &local.stations, core);
-        if near_field == NearField::LiftingLine && is_kinked(local) {
+        if near_field == NearField::LiftingLine && local.is_kinked() {
             // The bound segments alone, as a sheet without legs: their wash
             // along the chord taken out.
             let bound = Sheet::new(sheet.nodes().clone(), Legs::Bare, 1.0);

@@ -13,8 +13,8 @@ use ros2_client::{Context, Node, NodeName, NodeOptions, QosProfile, qos::History
 
 use super::CliError;
 use crate::bounded::{echo as escaped, echo_within};
+use crate::node::dds::{domain_id, publisher, qos_outputs, topic, wall_now};
 use crate::node::msgs::{Clock, FormationAdvice, PoseStamped, Range, Time, WingAdvice};
-use crate::node::ros::{domain_id, publisher, qos_outputs, topic, wall_now};
 use crate::node::security::{self, SecurityEnv};
 use crate::node::sim::{Formation, SimSettings};
 use crate::node::topics;

@@ -59,7 +59,7 @@ impl Recommendation {
     /// (the formation `scene` under `settings`), with its sweet spots,
     /// carried from `last` where they still hold.
     pub fn new(stamp: Time, advice: Advice, scene: &Scene, settings: &ValidSettings, last: Option<&Self>) -> Self {
-        let sweet = spots(scene, settings, &advice, last);
+        let sweet = spots(scene, settings, &advice, last.map_or(&[], |l| l.sweet.as_slice()));
         let moved = advice
             .trailers
             .iter()

@@ -13,11 +13,12 @@ use ros2_client::{Name, Node, QosProfile, ServiceMapping, ServiceTypeName};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
+use super::dds::{publisher, qos_outputs, wall_now};
+use super::error::NodeError;
 use super::lifecycle::{
     ChangeStateRequest, ChangeStateResponse, Empty, GetAvailableStatesResponse, GetAvailableTransitionsResponse,
     GetStateResponse, Lifecycle, TransitionEvent,
 };
-use super::ros::{NodeError, publisher, qos_outputs, wall_now};
 
 /// Serves `~/<service>` (`lifecycle_msgs/srv/<ty>`): each request's
 /// response is `answer(request)`.

@@ -19,17 +19,20 @@ use std::time::{Duration, Instant};
 
 use futures::StreamExt;
 use ros2_client::{
-    MessageTypeName, Name, Node, NodeName, NodeOptions, ParameterValue, Publisher, QosProfile,
+    Node, NodeName, NodeOptions, ParameterValue, Publisher, QosProfile,
     qos::{Durability, History, Reliability, WhenFull},
 };
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use super::args::{ArgsError, Naming, RosArgs};
+use super::args::{Naming, RosArgs};
 use super::clock::{Jump, NodeClock};
-use super::config::{InputReliability, NodeConfig};
+use super::config::NodeConfig;
 use super::cycle::{self, CycleOutput, NODE_NAME};
+use super::dds::{domain_id, publisher, qos_inputs, qos_outputs, topic, wall_now};
 use super::diagnostics::Updater;
+use super::error::NodeError;
+use super::error::ros;
 use super::inputs::{InputError, InputMsg, Inputs, Writer};
 use super::lifecycle::Lifecycle;
 use super::logging::Rosout;
@@ -39,45 +42,18 @@ use super::msgs::{
     Time, Vector3Stamped,
 };
 use super::optimizer::Background;
-use super::params::{self, LoadError, ParamError, Parameters};
+use super::params::{self, ParamError, Parameters};
 use super::scale;
-use super::security::{self, SecurityEnv, SecurityError};
+use super::security::{self, SecurityEnv};
 use super::tf::TfBuffer;
 use super::topics::{self, Kind, OutputTopics, RosType};
 use super::watchdog::{Stalled, Watchdog};
 use super::worker::{Worker, WorkerError};
 use formation_drag::advice::settings::ValidSettings;
 
-/// The node cannot start or run.
-#[derive(Debug, thiserror::Error)]
-pub enum NodeError {
-    #[error(transparent)]
-    Args(#[from] ArgsError),
-    #[error(transparent)]
-    Params(#[from] ParamError),
-    #[error(transparent)]
-    Load(#[from] LoadError),
-    #[error(transparent)]
-    Topics(#[from] topics::Collision),
-    #[error("ROS_DOMAIN_ID `{0}` is not a domain id (0–232)")]
-    DomainId(String),
-    #[error("secure DDS: {0}")]
-    Security(SecurityError),
-    #[error("ROS 2: {0}")]
-    Ros(String),
-    #[error("cannot start the cycle's thread: {0}")]
-    Thread(#[from] std::io::Error),
-    #[error(transparent)]
-    Stalled(#[from] Stalled),
-}
-
 /// How often the tick loop reads `use_sim_time` (ros2-client tells no
 /// callback of it) and asks the watchdog.
 pub const HOUSEKEEPING: Duration = Duration::from_millis(100);
-
-fn ros<E: std::fmt::Debug>(what: &str) -> impl Fn(E) -> NodeError + '_ {
-    move |e| NodeError::Ros(format!("{what}: {e:?}"))
-}
 
 /// What the command line and the environment say, checked.
 pub struct Launch {
@@ -89,28 +65,6 @@ pub struct Launch {
     pub security: SecurityEnv,
     /// `--enclave`, if given.
     pub enclave: Option<String>,
-}
-
-impl From<SecurityError> for NodeError {
-    /// A participant refused unsecured is a ROS error; the rest are secure
-    /// DDS's.
-    fn from(e: SecurityError) -> Self {
-        match e {
-            SecurityError::Participant(why) => NodeError::Ros(format!("DDS participant: {why}")),
-            e => NodeError::Security(e),
-        }
-    }
-}
-
-/// The domain from `ROS_DOMAIN_ID` (default 0).
-pub fn domain_id() -> Result<u16, NodeError> {
-    match std::env::var("ROS_DOMAIN_ID") {
-        Ok(s) if !s.trim().is_empty() => match s.trim().parse::<u16>() {
-            Ok(d) if d <= 232 => Ok(d),
-            _ => Err(NodeError::DomainId(s)),
-        },
-        _ => Ok(0),
-    }
 }
 
 impl Launch {
@@ -141,47 +95,6 @@ struct Shared {
     /// Before the node runs, ros2-client replays every declared value
     /// through the callbacks; those are accepted as loaded.
     running: bool,
-}
-
-fn qos_inputs(c: &NodeConfig) -> QosProfile {
-    let q = QosProfile::subscription_default().history(History::KeepLast { depth: c.input_depth });
-    match c.input_reliability {
-        InputReliability::BestEffort => q.reliability(Reliability::BestEffort),
-        InputReliability::Reliable => q.reliability(Reliability::Reliable {
-            when_full: WhenFull::DEFAULT,
-        }),
-    }
-}
-
-/// Reliable, keep-last: what every output uses.
-pub fn qos_outputs() -> QosProfile {
-    QosProfile::publisher_default()
-        .history(History::KeepLast { depth: 10 })
-        .durability(Durability::Volatile)
-}
-
-/// A topic of the node, resolved (namespace, remaps) and typed.
-pub fn topic(
-    node: &mut Node,
-    fqn: &str,
-    (package, ty): RosType,
-    qos: &QosProfile,
-) -> Result<ros2_client::dds::rustdds::Topic, NodeError> {
-    let name = Name::parse(fqn).map_err(ros("topic name"))?;
-    node.create_topic(&name, MessageTypeName::new(package, ty), qos)
-        .map_err(ros("create topic"))
-}
-
-/// A publisher on `fqn`.
-pub fn publisher<M: Serialize>(
-    node: &mut Node,
-    fqn: &str,
-    ty: RosType,
-    qos: &QosProfile,
-) -> Result<Publisher<M>, NodeError> {
-    let t = topic(node, fqn, ty, qos)?;
-    node.create_publisher(&t, Some(qos.clone()))
-        .map_err(ros("create publisher"))
 }
 
 /// Spawns a task that hands every message on `fqn` to `f`, with its
@@ -260,14 +173,6 @@ impl RateLimited {
         self.last = Some(now);
         Some(std::mem::take(&mut self.held))
     }
-}
-
-/// The wall clock as a ROS time.
-pub fn wall_now() -> Time {
-    let d = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .unwrap_or_default();
-    Time::from_nanos(d.as_nanos() as i64)
 }
 
 /// The node's publishers.

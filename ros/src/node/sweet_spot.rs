@@ -15,8 +15,6 @@ use formation_drag::advice::sweet_spot::{Check, SweetSpot, sweet_spots};
 use formation_drag::advice::{Advice, AdviceStatus};
 use formation_drag::scene::Scene;
 
-use super::cycle::Recommendation;
-
 /// The shares of the saving whose regions are published.
 pub const KEEP: [f64; 2] = [0.9, 0.5];
 
@@ -35,10 +33,11 @@ pub struct Spot {
 }
 
 /// The sweet spots of `advice` (for `scene` under `settings`): carried
-/// from `last` where they still hold, else computed. A failed solve leaves
+/// from `last` (the last recommendation's) where they still hold, else
+/// computed. A failed solve leaves
 /// the spots out (logged): they are advice about advice, and the ratios and
 /// offsets are published regardless.
-pub fn spots(scene: &Scene, settings: &ValidSettings, advice: &Advice, last: Option<&Recommendation>) -> Vec<Spot> {
+pub fn spots(scene: &Scene, settings: &ValidSettings, advice: &Advice, last: &[Spot]) -> Vec<Spot> {
     let span = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.span);
     let settled: Vec<_> = (advice.trailers.iter())
         .filter(|t| t.status == AdviceStatus::Converged)
@@ -46,7 +45,7 @@ pub fn spots(scene: &Scene, settings: &ValidSettings, advice: &Advice, last: Opt
     let carried: Vec<Spot> = settled
         .iter()
         .filter_map(|t| {
-            let old = last?.sweet.iter().find(|s| s.spot.id == t.id)?;
+            let old = last.iter().find(|s| s.spot.id == t.id)?;
             let moved = (t.recommended[0] - old.at[0]).hypot(t.recommended[1] - old.at[1]);
             (moved < CARRY * span).then(|| old.clone())
         })
