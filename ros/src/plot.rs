@@ -126,13 +126,189 @@ fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
     }
 }
 
+/// The number of decimals that writes every tick plotters puts on
+/// `lo..hi` (about `n` of them) exactly: 0 for `0, 1, 2`, 1 for
+/// `0.5, 1.0, 1.5`, so that one axis shows one format.
+fn tick_decimals(lo: f64, hi: f64, n: usize) -> usize {
+    use plotters::coord::ranged1d::Ranged;
+    let ticks = plotters::coord::types::RangedCoordf64::from(lo..hi).key_points(n);
+    decimals(&ticks, hi - lo)
+}
+
+/// The fewest decimals that write each of `values` to within a millionth
+/// of `span` (round-off in a value is not a digit).
+fn decimals(values: &[f64], span: f64) -> usize {
+    let span = span.abs().max(f64::MIN_POSITIVE);
+    values
+        .iter()
+        .map(|t| {
+            (0..=12usize)
+                .find(|d| {
+                    let s = format!("{t:.d$}");
+                    s.parse::<f64>().is_ok_and(|v| (v - t).abs() <= 1e-6 * span)
+                })
+                .unwrap_or(12)
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+/// A tick label: `v` with `decimals` decimals, and a negative zero
+/// (a tick at −1e-17 from round-off) as `0`.
+fn tick(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.parse::<f64>().is_ok_and(|x| x == 0.0) {
+        format!("{:.decimals$}", 0.0)
+    } else {
+        s
+    }
+}
+
+/// The relative luminance (WCAG) of an sRGB colour.
+fn luminance(c: RGBColor) -> f64 {
+    let lin = |u: u8| {
+        let u = u as f64 / 255.0;
+        if u <= 0.04045 {
+            u / 12.92
+        } else {
+            ((u + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    0.2126 * lin(c.0) + 0.7152 * lin(c.1) + 0.0722 * lin(c.2)
+}
+
+/// Black or white text, whichever contrasts more with `background`
+/// (WCAG: black when the luminance is above 0.179, where the contrast
+/// ratios with black and white are equal).
+fn text_on(background: RGBColor) -> RGBColor {
+    if luminance(background) > 0.179 { BLACK } else { WHITE }
+}
+
+/// The curves of a line plot: columns 1… whose values are all equal (to
+/// 1e-12 relative, NaN where the other is NaN) are one curve, so that a
+/// symmetric formation's left and right trailers are not one curve hiding
+/// another under two legend entries. Each curve is its columns and its
+/// label (`left1 = right1 C_D/C_D,s`).
+fn curves(t: &Table, unit: &str) -> Vec<(Vec<usize>, String)> {
+    let same = |a: usize, b: usize| {
+        t.rows.iter().all(|r| {
+            let (u, v) = (r[a], r[b]);
+            (u.is_nan() && v.is_nan()) || (u - v).abs() <= 1e-12 * u.abs().max(v.abs()) || u == v
+        })
+    };
+    let mut out: Vec<(Vec<usize>, String)> = Vec::new();
+    for k in 1..t.columns.len() {
+        match out.iter_mut().find(|(cols, _)| same(cols[0], k)) {
+            Some((cols, _)) => cols.push(k),
+            None => out.push((vec![k], String::new())),
+        }
+    }
+    for (cols, label) in &mut out {
+        let ids: Option<Vec<&str>> = cols.iter().map(|&k| t.columns[k].strip_suffix("_cd_ratio")).collect();
+        *label = match ids {
+            Some(ids) if ids.len() > 1 => {
+                let names: Vec<String> = ids
+                    .iter()
+                    .map(|id| {
+                        if *id == "total" {
+                            "formation".to_string()
+                        } else {
+                            id.to_string()
+                        }
+                    })
+                    .collect();
+                format!("{} C_D/C_D,s", names.join(" = "))
+            }
+            _ => cols
+                .iter()
+                .map(|&k| axis_label(&t.columns[k], unit))
+                .collect::<Vec<_>>()
+                .join(" = "),
+        };
+    }
+    out
+}
+
+/// A sweep's title: the scene's file stem and its case, as the paper
+/// states one: the leader's α₁, each trailer's Δx (from the leader's
+/// trailing edge to its leading edge, the paper's Δx), the wake, the
+/// strips per wing N, and the vortex core (its radius in the scene's
+/// unit, or singular).
+pub fn case_title(stem: &str, scene: &formation_drag::scene::Scene, unit: &str) -> String {
+    fn name<T: serde::Serialize>(v: &T) -> String {
+        match serde_json::to_value(v) {
+            Ok(serde_json::Value::String(s)) => s.replace('_', "-"),
+            _ => "?".into(),
+        }
+    }
+    let num = |v: f64| {
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" { "0".to_string() } else { s.to_string() }
+    };
+    let length = |v: f64| {
+        if unit == "c" {
+            num(v)
+        } else {
+            format!("{} {unit}", num(v))
+        }
+    };
+    let lead = scene.main_surface(scene.leader_id());
+    let mut parts = Vec::new();
+    if let Some(l) = lead {
+        parts.push(format!("α₁ = {}°", num(l.alpha_deg)));
+    }
+    let mut ids: Vec<&str> = Vec::new();
+    for s in &scene.surfaces {
+        if !ids.contains(&s.aircraft_id()) {
+            ids.push(s.aircraft_id());
+        }
+    }
+    let mut dxs: Vec<String> = Vec::new();
+    for id in ids.iter().filter(|id| **id != scene.leader_id()) {
+        if let (Some(l), Some(t)) = (lead, scene.main_surface(id)) {
+            let dx = length(t.position[0] - l.position[0] - 0.75 * l.root_chord - 0.25 * t.root_chord);
+            if !dxs.contains(&dx) {
+                dxs.push(dx);
+            }
+        }
+    }
+    if !dxs.is_empty() {
+        parts.push(format!("Δx = {}", dxs.join(", ")));
+    }
+    parts.push(format!("{} wake", name(&scene.wake)));
+    let mut ns: Vec<String> = Vec::new();
+    for id in &ids {
+        if let Some(s) = scene.main_surface(id) {
+            let n = s.panels.to_string();
+            if !ns.contains(&n) {
+                ns.push(n);
+            }
+        }
+    }
+    parts.push(format!("N = {}", ns.join(", ")));
+    if let Some(h) = scene.ground_height {
+        parts.push(format!("h₁ = {}", length(h)));
+    }
+    parts.push(if scene.core_radius > 0.0 {
+        format!("{} core {}", name(&scene.core_model), length(scene.core_radius))
+    } else {
+        "singular vortex".into()
+    });
+    format!("{stem}: {}", parts.join(", "))
+}
+
 /// Every ratio column against the axis in column 0, `marks` drawn as
-/// points (a paper's value, say).
+/// points (a paper's value, say). Equal columns are one curve
+/// ([`curves`]); the legend is beside the plot, where it hides no curve;
+/// a sweep of one point is drawn as dots (a line of one point is no
+/// line).
 pub fn lines(t: &Table, title: &str, unit: &str, marks: &[Mark]) -> Result<String, String> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (860, 540)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1060, 540)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let (area, side) = root.split_horizontally(830);
         let (x0, x1) = range(t.rows.iter().map(|r| r[0]));
         let (y0, y1) = range(
             t.rows
@@ -141,48 +317,70 @@ pub fn lines(t: &Table, title: &str, unit: &str, marks: &[Mark]) -> Result<Strin
                 .chain(marks.iter().map(|m| m.at.1)),
         );
         let pad = 0.05 * (y1 - y0);
-        let mut chart = ChartBuilder::on(&root)
+        let (y0, y1) = (y0 - pad, y1 + pad);
+        let (dx, dy) = (tick_decimals(x0, x1, 10), tick_decimals(y0, y1, 10));
+        let mut chart = ChartBuilder::on(&area)
             .caption(title, ("sans-serif", 18))
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+            .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
             .light_line_style(RGBColor(235, 235, 235))
+            .x_labels(10)
+            .y_labels(10)
+            .x_label_formatter(&|v| tick(*v, dx))
+            .y_label_formatter(&|v| tick(*v, dy))
             .x_desc(axis_label(&t.columns[0], unit))
             .y_desc("C_D/C_D,s (induced drag over the same aircraft's alone)")
             .draw()
             .map_err(|e| e.to_string())?;
-        for (k, name) in t.columns.iter().enumerate().skip(1) {
-            let colour = COLOURS[(k - 1) % COLOURS.len()];
+        let curves = curves(t, unit);
+        let mut legend: Vec<(RGBColor, String, bool)> = Vec::new();
+        for (n, (cols, label)) in curves.iter().enumerate() {
+            let colour = COLOURS[n % COLOURS.len()];
             let points: Vec<(f64, f64)> = t
                 .rows
                 .iter()
-                .map(|r| (r[0], r[k]))
+                .map(|r| (r[0], r[cols[0]]))
                 .filter(|p| p.1.is_finite())
                 .collect();
-            chart
-                .draw_series(LineSeries::new(points, colour.stroke_width(2)))
-                .map_err(|e| e.to_string())?
-                .label(axis_label(name, unit))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+            if points.len() > 1 {
+                chart
+                    .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+            } else {
+                chart
+                    .draw_series(points.into_iter().map(|p| Circle::new(p, 4, colour.filled())))
+                    .map_err(|e| e.to_string())?;
+            }
+            legend.push((colour, label.clone(), false));
         }
         for m in marks {
             chart
                 .draw_series(std::iter::once(Cross::new(m.at, 6, BLACK.stroke_width(2))))
-                .map_err(|e| e.to_string())?
-                .label(m.label.as_str())
-                .legend(|(x, y)| Cross::new((x + 9, y), 5, BLACK.stroke_width(2)));
+                .map_err(|e| e.to_string())?;
+            legend.push((BLACK, m.label.clone(), true));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
+        // The legend, beside the plot: a sample of each curve or mark and
+        // its label.
+        for (k, (colour, label, cross)) in legend.iter().enumerate() {
+            let y = 60 + 22 * k as i32;
+            if *cross {
+                side.draw(&Cross::new((12, y), 5, BLACK.stroke_width(2)))
+            } else {
+                side.draw(&PathElement::new(vec![(2, y), (22, y)], colour.stroke_width(2)))
+            }
             .map_err(|e| e.to_string())?;
+            side.draw(&Text::new(
+                label.clone(),
+                (28, y - 7),
+                ("sans-serif", 13).into_font().color(&BLACK),
+            ))
+            .map_err(|e| e.to_string())?;
+        }
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
@@ -227,17 +425,109 @@ fn bilinear(xs: &[f64], ys: &[f64], z: &[f64], x: f64, y: f64) -> f64 {
     bottom * (1.0 - w) + top * w
 }
 
-/// `title`, and where each of `outside` (marks off the grid) is.
-fn outside_caption(title: &str, outside: &[&Mark]) -> String {
-    outside.iter().fold(title.to_owned(), |c, m| {
-        format!("{c} ({} outside the grid, at {:.3}, {:.3})", m.label, m.at.0, m.at.1)
-    })
+/// The grid points (indices into `z`, row-major with `nx` per row) that
+/// are singular: isolated points far below their neighbours, as the
+/// singular vortex's wake plane speckles (fig8's 0.4757 among values
+/// about 0.58–0.7), left out of the minimum. `floor` is the least depth
+/// that counts (round-off is no speckle).
+///
+/// The rule: with the point's finite neighbours (of 8) sorted, its gap is
+/// how far it lies below the second lowest (the lowest at an edge), and
+/// the spread is from that one to the third highest (the highest at an
+/// edge): one low and two high neighbours may be speckles themselves (a
+/// wake plane's row speckles at neighbouring points). A point is
+/// singular when its gap exceeds 3 spreads. At a smooth minimum the gap
+/// is at most one spread: a bowl `a x² + b y²` (b ≥ a) on the grid has gap
+/// a h² and spread b h², whatever its aspect, a narrow valley's too; a
+/// point on a slope has no gap.
+///
+/// A valley one grid step wide is not isolated and stays: Table 1's
+/// minimum on the leader's wake plane (0.436 at α₁ = 1°, Δx = 3, the
+/// paper's Δz_opt row) is a cusp of the singular model along the whole
+/// row, its own result rather than a speckle. A rule on second
+/// differences along each row and column would take that row out too.
+fn singular_points(nx: usize, ny: usize, z: &[f64], floor: f64) -> Vec<usize> {
+    let get = |u: i64, v: i64| {
+        ((0..nx as i64).contains(&u) && (0..ny as i64).contains(&v))
+            .then(|| z[v as usize * nx + u as usize])
+            .filter(|x| x.is_finite())
+    };
+    let mut out = Vec::new();
+    for j in 0..ny as i64 {
+        for i in 0..nx as i64 {
+            let Some(z0) = get(i, j) else { continue };
+            let mut n: Vec<f64> = (-1..=1)
+                .flat_map(|b| (-1..=1).map(move |a| (a, b)))
+                .filter(|&(a, b)| (a, b) != (0, 0))
+                .filter_map(|(a, b)| get(i + a, j + b))
+                .collect();
+            if n.len() < 3 {
+                continue;
+            }
+            n.sort_by(f64::total_cmp);
+            let (lo, hi) = if n.len() == 8 {
+                (n[1], n[5])
+            } else {
+                (n[0], n[n.len() - 1])
+            };
+            let gap = lo - z0;
+            if gap > floor && gap > 3.0 * (hi - lo) {
+                out.push(j as usize * nx + i as usize);
+            }
+        }
+    }
+    out
+}
+
+/// The bands' outlines: every ring of the region above each level (the
+/// `contour` crate's polygons, smoothed by linear interpolation like the
+/// iso-lines), with the band inside it (an outer ring: the band above the
+/// level; a hole: the band below), largest first. Rings of different
+/// levels never cross, so drawn in that order over the lowest band each
+/// point takes the colour of the innermost ring around it: its band.
+fn band_rings(
+    builder: &contour::ContourBuilder,
+    z: &[f64],
+    levels: &[f64],
+) -> Result<Vec<(Vec<(f64, f64)>, usize)>, String> {
+    let area = |r: &[(f64, f64)]| {
+        0.5 * r
+            .windows(2)
+            .map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1)
+            .sum::<f64>()
+            .abs()
+    };
+    let mut rings: Vec<(f64, Vec<(f64, f64)>, usize)> = Vec::new();
+    let regions = builder.contours(z, levels).map_err(|e| format!("bands: {e}"))?;
+    for (k, region) in regions.iter().enumerate() {
+        for polygon in region.geometry() {
+            let ring = |l: &geo_types::LineString<f64>| l.0.iter().map(|c| (c.x, c.y)).collect::<Vec<_>>();
+            let outer = ring(polygon.exterior());
+            rings.push((area(&outer), outer, k + 1));
+            for hole in polygon.interiors() {
+                let hole = ring(hole);
+                rings.push((area(&hole), hole, k));
+            }
+        }
+    }
+    rings.sort_by(|a, b| b.0.total_cmp(&a.0));
+    Ok(rings.into_iter().map(|(_, r, b)| (r, b)).collect())
+}
+
+/// Where each of `outside` (marks off the grid) is, one note each.
+fn outside_notes(outside: &[&Mark]) -> Vec<String> {
+    outside
+        .iter()
+        .map(|m| format!("{} outside the grid, at {:.3}, {:.3}", m.label, m.at.0, m.at.1))
+        .collect()
 }
 
 /// Filled contours of column `value` over the two axes in columns 0 and
-/// 1: bands between iso-levels in viridis, each iso-line drawn and
-/// labelled, the grid's minimum and `marks` (the current point) marked,
-/// a colour bar with the levels.
+/// 1: bands between iso-levels in viridis (smooth polygons,
+/// [`band_rings`]), each iso-line drawn and labelled in black or white by
+/// the bands' luminance, the minimum of the smooth field (singular points,
+/// [`singular_points`], left out of it and circled) and `marks` (the
+/// current point) marked, a colour bar with the levels.
 pub fn contours(
     t: &Table,
     value: usize,
@@ -252,17 +542,17 @@ pub fn contours(
         return Err("a contour plot needs at least two values on each axis".into());
     }
     let (v0, v1) = range(t.rows.iter().map(|r| r[value]));
-    // The grid, row-major with x fastest; a point that could not be solved
-    // reads as above every level (drawn in the top band).
-    let mut z = vec![v1; xs.len() * ys.len()];
+    // The grid, row-major with x fastest, NaN where a point could not be
+    // solved; `z` draws such a point as above every level (the top band).
+    let mut raw = vec![f64::NAN; xs.len() * ys.len()];
     for r in &t.rows {
         let i = xs.partition_point(|x| *x < r[0]);
         let j = ys.partition_point(|y| *y < r[1]);
-        if r[value].is_finite() {
-            z[j * xs.len() + i] = r[value];
-        }
+        raw[j * xs.len() + i] = r[value];
     }
+    let z: Vec<f64> = raw.iter().map(|v| if v.is_finite() { *v } else { v1 }).collect();
     let levels = levels(v0, v1);
+    let level_decimals = decimals(&levels, v1 - v0);
     let edges: Vec<f64> = std::iter::once(v0).chain(levels.iter().copied()).chain([v1]).collect();
     let bands = edges.len() - 1;
     let colour = |b: usize| ViridisRGB.get_color_normalized(b as f64, 0.0, (bands - 1).max(1) as f64);
@@ -272,79 +562,87 @@ pub fn contours(
         (xs[xs.len() - 1] - xs[0]) / (xs.len() - 1) as f64,
         (ys[ys.len() - 1] - ys[0]) / (ys.len() - 1) as f64,
     );
-    let lines = contour::ContourBuilder::new(xs.len(), ys.len(), true)
+    let builder = contour::ContourBuilder::new(xs.len(), ys.len(), true)
         .x_origin(xs[0] - 0.5 * sx)
         .y_origin(ys[0] - 0.5 * sy)
         .x_step(sx)
-        .y_step(sy)
-        .lines(&z, &levels)
-        .map_err(|e| format!("iso-lines: {e}"))?;
+        .y_step(sy);
+    let lines = builder.lines(&z, &levels).map_err(|e| format!("iso-lines: {e}"))?;
+    let rings = band_rings(&builder, &z, &levels)?;
     let (x0, x1, y0, y1) = (xs[0], xs[xs.len() - 1], ys[0], ys[ys.len() - 1]);
-    let lowest = t
-        .rows
-        .iter()
-        .filter(|r| r[value].is_finite())
-        .min_by(|a, b| a[value].total_cmp(&b[value]));
+    let at = |k: usize| (xs[k % xs.len()], ys[k / xs.len()]);
+    let singular = singular_points(xs.len(), ys.len(), &raw, 1e-3 * (v1 - v0));
+    let lowest = (0..raw.len())
+        .filter(|k| raw[*k].is_finite() && !singular.contains(k))
+        .min_by(|a, b| raw[*a].total_cmp(&raw[*b]));
+    // Black or white, by the colour of the field at a point.
+    let ink = |p: (f64, f64)| text_on(colour(band(bilinear(&xs, &ys, &z, p.0, p.1))));
 
     // A mark off the grid is not drawn (the chart would pin it to an
-    // edge, where it reads as a point of the grid): the caption says where
-    // it is.
+    // edge, where it reads as a point of the grid): a note under the
+    // title says where it is.
     let inside = |m: &&Mark| (x0..=x1).contains(&m.at.0) && (y0..=y1).contains(&m.at.1);
     let (marks, outside): (Vec<&Mark>, Vec<&Mark>) = marks.iter().partition(inside);
-    let caption = outside_caption(title, &outside);
+    let mut notes = outside_notes(&outside);
+    match singular.len() {
+        0 => {}
+        1 => notes.push("1 singular point, circled, left out of the minimum".into()),
+        n => notes.push(format!("{n} singular points, circled, left out of the minimum")),
+    }
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 640)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let (area, bar) = root.split_horizontally(760);
+        // The title, and under it what the plot does not show.
+        let mut area = area.titled(title, ("sans-serif", 18)).map_err(|e| e.to_string())?;
+        if !notes.is_empty() {
+            area = area
+                .titled(&notes.join("; "), ("sans-serif", 13))
+                .map_err(|e| e.to_string())?;
+        }
         let mut chart = ChartBuilder::on(&area)
-            .caption(&caption, ("sans-serif", 18))
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(64)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(|e| e.to_string())?;
+        let (dx, dy) = (tick_decimals(x0, x1, 10), tick_decimals(y0, y1, 10));
         chart
             .configure_mesh()
             .disable_mesh()
+            .x_labels(10)
+            .y_labels(10)
+            .x_label_formatter(&|v| tick(*v, dx))
+            .y_label_formatter(&|v| tick(*v, dy))
             .x_desc(axis_label(&t.columns[0], unit))
             .y_desc(axis_label(&t.columns[1], unit))
             .draw()
             .map_err(|e| e.to_string())?;
-        // The bands: the field interpolated on a fine raster, each row's
-        // runs of one band drawn as one rectangle.
-        let (nx, ny) = (240usize, 180usize);
-        let (dx, dy) = ((x1 - x0) / nx as f64, (y1 - y0) / ny as f64);
-        let mut cells = Vec::new();
-        for j in 0..ny {
-            let y = y0 + (j as f64 + 0.5) * dy;
-            let mut start = 0;
-            let mut run = band(bilinear(&xs, &ys, &z, x0 + 0.5 * dx, y));
-            for i in 1..=nx {
-                let b = (i < nx).then(|| band(bilinear(&xs, &ys, &z, x0 + (i as f64 + 0.5) * dx, y)));
-                if b != Some(run) {
-                    let (a, c) = (x0 + start as f64 * dx, x0 + i as f64 * dx);
-                    // Up into the next row, which is drawn over it: no
-                    // seams between rows once rounded to pixels.
-                    cells.push(Rectangle::new(
-                        [(a, y - 0.5 * dy), (c, (y + 1.5 * dy).min(y1))],
-                        colour(run).filled(),
-                    ));
-                    start = i;
-                    run = b.unwrap_or(run);
-                }
-            }
-        }
-        chart.draw_series(cells).map_err(|e| e.to_string())?;
+        // The bands: the lowest over the whole plot, then each ring of the
+        // regions above the levels, largest first, clipped to the grid
+        // (the crate closes rings half a step outside it).
+        chart
+            .draw_series([Rectangle::new([(x0, y0), (x1, y1)], colour(0).filled())])
+            .map_err(|e| e.to_string())?;
+        let clip = |p: &(f64, f64)| (p.0.clamp(x0, x1), p.1.clamp(y0, y1));
+        chart
+            .draw_series(
+                rings
+                    .iter()
+                    .map(|(ring, b)| Polygon::new(ring.iter().map(clip).collect::<Vec<_>>(), colour(*b).filled())),
+            )
+            .map_err(|e| e.to_string())?;
         // The iso-lines, each labelled once, at its point farthest from the
-        // frame (inside the plot, clear of the axes).
+        // frame (inside the plot, clear of the axes), in black or white
+        // by the luminance of the two bands it parts.
         let inside = |c: &geo_types::Coord<f64>| {
             ((c.x - x0) / (x1 - x0))
                 .min((x1 - c.x) / (x1 - x0))
                 .min((c.y - y0) / (y1 - y0))
                 .min((y1 - c.y) / (y1 - y0))
         };
-        for line in &lines {
+        for (k, line) in lines.iter().enumerate() {
             let mut label: Option<geo_types::Coord<f64>> = None;
             for piece in line.geometry() {
                 let points: Vec<(f64, f64)> = piece.0.iter().map(|c| (c.x, c.y)).collect();
@@ -358,12 +656,13 @@ pub fn contours(
                 }
             }
             if let Some(c) = label.filter(|c| inside(c) > 0.03) {
-                let text = format!("{:.4}", line.threshold());
                 chart
                     .draw_series(std::iter::once(Text::new(
-                        text.trim_end_matches('0').to_string(),
+                        tick(line.threshold(), level_decimals),
                         (c.x, c.y),
-                        ("sans-serif", 12).into_font().color(&WHITE),
+                        ("sans-serif", 12)
+                            .into_font()
+                            .color(&label_ink(colour(k), colour(k + 1))),
                     )))
                     .map_err(|e| e.to_string())?;
             }
@@ -380,21 +679,28 @@ pub fn contours(
                 )])
                 .map_err(|e| e.to_string())?;
         }
+        chart
+            .draw_series(
+                singular
+                    .iter()
+                    .map(|k| Circle::new(at(*k), 4, ink(at(*k)).stroke_width(1))),
+            )
+            .map_err(|e| e.to_string())?;
         let mut points: Vec<Mark> = lowest
-            .map(|r| Mark {
-                label: format!("minimum {:.4}", r[value]),
-                at: (r[0], r[1]),
+            .map(|k| Mark {
+                label: format!("minimum {:.4}", raw[k]),
+                at: at(k),
             })
             .into_iter()
             .collect();
         points.extend(marks.iter().map(|m| (*m).clone()));
         for (k, m) in points.iter().enumerate() {
-            let style = if k == 0 {
+            let text = ink(m.at);
+            let style = if k == 0 && lowest.is_some() {
                 RED.stroke_width(2)
             } else {
-                WHITE.stroke_width(2)
+                text.stroke_width(2)
             };
-            let text = if k == 0 { WHITE } else { BLACK };
             chart
                 .draw_series([EmptyElement::at(m.at)
                     + Cross::new((0, 0), 7, style)
@@ -407,12 +713,13 @@ pub fn contours(
             let y = top + h * (bands - 1 - b) as i32;
             bar.draw(&Rectangle::new([(12, y), (40, y + h)], colour(b).filled()))
                 .map_err(|e| e.to_string())?;
-            bar.draw(&Text::new(
-                format!("{:.4}", edges[b + 1]),
-                (46, y - 6),
-                ("sans-serif", 12),
-            ))
-            .map_err(|e| e.to_string())?;
+            let edge = if b + 1 < bands {
+                tick(edges[b + 1], level_decimals)
+            } else {
+                format!("{:.4}", edges[b + 1])
+            };
+            bar.draw(&Text::new(edge, (46, y - 6), ("sans-serif", 12)))
+                .map_err(|e| e.to_string())?;
         }
         bar.draw(&Text::new(
             format!("{:.4}", edges[0]),
@@ -429,6 +736,14 @@ pub fn contours(
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
+}
+
+/// The ink of an iso-line's label, which sits across the line, half on
+/// each of the bands `below` and `above` it: black or white by their mean
+/// luminance ([`text_on`]).
+fn label_ink(below: RGBColor, above: RGBColor) -> RGBColor {
+    let mean = 0.5 * (luminance(below) + luminance(above));
+    if mean > 0.179 { BLACK } else { WHITE }
 }
 
 /// A PNG of `svg` at `scale` times its size, its text in the system's
@@ -539,6 +854,184 @@ mod tests {
         assert!(svg.contains(">\nnow\n</text>") && !svg.contains("outside the grid"));
         let svg = contours(&t, 2, "bowl", "c", &[mark(5.0, 0.0)], &[]).unwrap();
         assert!(!svg.contains(">\nnow\n</text>"), "a mark off the grid is not drawn");
-        assert!(svg.contains("bowl (now outside the grid, at 5.000, 0.000)"));
+        assert!(svg.contains(">\nnow outside the grid, at 5.000, 0.000\n</text>"));
+    }
+
+    /// The bowl `(x − 1)² + (y − 2)²` on a 21 × 21 grid, with `spike`
+    /// (grid indices and value) put in.
+    fn bowl(spike: Option<(usize, usize, f64)>) -> Table {
+        let mut rows = Vec::new();
+        for i in 0..21 {
+            for j in 0..21 {
+                let (x, y) = (i as f64 * 0.1, 1.0 + j as f64 * 0.1);
+                let v = match spike {
+                    Some((a, b, v)) if (a, b) == (i, j) => v,
+                    _ => (x - 1.0).powi(2) + (y - 2.0).powi(2),
+                };
+                rows.push(vec![x, y, v]);
+            }
+        }
+        Table {
+            columns: vec!["dy".into(), "dz".into(), "total_cd_ratio".into()],
+            rows,
+            failures: Vec::new(),
+        }
+    }
+
+    /// A spike far below a smooth bowl (fig8's speckle) is left out of the
+    /// minimum, which stays the bowl's, and is circled and counted; a
+    /// smooth bowl and a narrow valley have no singular point.
+    #[test]
+    fn the_minimum_is_the_smooth_fields_and_a_spike_is_left_out() {
+        let t = bowl(Some((5, 15, -0.5)));
+        let svg = contours(&t, 2, "bowl", "c", &[], &[]).unwrap();
+        assert!(svg.contains("minimum 0.0000"), "the smooth minimum");
+        assert!(!svg.contains("minimum -0.5000"), "not the spike");
+        assert!(svg.contains(">\n1 singular point, circled, left out of the minimum\n</text>"));
+        assert!(svg.contains("<circle"), "the spike circled");
+        let z: Vec<f64> = (0..21)
+            .flat_map(|j| (0..21).map(move |i| (i, j)))
+            .map(|(i, j)| {
+                if (i, j) == (5, 15) {
+                    -0.5
+                } else {
+                    (i as f64 * 0.1 - 1.0).powi(2) + (j as f64 * 0.1 - 1.0).powi(2)
+                }
+            })
+            .collect();
+        assert_eq!(singular_points(21, 21, &z, 1e-6), vec![15 * 21 + 5]);
+        // The same spike at a corner is found too.
+        let mut corner = z.clone();
+        corner[0] = -0.5;
+        assert!(singular_points(21, 21, &corner, 1e-6).contains(&0));
+        let smooth = bowl(None);
+        let svg = contours(&smooth, 2, "bowl", "c", &[], &[]).unwrap();
+        assert!(!svg.contains("singular"));
+        // A valley 100 times steeper across than along, minimum on the grid.
+        let valley: Vec<f64> = (0..21)
+            .flat_map(|j| (0..21).map(move |i| (i, j)))
+            .map(|(i, j)| (i as f64 - 10.0).powi(2) + 100.0 * (j as f64 - 7.0).powi(2))
+            .collect();
+        assert!(singular_points(21, 21, &valley, 1e-6).is_empty());
+    }
+
+    /// Equal columns (a symmetric formation's left and right trailers) are
+    /// one curve, labelled with both, so no legend entry names a hidden
+    /// curve.
+    #[test]
+    fn equal_columns_are_one_curve_naming_both() {
+        let rows: Vec<Vec<f64>> = (0..5)
+            .map(|k| {
+                let x = k as f64;
+                let side = 0.8 - 0.01 * x;
+                vec![x, 0.99, side, side * (1.0 + 1e-14), 0.9 - 0.005 * x]
+            })
+            .collect();
+        let t = Table {
+            columns: [
+                "dz",
+                "lead_cd_ratio",
+                "left1_cd_ratio",
+                "right1_cd_ratio",
+                "total_cd_ratio",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows,
+            failures: Vec::new(),
+        };
+        let c = curves(&t, "c");
+        assert_eq!(c.len(), 3);
+        assert_eq!(c[1], (vec![2, 3], "left1 = right1 C_D/C_D,s".to_string()));
+        let svg = lines(&t, "V", "c", &[]).unwrap();
+        assert_eq!(svg.matches("left1 = right1 C_D/C_D,s").count(), 1);
+        assert!(!svg.contains(">\nleft1 C_D/C_D,s\n<") && !svg.contains(">\nright1 C_D/C_D,s\n<"));
+        // Three curves take the first three colours; a fourth would take
+        // Okabe–Ito's reddish purple.
+        assert!(svg.contains("#009E73") && !svg.contains("#CC79A7"), "three curves");
+    }
+
+    /// Ticks: 1 reads "1" (or "1.0" on an axis of tenths), a round-off
+    /// zero reads "0"; iso-line labels are black on the light (yellow)
+    /// bands and white on the dark ones.
+    #[test]
+    fn ticks_read_plainly_and_labels_contrast_with_their_bands() {
+        assert_eq!(tick(1.0, 0), "1");
+        assert_eq!(tick(1.0, 1), "1.0");
+        assert_eq!(tick(-0.0, 0), "0");
+        assert_eq!(tick(-1e-17, 1), "0.0");
+        assert_eq!(tick(-0.5, 1), "-0.5");
+        assert_eq!(tick_decimals(5.0, 12.0, 10), 0);
+        assert_eq!(tick_decimals(-1.7, 1.3, 10), 1);
+        assert_eq!(tick_decimals(0.0, 2.0, 10), 1);
+        assert_eq!(decimals(&[0.65, 0.7, 0.75], 0.4), 2);
+        let svg = contours(&bowl(None), 2, "bowl", "c", &[], &[]).unwrap();
+        assert!(!svg.contains(">\n1.\n</text>") && !svg.contains(">\n-0.0\n</text>"));
+        assert!(svg.contains(">\n1.0\n</text>"), "the ticks of 0..2 in tenths");
+        let top = ViridisRGB.get_color_normalized(1.0, 0.0, 1.0);
+        let bottom = ViridisRGB.get_color_normalized(0.0, 0.0, 1.0);
+        assert_eq!(text_on(top), BLACK);
+        assert_eq!(text_on(bottom), WHITE);
+        let nearly_top = ViridisRGB.get_color_normalized(0.9, 0.0, 1.0);
+        assert_eq!(label_ink(nearly_top, top), BLACK);
+        assert_eq!(label_ink(bottom, ViridisRGB.get_color_normalized(0.1, 0.0, 1.0)), WHITE);
+    }
+
+    /// The bands are filled polygons from the iso-lines' rings, largest
+    /// first, not cells or raster runs: a bowl's levels are nested smooth
+    /// rings, the band inside each the one above its level, none below
+    /// the lowest.
+    #[test]
+    fn bands_are_smooth_polygons() {
+        let t = bowl(None);
+        let z: Vec<f64> = (0..21)
+            .flat_map(|j| (0..21).map(move |i| (i, j)))
+            .map(|(i, j)| (i as f64 * 0.1 - 1.0).powi(2) + (j as f64 * 0.1 - 1.0).powi(2))
+            .collect();
+        let levels = [0.2, 0.4, 0.6];
+        let builder = contour::ContourBuilder::new(21, 21, true)
+            .x_origin(-0.05)
+            .y_origin(-0.05)
+            .x_step(0.1)
+            .y_step(0.1);
+        let rings = band_rings(&builder, &z, &levels).unwrap();
+        // Each level: the region above it is the square with a hole.
+        let holes: Vec<&(Vec<(f64, f64)>, usize)> = rings
+            .iter()
+            .filter(|r| r.0.len() > 20 && r.0.iter().all(|p| p.0 > 0.05 && p.0 < 1.95))
+            .collect();
+        assert_eq!(holes.len(), 3, "one round hole per level");
+        assert_eq!(
+            holes.iter().map(|r| r.1).collect::<Vec<_>>(),
+            vec![2, 1, 0],
+            "largest first, the band below each level"
+        );
+        for (ring, band) in &holes {
+            let r = levels[*band].sqrt();
+            assert!(
+                ring.iter().all(|p| ((p.0 - 1.0).hypot(p.1 - 1.0) - r).abs() < 0.02),
+                "a circle of radius {r}"
+            );
+        }
+        let svg = contours(&t, 2, "bowl", "c", &[], &[]).unwrap();
+        assert!(svg.matches("<polygon").count() >= levels.len());
+    }
+
+    /// A sweep's title is its case, read from the scene, and the file's
+    /// stem.
+    #[test]
+    fn the_title_is_the_case() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../config/scenes/fig11_three_wings.yaml");
+        let scene = formation_drag::scene::SceneFile::from_yaml(&std::fs::read_to_string(path).unwrap())
+            .unwrap()
+            .scene;
+        assert_eq!(
+            case_title("fig11_three_wings", &scene, "c"),
+            "fig11_three_wings: α₁ = 5°, Δx = 30, chord wake, N = 120, singular vortex"
+        );
+        let mut cored = scene.clone();
+        cored.core_radius = 0.1;
+        cored.ground_height = Some(2.0);
+        assert!(case_title("x", &cored, "m").ends_with("h₁ = 2 m, vatistas core 0.1 m"));
     }
 }

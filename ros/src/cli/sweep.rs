@@ -76,7 +76,9 @@ pub fn run(path: &Path, axes: &[Axis], unit: &str, out: &Path) -> Result<String,
     );
     let table = sweep(&scene, axes, &|| bar.inc(1)).map_err(|e| CliError::Sweep(e.to_string()))?;
     bar.finish_and_clear();
-    let title = format!("{} — C_D/C_D,s", path.display());
+    // The case, not the path: the file's stem and what the scene flies.
+    let stem = path.file_stem().map(|s| s.to_string_lossy()).unwrap_or_default();
+    let title = plot::case_title(&stem, &scene, unit);
     let figure = Figure {
         title: &title,
         unit,

@@ -73,6 +73,38 @@ fn every_shipped_scene_solves() {
     }
 }
 
+/// A sweep of one point is drawn (as dots, a line of one point being no
+/// line) without a warning: it once printed usvg's "Polyline has less than
+/// 2 points" for each curve. Its title is the case, not the path.
+#[test]
+fn a_sweep_of_one_point_plots_without_a_warning() {
+    let dir = std::env::temp_dir().join(format!("fd-sweep1-{}", std::process::id()));
+    let (ok, out, err) = run(&[
+        "sweep",
+        "config/scenes/fig11_three_wings.yaml",
+        "--param",
+        "dz",
+        "--from",
+        "-1",
+        "--to",
+        "1",
+        "--steps",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert_eq!(err, "", "nothing on stderr");
+    assert!(out.starts_with("1 points: wrote sweep.csv"), "{out}");
+    let svg = std::fs::read_to_string(dir.join("sweep.svg")).unwrap();
+    assert!(svg.contains("fig11_three_wings: α₁ = 5°, Δx = 30, chord wake, N = 120, singular vortex"));
+    assert!(
+        svg.contains("left = right C_D/C_D,s"),
+        "the symmetric trailers are one curve"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn sweep_writes_csv_svg_and_png() {
     let dir = std::env::temp_dir().join(format!("fd-sweep-{}", std::process::id()));
