@@ -112,8 +112,10 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
         md,
         "The leader flies at about 10° for C_L = 0.58, so its chord wake is 5.5–6 m below it at the trailer. Along that \
          row the singular model speckles: isolated points far below and above their neighbours, and one singular \
-         system (a hole). That is the wake-plane artefact in the paper's own model. The smooth minimum around it is \
-         about 0.6, near Δy ≈ 10–11 m (a small tip overlap). The paper's curve A, total 0.4, is from flight data.\n"
+         system (a hole). That is the wake-plane artefact in the paper's own model. The plot circles the isolated speckles and leaves \
+         them out of its minimum (the lowest, 0.4757 at Δy = 7.25 m, is one): the minimum marked, 0.577 near \
+         Δy ≈ 10.25 m, is on the wake-plane row itself, and off that row the field's least is about 0.61, near \
+         Δy ≈ 10–11 m (a small tip overlap). The paper's curve A, total 0.4, is from flight data.\n"
     );
     let s = three_wings(Model::paper(120), 5.0, 30.0, 5.0, 0.0, Some(1.0));
     figure(
