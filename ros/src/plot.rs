@@ -479,17 +479,16 @@ fn singular_points(nx: usize, ny: usize, z: &[f64], floor: f64) -> Vec<usize> {
     out
 }
 
+/// A closed polyline, in the axes' values.
+type Ring = Vec<(f64, f64)>;
+
 /// The bands' outlines: every ring of the region above each level (the
 /// `contour` crate's polygons, smoothed by linear interpolation like the
 /// iso-lines), with the band inside it (an outer ring: the band above the
 /// level; a hole: the band below), largest first. Rings of different
 /// levels never cross, so drawn in that order over the lowest band each
 /// point takes the colour of the innermost ring around it: its band.
-fn band_rings(
-    builder: &contour::ContourBuilder,
-    z: &[f64],
-    levels: &[f64],
-) -> Result<Vec<(Vec<(f64, f64)>, usize)>, String> {
+fn band_rings(builder: &contour::ContourBuilder, z: &[f64], levels: &[f64]) -> Result<Vec<(Ring, usize)>, String> {
     let area = |r: &[(f64, f64)]| {
         0.5 * r
             .windows(2)
@@ -497,7 +496,7 @@ fn band_rings(
             .sum::<f64>()
             .abs()
     };
-    let mut rings: Vec<(f64, Vec<(f64, f64)>, usize)> = Vec::new();
+    let mut rings: Vec<(f64, Ring, usize)> = Vec::new();
     let regions = builder.contours(z, levels).map_err(|e| format!("bands: {e}"))?;
     for (k, region) in regions.iter().enumerate() {
         for polygon in region.geometry() {
