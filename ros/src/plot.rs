@@ -300,7 +300,7 @@ pub fn case_title(stem: &str, scene: &formation_drag::scene::Scene, unit: &str) 
 
 /// Every ratio column against the axis in column 0, `marks` drawn as
 /// points (a paper's value, say). Equal columns are one curve
-/// ([`curves`]); the legend is beside the plot, where it hides no curve;
+/// (`curves`); the legend is beside the plot, where it hides no curve;
 /// a sweep of one point is drawn as dots (a line of one point is no
 /// line).
 pub fn lines(t: &Table, title: &str, unit: &str, marks: &[Mark]) -> Result<String, String> {
@@ -523,9 +523,9 @@ fn outside_notes(outside: &[&Mark]) -> Vec<String> {
 
 /// Filled contours of column `value` over the two axes in columns 0 and
 /// 1: bands between iso-levels in viridis (smooth polygons,
-/// [`band_rings`]), each iso-line drawn and labelled in black or white by
+/// `band_rings`), each iso-line drawn and labelled in black or white by
 /// the bands' luminance, the minimum of the smooth field (singular points,
-/// [`singular_points`], left out of it and circled) and `marks` (the
+/// `singular_points`, left out of it and circled) and `marks` (the
 /// current point) marked, a colour bar with the levels.
 pub fn contours(
     t: &Table,
