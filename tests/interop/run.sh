@@ -13,7 +13,9 @@
 # after INTEROP_TIMEOUT seconds (default 180; a test's own
 # `# interop-timeout: SECONDS` line may give it more). Each test's output is in
 # target/interop-logs/NAME.log (target/interop-logs-kilted/ for Kilted) and is
-# printed when it fails (or always with INTEROP_VERBOSE=1). Ends with "interop: N passed, N failed[, N skipped]";
+# printed when it fails (or always with INTEROP_VERBOSE=1). A failed test is
+# run once more (INTEROP_RETRIES=0: never); one that passes only then is
+# listed as flaky. Ends with "interop: N passed, N failed[, N skipped]";
 # exits 1 if any failed.
 set -uo pipefail
 
@@ -48,7 +50,8 @@ for t in "$here"/test_*.py; do
 done
 [ "${#tests[@]}" -gt 0 ] || { echo "interop: no test matches $*"; exit 1; }
 
-passed=0 failed=0 skipped=0 failures=()
+passed=0 failed=0 skipped=0 failures=() flaky=()
+retries=${INTEROP_RETRIES:-1}
 for t in "${tests[@]}"; do
     name=$(basename "$t" .py)
     log=$logs/$name.log
@@ -58,9 +61,23 @@ for t in "${tests[@]}"; do
     own=$(sed -n 's/^# interop-timeout: \([0-9]*\)$/\1/p' "$t" | head -1)
     limit=$timeout_s
     [ -n "$own" ] && [ "$own" -gt "$limit" ] && limit=$own
-    timeout --kill-after=10 "$limit" \
-        "$root/launch_scripts/netns.sh" python "$t" >"$log" 2>&1 </dev/null
-    rc=$?
+    # A failed test runs again, up to INTEROP_RETRIES times (default 1): DDS
+    # discovery between several participants in one namespace now and then
+    # misses a match (seen on Kilted with two nodes, about 1 run in 4 of
+    # test_node_diagnostics.py). A pass on a second try is no silent pass:
+    # it is listed as flaky, with the first try's log.
+    try=0
+    while :; do
+        timeout --kill-after=10 "$limit" \
+            "$root/launch_scripts/netns.sh" python "$t" >"$log" 2>&1 </dev/null
+        rc=$?
+        { [ "$rc" -eq 0 ] || [ "$rc" -eq 77 ] || [ "$try" -ge "$retries" ]; } && break
+        try=$((try + 1))
+        cp "$log" "$log.try$try"
+        echo "interop: RETRY $name (exit $rc): its log is $log.try$try"
+        sed 's/^/    | /' "$log.try$try" | tail -5
+    done
+    [ "$try" -gt 0 ] && [ "$rc" -eq 0 ] && flaky+=("$name")
     ds=$((($(date +%s%N) - start) / 100000000))
     secs=$((ds / 10)).$((ds % 10))
     case $rc in
@@ -77,6 +94,7 @@ for t in "${tests[@]}"; do
     fi
 done
 
+[ "${#flaky[@]}" -eq 0 ] || echo "interop: passed only on a second try (flaky): ${flaky[*]}"
 [ "${#failures[@]}" -eq 0 ] || echo "interop: failed: ${failures[*]}"
 summary="$passed passed, $failed failed"
 [ "$skipped" -eq 0 ] || summary="$summary, $skipped skipped"
