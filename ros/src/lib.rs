@@ -7,5 +7,6 @@
 pub mod bag;
 pub mod bounded;
 pub mod cli;
+pub mod names;
 pub mod node;
 pub mod plot;

@@ -236,10 +236,7 @@ fn curves(t: &Table, unit: &str) -> Vec<(Vec<usize>, String)> {
 /// unit, or singular).
 pub fn case_title(stem: &str, scene: &formation_drag::scene::Scene, unit: &str) -> String {
     fn name<T: serde::Serialize>(v: &T) -> String {
-        match serde_json::to_value(v) {
-            Ok(serde_json::Value::String(s)) => s.replace('_', "-"),
-            _ => "?".into(),
-        }
+        crate::names::setting_name(v).replace('_', "-")
     }
     let num = |v: f64| {
         let s = format!("{v:.3}");
@@ -258,34 +255,30 @@ pub fn case_title(stem: &str, scene: &formation_drag::scene::Scene, unit: &str) 
     if let Some(l) = lead {
         parts.push(format!("α₁ = {}°", num(l.alpha_deg)));
     }
-    let mut ids: Vec<&str> = Vec::new();
-    for s in &scene.surfaces {
-        if !ids.contains(&s.aircraft_id()) {
-            ids.push(s.aircraft_id());
-        }
-    }
-    let mut dxs: Vec<String> = Vec::new();
-    for id in ids.iter().filter(|id| **id != scene.leader_id()) {
-        if let (Some(l), Some(t)) = (lead, scene.main_surface(id)) {
-            let dx = length(t.position[0] - l.position[0] - 0.75 * l.root_chord - 0.25 * t.root_chord);
-            if !dxs.contains(&dx) {
-                dxs.push(dx);
+    // Each value once, in the order met.
+    fn distinct<T: PartialEq>(values: impl Iterator<Item = T>) -> Vec<T> {
+        values.fold(Vec::new(), |mut out, v| {
+            if !out.contains(&v) {
+                out.push(v);
             }
-        }
+            out
+        })
     }
+    let ids = distinct(scene.surfaces.iter().map(|s| s.aircraft_id()));
+    let dxs = distinct(ids.iter().filter(|id| **id != scene.leader_id()).filter_map(|id| {
+        let (l, t) = (lead?, scene.main_surface(id)?);
+        Some(length(
+            t.position[0] - l.position[0] - 0.75 * l.root_chord - 0.25 * t.root_chord,
+        ))
+    }));
     if !dxs.is_empty() {
         parts.push(format!("Δx = {}", dxs.join(", ")));
     }
     parts.push(format!("{} wake", name(&scene.wake)));
-    let mut ns: Vec<String> = Vec::new();
-    for id in &ids {
-        if let Some(s) = scene.main_surface(id) {
-            let n = s.panels.to_string();
-            if !ns.contains(&n) {
-                ns.push(n);
-            }
-        }
-    }
+    let ns = distinct(
+        ids.iter()
+            .filter_map(|id| Some(scene.main_surface(id)?.panels.to_string())),
+    );
     parts.push(format!("N = {}", ns.join(", ")));
     if let Some(h) = scene.ground_height {
         parts.push(format!("h₁ = {}", length(h)));

@@ -54,7 +54,8 @@ pub(crate) trait CoreFn: Copy {
     /// [`Core::ratio`].
     fn ratio<T: Real>(self, h2: T) -> T;
     /// A kernel's numerator and denominator times the ratio at `h2`, the
-    /// ratio's own division folded into the kernel's (see [`Parts`]).
+    /// ratio's own division folded into the kernel's (see the kernels'
+    /// `Parts`).
     #[inline(always)]
     fn fold<T: Real>(self, num: T, den: T, h2: T) -> (T, T) {
         (num * self.ratio(h2), den)

@@ -270,13 +270,13 @@ const WAIT_NOTICE: Duration = Duration::from_secs(3);
 /// What `echo` says when no advice has come: what it listens to, and the
 /// usual reasons nothing comes.
 fn waiting_notice(topic_name: &str) -> String {
-    let domain = std::env::var("ROS_DOMAIN_ID").unwrap_or_else(|_| "0".into());
+    // The domain echo joined (it could not have started on a bad one).
+    let domain = domain_id().unwrap_or_default();
     format!(
-        "echo: waiting for advice on {} (domain {}): no node has published there yet. Is formation_drag_node \
+        "echo: waiting for advice on {} (domain {domain}): no node has published there yet. Is formation_drag_node \
          running, on this ROS_DOMAIN_ID, and in this namespace? (A node started with -r __ns:=/NS publishes \
          on /NS/drag_advice: give --topic /NS/drag_advice.)",
         escaped(topic_name),
-        escaped(&domain)
     )
 }
 

@@ -7,6 +7,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::{CliError, read_scene_file, render};
+use crate::names::setting_name as snake;
 use formation_drag::advice::settings::ValidSettings;
 use formation_drag::advice::sweet_spot::{Check, SweetSpot, sweet_spots};
 use formation_drag::advice::{Advice, advise};
@@ -56,15 +57,6 @@ impl Flown {
             snake(&self.trim_rotation),
             self.scene_core_radius
         )
-    }
-}
-
-/// A setting's name as a scene spells it (`lift_and_roll`).
-fn snake<T: Serialize>(v: &T) -> String {
-    match serde_json::to_value(v) {
-        Ok(serde_json::Value::String(s)) => s,
-        Ok(other) => other.to_string(),
-        Err(e) => e.to_string(),
     }
 }
 

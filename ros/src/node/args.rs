@@ -62,20 +62,6 @@ Environment: ROS_DOMAIN_ID, ROS_SECURITY_ENABLE, ROS_SECURITY_KEYSTORE, ROS_SECU
 ROS_LOCALHOST_ONLY, RUST_LOG.
 ";
 
-/// The ROS arguments that a user may write before `--ros-args` by
-/// mistake (rcl would take them as the program's own and ignore them).
-const ROS_ONLY: [&str; 9] = [
-    "--params-file",
-    "-p",
-    "--param",
-    "-r",
-    "--remap",
-    "-e",
-    "--enclave",
-    "--log-level",
-    "--ros-args",
-];
-
 impl NodeCommand {
     /// Reads the node's own arguments ([`RosArgs::rest`]): `--help`, or
     /// nothing. A ROS argument before `--ros-args`, or anything else, is
@@ -87,7 +73,9 @@ impl NodeCommand {
         }
         match rest.first() {
             None => Ok(NodeCommand::Run),
-            Some(a) if ROS_ONLY.contains(&a.as_str()) => Err(ArgsError::BeforeRosArgs(a.clone())),
+            // A ROS argument written before `--ros-args` (rcl would take it
+            // as the program's own and ignore it).
+            Some(a) if flag(a).is_some() => Err(ArgsError::BeforeRosArgs(a.clone())),
             Some(a) => Err(ArgsError::Unexpected(a.clone())),
         }
     }
@@ -163,15 +151,45 @@ impl LogLevels {
     }
 }
 
-const IGNORED_WITH_VALUE: [&str; 2] = ["--log-config-file", "--log-file-name"];
-const IGNORED_FLAGS: [&str; 6] = [
-    "--enable-rosout-logs",
-    "--disable-rosout-logs",
-    "--enable-stdout-logs",
-    "--disable-stdout-logs",
-    "--enable-external-lib-logs",
-    "--disable-external-lib-logs",
+/// What a ROS argument is.
+#[derive(Clone, Copy)]
+enum Flag {
+    ParamsFile,
+    Param,
+    Enclave,
+    LogLevel,
+    Remap,
+    /// Accepted with its value, and ignored.
+    IgnoredValue,
+    /// Accepted, and ignored.
+    Ignored,
+}
+
+/// Every ROS argument rcl reads, and what it is here: the parser's table,
+/// and what the node refuses when it comes before `--ros-args`.
+const FLAGS: [(&str, Flag); 16] = [
+    ("--params-file", Flag::ParamsFile),
+    ("-p", Flag::Param),
+    ("--param", Flag::Param),
+    ("-e", Flag::Enclave),
+    ("--enclave", Flag::Enclave),
+    ("--log-level", Flag::LogLevel),
+    ("-r", Flag::Remap),
+    ("--remap", Flag::Remap),
+    ("--log-config-file", Flag::IgnoredValue),
+    ("--log-file-name", Flag::IgnoredValue),
+    ("--enable-rosout-logs", Flag::Ignored),
+    ("--disable-rosout-logs", Flag::Ignored),
+    ("--enable-stdout-logs", Flag::Ignored),
+    ("--disable-stdout-logs", Flag::Ignored),
+    ("--enable-external-lib-logs", Flag::Ignored),
+    ("--disable-external-lib-logs", Flag::Ignored),
 ];
+
+/// What the argument `a` is, if it is a ROS argument.
+fn flag(a: &str) -> Option<Flag> {
+    FLAGS.iter().find(|(f, _)| *f == a).map(|(_, k)| *k)
+}
 
 impl RosArgs {
     /// Parses the arguments after the program name; `node` is the node's
@@ -194,23 +212,23 @@ impl RosArgs {
                 continue;
             }
             let mut value = |flag: &str| it.next().ok_or_else(|| ArgsError::Missing(flag.into()));
-            match a.as_str() {
-                "--params-file" => out.params_files.push(value(&a)?),
-                "-p" | "--param" => out.overrides.push(value(&a)?),
-                "-e" | "--enclave" => out.enclave = Some(value(&a)?),
-                "--log-level" => {
+            match flag(&a) {
+                Some(Flag::ParamsFile) => out.params_files.push(value(&a)?),
+                Some(Flag::Param) => out.overrides.push(value(&a)?),
+                Some(Flag::Enclave) => out.enclave = Some(value(&a)?),
+                Some(Flag::LogLevel) => {
                     let level = value(&a)?;
                     out.log_levels.add(&level)?;
                 }
-                "-r" | "--remap" => {
+                Some(Flag::Remap) => {
                     let rule = value(&a)?;
                     out.remap(&rule, node)?;
                 }
-                f if IGNORED_WITH_VALUE.contains(&f) => {
-                    value(f)?;
+                Some(Flag::IgnoredValue) => {
+                    value(&a)?;
                 }
-                f if IGNORED_FLAGS.contains(&f) => {}
-                _ => return Err(ArgsError::Unknown(a)),
+                Some(Flag::Ignored) => {}
+                None => return Err(ArgsError::Unknown(a)),
             }
         }
         if let Some(ns) = &out.namespace

@@ -29,7 +29,7 @@ use formation_drag::advice::{Advice, AdviceStatus, WarmStart, advise_from, ratio
 use formation_drag::scene::Scene;
 use formation_drag::solve::Solution;
 
-use super::sweet_spot::{KEEP, Spot, spots};
+use super::sweet_spot::{KEEP, Spot, moved, spots};
 
 /// Where a cycle's recommendation comes from.
 #[derive(Clone, Copy, Debug)]
@@ -65,9 +65,7 @@ impl Recommendation {
             .iter()
             .map(|t| {
                 let before = last.and_then(|l| l.advice.trailers.iter().find(|b| b.id == t.id));
-                before.map_or(f64::NAN, |b| {
-                    (t.recommended[0] - b.recommended[0]).hypot(t.recommended[1] - b.recommended[1])
-                })
+                before.map_or(f64::NAN, |b| moved(b.recommended, t.recommended))
             })
             .collect();
         Recommendation {

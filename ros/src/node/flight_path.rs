@@ -67,6 +67,20 @@ pub fn setpoint(path: &FlightPath, w: &WingAdvice, leader: bool, config: &NodeCo
 }
 
 #[cfg(test)]
+impl FlightPath {
+    /// The tests' frame: a leader at (100, 200, 50) heading north (aft
+    /// south, starboard east), at 3 s.
+    pub(crate) fn north_at_test_point() -> Self {
+        FlightPath {
+            origin: [100.0, 200.0, 50.0],
+            aft: [0.0, -1.0],
+            starboard: [1.0, 0.0],
+            stamp: Time { sec: 3, nanosec: 0 },
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 
@@ -75,12 +89,7 @@ mod tests {
     /// 90°.
     #[test]
     fn offsets_land_where_the_flight_path_frame_puts_them() {
-        let path = FlightPath {
-            origin: [100.0, 200.0, 50.0],
-            aft: [0.0, -1.0],
-            starboard: [1.0, 0.0],
-            stamp: Time { sec: 3, nanosec: 0 },
-        };
+        let path = FlightPath::north_at_test_point();
         assert_eq!(path.to_world([11.0, 8.0, 1.0]), [108.0, 189.0, 51.0]);
         assert!((path.yaw() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
         let c = NodeConfig {

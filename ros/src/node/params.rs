@@ -419,13 +419,6 @@ impl Parameters {
                 "the top level must map node names to `ros__parameters`".into(),
             ));
         };
-        if nodes.contains_key("surfaces") {
-            return Err(file_err(
-                "this is a scene (for `formation-drag solve`/`optimize`), not a parameters file: \
-                 a parameters file maps node names to `ros__parameters` (config/formation_drag.yaml)"
-                    .into(),
-            ));
-        }
         let mut leaves = Vec::new();
         let mut ignored = Vec::new();
         let mut matched = false;
@@ -439,12 +432,19 @@ impl Parameters {
                 .as_mapping()
                 .and_then(|m| m.get("ros__parameters"))
                 .ok_or_else(|| {
-                    file_err(format!(
-                        "`{}` has no `ros__parameters` mapping (a parameters file maps node names, \
-                     such as `/**` or `{}`, to `ros__parameters`)",
-                        crate::bounded::echo(pattern),
-                        fqn.rsplit('/').next().unwrap_or(fqn)
-                    ))
+                    // A scene (the CLI's input, given here by mistake) is said
+                    // to be one.
+                    file_err(match nodes.contains_key("surfaces") {
+                        true => "this is a scene (for `formation-drag solve`/`optimize`), not a parameters file: \
+                             a parameters file maps node names to `ros__parameters` (config/formation_drag.yaml)"
+                            .into(),
+                        false => format!(
+                            "`{}` has no `ros__parameters` mapping (a parameters file maps node names, such as \
+                         `/**` or `{}`, to `ros__parameters`)",
+                            crate::bounded::echo(pattern),
+                            fqn.rsplit('/').next().unwrap_or(fqn)
+                        ),
+                    })
                 })?;
             if !node_matches(pattern, fqn) {
                 continue;

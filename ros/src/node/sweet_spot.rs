@@ -24,6 +24,12 @@ pub const KEEP: [f64; 2] = [0.9, 0.5];
 /// ellipses change by a few per cent.
 pub const CARRY: f64 = 0.01;
 
+/// How far a recommended (Δy, Δz) moved from `from` to `to`, the scene's
+/// unit.
+pub fn moved(from: [f64; 2], to: [f64; 2]) -> f64 {
+    (to[0] - from[0]).hypot(to[1] - from[1])
+}
+
 /// A spot, with the recommended (Δy, Δz) it was computed at (the scene's
 /// unit).
 #[derive(Clone, Debug, PartialEq)]
@@ -46,8 +52,7 @@ pub fn spots(scene: &Scene, settings: &ValidSettings, advice: &Advice, last: &[S
         .iter()
         .filter_map(|t| {
             let old = last.iter().find(|s| s.spot.id == t.id)?;
-            let moved = (t.recommended[0] - old.at[0]).hypot(t.recommended[1] - old.at[1]);
-            (moved < CARRY * span).then(|| old.clone())
+            (moved(old.at, t.recommended) < CARRY * span).then(|| old.clone())
         })
         .collect();
     if carried.len() == settled.len() {

@@ -268,12 +268,7 @@ mod tests {
     /// to starboard (a leader heading north: aft south, starboard east).
     #[test]
     fn the_flight_path_frame_is_broadcast_with_its_axes() {
-        let path = FlightPath {
-            origin: [100.0, 200.0, 50.0],
-            aft: [0.0, -1.0],
-            starboard: [1.0, 0.0],
-            stamp: Time { sec: 3, nanosec: 0 },
-        };
+        let path = FlightPath::north_at_test_point();
         let t = flight_path_transform(&path, "earth", "lead/flight_path");
         assert_eq!(
             (t.header.frame_id.as_str(), t.child_frame_id.as_str(), t.header.stamp),
