@@ -15,6 +15,16 @@ the default period (diagnostic_updater.period 1 s), `-r __node:=fd_b` with
   sim clock of the cycle that published it, on the period's boundaries,
   exactly one period apart (6 s: 6 from fd_a, 12 from fd_b), while the
   advice comes every cycle (120).
+
+fd_b starts only once this test's participant has matched fd_a's pose
+readers. Started within a few milliseconds of each other, the two nodes
+were, about one run in four (7 of 27, Kilted and Jazzy alike), never
+matched by this already running Fast DDS participant: a wire capture showed
+it acknowledging every SEDP sample of both and matching no endpoint of
+either, for as long as the test waited, while a Fast DDS participant created
+at that moment saw both nodes and all their endpoints within a second.
+Staggered, 0 of 30 runs failed. docs/ros_package.md lists this under known
+issues; what this test checks is the diagnostics, not that race.
 """
 
 import rclpy
@@ -44,12 +54,18 @@ def test():
     common = ['-p', 'aircraft_ids:=[lead, left1]', '-p', 'model.panels:=12', '-p', 'rate_hz:=20.0',
               '-p', 'use_sim_time:=true', '-p', 'publish_markers:=false']
     a = Node('-r', '__node:=fd_a', *common)
-    b = Node('-r', '__node:=fd_b', *common, '-p', 'diagnostic_updater.period:=0.5',
-             '-p', 'topics.advice:=drag_advice_b', '-p', 'topics.drag_ratio:=drag_ratio_b',
-             '-p', 'topics.recommended_offset:=recommended_offset_b',
-             '-p', 'topics.formation_setpoint:=formation_setpoint_b')
+    b = None
     world = {'lead': (0.0, 0.0, 50.0), 'left1': flight_to_world((0.0, 0.0, 50.0), 0.0, (11.0, -8.0, 0.0))}
     steps = StepClock(node, feeder, world, STEP_NS)
+
+    def subscriptions():
+        return (f'subscriptions: { {t: p.get_subscription_count() for t, p in feeder.pose_pub.items()} }, '
+                f'clock {steps.pub.get_subscription_count()}; nodes seen: {node.get_node_names()}; '
+                f'fd_a:\n{a.output()}' + (f'\nfd_b:\n{b.output()}' if b else ''))
+
+    def matched(count):
+        return (all(p.get_subscription_count() >= count for p in feeder.pose_pub.values())
+                and steps.pub.get_subscription_count() >= count)
 
     def tick():
         """The next clock step; waits until both nodes cycled on it."""
@@ -62,9 +78,14 @@ def test():
 
     try:
         with stopped_after(a, node):
-            wait_until(lambda: all(p.get_subscription_count() >= 2 for p in feeder.pose_pub.values())
-                       and steps.pub.get_subscription_count() >= 2, 30,
-                       'both nodes to subscribe to the poses and /clock', nodes=[node])
+            wait_until(lambda: matched(1), 30, 'fd_a to subscribe to the poses and /clock', nodes=[node],
+                       describe=subscriptions)
+            b = Node('-r', '__node:=fd_b', *common, '-p', 'diagnostic_updater.period:=0.5',
+                     '-p', 'topics.advice:=drag_advice_b', '-p', 'topics.drag_ratio:=drag_ratio_b',
+                     '-p', 'topics.recommended_offset:=recommended_offset_b',
+                     '-p', 'topics.formation_setpoint:=formation_setpoint_b')
+            wait_until(lambda: matched(2), 30, 'both nodes to subscribe to the poses and /clock', nodes=[node],
+                       describe=subscriptions)
 
             steps.warm_up(node, lambda: all(x.last() is not None and all(w.status in GOOD for w in x.last().wings)
                                             for x in advice.values()),
@@ -97,7 +118,7 @@ def test():
                 check(len(msgs) == round(6 / period), f'{name}: {len(msgs)} messages in 6 s at one per {period} s')
             check(b.alive(), f'fd_b died:\n{b.output()}')
     finally:
-        code = b.stop()
+        code = b.stop() if b else 0
     check(code == 0, f'fd_b exited with {code} on SIGINT:\n{b.output()}')
 
 
