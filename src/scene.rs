@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::InvalidValue;
 use crate::geometry::GeometryError;
 use crate::geometry::lattice::Wake;
+use crate::geometry::plan_box::PlanBox;
 use crate::geometry::spec::{LENGTH_RANGE, MAX_POSITION, SurfaceSpec};
 use crate::solve::trim_rotation::TrimRotation;
 use crate::vortex::core::CoreKind;
@@ -183,6 +184,19 @@ pub const MIN_FORMATION_PANELS: usize = 12;
 /// view, in root chords of the smaller: closer, they are one wing through
 /// another, which no lattice resolves.
 pub const MIN_OVERLAP_GAP_CHORDS: f64 = 0.1;
+
+/// The least vertical gap allowed between surfaces `s` and `t` where they
+/// overlap in plan view, scene units: [`MIN_OVERLAP_GAP_CHORDS`] root
+/// chords of the smaller.
+pub(crate) fn least_gap(s: &SurfaceSpec, t: &SurfaceSpec) -> f64 {
+    MIN_OVERLAP_GAP_CHORDS * s.root_chord.min(t.root_chord)
+}
+
+/// The plan-view overlap of surfaces `s` and `t` that counts as one, scene
+/// units: a millionth of the larger span (wings that touch do not overlap).
+pub(crate) fn overlap_tolerance(s: &SurfaceSpec, t: &SurfaceSpec) -> f64 {
+    1e-6 * s.span.max(t.span)
+}
 
 /// The most memory a scene's linear systems may take, bytes: beyond it a
 /// scene is refused before anything is allocated.
@@ -371,31 +385,15 @@ impl Scene {
     /// Their extents are the lattice's, unpitched: leading to trailing
     /// edge, tip to tip, and the quarter-chord line's heights.
     fn no_overlap(&self) -> Result<(), SceneError> {
-        use crate::geometry::planform::BodyStrips;
-        let boxes: Vec<[[f64; 2]; 3]> = self
-            .surfaces
-            .iter()
-            .map(|s| {
-                let body = BodyStrips::new(s);
-                let mut b = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
-                for (n, c) in body.nodes.iter().zip(&body.node_chords) {
-                    let ends = [[n[0] - 0.25 * c, n[0] + 0.75 * c], [n[1], n[1]], [n[2], n[2]]];
-                    for d in 0..3 {
-                        b[d][0] = b[d][0].min(ends[d][0] + s.position[d]);
-                        b[d][1] = b[d][1].max(ends[d][1] + s.position[d]);
-                    }
-                }
-                b
-            })
-            .collect();
-        let overlap = |a: [f64; 2], b: [f64; 2]| a[1].min(b[1]) - a[0].max(b[0]);
+        let boxes: Vec<PlanBox> = self.surfaces.iter().map(PlanBox::of).collect();
         for j in 0..boxes.len() {
             for i in 0..j {
                 let (s, t) = (&self.surfaces[i], &self.surfaces[j]);
-                let tiny = 1e-6 * s.span.max(t.span);
-                let gap = -overlap(boxes[i][2], boxes[j][2]);
-                let least = MIN_OVERLAP_GAP_CHORDS * s.root_chord.min(t.root_chord);
-                if overlap(boxes[i][0], boxes[j][0]) > tiny && overlap(boxes[i][1], boxes[j][1]) > tiny && gap < least {
+                let tiny = overlap_tolerance(s, t);
+                let (a, b) = (&boxes[i], &boxes[j]);
+                let gap = -a.overlap(b, 2);
+                let least = least_gap(s, t);
+                if a.overlap(b, 0) > tiny && a.overlap(b, 1) > tiny && gap < least {
                     return Err(SceneError::Overlap {
                         index: j,
                         surface: t.id.clone(),

@@ -9,4 +9,5 @@ pub mod bounded;
 pub mod cli;
 pub mod names;
 pub mod node;
+pub mod numbers;
 pub mod plot;

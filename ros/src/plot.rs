@@ -153,15 +153,9 @@ fn decimals(values: &[f64], span: f64) -> usize {
         .unwrap_or(0)
 }
 
-/// A tick label: `v` with `decimals` decimals, and a negative zero
-/// (a tick at −1e-17 from round-off) as `0`.
+/// A tick label: `v` with `decimals` decimals, a round-off zero unsigned.
 fn tick(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    if s.parse::<f64>().is_ok_and(|x| x == 0.0) {
-        format!("{:.decimals$}", 0.0)
-    } else {
-        s
-    }
+    crate::numbers::fixed(v, decimals, false)
 }
 
 /// The relative luminance (WCAG) of an sRGB colour.

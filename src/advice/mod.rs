@@ -23,6 +23,7 @@
 //! derivatives of every trailer's roll too, then by the direct method.
 //! [`advise_from`] starts from the previous cycle's [`WarmStart`].
 
+mod clearance;
 pub mod settings;
 pub(crate) mod sqp;
 pub mod sweet_spot;
@@ -40,6 +41,7 @@ use crate::solve::sensitivity::{objective_gradient, sensitivities};
 use crate::solve::target::Target;
 use crate::solve::trim::{Start, TRIM_TOLERANCE, Trimmed, trim, trim_from};
 use crate::solve::{Solution, SolveError, solution, targets};
+use clearance::Clearance;
 use settings::{AdviceSettings, Objective, ValidSettings};
 use sqp::{Derivatives, Problem, Secant, SqpResult, SqpSettings, SqpStatus, minimize_owed};
 
@@ -215,6 +217,8 @@ struct Model<'a> {
     solo_drag: Vec<f64>,
     /// Span of the leader, for the separation constraint.
     span: f64,
+    /// The pairs of wings that must not pass through each other.
+    clearance: Clearance,
     settings: &'a AdviceSettings,
     /// The last trimmed state, to answer for it again and start the next
     /// trim from.
@@ -471,7 +475,8 @@ impl Model<'_> {
         ((0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j))).collect(), s2)
     }
 
-    /// Constraints `g ≤ 0`: separation of every pair, then roll limits.
+    /// Constraints `g ≤ 0`: separation of every pair, the wings' clearance
+    /// ([`Clearance`]), then roll limits.
     fn constraints(&self, x: &[f64], st: &State, movers: &[usize]) -> Vec<f64> {
         let p = self.pivots_at(x);
         let (pairs, s2) = self.pairs();
@@ -479,6 +484,7 @@ impl Model<'_> {
             .iter()
             .map(|&(i, j)| 1.0 - (0..3).map(|d| (p[i][d] - p[j][d]).powi(2)).sum::<f64>() / s2)
             .collect();
+        g.extend(self.clearance.rows(&self.shifts(x)).iter().map(|r| r.value));
         if let Some(m) = self.settings.max_roll {
             for &a in movers {
                 g.push((st.roll[a] - m) / m);
@@ -506,6 +512,16 @@ impl Model<'_> {
                     .collect()
             })
             .collect();
+        jac.extend(self.clearance.rows(&self.shifts(x)).iter().map(|r| {
+            movers
+                .iter()
+                .flat_map(|&t| {
+                    let a = self.trailers[t];
+                    let side = f64::from(u8::from(a == r.aircraft[0])) - f64::from(u8::from(a == r.aircraft[1]));
+                    r.gradient.map(|g| side * g)
+                })
+                .collect::<Vec<f64>>()
+        }));
         if let Some(m) = self.settings.max_roll {
             for &t in movers {
                 let a = self.trailers[t];
@@ -712,6 +728,7 @@ pub fn advise_from(
         trimmed: now_trim,
         slope: warm.and_then(|w| w.slope.clone()),
     };
+    let clearance = Clearance::new(&base, span);
     let mut model = Model {
         base,
         targets,
@@ -720,6 +737,7 @@ pub fn advise_from(
         pivots,
         solo_drag,
         span,
+        clearance,
         settings,
         here: Some(here),
         solves: 0,

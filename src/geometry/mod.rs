@@ -2,6 +2,7 @@
 //! spanwise discretisation in the body frame (`planform`) and its lattice
 //! placed in the formation frame ([`lattice`]).
 pub mod lattice;
+pub(crate) mod plan_box;
 pub(crate) mod planform;
 pub mod spec;
 

@@ -253,7 +253,8 @@ fn nothing_to_advise_is_an_empty_answer() {
 /// The optimum is the one the previous optimiser (one-sided differences of
 /// re-trimmed solves) found: the paper's Table 1 cases with Δy free (40
 /// cosine strips, singular chord wake model of the paper, each trailer its
-/// own drag), and the five-wing V of Figs 9–10 on the formation objective.
+/// own drag), and the five-wing V of Figs 9–10 on the formation objective
+/// (but for its first rank, which that optimiser put through each other).
 /// References recorded from commit 8a6b7be, with the geometric trim. With
 /// the geometric trim the optimum is the same to that optimiser's scatter;
 /// with the trim that turns the normals (a slightly different model, see
@@ -268,11 +269,17 @@ fn optimum_is_the_previous_optimisers() {
         (9.338480, -0.541163, 0.27561952),
         (9.378004, -0.070162, 0.37852155),
     ];
+    // That optimiser put the first rank at Δy = ∓4.267, the two wings'
+    // inner tips 0.73 chord through each other; the wings' clearance
+    // (src/advice/clearance.rs) holds them tip to tip, at exactly ∓5 (half
+    // their span of 10), and the second rank then finds its Δz 0.056 chord
+    // higher (−1.978 before). The second rank's Δy is the trust region's
+    // edge, 10 + 2.5.
     let five_previous = [
-        [-4.266869, -0.961208],
-        [4.266880, -0.961215],
-        [-12.5, -1.978147],
-        [12.5, -1.978184],
+        [-5.0, -0.962471],
+        [5.0, -0.962471],
+        [-12.5, -1.922521],
+        [12.5, -1.922521],
     ];
     for (rotation, at, ratio_tol) in [
         (TrimRotation::Geometry, 1e-3, 1e-6),
@@ -322,7 +329,7 @@ fn optimum_is_the_previous_optimisers() {
         assert!((0..2).all(|d| (t.recommended[d] - p[d]).abs() < 1e-4), "{t:?}");
     }
     let total = geometric.total_cd_ratio_recommended;
-    assert!((total - 0.55409987).abs() < 1e-7, "{geometric:?}");
+    assert!((total - 0.57612969).abs() < 1e-7, "{geometric:?}");
     let freestream = Scene {
         wake: Wake::Freestream,
         ..five.clone()

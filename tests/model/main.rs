@@ -11,6 +11,7 @@ mod advice_gradient;
 mod advice_warm;
 mod appendix_a;
 mod avl_rectangular;
+mod clearance;
 mod convergence;
 mod elliptic;
 mod errors;

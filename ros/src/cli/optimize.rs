@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use super::{CliError, read_scene_file, render};
 use crate::names::setting_name as snake;
+use crate::numbers::fixed;
 use formation_drag::advice::settings::ValidSettings;
 use formation_drag::advice::sweet_spot::{Check, SweetSpot, sweet_spots};
 use formation_drag::advice::{Advice, advise};
@@ -140,16 +141,16 @@ pub fn table(a: &Advice) -> String {
     for t in &a.trailers {
         let _ = writeln!(
             out,
-            "{:<w$}  {:>8.3} {:>8.3} {:>8.3}  {:>7.4}  {:>8.3} {:>8.3}  {:>+8.3} {:>+8.3}  {:>7.4}  {:>9.2e}  {}",
+            "{:<w$}  {:>8} {:>8} {:>8}  {:>7.4}  {:>8} {:>8}  {:>8} {:>8}  {:>7.4}  {:>9.2e}  {}",
             t.id,
-            t.offset[0],
-            t.offset[1],
-            t.offset[2],
+            fixed(t.offset[0], 3, false),
+            fixed(t.offset[1], 3, false),
+            fixed(t.offset[2], 3, false),
             t.cd_ratio,
-            t.recommended[0],
-            t.recommended[1],
-            t.correction[0],
-            t.correction[1],
+            fixed(t.recommended[0], 3, false),
+            fixed(t.recommended[1], 3, false),
+            fixed(t.correction[0], 3, true),
+            fixed(t.correction[1], 3, true),
             t.cd_ratio_recommended,
             t.cl_roll_recommended,
             snake(&t.status)
