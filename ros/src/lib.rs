@@ -11,3 +11,10 @@ pub mod names;
 pub mod node;
 pub mod numbers;
 pub mod plot;
+
+/// The allocator of every binary: mimalloc keeps the memory it was given,
+/// where glibc's returned the model's large matrices (a frame's are
+/// several `n × n` of f64) to the kernel and took them back page by page,
+/// each cycle.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
