@@ -1,10 +1,10 @@
 //! `metadata.yaml`, the rosbag2 bag description (format versions 4–9 read,
 //! version 8 written, as rosbags writes it).
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
-use serde_norway::Value;
 
 use super::{BagError, Topic};
 
@@ -31,123 +31,91 @@ impl Metadata {
         };
         let text = crate::bounded::read_text(&path).map_err(|e| bad(format!("cannot read metadata.yaml: {e}")))?;
         formation_drag::scene::check_yaml_depth(&text).map_err(bad)?;
-        let doc: Value = serde_norway::from_str(&text).map_err(|e| bad(e.to_string()))?;
-        let info = doc
-            .get("rosbag2_bagfile_information")
-            .ok_or_else(|| bad("no `rosbag2_bagfile_information`".into()))?;
-        let version = info.get("version").and_then(Value::as_i64);
-        if !version.is_some_and(|v| (4..=9).contains(&v)) {
+        let doc: Document = serde_norway::from_str(&text).map_err(|e| bad(e.to_string()))?;
+        let info = doc.rosbag2_bagfile_information;
+        if !(4..=9).contains(&info.version) {
             return Err(bad(format!(
                 "`version` {} is not one of the metadata versions 4 to 9 read here",
-                info.get("version")
-                    .map_or("(none)".into(), |v| serde_norway::to_string(v)
-                        .unwrap_or_default()
-                        .trim()
-                        .to_owned())
+                info.version
             )));
         }
-        let storage = info
-            .get("storage_identifier")
-            .and_then(Value::as_str)
-            .ok_or_else(|| bad("no `storage_identifier`".into()))?
-            .to_owned();
-        let files: Vec<String> = info
-            .get("relative_file_paths")
-            .and_then(Value::as_sequence)
-            .ok_or_else(|| bad("no `relative_file_paths`".into()))?
-            .iter()
-            .map(|f| {
-                f.as_str()
-                    .map(String::from)
-                    .ok_or_else(|| bad(format!("file path {f:?} is not a string")))
-            })
-            .collect::<Result<_, _>>()?;
-        for f in &files {
+        for f in &info.relative_file_paths {
             // A storage file is a plain name inside the bag's directory.
             let inside = !f.is_empty()
-                && Path::new(f)
+                && Path::new(f.as_ref())
                     .components()
                     .all(|c| matches!(c, std::path::Component::Normal(_)));
             if !inside {
                 return Err(bad(format!("file path `{f}` leaves the bag's directory")));
             }
         }
-        if info
-            .get("compression_mode")
-            .and_then(Value::as_str)
-            .is_some_and(|m| !m.is_empty())
-        {
+        if !info.compression_mode.is_empty() {
             return Err(bad(
                 "compressed bags (compression_mode) are not supported; decompress it first".into(),
             ));
         }
         let mut topics = Vec::new();
         let mut messages = 0u64;
-        // `topics_with_message_count`, as rosbag2 and rosbags spell it.
-        for t in info
-            .get("topics_with_message_count")
-            .and_then(Value::as_sequence)
-            .map(Vec::as_slice)
-            .unwrap_or_default()
-        {
-            let m = t
-                .get("topic_metadata")
-                .ok_or_else(|| bad("a topic without `topic_metadata`".into()))?;
-            let field = |k: &str| m.get(k).and_then(Value::as_str).map(String::from);
-            let name = field("name").ok_or_else(|| bad("a topic without a name".into()))?;
-            if let Some(count) = t.get("message_count") {
-                let Some(n) = count.as_u64() else {
-                    let count = serde_norway::to_string(count).unwrap_or_default();
-                    return Err(bad(format!(
-                        "topic `{name}`: message_count {} is not a count",
-                        count.trim()
-                    )));
-                };
-                messages = messages.saturating_add(n);
-            }
-            let serialization_format = field("serialization_format").unwrap_or_else(|| "cdr".into());
-            if serialization_format != "cdr" {
+        for t in info.topics_with_message_count {
+            let m = t.topic_metadata;
+            if m.serialization_format != "cdr" {
                 return Err(bad(format!(
-                    "topic `{name}`: serialization_format `{serialization_format}` is not cdr"
+                    "topic `{}`: serialization_format `{}` is not cdr",
+                    m.name, m.serialization_format
                 )));
             }
+            messages = messages.saturating_add(t.message_count);
             topics.push(Topic {
-                name,
-                ty: field("type").ok_or_else(|| bad("a topic without a type".into()))?,
-                serialization_format,
+                name: m.name.into_owned(),
+                ty: m.r#type.into_owned(),
+                serialization_format: m.serialization_format.into_owned(),
             });
         }
         Ok(Metadata {
-            storage,
-            files,
+            storage: info.storage_identifier.into_owned(),
+            files: info.relative_file_paths.into_iter().map(Cow::into_owned).collect(),
             topics,
             messages,
         })
     }
 }
 
-#[derive(Serialize, Deserialize)]
+// `metadata.yaml` in one shape, written (version 8, every field rosbags
+// writes) and read (versions 4 to 9: what reading needs, the other fields
+// ignored, absent ones defaulted as rosbag2 does).
+
+#[derive(Serialize, Deserialize, Default)]
 struct Nanoseconds {
     nanoseconds: u64,
 }
 
-#[derive(Serialize, Deserialize)]
+#[derive(Serialize, Deserialize, Default)]
 struct SinceEpoch {
     nanoseconds_since_epoch: u64,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Deserialize)]
 struct TopicMetadata<'a> {
-    name: &'a str,
-    r#type: &'a str,
-    serialization_format: &'a str,
+    name: Cow<'a, str>,
+    r#type: Cow<'a, str>,
+    #[serde(default = "cdr")]
+    serialization_format: Cow<'a, str>,
+    #[serde(skip_deserializing)]
     offered_qos_profiles: &'a str,
+    #[serde(skip_deserializing)]
     type_description_hash: &'a str,
 }
 
-#[derive(Serialize)]
+/// rosbag2's default serialization format.
+fn cdr() -> Cow<'static, str> {
+    Cow::Borrowed("cdr")
+}
+
+#[derive(Serialize, Deserialize)]
 struct TopicCount<'a> {
     topic_metadata: TopicMetadata<'a>,
+    /// Absent in some writers' metadata: no messages counted.
+    #[serde(default)]
     message_count: u64,
 }
 
@@ -159,23 +127,33 @@ struct FileInfo<'a> {
     message_count: u64,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Deserialize)]
 struct Info<'a> {
     version: u32,
-    storage_identifier: &'a str,
-    relative_file_paths: Vec<&'a str>,
+    storage_identifier: Cow<'a, str>,
+    relative_file_paths: Vec<Cow<'a, str>>,
+    #[serde(skip_deserializing)]
     duration: Nanoseconds,
+    #[serde(skip_deserializing)]
     starting_time: SinceEpoch,
+    #[serde(skip_deserializing)]
     message_count: u64,
+    /// As rosbag2 and rosbags spell it.
+    #[serde(default)]
     topics_with_message_count: Vec<TopicCount<'a>>,
+    #[serde(skip_deserializing)]
     compression_format: &'a str,
-    compression_mode: &'a str,
+    #[serde(default)]
+    compression_mode: Cow<'a, str>,
+    #[serde(skip_deserializing)]
     files: Vec<FileInfo<'a>>,
+    #[serde(skip_deserializing)]
     custom_data: Option<()>,
+    #[serde(skip_deserializing)]
     ros_distro: &'a str,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Deserialize)]
 struct Document<'a> {
     rosbag2_bagfile_information: Info<'a>,
 }
@@ -188,8 +166,8 @@ pub fn render(file: &str, topics: &[(Topic, u64)], start: u64, end: u64) -> Stri
     let doc = Document {
         rosbag2_bagfile_information: Info {
             version: 8,
-            storage_identifier: "mcap",
-            relative_file_paths: vec![file],
+            storage_identifier: "mcap".into(),
+            relative_file_paths: vec![file.into()],
             duration: Nanoseconds { nanoseconds: duration },
             starting_time: SinceEpoch {
                 nanoseconds_since_epoch: start,
@@ -199,9 +177,9 @@ pub fn render(file: &str, topics: &[(Topic, u64)], start: u64, end: u64) -> Stri
                 .iter()
                 .map(|(t, n)| TopicCount {
                     topic_metadata: TopicMetadata {
-                        name: &t.name,
-                        r#type: &t.ty,
-                        serialization_format: "cdr",
+                        name: t.name.as_str().into(),
+                        r#type: t.ty.as_str().into(),
+                        serialization_format: cdr(),
                         offered_qos_profiles: "",
                         type_description_hash: "",
                     },
@@ -209,7 +187,7 @@ pub fn render(file: &str, topics: &[(Topic, u64)], start: u64, end: u64) -> Stri
                 })
                 .collect(),
             compression_format: "",
-            compression_mode: "",
+            compression_mode: "".into(),
             files: vec![FileInfo {
                 path: file,
                 starting_time: SinceEpoch {
