@@ -12,11 +12,11 @@ pub mod field;
 pub mod forces;
 pub(crate) mod frame;
 pub(crate) mod kink;
-pub mod linear;
+pub(crate) mod linear;
 pub mod model;
 pub(crate) mod self_block;
 pub mod sensitivity;
-pub mod target;
+pub(crate) mod target;
 pub(crate) mod trefftz;
 pub mod trim;
 pub mod trim_rotation;
@@ -28,9 +28,10 @@ use serde::Serialize;
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::SurfaceSpec;
 use crate::scene::{Scene, SceneError, Trim};
-use linear::{LinearError, Method};
+pub use linear::LinearError;
+use linear::Method;
 use model::{Evaluation, Formation};
-use target::Target;
+pub use target::Target;
 use trim::{Trimmed, trim};
 
 /// A scene that could not be solved.
