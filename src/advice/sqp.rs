@@ -26,6 +26,33 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 
+/// Powell's damping: the BFGS update is damped when `sᵀy` falls below
+/// this fraction of `sᵀBs`, to keep `B` positive definite (Nocedal and
+/// Wright, Procedure 18.2).
+const DAMPING_THRESHOLD: f64 = 0.2;
+
+/// `1 − DAMPING_THRESHOLD`, written out (the difference is not 0.8 to the
+/// last bit): a damped update then has `sᵀr = DAMPING_THRESHOLD · sᵀBs`.
+const DAMPED: f64 = 0.8;
+
+/// Below this `sᵀBs` (or damped `sᵀr`) the BFGS update is skipped: a step
+/// of nothing says nothing of the curvature.
+const CURVATURE_FLOOR: f64 = 1e-300;
+
+/// The merit's penalty `μ` is at least this many times the largest
+/// multiplier, so that the ℓ₁ merit is exact with a margin.
+const PENALTY_MARGIN: f64 = 1.5;
+
+/// Armijo's sufficient-decrease fraction of the merit's predicted slope.
+const ARMIJO: f64 = 1e-4;
+
+/// Each backtracking step halves `α`, at most this many times (to 2⁻¹¹).
+const BACKTRACKS: usize = 12;
+
+/// A predicted decrease of the merit below this multiple of `1 + |f|` is
+/// round-off: a line search that then finds none has converged.
+const ROUND_OFF_SLOPE: f64 = 1e-9;
+
 /// A problem of `dim` variables, with inequality constraints `g(x) ≤ 0`.
 pub trait Problem {
     /// What a failed evaluation returns.
@@ -279,11 +306,15 @@ fn damped_bfgs(b: &mut [Vec<f64>], sv: &[f64], yv: &[f64], scaled: &mut bool) {
     }
     let bs: Vec<f64> = (0..n).map(|i| (0..n).map(|j| b[i][j] * sv[j]).sum()).collect();
     let sbs: f64 = sv.iter().zip(&bs).map(|(a, b)| a * b).sum();
-    if sbs > 1e-300 {
-        let theta = if sy >= 0.2 * sbs { 1.0 } else { 0.8 * sbs / (sbs - sy) };
+    if sbs > CURVATURE_FLOOR {
+        let theta = if sy >= DAMPING_THRESHOLD * sbs {
+            1.0
+        } else {
+            DAMPED * sbs / (sbs - sy)
+        };
         let r: Vec<f64> = (0..n).map(|i| theta * yv[i] + (1.0 - theta) * bs[i]).collect();
         let sr: f64 = sv.iter().zip(&r).map(|(a, b)| a * b).sum();
-        if sr > 1e-300 {
+        if sr > CURVATURE_FLOOR {
             for i in 0..n {
                 for j in 0..n {
                     b[i][j] += r[i] * r[j] / sr - bs[i] * bs[j] / sbs;
@@ -342,18 +373,18 @@ fn iterate<P: Problem>(
         if small && violation(g) <= s.feasibility_tolerance {
             return Ok((SqpStatus::Converged, iteration));
         }
-        mu = f64::max(mu, 1.5 * lambda.iter().fold(0.0, |a: f64, l| a.max(l.abs())));
+        mu = f64::max(mu, PENALTY_MARGIN * lambda.iter().fold(0.0, |a: f64, l| a.max(l.abs())));
         let merit = *f + mu * violation(g);
         let slope: f64 = grad.iter().zip(&step).map(|(a, b)| a * b).sum::<f64>() - mu * violation(g);
         let mut alpha = 1.0;
         let mut accepted = None;
-        for _ in 0..12 {
+        for _ in 0..BACKTRACKS {
             let xn: Vec<f64> = (0..n)
                 .map(|i| clip(x[i] + alpha * step[i], lower[i], upper[i]))
                 .collect();
             if let Ok((fn_, gn)) = c.eval(&xn)
                 && fn_.is_finite()
-                && fn_ + mu * violation(&gn) <= merit + 1e-4 * alpha * slope.min(0.0)
+                && fn_ + mu * violation(&gn) <= merit + ARMIJO * alpha * slope.min(0.0)
             {
                 accepted = Some((xn, fn_, gn));
                 break;
@@ -363,7 +394,7 @@ fn iterate<P: Problem>(
         let Some((xn, fn_, gn)) = accepted else {
             // No decrease to be had any more: the predicted one is at the
             // level of round-off.
-            let exhausted = slope.abs() <= 1e-9 * (1.0 + f.abs()) && violation(g) <= s.feasibility_tolerance;
+            let exhausted = slope.abs() <= ROUND_OFF_SLOPE * (1.0 + f.abs()) && violation(g) <= s.feasibility_tolerance;
             let status = if small || exhausted {
                 SqpStatus::Converged
             } else {
