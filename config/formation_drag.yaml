@@ -75,7 +75,7 @@
       dz_range: [-0.5, 0.5]       # allowed dz to the leader, leader spans
       hold_dy: false              # optimise dz only
       trust_radius: 0.25          # largest advised move per cycle, leader spans
-      min_separation: 0.1         # smallest distance between two aircraft, leader spans
+      min_separation: 0.1         # smallest distance between two aircraft's root quarter chords, leader spans (their wings are kept clear besides)
       max_roll: 0.0               # largest |rolling-moment coefficient| advised; 0: no limit
       robust_sigma: 0.0           # position error sigma of the robust objective, spans; 0: nominal
       core_radius: 0.25           # vortex core of the model, leader root chords

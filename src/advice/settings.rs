@@ -36,7 +36,8 @@ pub struct AdviceSettings {
     /// Largest move of a trailer per advice in Δy and in Δz, leader spans.
     pub trust_radius: f64,
     /// Smallest distance between the root quarter chords of two aircraft,
-    /// leader spans.
+    /// leader spans. Their wings are kept clear of each other besides, as
+    /// a scene requires (`advice::clearance`).
     pub min_separation: f64,
     /// Largest |rolling-moment coefficient| a trailer may be advised into
     /// (its roll-trim authority); absent: no limit.

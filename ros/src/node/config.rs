@@ -275,7 +275,7 @@ pub struct Advice {
     /// each, leader spans (> 0).
     pub trust_radius: f64,
     /// The closest two aircraft's root quarter chords may be advised to,
-    /// leader spans.
+    /// leader spans (their wings are kept clear of each other besides).
     pub min_separation: f64,
     /// Largest |rolling-moment coefficient| a trailer may be advised into;
     /// 0: no limit.
