@@ -37,7 +37,7 @@ fn trail(wake: Wake, ground_height: Option<f64>) -> Scene {
 fn benches(c: &mut Criterion) {
     for ground in [None, Some(10.0)] {
         for wake in [Wake::Freestream, Wake::Rollup] {
-            let f = Formation::new(&trail(wake, ground));
+            let f = Formation::new(&trail(wake, ground).validated().unwrap());
             let previous = f.evaluate(&[0.0; 3]).unwrap().gamma;
             let mut k = 0u32;
             let at = if ground.is_some() { "ground" } else { "free air" };

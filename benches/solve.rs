@@ -65,16 +65,16 @@ fn avl_v() -> Scene {
 }
 
 fn benches(c: &mut Criterion) {
-    let avl = avl_v();
+    let avl = avl_v().validated().unwrap();
     c.bench_function("5x100 AVL case cold", |b| {
         b.iter(|| Formation::new(&avl).evaluate(&[0.0; 5]).unwrap().loads)
     });
     for wake in [Wake::Chord, Wake::Freestream] {
-        let one = scene(vec![wing("w", 0.0, 0.0)], wake, None);
+        let one = scene(vec![wing("w", 0.0, 0.0)], wake, None).validated().unwrap();
         c.bench_function(&format!("1x120 cold {wake:?}"), |b| {
             b.iter(|| Formation::new(&one).evaluate(&[0.0]).unwrap().loads)
         });
-        let v = five(wake);
+        let v = five(wake).validated().unwrap();
         c.bench_function(&format!("5x120 ground cold {wake:?}"), |b| {
             b.iter(|| Formation::new(&v).evaluate(&[0.0; 5]).unwrap().loads)
         });

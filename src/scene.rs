@@ -241,6 +241,30 @@ pub enum SceneError {
     },
 }
 
+/// A scene that passed [`Scene::validate`], as
+/// [`crate::advice::settings::ValidSettings`] is for the advice's settings:
+/// [`crate::solve::model::Formation::new`] takes only this, so a formation
+/// is never built from a scene nobody checked, and nothing checks it twice.
+/// It reads as a [`Scene`] through `Deref`; a change makes a new `Scene`,
+/// validated again.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidScene(Scene);
+
+impl std::ops::Deref for ValidScene {
+    type Target = Scene;
+
+    fn deref(&self) -> &Scene {
+        &self.0
+    }
+}
+
+impl ValidScene {
+    /// The scene, to change (and validate again).
+    pub fn into_inner(self) -> Scene {
+        self.0
+    }
+}
+
 impl Scene {
     /// A scene of `surfaces` with every modelling choice at its default
     /// (the freestream wake, singular vortices, no ground, constant lift).
@@ -277,6 +301,13 @@ impl Scene {
     /// The `z` of the ground plane, if any.
     pub fn ground_z(&self) -> Option<f64> {
         self.ground_height.map(|h| self.surfaces[0].position[2] - h)
+    }
+
+    /// This scene, validated ([`Scene::validate`]): what a formation is
+    /// built from.
+    pub fn validated(self) -> Result<ValidScene, SceneError> {
+        self.validate()?;
+        Ok(ValidScene(self))
     }
 
     /// Checks every value; the error names the key at fault.

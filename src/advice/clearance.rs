@@ -116,7 +116,7 @@ mod tests {
              - {{id: r, span: 10, root_chord: 1, panels: 12, position: [31, {}, {}]}}\n",
             left[0], left[1], right[0], right[1]
         );
-        let f = Formation::new(&Scene::from_yaml(&yaml).unwrap());
+        let f = Formation::new(&Scene::from_yaml(&yaml).unwrap().validated().unwrap());
         Clearance::new(&f, 10.0).rows(&shift)
     }
 

@@ -35,7 +35,7 @@ use serde::Serialize;
 
 use crate::InvalidValue;
 use crate::geometry::lattice::Wake;
-use crate::scene::Scene;
+use crate::scene::{Scene, ValidScene};
 use crate::solve::model::Formation;
 use crate::solve::sensitivity::{objective_gradient, sensitivities};
 use crate::solve::target::Target;
@@ -593,7 +593,7 @@ impl Problem for Sub<'_, '_> {
 /// The optimiser's model where the aircraft are now: the cored scene, its
 /// formation, the trim there and its solution.
 struct Present {
-    cored: Scene,
+    cored: ValidScene,
     base: Formation,
     targets: Vec<Target>,
     trailers: Vec<usize>,
@@ -620,8 +620,7 @@ pub(crate) fn advice_model(scene: &Scene, settings: &ValidSettings) -> Scene {
 
 /// [`Present`] for a scene, its trim started from `warm` when that fits.
 fn present(scene: &Scene, settings: &ValidSettings, warm: Option<&WarmStart>) -> Result<Present, AdviceError> {
-    let cored = advice_model(scene, settings);
-    cored.validate().map_err(SolveError::from)?;
+    let cored = advice_model(scene, settings).validated().map_err(SolveError::from)?;
     let base = Formation::new(&cored);
     let targets = targets(&cored, &base);
     let trailers: Vec<usize> = (0..base.aircraft_count()).filter(|&a| a != base.leader).collect();

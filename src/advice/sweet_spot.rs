@@ -97,12 +97,12 @@ impl Landscape {
                 (0..3).for_each(|d| s.position[d] += shift[d]);
             }
         }
-        cored.validate().map_err(SolveError::from)?;
+        let cored = cored.validated().map_err(SolveError::from)?;
         let base = Formation::new(&cored);
         let positions = base.specs.iter().map(|s| s.position).collect();
         Ok(Landscape {
             base,
-            scene: cored,
+            scene: cored.into_inner(),
             positions,
         })
     }

@@ -217,12 +217,11 @@ pub struct Solution {
     pub warnings: Vec<String>,
 }
 
-/// Builds a scene (validated here again) and trims it: the formation and
-/// its trimmed evaluation, for callers that want more than [`solve`] reports
+/// Validates a scene, builds it and trims it: the formation and its
+/// trimmed evaluation, for callers that want more than [`solve`] reports
 /// (the flow field, the circulations).
 pub fn trimmed(scene: &Scene) -> Result<(Formation, Trimmed), SolveError> {
-    scene.validate()?;
-    let f = Formation::new(scene);
+    let f = Formation::new(&scene.clone().validated()?);
     let targets = targets(scene, &f);
     let t = trim(&f, &targets)?;
     Ok((f, t))
@@ -352,7 +351,7 @@ impl SoloCache {
             surfaces,
             ..scene.clone()
         };
-        let fa = Formation::new(&alone);
+        let fa = Formation::new(&alone.validated()?);
         let t = trim(&fa, &[Target::Fixed(cl)])?;
         let flight = Some(SoloFlight {
             surface_drag: t.eval.loads.iter().map(|l| l.force[0]).collect(),

@@ -4,7 +4,7 @@
 use crate::geometry::lattice::{Lattice, Pose, Wake};
 use crate::geometry::planform::BodyStrips;
 use crate::geometry::spec::SurfaceSpec;
-use crate::scene::{NearField, Scene, Trim};
+use crate::scene::{NearField, Trim, ValidScene};
 use crate::solve::trim_rotation::TrimRotation;
 use crate::util::Slots;
 use crate::vortex::core::{Core, CoreKind};
@@ -185,7 +185,7 @@ fn proximity_groups(lattices: &[Lattice]) -> Vec<Vec<usize>> {
 
 impl Formation {
     /// Builds a validated scene's formation.
-    pub fn new(scene: &Scene) -> Self {
+    pub fn new(scene: &ValidScene) -> Self {
         let mut aircraft_ids: Vec<String> = Vec::new();
         let mut aircraft_main = Vec::new();
         let aircraft_of = scene

@@ -47,7 +47,7 @@ fn check(scene: &Scene, movers: &[usize], tolerance: f64) {
 /// Checks every derivative of drag, roll and trim rotation with respect to
 /// the translations of `movers`, relative to the largest of its kind.
 fn check_one(scene: &Scene, movers: &[usize], tolerance: f64) {
-    let f = Formation::new(scene);
+    let f = Formation::new(&scene.clone().validated().unwrap());
     let tg = targets(scene, &f);
     let mut t = trim(&f, &tg).unwrap();
     let s = sensitivities(&f, &mut t, &tg, movers, 1e-4).unwrap();

@@ -36,7 +36,7 @@ fn rolled(surfaces: Vec<SurfaceSpec>, ground: Option<f64>, core: f64) -> Scene {
 
 /// The solved circulations and the formation of a scene (no trim).
 fn evaluated(s: &Scene) -> (Formation, formation_drag::solve::model::Evaluation) {
-    let f = Formation::new(s);
+    let f = Formation::new(&s.clone().validated().unwrap());
     let e = f.evaluate(&vec![0.0; f.aircraft_count()]).unwrap();
     (f, e)
 }
@@ -128,7 +128,7 @@ fn in_free_air_the_pair_sinks_at_gamma_over_two_pi_b_prime() {
 fn over_a_ground_the_pair_follows_the_image_solution() {
     let h = 0.3 * B;
     let s = rolled(vec![elliptic("w", [0.0; 3])], Some(h), 0.05);
-    let f = Formation::new(&s);
+    let f = Formation::new(&s.clone().validated().unwrap());
     let zg = -h;
     let invariant = |p: [f64; 3]| 1.0 / (p[1] * p[1]) + 1.0 / ((p[2] - zg) * (p[2] - zg));
     let start = f.rolled_vortices(0, 8.0 * B).unwrap().unwrap()[1];
@@ -158,7 +158,7 @@ fn nothing_jumps_as_a_trailer_crosses_the_roll_up_distance() {
     let mut s = rolled(vec![lead.clone()], None, 0.05);
     s.rollup.distance = Some(3.0);
     s.core_radius = 0.05 * B;
-    let f = Formation::new(&s);
+    let f = Formation::new(&s.clone().validated().unwrap());
     // The leader's merge points: 3 spans behind its trailing edge, 0.75
     // root chord behind its root quarter chord.
     let x_merge = 0.75 * lead.root_chord + 3.0 * B;

@@ -56,7 +56,11 @@ fn munk_stagger_theorem_holds_with_circulations_fixed() {
         let mut trail = lead.clone();
         trail.id = "trail".into();
         trail.position = [dx, 6.0, 0.8];
-        Formation::new(&scene(vec![lead, trail], Wake::Freestream, Trim::None, None))
+        Formation::new(
+            &scene(vec![lead, trail], Wake::Freestream, Trim::None, None)
+                .validated()
+                .unwrap(),
+        )
     };
     let f0 = build(3.0);
     let e0 = f0.evaluate(&[0.0, 0.0]).unwrap();
