@@ -4,6 +4,8 @@
 //! and where to fly; [`bag`] reads and writes rosbag2 bags so that a replay
 //! ([`node::replay`]) drives the node's own cycle on bag time; [`cli`] is the
 //! `formation-drag` command, and [`plot`] draws its sweeps.
+#![deny(missing_docs)]
+
 pub mod bag;
 pub mod bounded;
 pub mod cli;

@@ -23,7 +23,11 @@ const COLOURS: [RGBColor; 6] = [
 /// A point to mark on a plot, in the axes' values, with its label.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mark {
+    /// Its label, in the legend (lines) or beside its cross (contours), e.g.
+    /// `now`.
     pub label: String,
+    /// Where it is, `(x, y)` in the axes' values (for a line plot, y the
+    /// ratio).
     pub at: (f64, f64),
 }
 
@@ -31,7 +35,9 @@ pub struct Mark {
 /// label: a flight test's region of savings, a sweet spot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Region {
+    /// Its label, e.g. `90 %`, written at the outline's top left.
     pub label: String,
+    /// Its outline.
     pub shape: Shape,
 }
 
@@ -43,8 +49,11 @@ pub enum Shape {
     /// An ellipse: its centre, semi-axes and the first one's direction
     /// (a unit vector in the axes' values).
     Ellipse {
+        /// The centre, `(x, y)` in the axes' values.
         centre: (f64, f64),
+        /// The semi-axes, along `first` and across it, in the axes' units.
         semi: [f64; 2],
+        /// The first semi-axis's direction, a unit vector.
         first: (f64, f64),
     },
 }

@@ -8,12 +8,19 @@ use serde::de::DeserializeOwned;
 /// A payload that does not decode.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum CdrError {
+    /// The payload, of the field's length in bytes, is shorter than the
+    /// 4-byte encapsulation header.
     #[error("{0} bytes: too short for a CDR encapsulation header")]
     Short(usize),
+    /// The encapsulation's first two bytes (the fields) are neither plain CDR
+    /// little-endian (`00 01`) nor big-endian (`00 00`).
     #[error("encapsulation {0:02x}{1:02x} is not plain CDR")]
     Encapsulation(u8, u8),
+    /// The body does not decode as the type asked for; the field is the
+    /// decoder's error.
     #[error("does not decode as the topic's type: {0}")]
     Body(String),
+    /// A message cannot be encoded; the field is the encoder's error.
     #[error("cannot encode: {0}")]
     Encode(String),
 }

@@ -15,6 +15,8 @@ pub struct Metadata {
     pub storage: String,
     /// Storage files, relative to the bag directory.
     pub files: Vec<String>,
+    /// The topics of `topics_with_message_count`, each with its type and
+    /// serialization format.
     pub topics: Vec<Topic>,
     /// The messages the topics' `message_count`s add up to (what a
     /// progress bar expects; the files decide what is read).

@@ -16,22 +16,60 @@ use std::path::{Path, PathBuf};
 /// A bag that cannot be read or written.
 #[derive(Debug, thiserror::Error)]
 pub enum BagError {
+    /// A file cannot be opened, read or written.
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// `metadata.yaml` cannot be read, or is not a rosbag2 bag's.
     #[error("{path}: not a rosbag2 bag: {why}")]
-    Metadata { path: PathBuf, why: String },
+    Metadata {
+        /// The bag's `metadata.yaml`.
+        path: PathBuf,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// The metadata's storage identifier (first field) is neither `mcap`
+    /// nor `sqlite3`; the second field is the bag's directory.
     #[error("{path}: storage `{0}` is not supported (mcap or sqlite3)", path = .1.display())]
     Storage(String, PathBuf),
+    /// A storage file is not MCAP as it should be.
     #[error("{path}: corrupt or truncated MCAP: {why}")]
-    Mcap { path: PathBuf, why: String },
+    Mcap {
+        /// The MCAP file.
+        path: PathBuf,
+        /// What is wrong, and after how many messages.
+        why: String,
+    },
+    /// A sqlite3 storage file cannot be read as a rosbag2 database.
     #[error("{path}: corrupt or unreadable sqlite3 bag: {why}")]
-    Sqlite { path: PathBuf, why: String },
+    Sqlite {
+        /// The sqlite3 file.
+        path: PathBuf,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// The bag cannot be written.
     #[error("{path}: cannot write the bag: {why}")]
-    Write { path: PathBuf, why: String },
+    Write {
+        /// The bag's directory.
+        path: PathBuf,
+        /// What failed.
+        why: String,
+    },
+    /// A message's log time is beyond [`MAX_LOG_TIME`].
     #[error(
         "{path}: a message's log time, {t} ns, is beyond the {MAX_LOG_TIME} ns a ROS time holds (i64, the year 2262)"
     )]
-    LogTime { path: PathBuf, t: u64 },
+    LogTime {
+        /// The bag's directory.
+        path: PathBuf,
+        /// The log time, ns since the epoch.
+        t: u64,
+    },
 }
 
 /// The latest log time a message may have, ns since the epoch: a ROS time
@@ -41,9 +79,13 @@ pub const MAX_LOG_TIME: u64 = i64::MAX as u64;
 /// A topic as the bag declares it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Topic {
+    /// The topic's name, as recorded, e.g. `/lead/pose`.
     pub name: String,
     /// `package/msg/Type`.
     pub ty: String,
+    /// How its messages are serialized, `cdr` in a ROS 2 bag (the MCAP
+    /// channel's message encoding, or the metadata's or database's
+    /// `serialization_format`).
     pub serialization_format: String,
 }
 

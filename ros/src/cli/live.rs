@@ -94,12 +94,15 @@ fn under(namespace: &str, name: &str) -> String {
 
 /// How long and in which time the simulator flies.
 pub struct SimRun {
+    /// How the formation flies: its aircraft, noise, drift, track and speed.
     pub settings: SimSettings,
+    /// Poses and altitudes published per second of wall time, Hz.
     pub rate_hz: f64,
     /// Simulated seconds; `None`: until killed.
     pub duration: Option<f64>,
     /// Publish `/clock` and stamp with the simulated clock (starting at 1 s).
     pub sim_time: bool,
+    /// The namespace the `<id>/pose` and `<id>/altitude` topics are under.
     pub namespace: String,
     /// The SROS2 enclave (`--enclave`).
     pub enclave: Option<String>,

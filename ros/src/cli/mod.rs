@@ -18,22 +18,47 @@ use formation_drag::scene_file::SceneFile;
 /// A command-line failure, printed as one line naming the file.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
+    /// A file cannot be read.
     #[error("cannot read `{path}`: {source}")]
-    Read { path: String, source: std::io::Error },
+    Read {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A file or directory cannot be written.
     #[error("cannot write `{path}`: {source}")]
-    Write { path: String, source: std::io::Error },
+    Write {
+        /// The file or directory.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A scene does not parse or validate.
     #[error("`{path}`: {source}")]
-    Scene { path: String, source: SceneError },
+    Scene {
+        /// The scene file, or the name of a built-in scene.
+        path: String,
+        /// Why the scene is refused.
+        source: SceneError,
+    },
+    /// A scene cannot be solved.
     #[error("`{path}`: {source}")]
     Solve {
+        /// The scene file, or what was being solved (`paper`).
         path: String,
+        /// The model's error.
         source: formation_drag::solve::SolveError,
     },
+    /// The advice cannot be computed for a scene.
     #[error("`{path}`: {source}")]
     Advice {
+        /// The scene file, or what was being advised (`paper (wakes)`).
         path: String,
+        /// The advice's error.
         source: formation_drag::advice::AdviceError,
     },
+    /// A sweep cannot be computed or drawn; the field says why.
     #[error("sweep: {0}")]
     Sweep(String),
     /// The node's parameters (files, `-p`) are refused.
@@ -51,6 +76,7 @@ pub enum CliError {
     /// An argument out of its range, or a wait that timed out.
     #[error("{0}")]
     Usage(String),
+    /// A report cannot be serialized as JSON.
     #[error("cannot write JSON: {0}")]
     Json(#[from] serde_json::Error),
 }

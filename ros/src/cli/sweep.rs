@@ -14,7 +14,10 @@ use formation_drag::sweep::{Axis, Table, sweep};
 /// How a sweep's plot is drawn: its title, the scene's length unit (`c`:
 /// lengths over the leader's root chord), and the point it is at now.
 pub struct Figure<'a> {
+    /// The plot's title: the sweep's case, or a paper figure's caption.
     pub title: &'a str,
+    /// The scene's length unit: `c` (lengths over the leader's root chord, the
+    /// paper's cases) or `m`.
     pub unit: &'a str,
     /// The scene's own values of the axes ([`current`]).
     pub now: Option<Vec<f64>>,

@@ -15,22 +15,37 @@
 /// A command line that cannot be used.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ArgsError {
+    /// A flag (the field) that takes a value came last, without one.
     #[error("`{0}` needs a value")]
     Missing(String),
+    /// An argument after `--ros-args` (the field) that is not one rcl reads.
     #[error("unknown ROS argument `{0}`")]
     Unknown(String),
+    /// A remap rule (the field) that is not `from:=to`, or has an empty side.
     #[error("cannot parse remap `{0}`: expected from:=to")]
     Remap(String),
+    /// A namespace or node name (the first field) that is not valid as the
+    /// second field says (`namespace`, `node name`).
     #[error("`{0}` is not a valid {1}")]
     Name(String, &'static str),
+    /// A `--log-level` value (the field) that is neither `LEVEL` nor
+    /// `LOGGER:=LEVEL` with a known level.
     #[error("`--log-level {0}`: expected LEVEL or LOGGER:=LEVEL, a level being debug, info, warn, error or fatal")]
     LogLevel(String),
+    /// A remap whose `from` or `to` is not a valid topic name.
     #[error(
         "remap `{rule}`: `{name}` is not a valid topic name (tokens of letters, digits and _, not starting with a digit, joined by /)"
     )]
-    RemapName { rule: String, name: String },
+    RemapName {
+        /// The remap rule, as given.
+        rule: String,
+        /// Its side that is not a valid topic name.
+        name: String,
+    },
+    /// A ROS argument (the field) given before `--ros-args`.
     #[error("`{0}` is a ROS argument: give it after `--ros-args` (as in `--ros-args {0} ...`)")]
     BeforeRosArgs(String),
+    /// An argument before `--ros-args` (the field) that the node does not take.
     #[error("unexpected argument `{0}` (the node takes only ROS arguments, after `--ros-args`; see --help)")]
     Unexpected(String),
 }
@@ -84,10 +99,13 @@ impl NodeCommand {
 /// What the ROS arguments say.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RosArgs {
+    /// `--params-file` files, in order.
     pub params_files: Vec<String>,
     /// `name:=value`, in order.
     pub overrides: Vec<String>,
+    /// The node's namespace, from `__ns:=`.
     pub namespace: Option<String>,
+    /// The node's name, from `__node:=` (or `__name:=`).
     pub node_name: Option<String>,
     /// Topic remaps, `(from, to)`, in order.
     pub remaps: Vec<(String, String)>,
@@ -102,10 +120,15 @@ pub struct RosArgs {
 /// rcl's log severities (rcutils's names, any case).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LogLevel {
+    /// Debug messages and up.
     Debug,
+    /// Info messages and up.
     Info,
+    /// Warnings and up.
     Warn,
+    /// Errors and up.
     Error,
+    /// Fatal errors only.
     Fatal,
 }
 
@@ -129,7 +152,9 @@ impl std::str::FromStr for LogLevel {
 /// same logger wins).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LogLevels {
+    /// Every logger's level: the last `--log-level LEVEL`.
     pub default: Option<LogLevel>,
+    /// Single loggers' levels, `(name, level)`, in order given.
     pub loggers: Vec<(String, LogLevel)>,
 }
 
@@ -317,12 +342,15 @@ pub fn expand(name: &str, ns: &str, node: &str) -> String {
 /// Topic naming for one node: its namespace, name and remaps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Naming {
+    /// The node's namespace, `/` when none is given.
     pub namespace: String,
+    /// The node's name, the default unless remapped.
     pub node: String,
     remaps: Vec<(String, String)>,
 }
 
 impl Naming {
+    /// The naming of a node named `default_node` unless `args` rename it.
     pub fn new(args: &RosArgs, default_node: &str) -> Self {
         Naming {
             namespace: args.namespace.clone().unwrap_or_else(|| "/".into()),

@@ -14,10 +14,20 @@ use super::msgs::Time;
 /// A jump of the node's clock that makes the input history meaningless.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum Jump {
+    /// `/clock` went back, under sim time.
     #[error("/clock went back from {:.3} s to {:.3} s", .from.to_nanos() as f64 * 1e-9, .to.to_nanos() as f64 * 1e-9)]
-    Back { from: Time, to: Time },
+    Back {
+        /// The newest `/clock` before.
+        from: Time,
+        /// The `/clock` that went back from it.
+        to: Time,
+    },
+    /// The time source changed (`use_sim_time` set to the other value).
     #[error("the time source changed to {}", if *.sim { "/clock (use_sim_time true)" } else { "the wall clock (use_sim_time false)" })]
-    Source { sim: bool },
+    Source {
+        /// Whether the new source is `/clock` (else the wall clock).
+        sim: bool,
+    },
 }
 
 /// The time source and the newest `/clock`.
@@ -33,6 +43,7 @@ pub struct NodeClock {
 }
 
 impl NodeClock {
+    /// A clock on `/clock` (`sim`) or the wall clock, with no `/clock` yet.
     pub fn new(sim: bool) -> Self {
         NodeClock {
             sim,

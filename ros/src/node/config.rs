@@ -85,6 +85,8 @@ pub enum InputReliability {
     /// Sensor-data QoS: best effort, keep last.
     #[default]
     BestEffort,
+    /// Reliable, keep last: lost samples are sent again; matches reliable
+    /// publishers only.
     Reliable,
 }
 
@@ -527,7 +529,9 @@ pub const ITERATIONS_PER_CYCLE_RANGE: [i64; 2] = [1, 1000];
 /// checks.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Range {
+    /// Inclusive bounds of a double parameter, `[from, to]`.
     Float([f64; 2]),
+    /// Inclusive bounds of an integer parameter, `[from, to]`.
     Integer([i64; 2]),
 }
 

@@ -36,7 +36,10 @@ use super::sweet_spot::{KEEP, Spot, moved, spots};
 pub enum Optimiser<'a> {
     /// The cycle runs the optimiser's next `iterations` SQP iterations
     /// itself, after the ratios, going on from the previous cycle's state.
-    Inline { iterations: usize },
+    Inline {
+        /// SQP iterations per cycle (`optimizer.iterations_per_cycle`).
+        iterations: usize,
+    },
     /// The optimiser runs elsewhere; this is its latest result.
     Beside(Option<&'a Recommendation>),
 }
@@ -46,6 +49,8 @@ pub enum Optimiser<'a> {
 pub struct Recommendation {
     /// The header stamp of the cycle whose poses it was computed for.
     pub stamp: Time,
+    /// The optimiser's advice: each trailer's recommended offset and status,
+    /// and the formation's predicted ratios.
     pub advice: Advice,
     /// The settled trailers' sweet spots ([`super::sweet_spot::spots`]).
     pub sweet: Vec<Spot>,
@@ -90,13 +95,17 @@ pub struct CycleState {
 /// cycles: its scene and the stamp of its poses.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Job {
+    /// The formation the cycle modelled, leader first, each aircraft at its
+    /// offset in the leader's flight-path frame.
     pub scene: Scene,
+    /// The newest stamp among the inputs it used: the cycle's `header.stamp`.
     pub stamp: Time,
 }
 
 /// The messages one cycle publishes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CycleOutput {
+    /// On `topics.advice`: the whole cycle, every aircraft, leader first.
     pub advice: FormationAdvice,
     /// Per aircraft, in `aircraft_ids` order: `<id>/drag_ratio`.
     pub drag_ratios: Vec<Float64>,
@@ -110,7 +119,11 @@ pub struct CycleOutput {
     /// (none with relative poses, or when the leader could not be placed).
     /// The live node broadcasts it; the replay writes no `/tf`.
     pub flight_path: Option<TransformStamped>,
+    /// On `topics.diagnostics`: the cycle's status, then each aircraft's.
     pub diagnostics: DiagnosticArray,
+    /// On `topics.markers` (when `publish_markers`): RViz markers in the
+    /// leader's flight-path frame, each wing now and where it is advised to
+    /// fly.
     pub markers: MarkerArray,
     /// What the next cycle starts from.
     pub state: CycleState,

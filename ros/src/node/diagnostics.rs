@@ -27,6 +27,7 @@ pub struct Updater {
 }
 
 impl Updater {
+    /// An updater for the node `naming` names, its first report due at once.
     pub fn new(naming: &Naming) -> Self {
         Updater {
             name: naming.node.clone(),

@@ -16,8 +16,11 @@ use super::msgs::{PoseStamped, Quaternion, Time, WingAdvice};
 pub struct FlightPath {
     /// The leader's position, m.
     pub origin: [f64; 3],
-    /// Unit horizontal vectors of the frame's x (aft) and y (starboard).
+    /// Unit horizontal vector (east, north) of the frame's x: aft along the
+    /// leader's horizontal heading.
     pub aft: [f64; 2],
+    /// Unit horizontal vector (east, north) of the frame's y: to the
+    /// leader's right (starboard).
     pub starboard: [f64; 2],
     /// The instant of the poses it was placed from.
     pub stamp: Time,

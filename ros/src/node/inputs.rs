@@ -41,40 +41,100 @@ pub type Writer = Option<[u8; 16]>;
 /// Why an input was refused.
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum InputError {
+    /// A value of the message (named: `position`, `orientation`,
+    /// `twist.linear`, `range`) is NaN or infinite.
     #[error("{0} is not finite")]
     NonFinite(&'static str),
+    /// The orientation quaternion has zero length: no rotation.
     #[error("the orientation quaternion has zero length")]
     ZeroQuaternion,
+    /// The pose's frame is neither the expected frame nor its `_ned` twin.
     #[error("frame `{got}` is not the expected `{expected}` or `{expected}_ned`")]
-    UnknownFrame { got: String, expected: String },
+    UnknownFrame {
+        /// The message's frame id, bounded and escaped.
+        got: String,
+        /// The frame expected (`world_frame` or `leader_frame`), without `_ned`.
+        expected: String,
+    },
+    /// A finite range below the sensor's `min_range`, or not positive:
+    /// invalid (REP 117).
     #[error("range {range} m is below min_range {min} m or not positive (REP 117: invalid, discarded)")]
-    BelowMinRange { range: f32, min: f32 },
+    BelowMinRange {
+        /// The range read, m.
+        range: f32,
+        /// The sensor's `min_range`, m.
+        min: f32,
+    },
+    /// A finite range above the sensor's `max_range` (when positive): invalid
+    /// (REP 117).
     #[error("range {range} m is above max_range {max} m (REP 117: invalid, discarded)")]
-    AboveMaxRange { range: f32, max: f32 },
+    AboveMaxRange {
+        /// The range read, m.
+        range: f32,
+        /// The sensor's `max_range`, m.
+        max: f32,
+    },
+    /// A −inf range (closer than the sensor measures) from a sensor whose
+    /// `min_range` (m, the field) is not positive and finite, so no height
+    /// to clamp it to.
     #[error("range reads -inf (closer than the sensor measures) but min_range is {0} m: no height to clamp it to")]
     NoMinRange(f32),
+    /// A stamp older than the last accepted one of the same input.
     #[error("stamp {got:.3} s is older than the last accepted {last:.3} s")]
-    OutOfOrder { got: f64, last: f64 },
+    OutOfOrder {
+        /// The refused stamp, s since the epoch.
+        got: f64,
+        /// The last accepted stamp, s since the epoch.
+        last: f64,
+    },
+    /// A stamp further ahead of the node's clock than `stale_timeout_s`, by
+    /// the field's seconds.
     #[error("stamped {0:.3} s ahead of the node's clock (a wall stamp under sim time, or the reverse?)")]
     FutureStamp(f64),
+    /// A stamp before the epoch, s (negative).
     #[error("stamp {0:.3} s is before the epoch")]
     NegativeStamp(f64),
+    /// The message's bytes do not decode as its type; the decoder's error,
+    /// bounded and escaped.
     #[error("the message does not decode: {0}")]
     Undecodable(String),
+    /// The leader's pose `z` is not above `ground_elevation` (altitude from
+    /// the pose); the field is how far below, m.
     #[error("the pose is {0:.3} m below the ground")]
     BelowGround(f64),
+    /// A coordinate's magnitude, m, beyond [`MAX_POSITION_M`].
     #[error(
         "the position is {0:.3e} m from the frame's origin, beyond the {MAX_POSITION_M:e} m at which f64 still resolves the offsets"
     )]
     BeyondResolution(f64),
+    /// A bank beyond `max_bank_deg`, in which the wing cannot carry the
+    /// modelled lift.
     #[error("banked {bank_deg:.1}°, beyond max_bank_deg {limit}°: the wing cannot carry the modelled lift")]
-    Bank { bank_deg: f64, limit: f64 },
+    Bank {
+        /// The pose's bank, degrees, positive right wing down (relative to
+        /// the leader's for relative poses).
+        bank_deg: f64,
+        /// `max_bank_deg`, degrees.
+        limit: f64,
+    },
+    /// A jump from the last pose faster than `max_track_speed` (plus
+    /// [`POSITION_NOISE_M`]): two sources for one aircraft, or an outlier.
     #[error(
         "{jump:.3} m from the last pose in {dt:.3} s, faster than max_track_speed {limit} m/s: two sources for one aircraft?"
     )]
-    Jump { jump: f64, dt: f64, limit: f64 },
+    Jump {
+        /// Distance from the last pose, m.
+        jump: f64,
+        /// Time since the last pose, s (0 when the new one is not later).
+        dt: f64,
+        /// `max_track_speed`, m/s.
+        limit: f64,
+    },
+    /// A second DDS publisher sends this aircraft's poses while the first
+    /// still does.
     #[error("a second publisher sends this aircraft's poses while the first still does: two sources for one aircraft")]
     TwoWriters,
+    /// A world pose in a frame that `tf` could not bring into `world_frame`.
     #[error("{0}")]
     NoTransform(TfError),
 }
@@ -83,7 +143,11 @@ pub enum InputError {
 /// leader's FLU body frame (relative poses), metres.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PoseState {
+    /// Stamp of the pose (the node's clock at arrival when the header's was
+    /// zero).
     pub stamp: Time,
+    /// Position, m: ENU in `world_frame` (world poses), or FLU in the leader's
+    /// body frame (relative poses).
     pub position: [f64; 3],
     /// Body x axis (forward).
     pub forward: [f64; 3],
@@ -99,7 +163,10 @@ pub struct PoseState {
 /// range, so out of ground effect.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeightState {
+    /// Stamp of the reading (the node's clock at arrival when the header's was
+    /// zero).
     pub stamp: Time,
+    /// Height above ground, m; `None`: no return (+inf), out of ground effect.
     pub height: Option<f64>,
     /// The reading was −inf, closer than the sensor measures (REP 117):
     /// `height` is the sensor's `min_range`, an upper bound of the true
@@ -110,18 +177,25 @@ pub struct HeightState {
 /// An input refused, when.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rejection {
+    /// Stamp of the refused input; the node's clock at arrival when it had
+    /// none, or was refused undecoded or untransformed.
     pub stamp: Time,
+    /// Why it was refused.
     pub why: InputError,
 }
 
 /// What is known of one aircraft.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Track {
+    /// The newest pose accepted.
     pub pose: Option<PoseState>,
+    /// The newest height accepted (`altitude_source: range`).
     pub height: Option<HeightState>,
     /// The newest pose input, when it was refused: the aircraft is left out
     /// until a good one arrives.
     pub pose_rejected: Option<Rejection>,
+    /// The newest height input, when it was refused: the leader's leaves
+    /// ground effect out until a good one arrives.
     pub height_rejected: Option<Rejection>,
     /// Inputs refused so far.
     pub rejections: u64,
@@ -452,8 +526,13 @@ fn height_of(msg: &Range) -> Result<(Option<f64>, bool), InputError> {
 #[derive(Clone, Debug, PartialEq)]
 #[allow(clippy::large_enum_variant)]
 pub enum InputMsg {
+    /// A `geometry_msgs/msg/PoseStamped`: a world or relative pose, as
+    /// `pose_reference` says.
     Pose(PoseStamped),
+    /// A `nav_msgs/msg/Odometry`: such a pose, and a velocity in the body
+    /// frame.
     Odometry(Odometry),
+    /// A `sensor_msgs/msg/Range`: a height above ground (REP 117).
     Range(Range),
 }
 
@@ -469,10 +548,12 @@ pub fn age(now: Time, stamp: Time) -> f64 {
 /// Every configured aircraft's track, in `aircraft_ids` order.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Inputs {
+    /// One track per aircraft, indexed as `aircraft_ids`.
     pub tracks: Vec<Track>,
 }
 
 impl Inputs {
+    /// No input yet for any of `config`'s aircraft.
     pub fn new(config: &NodeConfig) -> Self {
         Inputs {
             tracks: vec![Track::default(); config.aircraft_ids.len()],

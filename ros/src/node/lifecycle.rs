@@ -17,22 +17,31 @@ use serde::{Deserialize, Serialize};
 /// `lifecycle_msgs/msg/State`.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct State {
+    /// The state id: 1–4 primary states, 10–15 transition states.
     pub id: u8,
+    /// A text label of the state, e.g. `inactive`.
     pub label: String,
 }
 
 /// `lifecycle_msgs/msg/Transition`.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Transition {
+    /// The transition id: 1–7 those a client may ask for; 10, 20, …, 50 the
+    /// success out of each transition state.
     pub id: u8,
+    /// A text label of the transition, e.g. `configure`.
     pub label: String,
 }
 
 /// `lifecycle_msgs/msg/TransitionDescription`.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TransitionDescription {
+    /// The transition id and label of this description.
     pub transition: Transition,
+    /// The state from which this transition transitions.
     pub start_state: State,
+    /// The state this transition goes to: its transition state, as
+    /// rcl_lifecycle lists it.
     pub goal_state: State,
 }
 
@@ -40,43 +49,55 @@ pub struct TransitionDescription {
 /// clock.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TransitionEvent {
+    /// The time point at which the event occurred, ns of the node's clock.
     pub timestamp: u64,
+    /// The id and label of the transition.
     pub transition: Transition,
+    /// The state from which the event transitioned.
     pub start_state: State,
+    /// The state it transitioned to.
     pub goal_state: State,
 }
 
 /// A service request without fields, as rosidl makes it: one `uint8`.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Empty {
+    /// Always 0: the placeholder rosidl gives an empty structure.
     pub structure_needs_at_least_one_member: u8,
 }
 
 /// `lifecycle_msgs/srv/ChangeState` request and response.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ChangeStateRequest {
+    /// The requested transition, by id, or by label when the id is 0.
     pub transition: Transition,
 }
+/// `lifecycle_msgs/srv/ChangeState` response.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ChangeStateResponse {
+    /// Whether the transition was taken (false: not available from the current
+    /// state).
     pub success: bool,
 }
 
 /// `lifecycle_msgs/srv/GetState` response.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct GetStateResponse {
+    /// The current state of the node.
     pub current_state: State,
 }
 
 /// `lifecycle_msgs/srv/GetAvailableStates` response.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct GetAvailableStatesResponse {
+    /// Every state of the node's lifecycle, primary and transition.
     pub available_states: Vec<State>,
 }
 
 /// `lifecycle_msgs/srv/GetAvailableTransitions` response.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct GetAvailableTransitionsResponse {
+    /// The transitions available from the current state.
     pub available_transitions: Vec<TransitionDescription>,
 }
 
@@ -105,9 +126,13 @@ const STATES: &[(u8, &str)] = &[
     (15, "errorprocessing"),
 ];
 
+/// Primary state: the node as created, not yet configured; it does not publish.
 pub const UNCONFIGURED: u8 = 1;
+/// Primary state: configured, but not publishing.
 pub const INACTIVE: u8 = 2;
+/// Primary state: active, the node publishes.
 pub const ACTIVE: u8 = 3;
+/// Primary state: shut down, just before the node is destroyed.
 pub const FINALIZED: u8 = 4;
 
 /// The transitions a client may ask for (`lifecycle_msgs/msg/Transition`
@@ -151,8 +176,11 @@ fn state(id: u8) -> State {
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("transition {id} `{label}` is not available from state `{from}`")]
 pub struct Refused {
+    /// Transition id asked for (0: asked by label).
     pub id: u8,
+    /// Transition label asked for, bounded and escaped.
     pub label: String,
+    /// Label of the state it was asked in.
     pub from: String,
 }
 
@@ -169,10 +197,12 @@ impl Default for Lifecycle {
 }
 
 impl Lifecycle {
+    /// The current state, with its label.
     pub fn current(&self) -> State {
         state(self.current)
     }
 
+    /// Whether the node is active: it publishes only then.
     pub fn active(&self) -> bool {
         self.current == ACTIVE
     }

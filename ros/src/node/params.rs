@@ -46,22 +46,46 @@ pub enum LoadError {
 /// Parameters that cannot be loaded.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ParamError {
+    /// A parameters file does not parse, or is not in the
+    /// `ros__parameters` layout.
     #[error("cannot parse the parameters file {path}: {why}")]
-    File { path: String, why: String },
+    File {
+        /// The file as given.
+        path: String,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// A parameter (the field) the node does not declare.
     #[error("unknown parameter `{0}`")]
     Unknown(String),
+    /// A value of another type than the parameter's.
     #[error("parameter `{name}` must be {expected}, got {got}")]
     Type {
+        /// The parameter's dotted name.
         name: String,
+        /// Its type, in words (`a double`).
         expected: String,
+        /// The value given: its type and, cut to 64 characters, the value.
         got: String,
     },
+    /// A `-p` argument (the field) that is not `name:=value`.
     #[error("cannot parse `-p {0}`: expected name:=value")]
     Override(String),
+    /// A value that does not parse as YAML, or is longer than the node
+    /// takes.
     #[error("parameter `{name}`: cannot read the value `{text}`: {why}")]
-    Value { name: String, text: String, why: String },
+    Value {
+        /// The parameter's dotted name.
+        name: String,
+        /// The value, cut to 64 characters (or its size, when too long).
+        text: String,
+        /// Why it cannot be read.
+        why: String,
+    },
+    /// The configuration the parameters make is invalid.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// A run-time change of a read-only parameter (the field).
     #[error("parameter `{0}` cannot change while the node runs: restart it with the new value")]
     ReadOnly(String),
 }
@@ -522,6 +546,7 @@ impl Parameters {
         self.values.iter()
     }
 
+    /// The value of the parameter `name`, if declared.
     pub fn get(&self, name: &str) -> Option<&ParameterValue> {
         self.values.get(name)
     }

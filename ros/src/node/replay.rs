@@ -22,6 +22,7 @@ use formation_drag::advice::settings::ValidSettings;
 /// What the replay made of a bag's topics and messages.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Summary {
+    /// Cycles run, at most one per period of `rate_hz` of the bag's log time.
     pub cycles: usize,
     /// Messages read from the bag.
     pub messages: usize,

@@ -57,9 +57,13 @@ pub const HOUSEKEEPING: Duration = Duration::from_millis(100);
 
 /// What the command line and the environment say, checked.
 pub struct Launch {
+    /// The parameters, files first, then `-p` overrides.
     pub params: Parameters,
+    /// The configuration the parameters make, validated.
     pub config: NodeConfig,
+    /// The node's namespace, name and topic remaps.
     pub naming: Naming,
+    /// The DDS domain, from `ROS_DOMAIN_ID` (default 0).
     pub domain_id: u16,
     /// The `ROS_SECURITY_*` environment.
     pub security: SecurityEnv,

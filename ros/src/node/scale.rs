@@ -42,9 +42,13 @@ pub fn config_cost(config: &NodeConfig) -> Duration {
     .cost.as_secs_f64(), 1.0 / .rate_hz, 1.0 / .cost.as_secs_f64()
 )]
 pub struct RateTooHigh {
+    /// Aircraft in the formation, the leader included.
     pub aircraft: usize,
+    /// Strips per wing, `model.panels`.
     pub strips: usize,
+    /// The rate asked for, `rate_hz`, Hz.
     pub rate_hz: f64,
+    /// The expected time of one cycle.
     pub cost: Duration,
 }
 

@@ -27,28 +27,57 @@ pub const ENCLAVE_FILES: [&str; 6] = [
 /// Why the participant cannot be secured.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SecurityError {
+    /// A `ROS_SECURITY_*` variable has a value it cannot take (one that rcl
+    /// would silently take as off, or permissive).
     #[error("{name} is `{value}`: expected {expected}")]
     Variable {
+        /// The variable, e.g. `ROS_SECURITY_ENABLE`.
         name: &'static str,
+        /// Its value, as set.
         value: String,
+        /// The values it may take, in words.
         expected: &'static str,
     },
+    /// Security is enabled but no keystore is given.
     #[error("ROS_SECURITY_ENABLE is true but ROS_SECURITY_KEYSTORE is not set")]
     NoKeystore,
+    /// The enclave (the field) is not an absolute ROS name.
     #[error("enclave `{0}` is not an absolute ROS name (such as /formation_drag/node)")]
     EnclaveName(String),
+    /// The keystore has no directory for the enclave.
     #[error("enclave `{enclave}` is not in the keystore: no directory {}", dir.display())]
-    NoEnclave { enclave: String, dir: PathBuf },
+    NoEnclave {
+        /// The enclave's name, e.g. `/formation_drag/node`.
+        enclave: String,
+        /// Where its directory should be, `<keystore>/enclaves/<enclave>`.
+        dir: PathBuf,
+    },
+    /// One of the enclave's [`ENCLAVE_FILES`] (the field, its path) is not
+    /// there.
     #[error("{} is missing", .0.display())]
     Missing(PathBuf),
+    /// One of the enclave's files cannot be read, does not parse, or does
+    /// not check (signature, key, validity).
     #[error("{} is not valid: {why}", path.display())]
-    Invalid { path: PathBuf, why: String },
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// The enclave's files check, but RustDDS refused the secured
+    /// participant on them.
     #[error("RustDDS refused the files of enclave `{enclave}` ({}): {reason}", dir.display())]
     Refused {
+        /// The enclave's name.
         enclave: String,
+        /// The enclave's directory.
         dir: PathBuf,
+        /// RustDDS's error.
         reason: String,
     },
+    /// Security is enabled but this build has no DDS security (the
+    /// `security` feature is off).
     #[error(
         "ROS_SECURITY_ENABLE is true but this build has no DDS security: rebuild with the default features (this build had `--no-default-features`), \
          or set ROS_SECURITY_STRATEGY=Permissive to run unsecured"
@@ -72,8 +101,11 @@ pub enum Strategy {
 /// The `ROS_SECURITY_*` variables, read.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SecurityEnv {
+    /// Whether `ROS_SECURITY_ENABLE` is `true`: secure the participant.
     pub enable: bool,
+    /// `ROS_SECURITY_STRATEGY`: `Enforce`, or `Permissive` (also when unset).
     pub strategy: Strategy,
+    /// `ROS_SECURITY_KEYSTORE`: the SROS2 keystore's directory.
     pub keystore: Option<PathBuf>,
     /// `ROS_SECURITY_ENCLAVE_OVERRIDE`: takes precedence over `--enclave`,
     /// as in rcl.
@@ -146,7 +178,10 @@ impl SecurityEnv {
 /// An enclave of the keystore that exists.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Enclave {
+    /// The enclave's ROS name, e.g. `/formation_drag/node` (`/` the root
+    /// enclave).
     pub name: String,
+    /// Its directory, `<keystore>/enclaves/<name>`.
     pub dir: PathBuf,
 }
 

@@ -18,6 +18,8 @@ use super::msgs::{Header, PoseStamped, Quaternion, Range, Time};
 pub struct SimSettings {
     /// Aircraft, the leader included.
     pub count: usize,
+    /// Seed of the drifts' periods and phases, and of the noise: the same seed
+    /// flies the same formation.
     pub seed: u64,
     /// Standard deviation of the position and height noise, m.
     pub noise: f64,
@@ -36,6 +38,7 @@ pub struct SimSettings {
     pub lateral_step: f64,
     /// The altimeters' `max_range`, m.
     pub max_range: f64,
+    /// The frame id of the poses, an ENU world frame (`world`).
     pub frame_id: String,
 }
 
@@ -75,6 +78,7 @@ type Drift = [(f64, f64, f64); 3];
 /// The formation and its random streams.
 pub struct Formation {
     settings: SimSettings,
+    /// The aircraft ids, leader first ([`aircraft_ids`]).
     pub ids: Vec<String>,
     drift: Vec<Drift>,
     noise: StdRng,
@@ -83,11 +87,15 @@ pub struct Formation {
 /// What every aircraft publishes at one step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Step {
+    /// Each aircraft's pose, in `frame_id` (ENU), ids' order.
     pub poses: Vec<PoseStamped>,
+    /// Each aircraft's altimeter reading, the height above ground with noise,
+    /// in `<id>/altimeter`.
     pub ranges: Vec<Range>,
 }
 
 impl Formation {
+    /// The formation `settings` describe, its drifts drawn from their seed.
     pub fn new(settings: SimSettings) -> Self {
         let ids = aircraft_ids(settings.count);
         let mut rng = StdRng::seed_from_u64(settings.seed);

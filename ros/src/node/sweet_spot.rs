@@ -34,7 +34,10 @@ pub fn moved(from: [f64; 2], to: [f64; 2]) -> f64 {
 /// unit).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spot {
+    /// The recommended (Δy, Δz) the spot was computed at: starboard and up from
+    /// the leader, in the leader's flight-path frame, m (the scene's unit).
     pub at: [f64; 2],
+    /// The trailer's regions that keep each share in [`KEEP`] of its saving.
     pub spot: SweetSpot,
 }
 

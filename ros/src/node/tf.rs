@@ -30,13 +30,30 @@ pub const BUFFER_S: u64 = 10;
 /// A transform refused, or a pose that cannot be brought into the world.
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum TfError {
+    /// A transform of a `TFMessage` the buffer refused (a NaN, a zero
+    /// rotation, a frame its own parent, a loop, two parents, a static frame
+    /// made dynamic).
     #[error("transform {parent} → {child}: {why}")]
-    Refused { parent: String, child: String, why: String },
+    Refused {
+        /// The parent frame (`header.frame_id`, without a leading `/`).
+        parent: String,
+        /// The child frame (`child_frame_id`, without a leading `/`).
+        child: String,
+        /// Why it was refused.
+        why: String,
+    },
+    /// The buffer does not connect a pose's frame to the world frame at the
+    /// pose's stamp.
     #[error("no transform from frame `{frame}` to `{world}` at {stamp:.3} s: {why}")]
     NoTransform {
+        /// The pose's frame.
         frame: String,
+        /// The world frame (`world_frame`, without `_ned`).
         world: String,
+        /// The pose's stamp, s since the epoch.
         stamp: f64,
+        /// Why the buffer has no transform (unknown frame, or a stamp outside
+        /// what it holds).
         why: String,
     },
 }

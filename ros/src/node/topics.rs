@@ -12,21 +12,37 @@ use super::config::{NodeConfig, PoseSource};
 /// A ROS message type, as `(package, Type)`.
 pub type RosType = (&'static str, &'static str);
 
+/// `geometry_msgs/PoseStamped`: a pose input, and each trailer's setpoint
+/// output.
 pub const POSE: RosType = ("geometry_msgs", "PoseStamped");
+/// `nav_msgs/Odometry`: a pose input with its velocity (`pose_source: odom`).
 pub const ODOMETRY: RosType = ("nav_msgs", "Odometry");
+/// `sensor_msgs/Range`: an altitude input, the height above ground.
 pub const RANGE: RosType = ("sensor_msgs", "Range");
+/// `rosgraph_msgs/Clock`: `/clock`, the time the node follows with
+/// `use_sim_time`.
 pub const CLOCK: RosType = ("rosgraph_msgs", "Clock");
+/// `formation_drag_msgs/FormationAdvice`: the advice of each cycle.
 pub const ADVICE: RosType = ("formation_drag_msgs", "FormationAdvice");
+/// `std_msgs/Float64`: each aircraft's drag ratio output.
 pub const FLOAT64: RosType = ("std_msgs", "Float64");
+/// `geometry_msgs/Vector3Stamped`: each aircraft's recommended offset output.
 pub const VECTOR3_STAMPED: RosType = ("geometry_msgs", "Vector3Stamped");
+/// `diagnostic_msgs/DiagnosticArray`: the diagnostics.
 pub const DIAGNOSTICS: RosType = ("diagnostic_msgs", "DiagnosticArray");
+/// `visualization_msgs/MarkerArray`: the markers (`publish_markers`).
 pub const MARKERS: RosType = ("visualization_msgs", "MarkerArray");
+/// `rcl_interfaces/Log`: `/rosout`, every node's log.
 pub const LOG: RosType = ("rcl_interfaces", "Log");
+/// `rcl_interfaces/ParameterEvent`: `/parameter_events`, every node's parameter
+/// changes.
 pub const PARAMETER_EVENT: RosType = ("rcl_interfaces", "ParameterEvent");
+/// `tf2_msgs/TFMessage`: on [`TF_TOPIC`] and [`TF_STATIC_TOPIC`].
 pub const TF: RosType = ("tf2_msgs", "TFMessage");
 
-/// tf2's topics: the transforms that change, and those that do not.
+/// tf2's topic of the transforms that change.
 pub const TF_TOPIC: &str = "/tf";
+/// tf2's topic of the transforms that do not change (transient local).
 pub const TF_STATIC_TOPIC: &str = "/tf_static";
 
 /// Two of the node's topics resolve to one name.
@@ -35,9 +51,10 @@ pub const TF_STATIC_TOPIC: &str = "/tf_static";
 pub struct Collision {
     /// The resolved name.
     pub name: String,
-    /// What the name was first, and what else, each with the parameter
-    /// (and the remap) that put it there.
+    /// What the name was first, with the parameter (and the remap) that put
+    /// it there, and its ROS type.
     pub first: String,
+    /// What else it would be, described as `first` is.
     pub second: String,
 }
 
@@ -49,12 +66,16 @@ pub fn type_name((package, ty): RosType) -> String {
 /// What an input topic carries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
+    /// A `geometry_msgs/msg/PoseStamped` pose.
     Pose,
+    /// A `nav_msgs/msg/Odometry`: pose and velocity.
     Odometry,
+    /// A `sensor_msgs/msg/Range`: the height above ground.
     Range,
 }
 
 impl Kind {
+    /// The ROS type the topic carries.
     pub fn ros_type(self) -> RosType {
         match self {
             Kind::Pose => POSE,
@@ -68,8 +89,11 @@ impl Kind {
 /// (an index into `aircraft_ids`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct InputTopic {
+    /// The fully qualified name, namespace and remaps applied.
     pub name: String,
+    /// What it carries.
     pub kind: Kind,
+    /// The aircraft it is for, an index into `aircraft_ids`.
     pub aircraft: usize,
 }
 
@@ -122,6 +146,8 @@ pub struct OutputTopics {
 }
 
 impl OutputTopics {
+    /// The output topics of `config`, each resolved by `naming` (per-aircraft
+    /// ones under `<id>/`).
     pub fn new(config: &NodeConfig, naming: &Naming) -> Self {
         let per = |name: &str| {
             config

@@ -31,6 +31,8 @@ pub const CYCLES: u32 = 4;
 /// The node stopped advising while it had reason to, or cannot advise.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum Stalled {
+    /// No advice published for longer than the limit while the node had
+    /// reason to advise.
     #[error(
         "no advice published for {:.1} s while inputs arrived (limit {:.1} s): the node stopped working and exits for its supervisor to restart it",
         .silent.as_secs_f64(), .limit.as_secs_f64()
@@ -38,8 +40,10 @@ pub enum Stalled {
     Silent {
         /// Since the last advice published (or the start).
         silent: Duration,
+        /// The limit it outlasted, [`Watchdog::limit`].
         limit: Duration,
     },
+    /// The DDS participant's event loop or discovery thread has ended.
     #[error(
         "the DDS participant's event loop or discovery thread has ended: the node can neither hear nor publish, and exits for its supervisor to restart it"
     )]
@@ -76,6 +80,8 @@ impl Watchdog {
         self.limit = (period * PERIODS).max(cycle_cost * CYCLES).max(MIN_LIMIT);
     }
 
+    /// How long the node may go without advice, while it has reason to advise,
+    /// before it gives up.
     pub fn limit(&self) -> Duration {
         self.limit
     }

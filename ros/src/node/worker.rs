@@ -15,8 +15,12 @@ type Task = Box<dyn FnOnce() + Send>;
 /// A job did not return a result.
 #[derive(Debug, thiserror::Error)]
 pub enum WorkerError {
+    /// The job panicked; the field is its panic message (empty when not a
+    /// string).
     #[error("it panicked: {0}")]
     Panicked(String),
+    /// The worker's thread has ended: the job was not run, or its result was
+    /// lost.
     #[error("its thread is gone")]
     Gone,
 }
