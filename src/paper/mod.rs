@@ -24,7 +24,7 @@ use crate::solve::{SolveError, solve};
 
 /// A lattice-and-core choice of the comparison.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Model {
+pub struct ModelVariant {
     /// Strips per wing.
     pub panels: usize,
     /// How they are spaced along the span.
@@ -35,11 +35,11 @@ pub struct Model {
     pub wake: Wake,
 }
 
-impl Model {
+impl ModelVariant {
     /// The paper's model: `panels` uniform strips, singular vortices, the
     /// wake along the chord.
     pub fn paper(panels: usize) -> Self {
-        Model {
+        ModelVariant {
             panels,
             spacing: Spacing::Uniform,
             core: 0.0,
@@ -49,7 +49,7 @@ impl Model {
     /// The cored model of the comparison: 120 cosine strips, a core of
     /// 0.1 chord, the wake along the chord.
     pub fn cored() -> Self {
-        Model {
+        ModelVariant {
             panels: 120,
             spacing: Spacing::Cosine,
             core: 0.1,
@@ -79,7 +79,7 @@ impl Model {
 /// The three-wing V of Figs 2–6 and Table 1: AR 10 rectangular wings,
 /// trailers at Δx (trailing edge to leading edge, so quarter chords Δx + 1
 /// apart), ±Δy, Δz.
-pub fn three_wings(m: Model, alpha_deg: f64, dx: f64, dy: f64, dz: f64, ground: Option<f64>) -> Scene {
+pub fn three_wings(m: ModelVariant, alpha_deg: f64, dx: f64, dy: f64, dz: f64, ground: Option<f64>) -> Scene {
     let wing = |id: &str, p: [f64; 3]| {
         let mut s = SurfaceSpec::rectangular(id, 10.0, 1.0, m.panels);
         s.spacing = m.spacing;
@@ -113,7 +113,7 @@ pub struct Table1Row {
     /// Gap from the leader's trailing edge to the trailers' leading edges,
     /// root chords.
     pub dx: f64,
-    /// The model's [`Model::label`].
+    /// The model's [`ModelVariant::label`].
     pub model: String,
     /// The trailers' Δz of least trailer drag, root chords.
     pub dz_opt: f64,
@@ -139,7 +139,7 @@ pub const TABLE1: [(f64, f64, f64, f64); 4] = [
 ];
 
 /// `(trailer ratio, total ratio)` at Δz.
-fn ratios(m: Model, alpha: f64, dx: f64, dz: f64) -> Result<(f64, f64), SolveError> {
+fn ratios(m: ModelVariant, alpha: f64, dx: f64, dz: f64) -> Result<(f64, f64), SolveError> {
     let r = solve(&three_wings(m, alpha, dx, 5.0, dz, None))?;
     Ok((
         r.surfaces[1].cd_ratio.unwrap_or(f64::NAN),
@@ -149,7 +149,14 @@ fn ratios(m: Model, alpha: f64, dx: f64, dz: f64) -> Result<(f64, f64), SolveErr
 
 /// The minimum of the trailer's ratio over Δz ∈ [lo, hi] on a grid of
 /// `step`, refined by a parabola through the best point and its neighbours.
-pub fn scan_min(m: Model, alpha: f64, dx: f64, lo: f64, hi: f64, step: f64) -> Result<(f64, f64, f64), SolveError> {
+pub fn scan_min(
+    m: ModelVariant,
+    alpha: f64,
+    dx: f64,
+    lo: f64,
+    hi: f64,
+    step: f64,
+) -> Result<(f64, f64, f64), SolveError> {
     let n = ((hi - lo) / step).round() as usize;
     let grid: Vec<f64> = (0..=n).map(|k| lo + step * k as f64).collect();
     let values: Vec<(f64, f64)> = grid
@@ -172,7 +179,7 @@ pub fn scan_min(m: Model, alpha: f64, dx: f64, lo: f64, hi: f64, step: f64) -> R
 }
 
 /// Table 1 for each model.
-pub fn table1(models: &[Model], step: f64) -> Result<Vec<Table1Row>, SolveError> {
+pub fn table1(models: &[ModelVariant], step: f64) -> Result<Vec<Table1Row>, SolveError> {
     let mut rows = Vec::new();
     for &(alpha, dx, paper_dz, paper_ratio) in &TABLE1 {
         let wake_dz = -(dx + 1.0) * alpha.to_radians().tan();
@@ -227,7 +234,7 @@ pub fn table1_free(panels: usize, trim_rotation: TrimRotation) -> Result<Vec<Fre
         ..Default::default()
     }
     .validated()?;
-    let m = Model {
+    let m = ModelVariant {
         panels,
         spacing: Spacing::Cosine,
         core: 0.0,
@@ -253,7 +260,7 @@ pub fn table1_free(panels: usize, trim_rotation: TrimRotation) -> Result<Vec<Fre
 
 /// Fig. 11: the formation total of the three-wing V (Δx = 30, Δy = 5,
 /// Δz = 0, α₁ = 5°) against the height `h₁` (root chords; `None` = ∞).
-pub fn fig11(m: Model, heights: &[Option<f64>]) -> Result<Vec<(Option<f64>, f64)>, SolveError> {
+pub fn fig11(m: ModelVariant, heights: &[Option<f64>]) -> Result<Vec<(Option<f64>, f64)>, SolveError> {
     heights
         .par_iter()
         .map(|&h| {

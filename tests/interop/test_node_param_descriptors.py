@@ -29,8 +29,8 @@ from node_common import NODE, Node, call, stopped_after
 FQN = '/formation_drag_node'
 CONFIG_RS = os.path.join(ROOT, 'ros', 'src', 'node', 'config.rs')
 # The nested structs of NodeConfig, by the parameter prefix they sit under.
-NESTED = {'topics': 'Topics', 'model': 'Model', 'advice': 'Advice', 'optimizer': 'Optimizer',
-          'wing': 'Wing', 'diagnostic_updater': 'DiagnosticUpdater'}
+NESTED = {'topics': 'TopicParams', 'model': 'ModelParams', 'advice': 'AdviceParams',
+          'optimizer': 'OptimizerParams', 'wing': 'WingParams', 'diagnostic_updater': 'DiagnosticParams'}
 
 
 def field_docs():
@@ -59,7 +59,7 @@ def expected_description(docs, name):
         return docs['NodeConfig'][head]
     if head == 'aircraft':
         aircraft, _, key = rest.partition('.')
-        return f'The wing of aircraft {aircraft}: {docs["Wing"][key]}'
+        return f'The wing of aircraft {aircraft}: {docs["WingParams"][key]}'
     doc = docs[NESTED[head]][rest]
     return f"Every aircraft's wing, unless aircraft.<id> overrides it: {doc}" if head == 'wing' else doc
 
@@ -94,7 +94,7 @@ def shared_files(tmp):
 
 def test():
     docs = field_docs()
-    check(len(docs.get('NodeConfig', {})) > 20 and 'Wing' in docs, f'config.rs parsed: {list(docs)}')
+    check(len(docs.get('NodeConfig', {})) > 20 and 'WingParams' in docs, f'config.rs parsed: {list(docs)}')
     rclpy.init()
     node = rclpy.create_node('describe_test')
     lst = node.create_client(ListParameters, f'{FQN}/list_parameters')

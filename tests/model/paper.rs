@@ -1,7 +1,7 @@
 //! The paper's configurations recomputed: values with an independent
 //! reference (the paper's own numbers, classical estimates).
 
-use formation_drag::paper::{Model, fig7, fig16, scan_min};
+use formation_drag::paper::{ModelVariant, fig7, fig16, scan_min};
 use formation_drag::solve::solve;
 use formation_drag::solve::trim_rotation::TrimRotation;
 
@@ -42,7 +42,7 @@ fn fig7_delta_follows_the_potential_term_at_small_alpha() {
 /// 0.63 the same lattice gives in AVL's range, not the paper's 0.27.
 #[test]
 fn table1_optimum_sits_on_the_leaders_legs() {
-    let (dz, ratio, _) = scan_min(Model::paper(60), 5.0, 30.0, -3.2, -2.2, 0.05).unwrap();
+    let (dz, ratio, _) = scan_min(ModelVariant::paper(60), 5.0, 30.0, -3.2, -2.2, 0.05).unwrap();
     let legs = -31.0 * 5f64.to_radians().tan();
     assert!((dz - legs).abs() < 0.03, "Δz_opt {dz} vs {legs}");
     assert!((0.6..0.66).contains(&ratio), "minimum {ratio}");

@@ -8,7 +8,7 @@
 //! 2.9e-4, 2.2e-4 and 4.0e-5 against 3.7e-3 to 4.7e-3 (Table 1), 5.0e-4
 //! against 2.7e-3 (Fig. 11 at h = 10).
 
-use formation_drag::paper::{Model, three_wings};
+use formation_drag::paper::{ModelVariant, three_wings};
 use formation_drag::scene::Scene;
 use formation_drag::solve::trim_rotation::TrimRotation;
 use formation_drag::solve::{Solution, solve};
@@ -79,7 +79,11 @@ fn bench_v_in_ground_effect() {
 fn table1_cases_of_the_paper() {
     for (alpha, dx, dz) in [(5.0, 30.0, -2.41), (5.0, 3.0, -0.32), (1.0, 30.0, -0.48)] {
         let case = format!("Table 1, α {alpha}, Δx {dx}");
-        compare(&case, |n| three_wings(Model::paper(n), alpha, dx, 5.0, dz, None), 0.01);
+        compare(
+            &case,
+            |n| three_wings(ModelVariant::paper(n), alpha, dx, 5.0, dz, None),
+            0.01,
+        );
     }
 }
 
@@ -87,7 +91,7 @@ fn table1_cases_of_the_paper() {
 fn fig11_at_ten_chords() {
     compare(
         "Fig. 11, h = 10",
-        |n| three_wings(Model::paper(n), 5.0, 30.0, 5.0, 0.0, Some(10.0)),
+        |n| three_wings(ModelVariant::paper(n), 5.0, 30.0, 5.0, 0.0, Some(10.0)),
         0.01,
     );
 }

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::CliError;
-use formation_drag::paper::{FIG16_ZERO_LIFT_DEG, Model, TABLE1, fig7, fig11, fig16, table1, three_wings};
+use formation_drag::paper::{FIG16_ZERO_LIFT_DEG, ModelVariant, TABLE1, fig7, fig11, fig16, table1, three_wings};
 use formation_drag::scene::Scene;
 use formation_drag::sweep::{Axis, Param, sweep};
 
@@ -52,7 +52,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
     );
     for &(alpha, dx, _, _) in &TABLE1 {
         let wake = -(dx + 1.0) * alpha.to_radians().tan();
-        let s = three_wings(Model::paper(120), alpha, dx, 5.0, 0.0, None);
+        let s = three_wings(ModelVariant::paper(120), alpha, dx, 5.0, 0.0, None);
         let caption = format!("Figs 3–4: vs Δz, Δy = 5, Δx = {dx}, α₁ = {alpha}°");
         figure(
             out,
@@ -74,7 +74,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
     }
     for (alpha, name) in [(1.0, "fig5"), (5.0, "fig6")] {
         let wake = -4.0 * f64::to_radians(alpha).tan();
-        let s = three_wings(Model::paper(60), alpha, 3.0, 5.0, 0.0, None);
+        let s = three_wings(ModelVariant::paper(60), alpha, 3.0, 5.0, 0.0, None);
         let caption = format!("Figs 5–6: total over Δy, Δz, Δx = 3, α₁ = {alpha}°");
         let axes = [
             Axis::new(Param::Dy, 5.0, 12.0, 29, &[]),
@@ -117,7 +117,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
          Δy ≈ 10.25 m, is on the wake-plane row itself, and off that row the field's least is about 0.61, near \
          Δy ≈ 10–11 m (a small tip overlap). The paper's curve A, total 0.4, is from flight data.\n"
     );
-    let s = three_wings(Model::paper(120), 5.0, 30.0, 5.0, 0.0, Some(1.0));
+    let s = three_wings(ModelVariant::paper(120), 5.0, 30.0, 5.0, 0.0, Some(1.0));
     figure(
         out,
         md,
@@ -128,7 +128,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
     )?;
     let wake = -31.0 * 5f64.to_radians().tan();
     for (h, name) in [(Some(10.0), "fig12"), (None, "fig13")] {
-        let s = three_wings(Model::paper(60), 5.0, 30.0, 5.0, 0.0, h);
+        let s = three_wings(ModelVariant::paper(60), 5.0, 30.0, 5.0, 0.0, h);
         let at = h
             .map(|v| format!("h₁ = {v}"))
             .unwrap_or_else(|| "out of ground effect".into());
@@ -142,7 +142,7 @@ fn figures(out: &Path, md: &mut String) -> Result<(), CliError> {
     for (dx, name) in [(30.0, "fig14"), (3.0, "fig15")] {
         let wake = -(dx + 1.0) * 5f64.to_radians().tan();
         let caption = format!("Figs 14–15: vs Δz at h₁ = 5, Δx = {dx}, α₁ = 5°");
-        let s = three_wings(Model::paper(120), 5.0, dx, 5.0, 0.0, Some(5.0));
+        let s = three_wings(ModelVariant::paper(120), 5.0, dx, 5.0, 0.0, Some(5.0));
         figure(
             out,
             md,
@@ -400,7 +400,12 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
         path: "paper".into(),
         source,
     };
-    let models = [Model::paper(60), Model::paper(120), Model::paper(240), Model::cored()];
+    let models = [
+        ModelVariant::paper(60),
+        ModelVariant::paper(120),
+        ModelVariant::paper(240),
+        ModelVariant::cored(),
+    ];
     let rows = table1(&models, step).map_err(fail)?;
     let mut md = String::new();
     let _ = writeln!(md, "# The paper's results, recomputed\n");
@@ -497,11 +502,11 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
     );
     let _ = writeln!(md, "| h₁ | paper's model (N = 120) | freestream wake, core 0.1 c |");
     let _ = writeln!(md, "|---|---|---|");
-    let paper_model = fig11(Model::paper(120), &heights).map_err(fail)?;
+    let paper_model = fig11(ModelVariant::paper(120), &heights).map_err(fail)?;
     let physical = fig11(
-        Model {
+        ModelVariant {
             wake: formation_drag::geometry::lattice::Wake::Freestream,
-            ..Model::cored()
+            ..ModelVariant::cored()
         },
         &heights,
     )

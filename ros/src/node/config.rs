@@ -94,7 +94,7 @@ pub enum InputReliability {
 /// `/`. Per-aircraft topics are `<id>/<name>`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
-pub struct Topics {
+pub struct TopicParams {
     /// Each aircraft's pose input (geometry_msgs/msg/PoseStamped), under `<id>/`.
     pub pose: String,
     /// Each aircraft's odometry input (nav_msgs/msg/Odometry, `pose_source: odom`), under `<id>/`.
@@ -115,9 +115,9 @@ pub struct Topics {
     pub diagnostics: String,
 }
 
-impl Default for Topics {
+impl Default for TopicParams {
     fn default() -> Self {
-        Topics {
+        TopicParams {
             pose: "pose".into(),
             odom: "odom".into(),
             altitude: "altitude".into(),
@@ -135,7 +135,7 @@ impl Default for Topics {
 /// surface whose root quarter chord is the point the pose gives.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
-pub struct Wing {
+pub struct WingParams {
     /// Tip-to-tip span, m.
     pub span: f64,
     /// Root chord, m.
@@ -169,9 +169,9 @@ pub struct Wing {
     pub k_viscous: f64,
 }
 
-impl Default for Wing {
+impl Default for WingParams {
     fn default() -> Self {
-        Wing {
+        WingParams {
             span: 10.0,
             root_chord: 1.0,
             taper: 1.0,
@@ -192,7 +192,7 @@ impl Default for Wing {
 /// The lattice every wing is modelled with.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
-pub struct Model {
+pub struct ModelParams {
     /// Spanwise strips per wing.
     pub panels: usize,
     /// How the strips are spread along the span: `cosine` (dense at the
@@ -221,10 +221,10 @@ pub struct Model {
     pub trim: Trim,
 }
 
-impl Default for Model {
+impl Default for ModelParams {
     fn default() -> Self {
         let r = RollupSettings::default();
-        Model {
+        ModelParams {
             panels: 40,
             spacing: Spacing::Cosine,
             wake: Wake::Freestream,
@@ -236,7 +236,7 @@ impl Default for Model {
     }
 }
 
-impl Model {
+impl ModelParams {
     /// The scene's roll-up settings, checked (ROS parameters have no null:
     /// a distance of 0 is Spreiter and Sacks's).
     pub fn rollup(&self) -> Result<RollupSettings, ConfigError> {
@@ -261,7 +261,7 @@ impl Model {
 /// leader root chords; see [`AdviceSettings`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
-pub struct Advice {
+pub struct AdviceParams {
     /// What the advice minimises: `formation` (the total induced drag) or
     /// `own` (each trailer its own drag, the others held).
     pub objective: Objective,
@@ -298,10 +298,10 @@ pub struct Advice {
     pub tolerance: f64,
 }
 
-impl Default for Advice {
+impl Default for AdviceParams {
     fn default() -> Self {
         let d = AdviceSettings::default();
-        Advice {
+        AdviceParams {
             objective: d.objective,
             dy_range: d.dy_range.to_vec(),
             dz_range: d.dz_range.to_vec(),
@@ -318,7 +318,7 @@ impl Default for Advice {
     }
 }
 
-impl Advice {
+impl AdviceParams {
     /// The library's settings, checked.
     pub fn settings(&self) -> Result<ValidSettings, ConfigError> {
         let pair = |k: &str, v: &[f64]| -> Result<[f64; 2], ConfigError> {
@@ -402,19 +402,19 @@ pub struct NodeConfig {
     /// Publish a `visualization_msgs/msg/MarkerArray` for RViz.
     pub publish_markers: bool,
     /// Topic names.
-    pub topics: Topics,
+    pub topics: TopicParams,
     /// The lattice every wing is modelled with.
-    pub model: Model,
+    pub model: ModelParams,
     /// Every aircraft's wing, unless `aircraft.<id>` overrides it.
-    pub wing: Wing,
+    pub wing: WingParams,
     /// Per-aircraft wings, keyed by id; keys not given come from `wing`.
-    pub aircraft: BTreeMap<String, Wing>,
+    pub aircraft: BTreeMap<String, WingParams>,
     /// What the optimiser may advise.
-    pub advice: Advice,
+    pub advice: AdviceParams,
     /// How the optimiser runs beside the cycles.
-    pub optimizer: Optimizer,
+    pub optimizer: OptimizerParams,
     /// `/diagnostics`, under diagnostic_updater's parameter names.
-    pub diagnostic_updater: DiagnosticUpdater,
+    pub diagnostic_updater: DiagnosticParams,
     /// Start as a managed (lifecycle) node: unconfigured, publishing only once activated through ~/change_state.
     pub managed: bool,
 }
@@ -422,16 +422,16 @@ pub struct NodeConfig {
 /// How `/diagnostics` go out, as diagnostic_updater's parameters say it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
-pub struct DiagnosticUpdater {
+pub struct DiagnosticParams {
     /// Seconds between two /diagnostics messages, on the node's clock (sim time with use_sim_time, bag time in the replay).
     pub period: f64,
     /// Prefix the status names with the node's fully qualified name (/namespace/name) instead of its name.
     pub use_fqn: bool,
 }
 
-impl Default for DiagnosticUpdater {
+impl Default for DiagnosticParams {
     fn default() -> Self {
-        DiagnosticUpdater {
+        DiagnosticParams {
             period: 1.0,
             use_fqn: false,
         }
@@ -442,7 +442,7 @@ impl Default for DiagnosticUpdater {
 /// aircraft's drag ratio at `rate_hz` whatever it does.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
-pub struct Optimizer {
+pub struct OptimizerParams {
     /// On the wall clock, run the optimiser in a background task that
     /// takes the newest cycle's formation each time it has a result, so
     /// that no cycle waits for it. With `use_sim_time`, and in the bag
@@ -455,9 +455,9 @@ pub struct Optimizer {
     pub iterations_per_cycle: usize,
 }
 
-impl Default for Optimizer {
+impl Default for OptimizerParams {
     fn default() -> Self {
-        Optimizer {
+        OptimizerParams {
             background: true,
             iterations_per_cycle: 2,
         }
@@ -487,13 +487,13 @@ impl Default for NodeConfig {
             input_reliability: InputReliability::BestEffort,
             input_depth: 5,
             publish_markers: true,
-            topics: Topics::default(),
-            model: Model::default(),
-            wing: Wing::default(),
+            topics: TopicParams::default(),
+            model: ModelParams::default(),
+            wing: WingParams::default(),
             aircraft: BTreeMap::new(),
-            advice: Advice::default(),
-            optimizer: Optimizer::default(),
-            diagnostic_updater: DiagnosticUpdater::default(),
+            advice: AdviceParams::default(),
+            optimizer: OptimizerParams::default(),
+            diagnostic_updater: DiagnosticParams::default(),
             managed: false,
         }
     }
@@ -556,16 +556,16 @@ pub fn description(name: &str) -> Option<String> {
     let docs = |found: Result<&'static str, documented::Error>| found.ok().map(str::to_owned);
     let doc = match name.split_once('.') {
         None => docs(NodeConfig::get_field_docs(name)),
-        Some(("topics", key)) => docs(Topics::get_field_docs(key)),
-        Some(("model", key)) => docs(Model::get_field_docs(key)),
-        Some(("advice", key)) => docs(Advice::get_field_docs(key)),
-        Some(("optimizer", key)) => docs(Optimizer::get_field_docs(key)),
-        Some(("diagnostic_updater", key)) => docs(DiagnosticUpdater::get_field_docs(key)),
-        Some(("wing", key)) => docs(Wing::get_field_docs(key))
+        Some(("topics", key)) => docs(TopicParams::get_field_docs(key)),
+        Some(("model", key)) => docs(ModelParams::get_field_docs(key)),
+        Some(("advice", key)) => docs(AdviceParams::get_field_docs(key)),
+        Some(("optimizer", key)) => docs(OptimizerParams::get_field_docs(key)),
+        Some(("diagnostic_updater", key)) => docs(DiagnosticParams::get_field_docs(key)),
+        Some(("wing", key)) => docs(WingParams::get_field_docs(key))
             .map(|d| format!("Every aircraft's wing, unless aircraft.<id> overrides it: {d}")),
         Some(("aircraft", rest)) => {
             let (id, key) = rest.split_once('.')?;
-            docs(Wing::get_field_docs(key)).map(|d| format!("The wing of aircraft {id}: {d}"))
+            docs(WingParams::get_field_docs(key)).map(|d| format!("The wing of aircraft {id}: {d}"))
         }
         Some(_) => None,
     }?;
@@ -708,7 +708,7 @@ impl NodeConfig {
     }
 
     /// The wing of aircraft `id`.
-    pub fn wing_of(&self, id: &str) -> &Wing {
+    pub fn wing_of(&self, id: &str) -> &WingParams {
         self.aircraft.get(id).unwrap_or(&self.wing)
     }
 
