@@ -181,28 +181,74 @@ pub fn flight_path_frame(config: &NodeConfig) -> String {
     format!("{}/flight_path", config.leader)
 }
 
-/// Why an aircraft is out of this cycle's model, as (status, message).
-fn exclusion(track: &Track, now: Time, config: &NodeConfig) -> Option<(u8, String)> {
+/// Why a wing's numbers are missing this cycle (all of them: [`nan_wing`];
+/// or its recommendation: [`Missing::mark`]): the status it is published
+/// with (`WingAdvice::STATUS_*`, in one place: [`Missing::status`]) and the
+/// message that says why.
+#[derive(Clone, Debug, PartialEq)]
+enum Missing {
+    /// No input received yet (the message empty, or naming what is missing).
+    NoData(String),
+    /// The newest input is older than `stale_timeout_s`.
+    Stale(String),
+    /// An input refused, or a position no formation has.
+    InvalidInput(String),
+    /// The model failed with the wing in it.
+    ModelFailed(String),
+    /// Nothing failed: the formation this wing flies in cannot be modelled
+    /// yet (no leader).
+    Waiting(String),
+}
+
+impl Missing {
+    /// The status the wing is published with.
+    fn status(&self) -> u8 {
+        match self {
+            Missing::NoData(_) => WingAdvice::STATUS_NO_DATA,
+            Missing::Stale(_) => WingAdvice::STATUS_STALE,
+            Missing::InvalidInput(_) => WingAdvice::STATUS_INVALID_INPUT,
+            Missing::ModelFailed(_) => WingAdvice::STATUS_MODEL_FAILED,
+            Missing::Waiting(_) => WingAdvice::STATUS_WAITING,
+        }
+    }
+
+    /// Marks `w` with this status and message, its numbers as they are.
+    fn mark(self, w: &mut WingAdvice) {
+        w.status = self.status();
+        w.message = self.message().to_owned();
+    }
+
+    /// Why, as the wing's message says it.
+    fn message(&self) -> &str {
+        match self {
+            Missing::NoData(m)
+            | Missing::Stale(m)
+            | Missing::InvalidInput(m)
+            | Missing::ModelFailed(m)
+            | Missing::Waiting(m) => m,
+        }
+    }
+}
+
+/// Why an aircraft is out of this cycle's model.
+fn exclusion(track: &Track, now: Time, config: &NodeConfig) -> Option<Missing> {
     if let Some(r) = &track.pose_rejected
         && !matches!(r.why, InputError::OutOfOrder { .. })
     {
-        return Some((WingAdvice::STATUS_INVALID_INPUT, format!("pose refused: {}", r.why)));
+        return Some(Missing::InvalidInput(format!("pose refused: {}", r.why)));
     }
     let Some(p) = &track.pose else {
-        return Some((WingAdvice::STATUS_NO_DATA, "no pose received".into()));
+        return Some(Missing::NoData("no pose received".into()));
     };
     let a = age(now, p.stamp);
     if a > config.stale_timeout_s {
-        return Some((
-            WingAdvice::STATUS_STALE,
-            format!("pose {a:.3} s old, over stale_timeout_s {}", config.stale_timeout_s),
-        ));
+        return Some(Missing::Stale(format!(
+            "pose {a:.3} s old, over stale_timeout_s {}",
+            config.stale_timeout_s
+        )));
     }
     if let Some(by) = ahead(p.stamp, now, config.stale_timeout_s) {
-        return Some((
-            WingAdvice::STATUS_INVALID_INPUT,
-            format!("pose {}", InputError::FutureStamp(by)),
-        ));
+        return Some(Missing::InvalidInput(format!("pose {}", InputError::FutureStamp(by))));
     }
     None
 }
@@ -290,12 +336,14 @@ fn leader_height(track: &Track, now: Time, config: &NodeConfig) -> Result<(Optio
     }
 }
 
-fn nan_wing(id: &str, status: u8, message: String) -> WingAdvice {
+/// Wing `id` with no numbers (NaN, as WingAdvice.msg documents), for the
+/// reason `why`.
+fn nan_wing(id: &str, why: Missing) -> WingAdvice {
     let n = f64::NAN;
-    WingAdvice {
+    let mut w = WingAdvice {
         id: id.into(),
-        status,
-        message,
+        status: 0,
+        message: String::new(),
         drag_ratio: n,
         cl: n,
         alpha_deg: n,
@@ -319,7 +367,9 @@ fn nan_wing(id: &str, status: u8, message: String) -> WingAdvice {
         sweet_spot_90_short: n,
         sweet_spot_50_long: n,
         sweet_spot_50_short: n,
-    }
+    };
+    why.mark(&mut w);
+    w
 }
 
 /// A settling trailer's message: how far the optimiser's last step moved
@@ -445,7 +495,7 @@ pub fn run(
     let lead = ids.iter().position(|id| *id == config.leader).unwrap_or(0);
     let mut wings: Vec<WingAdvice> = ids
         .iter()
-        .map(|id| nan_wing(id, WingAdvice::STATUS_NO_DATA, String::new()))
+        .map(|id| nan_wing(id, Missing::NoData(String::new())))
         .collect();
     let mut state = CycleState {
         warm: None,
@@ -549,26 +599,25 @@ fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: 
     } else {
         let t = &inputs.tracks[lead];
         match exclusion(t, now, config) {
-            Some((code, why)) => Err((code, why)),
-            None => t.pose.ok_or((WingAdvice::STATUS_NO_DATA, "no pose received".into())),
+            Some(why) => Err(why),
+            None => t.pose.ok_or(Missing::NoData("no pose received".into())),
         }
     };
     let leader_state = leader_state.and_then(|p| {
-        let axes = flight_path_axes(&p, config).map_err(|why| (WingAdvice::STATUS_INVALID_INPUT, why))?;
-        let h =
-            leader_height(&inputs.tracks[lead], now, config).map_err(|why| (WingAdvice::STATUS_INVALID_INPUT, why))?;
+        let axes = flight_path_axes(&p, config).map_err(Missing::InvalidInput)?;
+        let h = leader_height(&inputs.tracks[lead], now, config).map_err(Missing::InvalidInput)?;
         Ok((p, axes, h))
     });
     let (lp, axes, (height, note)) = match leader_state {
         Ok(l) => l,
-        Err((code, why)) => {
+        Err(why) => {
             for (i, w) in wings.iter_mut().enumerate() {
                 *w = if i == lead {
-                    nan_wing(&config.leader, code, why.clone())
+                    nan_wing(&config.leader, why.clone())
                 } else {
                     // Nothing failed: there is no formation to model yet.
-                    let why = format!("waiting for the leader {}: {why}", config.leader);
-                    nan_wing(&ids[i], WingAdvice::STATUS_WAITING, why)
+                    let wait = format!("waiting for the leader {}: {}", config.leader, why.message());
+                    nan_wing(&ids[i], Missing::Waiting(wait))
                 };
             }
             return None;
@@ -597,8 +646,8 @@ fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: 
         if i == lead {
             continue;
         }
-        if let Some((code, why)) = exclusion(t, now, config) {
-            wings[i] = nan_wing(&ids[i], code, why);
+        if let Some(why) = exclusion(t, now, config) {
+            wings[i] = nan_wing(&ids[i], why);
             continue;
         }
         let Some(p) = t.pose else { continue };
@@ -618,7 +667,7 @@ fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: 
         if !o.iter().all(|v| v.abs() <= reach) {
             // Beyond any formation: left out, and says where it is.
             let why = format!("{:.3e} m from the leader, beyond {MAX_OFFSET_SPANS} spans", norm(o));
-            wings[i] = nan_wing(&ids[i], WingAdvice::STATUS_INVALID_INPUT, why);
+            wings[i] = nan_wing(&ids[i], Missing::InvalidInput(why));
             continue;
         }
         newest = newest.max(p.stamp);
@@ -688,7 +737,7 @@ fn model(
         match culprit(&e, members, ids) {
             Some(k) if k > 0 => {
                 let m = members.remove(k);
-                wings[m.index] = nan_wing(&ids[m.index], WingAdvice::STATUS_MODEL_FAILED, format!("left out: {e}"));
+                wings[m.index] = nan_wing(&ids[m.index], Missing::ModelFailed(format!("left out: {e}")));
             }
             Some(_) if height.is_some() => {
                 *height = None;
@@ -702,9 +751,7 @@ fn model(
             }
             _ => {
                 for m in members.iter() {
-                    let w = &mut wings[m.index];
-                    w.status = WingAdvice::STATUS_MODEL_FAILED;
-                    w.message = format!("the model failed: {e}");
+                    Missing::ModelFailed(format!("the model failed: {e}")).mark(&mut wings[m.index]);
                 }
                 return Modelled {
                     observed,
@@ -796,8 +843,7 @@ fn fill(
                 fill_sweet_spot(w, s);
             }
         } else {
-            w.status = WingAdvice::STATUS_WAITING;
-            w.message = "waiting for the optimiser's first recommendation for this formation".into();
+            Missing::Waiting("waiting for the optimiser's first recommendation for this formation".into()).mark(w);
         }
     }
     total
