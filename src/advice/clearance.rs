@@ -54,22 +54,37 @@ pub(super) struct Row {
 }
 
 impl Clearance {
-    /// The pairs of `formation`, where its aircraft are now; `scale` the
-    /// leader's span.
-    pub(super) fn new(formation: &Formation, scale: f64) -> Self {
+    /// The pairs of `formation` (where its aircraft are now) that moves of
+    /// at most `reach` (per aircraft, in y and in z, scene units) could put
+    /// through each other; `scale` the leader's span. A pair that no move
+    /// within reach brings closer than allowed is left out: its row would
+    /// say nothing, and such rows, far from active and dependent on the
+    /// separation's, left the first QP of a V short of convergence
+    /// (clarabel at its iteration limit; `test_node_setpoint.py`).
+    pub(super) fn new(formation: &Formation, scale: f64, reach: &[[f64; 2]]) -> Self {
         let specs = &formation.specs;
         let boxes: Vec<PlanBox> = specs.iter().map(PlanBox::of).collect();
         let mut pairs = Vec::new();
         for t in 0..specs.len() {
             for s in 0..t {
                 let aircraft = [formation.aircraft_of[s], formation.aircraft_of[t]];
+                let (a, b) = (&boxes[s], &boxes[t]);
+                let least = least_gap(&specs[s], &specs[t]);
+                // Apart along `axis` (1: y, 2: z) by `least` wherever the
+                // two may move.
+                let apart = |axis: usize, least: f64| {
+                    let moves = reach[aircraft[0]][axis - 1] + reach[aircraft[1]][axis - 1];
+                    a.centre_gap(b, axis).0 - least - moves >= 0.0
+                };
                 if aircraft[0] != aircraft[1]
-                    && boxes[s].overlap(&boxes[t], 0) > overlap_tolerance(&specs[s], &specs[t])
+                    && a.overlap(b, 0) > overlap_tolerance(&specs[s], &specs[t])
+                    && !apart(1, 0.0)
+                    && !apart(2, least)
                 {
                     pairs.push(Pair {
                         aircraft,
-                        boxes: [boxes[s], boxes[t]],
-                        least: least_gap(&specs[s], &specs[t]),
+                        boxes: [*a, *b],
+                        least,
                     });
                 }
             }
@@ -117,7 +132,7 @@ mod tests {
             left[0], left[1], right[0], right[1]
         );
         let f = Formation::new(&Scene::from_yaml(&yaml).unwrap().validated().unwrap());
-        Clearance::new(&f, 10.0).rows(&shift)
+        Clearance::new(&f, 10.0, &[[2.5; 2]; 3]).rows(&shift)
     }
 
     #[test]
@@ -125,6 +140,13 @@ mod tests {
         let r = rows([-6.0, 0.0], [6.0, 0.0], [[0.0; 3]; 3]);
         assert_eq!(r.len(), 1);
         assert_eq!(r[0].aircraft, [1, 2]);
+    }
+
+    /// `test_node_setpoint.py`'s V: 16 apart in y, each able to move 2.5:
+    /// no row, where one left clarabel at its iteration limit.
+    #[test]
+    fn a_pair_out_of_each_other_s_reach_is_not_constrained() {
+        assert!(rows([-13.0, 1.0], [13.0, -1.0], [[0.0; 3]; 3]).is_empty());
     }
 
     #[test]

@@ -727,7 +727,8 @@ pub fn advise_from(
         trimmed: now_trim,
         slope: warm.and_then(|w| w.slope.clone()),
     };
-    let clearance = Clearance::new(&base, span);
+    let (lower, upper) = bounds(&x0, settings, span);
+    let clearance = Clearance::new(&base, span, &reach(&base, &trailers, &x0, (&lower, &upper)));
     let mut model = Model {
         base,
         targets,
@@ -741,7 +742,6 @@ pub fn advise_from(
         here: Some(here),
         solves: 0,
     };
-    let (lower, upper) = bounds(&x0, settings, span);
     let sqp = SqpSettings {
         max_iterations: settings.max_iterations,
         step_tolerance: settings.tolerance * span,
@@ -930,6 +930,16 @@ fn bounds(x0: &[f64], settings: &ValidSettings, span: f64) -> (Vec<f64>, Vec<f64
             }
         })
         .unzip()
+}
+
+/// How far each aircraft may move from where it is, in y and in z, within
+/// the bounds `[lower, upper]` of the offsets `x0` (0 for the leader).
+fn reach(base: &Formation, trailers: &[usize], x0: &[f64], (lower, upper): (&[f64], &[f64])) -> Vec<[f64; 2]> {
+    let mut reach = vec![[0.0; 2]; base.aircraft_count()];
+    for (k, &a) in trailers.iter().enumerate() {
+        reach[a] = [0, 1].map(|d| (upper[2 * k + d] - x0[2 * k + d]).max(x0[2 * k + d] - lower[2 * k + d]));
+    }
+    reach
 }
 
 /// The solution at the recommendation `x`, trimmed to [`TRIM_TOLERANCE`]
