@@ -244,9 +244,11 @@ pub enum SceneError {
 /// A scene that passed [`Scene::validate`], as
 /// [`crate::advice::settings::ValidSettings`] is for the advice's settings:
 /// [`crate::solve::model::Formation::new`] takes only this, so a formation
-/// is never built from a scene nobody checked, and nothing checks it twice.
-/// It reads as a [`Scene`] through `Deref`; a change makes a new `Scene`,
-/// validated again.
+/// is never built from a scene nobody checked. It reads as a [`Scene`]
+/// through `Deref`; a change makes a new `Scene`, validated again. (The
+/// entry points that take a `Scene`, [`crate::solve::solve`] and the
+/// advice, still validate what they are given, so a scene loaded by
+/// [`crate::SceneFile`] is checked on loading and again by them.)
 #[derive(Clone, Debug, PartialEq)]
 pub struct ValidScene(Scene);
 

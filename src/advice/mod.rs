@@ -494,6 +494,20 @@ impl Model<'_> {
         g
     }
 
+    /// The row over the offsets of `movers` of a constraint on the pair of
+    /// aircraft `[i, j]`, whose derivatives in `i`'s (y, z) are `first`:
+    /// `j`'s are their negatives, every other aircraft's zero.
+    fn pair_row(&self, movers: &[usize], [i, j]: [usize; 2], first: [f64; 2]) -> Vec<f64> {
+        movers
+            .iter()
+            .flat_map(|&t| {
+                let a = self.trailers[t];
+                let side = f64::from(u8::from(a == i)) - f64::from(u8::from(a == j));
+                first.map(|g| side * g)
+            })
+            .collect()
+    }
+
     /// The Jacobian of [`Model::constraints`] over the offsets of `movers`
     /// (indices into the trailers), given the roll derivatives.
     fn constraint_jacobian(&self, x: &[f64], roll: &DMatrix<f64>, movers: &[usize]) -> Vec<Vec<f64>> {
@@ -501,27 +515,11 @@ impl Model<'_> {
         let (pairs, s2) = self.pairs();
         let mut jac: Vec<Vec<f64>> = pairs
             .iter()
-            .map(|&(i, j)| {
-                movers
-                    .iter()
-                    .flat_map(|&t| {
-                        let a = self.trailers[t];
-                        let side = f64::from(u8::from(a == i)) - f64::from(u8::from(a == j));
-                        [1, 2].map(|d| -2.0 * side * (p[i][d] - p[j][d]) / s2)
-                    })
-                    .collect()
-            })
+            .map(|&(i, j)| self.pair_row(movers, [i, j], [1, 2].map(|d| -2.0 * (p[i][d] - p[j][d]) / s2)))
             .collect();
-        jac.extend(self.clearance.rows(&self.shifts(x)).iter().map(|r| {
-            movers
-                .iter()
-                .flat_map(|&t| {
-                    let a = self.trailers[t];
-                    let side = f64::from(u8::from(a == r.aircraft[0])) - f64::from(u8::from(a == r.aircraft[1]));
-                    r.gradient.map(|g| side * g)
-                })
-                .collect::<Vec<f64>>()
-        }));
+        jac.extend(
+            (self.clearance.rows(&self.shifts(x)).iter()).map(|r| self.pair_row(movers, r.aircraft, r.gradient)),
+        );
         if let Some(m) = self.settings.max_roll {
             for &t in movers {
                 let a = self.trailers[t];

@@ -259,7 +259,7 @@ pub fn descent(dxs: &[f64]) -> Result<Vec<DescentRow>, AdviceError> {
         let a = flown(&s, &own_settings(core).validated()?)?;
         let t = &a.trailers[0];
         (dy, dz) = (t.recommended[0] / b, t.recommended[1] / b);
-        let f = Formation::new(&s.clone().validated().map_err(crate::SolveError::from)?);
+        let f = Formation::new(&s.validated().map_err(crate::SolveError::from)?);
         let x = dx * b;
         let v = f.rolled_vortices(0, x).map_err(AdviceError::from)?;
         let near = v.map(|v| v[1]).unwrap_or([x, 0.0, 0.0]);

@@ -18,12 +18,13 @@ the default period (diagnostic_updater.period 1 s), `-r __node:=fd_b` with
 
 fd_b starts only once this test's participant has matched fd_a's pose
 readers. Started within a few milliseconds of each other, the two nodes
-were, about one run in four (7 of 27, Kilted and Jazzy alike), never
-matched by this already running Fast DDS participant: a wire capture showed
-it acknowledging every SEDP sample of both and matching no endpoint of
-either, for as long as the test waited, while a Fast DDS participant created
-at that moment saw both nodes and all their endpoints within a second.
-Staggered, 0 of 30 runs failed. docs/ros_package.md lists this under known
+were now and then never matched by this already running Fast DDS
+participant (8 of about 30 runs on Kilted; CI saw it on Jazzy too): a wire
+capture showed it acknowledging every SEDP sample of both and matching no
+endpoint of either, for as long as the test waited, while a Fast DDS
+participant created after the failure saw both nodes and all their
+endpoints within 4 s. Staggered, 0 of 30 runs failed on Kilted, 0 of 12 on
+Jazzy. docs/ros_package.md lists this under known
 issues; what this test checks is the diagnostics, not that race.
 """
 
