@@ -31,12 +31,10 @@
 
 use std::time::{Duration, Instant};
 
-use formation_drag::advice::settings::{AdviceSettings, ValidSettings};
-use formation_drag::advice::{advise, advise_from};
+use formation_drag::advice::{AdviceSettings, ValidSettings, advise, advise_from};
+use formation_drag::internals::{objective_gradient, sensitivities};
 use formation_drag::scene::Scene;
-use formation_drag::solve::sensitivity::{objective_gradient, sensitivities};
-use formation_drag::solve::trim_rotation::TrimRotation;
-use formation_drag::solve::{targets, trimmed};
+use formation_drag::solve::{TrimRotation, targets, trimmed};
 
 fn scene() -> Scene {
     let mut yaml = String::from("wake: freestream\nground_height: 2\nsurfaces:\n");

@@ -7,10 +7,9 @@
 //! Run: `cargo bench --bench rollup`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
+use formation_drag::geometry::{Spacing, SurfaceSpec, Wake};
 use formation_drag::scene::{Scene, Trim};
-use formation_drag::solve::model::Formation;
+use formation_drag::solve::Formation;
 
 fn wing(id: &str, x: f64, y: f64, z: f64) -> SurfaceSpec {
     let mut s = SurfaceSpec::rectangular(id, 10.0, 1.0, 40);

@@ -14,9 +14,9 @@
 //! loads and drag ratio ([`Solution`]), and [`advise`] the trailers where
 //! to fly ([`Advice`]), cycle after cycle with [`advise_from`] and its
 //! [`WarmStart`]. Sweeps ([`sweep`]) and the paper's cases ([`paper`])
-//! are built on them; [`solve::model`], [`solve::trim`] and
-//! [`solve::sensitivity`] give the formation, its trim and its exact
-//! derivatives for callers that want more than a [`Solution`].
+//! are built on them; [`solve::trimmed`] gives the [`solve::Formation`]
+//! and its [`solve::Trimmed`] state, and [`solve::flow`] the flow field
+//! about it, for callers that want more than a [`Solution`].
 //!
 //! A wing alone, out of ground effect, is its own reference, so its ratio
 //! is one. Beside a second wing at the same height, abreast (a wing-tip
@@ -37,22 +37,33 @@
 //! assert!(pair.surfaces.iter().all(|s| s.cd_ratio.unwrap() < 0.95));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 pub mod advice;
 mod error;
 pub mod geometry;
 pub mod paper;
 pub mod scene;
-pub mod scene_file;
+mod scene_file;
 pub mod solve;
 pub mod sweep;
 mod util;
 pub mod vortex;
 
-pub use advice::settings::{AdviceSettings, ValidSettings};
-pub use advice::{Advice, AdviceError, WarmStart, advise, advise_from};
+pub use advice::{
+    Advice, AdviceError, AdviceSettings, AdviceStatus, Objective, ValidSettings, WarmStart, advise, advise_from,
+};
 pub use error::InvalidValue;
-pub use scene::{Scene, SceneError};
+pub use geometry::{Planform, SectionSpec, Spacing, SurfaceSpec, Wake};
+pub use scene::{NearField, Scene, SceneError, Trim, ValidScene};
 pub use scene_file::SceneFile;
-pub use solve::{Solution, SolveError, solve};
+pub use solve::{Solution, SolveError, TrimRotation, solve};
+
+/// What the crate's own tests and benches reach beyond the API: the raw
+/// trim and the exact derivatives the advice's optimiser is built on.
+/// Not a stable interface; hidden from the documentation.
+#[doc(hidden)]
+pub mod internals {
+    pub use crate::solve::sensitivity::{ObjectiveGradient, Sensitivity, objective_gradient, sensitivities};
+    pub use crate::solve::trim::trim;
+}

@@ -1017,7 +1017,7 @@ mod tests {
     #[test]
     fn the_title_is_the_case() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../config/scenes/fig11_three_wings.yaml");
-        let scene = formation_drag::scene_file::SceneFile::from_yaml(&std::fs::read_to_string(path).unwrap())
+        let scene = formation_drag::SceneFile::from_yaml(&std::fs::read_to_string(path).unwrap())
             .unwrap()
             .scene;
         assert_eq!(

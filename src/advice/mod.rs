@@ -15,7 +15,7 @@
 //! formation computes its influence coefficients once
 //! (`solve::frame`) and every trim iteration on it is linear
 //! algebra. The optimiser's gradients are then exact derivatives of the
-//! trimmed model ([`crate::solve::sensitivity`]; with `trim_rotation:
+//! trimmed model (`solve::sensitivity`; with `trim_rotation:
 //! geometry` the trim rotation's terms are central differences, as is one
 //! term of a rolled-up wake over a ground: docs/advice.md, "Gradients"):
 //! by the adjoint method (one solve
@@ -24,9 +24,12 @@
 //! [`advise_from`] starts from the previous cycle's [`WarmStart`].
 
 mod clearance;
-pub mod settings;
+pub(crate) mod settings;
 pub(crate) mod sqp;
-pub mod sweet_spot;
+pub(crate) mod sweet_spot;
+
+pub use settings::{AdviceSettings, Objective, ValidSettings};
+pub use sweet_spot::{Check, SpotLevel, SweetSpot, sweet_spots};
 
 use std::f64::consts::FRAC_PI_4;
 
@@ -42,7 +45,6 @@ use crate::solve::target::Target;
 use crate::solve::trim::{Start, TRIM_TOLERANCE, Trimmed, trim, trim_from};
 use crate::solve::{Solution, SolveError, solution, targets};
 use clearance::Clearance;
-use settings::{AdviceSettings, Objective, ValidSettings};
 use sqp::{Derivatives, Problem, Secant, SqpResult, SqpSettings, SqpStatus, minimize_owed};
 
 /// Lift-coefficient error of the optimiser's trims: it moves the drag by

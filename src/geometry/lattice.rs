@@ -29,7 +29,7 @@ pub enum Wake {
     /// Along the chord to the trailing edge, then converging over the
     /// roll-up distance onto two concentrated vortices that sink (and
     /// spread over a ground) under their own induction: see
-    /// [`crate::vortex::rollup`] and the scene's `rollup` settings.
+    /// [`crate::vortex::RollupSettings`] and the scene's `rollup` settings.
     Rollup,
 }
 

@@ -1,10 +1,14 @@
-//! Geometry of lifting surfaces: what the user describes ([`spec`]), its
-//! spanwise discretisation in the body frame (`planform`) and its lattice
-//! placed in the formation frame ([`lattice`]).
-pub mod lattice;
+//! Geometry of lifting surfaces: what the user describes ([`SurfaceSpec`],
+//! in `spec`), its spanwise discretisation in the body frame (`planform`)
+//! and its lattice placed in the formation frame (`lattice`, with the
+//! [`Wake`] its legs follow).
+pub(crate) mod lattice;
 pub(crate) mod plan_box;
 pub(crate) mod planform;
-pub mod spec;
+pub(crate) mod spec;
+
+pub use lattice::Wake;
+pub use spec::{LENGTH_RANGE, MAX_POSITION, MAX_SYMMETRIC_DIHEDRAL_DEG, Planform, SectionSpec, Spacing, SurfaceSpec};
 
 use crate::InvalidValue;
 

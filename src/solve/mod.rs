@@ -8,18 +8,18 @@
 //! flight. The formation total is `Σ D / Σ D_s` over the aircraft.
 
 pub(crate) mod assembly;
-pub mod field;
-pub mod forces;
+pub(crate) mod field;
+pub(crate) mod forces;
 pub(crate) mod frame;
 pub(crate) mod kink;
 pub(crate) mod linear;
-pub mod model;
+pub(crate) mod model;
 pub(crate) mod self_block;
-pub mod sensitivity;
+pub(crate) mod sensitivity;
 pub(crate) mod target;
 pub(crate) mod trefftz;
-pub mod trim;
-pub mod trim_rotation;
+pub(crate) mod trim;
+pub(crate) mod trim_rotation;
 
 use std::collections::HashMap;
 
@@ -28,11 +28,15 @@ use serde::Serialize;
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::SurfaceSpec;
 use crate::scene::{Scene, SceneError, Trim};
+pub use field::{FlowSample, flow};
+pub use forces::SurfaceLoads;
 pub use linear::LinearError;
 use linear::Method;
-use model::{Evaluation, Formation};
+pub use model::{Evaluation, Formation};
 pub use target::Target;
-use trim::{Trimmed, trim};
+use trim::trim;
+pub use trim::{TRIM_TOLERANCE, Trimmed};
+pub use trim_rotation::TrimRotation;
 
 /// A scene that could not be solved.
 #[derive(Debug, thiserror::Error, PartialEq)]

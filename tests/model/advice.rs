@@ -3,13 +3,10 @@
 //! deterministic.
 
 use crate::common::*;
-use formation_drag::advice::settings::{AdviceSettings, Objective, ValidSettings};
-use formation_drag::advice::{AdviceStatus, advise};
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::advice::{AdviceSettings, AdviceStatus, Objective, ValidSettings, advise};
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::{Scene, Trim};
-use formation_drag::solve::solve;
-use formation_drag::solve::trim_rotation::TrimRotation;
+use formation_drag::solve::{TrimRotation, solve};
 
 /// A leader and trailers at quarter-chord offsets `(dx, dy, dz)`.
 fn formation(panels: usize, trailers: &[[f64; 3]], wake: Wake) -> Scene {

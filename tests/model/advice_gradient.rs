@@ -9,15 +9,11 @@
 //! weighted drag.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
+use formation_drag::geometry::{Spacing, SurfaceSpec, Wake};
+use formation_drag::internals::{objective_gradient, sensitivities, trim};
 use formation_drag::scene::{Scene, Trim};
-use formation_drag::solve::model::Formation;
-use formation_drag::solve::sensitivity::{objective_gradient, sensitivities};
-use formation_drag::solve::targets;
-use formation_drag::solve::trim::trim;
-use formation_drag::solve::trim_rotation::TrimRotation;
-use formation_drag::vortex::core::CoreKind;
+use formation_drag::solve::{Formation, TrimRotation, targets};
+use formation_drag::vortex::CoreKind;
 
 /// Drag, roll and trim rotation of every aircraft with aircraft `m` moved
 /// by `h` along `axis`.

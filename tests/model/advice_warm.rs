@@ -4,10 +4,8 @@
 //! not fit the scene is ignored.
 
 use crate::common::*;
-use formation_drag::advice::settings::ValidSettings;
-use formation_drag::advice::{Advice, advise, advise_from};
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::advice::{Advice, ValidSettings, advise, advise_from};
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::{Scene, Trim};
 
 /// A leader and two trailers of `panels` cosine strips in ground effect.

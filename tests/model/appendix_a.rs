@@ -48,8 +48,7 @@
 //! F_w = −ξ c/h_b² {B} − (η − s c)/h−² (1 − ξ/r−) + (η + s c)/h+² (1 − ξ/r+)
 //! ```
 
-use formation_drag::vortex::core::Core;
-use formation_drag::vortex::kernel::{segment, semi_infinite};
+use formation_drag::vortex::{Core, segment, semi_infinite};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 

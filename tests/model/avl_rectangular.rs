@@ -3,8 +3,7 @@
 //! `tests/avl/avl_reference.py` (optvl 2.5.0), see `tests/avl/avl_reference.json`.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::Trim;
 use formation_drag::solve::solve;
 

@@ -4,10 +4,8 @@
 //! pass over one another is `clearance`'s unit test.)
 
 use crate::common::*;
-use formation_drag::advice::settings::ValidSettings;
-use formation_drag::advice::{Advice, advise};
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::advice::{Advice, ValidSettings, advise};
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::{Scene, Trim};
 
 /// A leader and trailers of span 10 and chord 1 at `trailers` (root

@@ -8,8 +8,7 @@
 //! tip-clustered distribution.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::Trim;
 use formation_drag::solve::solve;
 

@@ -10,8 +10,7 @@
 //! below Prandtl's 2π/(1 + 2/AR) = 5.236, as a three-quarter-chord method is.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
+use formation_drag::geometry::{Planform, Spacing, SurfaceSpec, Wake};
 use formation_drag::scene::Trim;
 use formation_drag::solve::{SurfaceResult, solve};
 use std::f64::consts::PI;

@@ -2,8 +2,7 @@
 //! never a panic or NaN.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::{Scene, Trim};
 use formation_drag::solve::{SolveError, solve};
 
@@ -155,14 +154,13 @@ fn a_mistyped_top_level_key_lists_advice_among_the_valid_ones() {
         "/config/scenes/fig11_three_wings.yaml"
     ))
     .unwrap();
-    let e = formation_drag::scene_file::SceneFile::from_yaml(&format!("{text}\nadvise:\n  max_dy: 1.0\n")).unwrap_err();
+    let e = formation_drag::SceneFile::from_yaml(&format!("{text}\nadvise:\n  max_dy: 1.0\n")).unwrap_err();
     let m = e.to_string();
     assert!(
         m.contains("unknown field `advise`") && m.contains("`surfaces`") && m.contains("`advice`"),
         "{m}"
     );
     // A nested key's list is its own struct's, unchanged.
-    let e =
-        formation_drag::scene_file::SceneFile::from_yaml(&format!("{text}\nadvice:\n  max_dyy: 1.0\n")).unwrap_err();
+    let e = formation_drag::SceneFile::from_yaml(&format!("{text}\nadvice:\n  max_dyy: 1.0\n")).unwrap_err();
     assert!(!e.to_string().contains("or `advice`"), "{e}");
 }

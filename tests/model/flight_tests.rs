@@ -4,7 +4,7 @@
 //! test's measured band or is brought into it by a station-keeping error
 //! no larger than the one Binetti et al. found to halve the benefit.
 
-use formation_drag::geometry::lattice::Wake;
+use formation_drag::geometry::Wake;
 use formation_drag::paper::flight_tests::{FLIGHT_TESTS, HASC95, hasc95_comparison, predictions};
 
 const FT: f64 = 0.3048;

@@ -1,11 +1,9 @@
 //! Ground effect by the image method, AR 10 rectangular wing, 120 panels.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::Trim;
-use formation_drag::solve::field::flow;
-use formation_drag::solve::{solve, trimmed};
+use formation_drag::solve::{flow, solve, trimmed};
 
 fn ratio(wake: Wake, h: f64) -> f64 {
     let w = wing("w", 10.0, 1.0, 120, Spacing::Uniform, 5.0);

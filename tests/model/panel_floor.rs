@@ -25,8 +25,7 @@
 //! from 0.2 chords on.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::{MIN_FORMATION_PANELS, Scene, Trim};
 use formation_drag::solve::solve;
 

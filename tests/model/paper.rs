@@ -2,14 +2,13 @@
 //! reference (the paper's own numbers, classical estimates).
 
 use formation_drag::paper::{ModelVariant, fig7, fig16, scan_min};
-use formation_drag::solve::solve;
-use formation_drag::solve::trim_rotation::TrimRotation;
+use formation_drag::solve::{TrimRotation, solve};
 
 /// Fig. 16's wing: the zero-lift angle we chose gives this lattice the
 /// paper's out-of-ground C_L at both incidences.
 #[test]
 fn fig16_wing_has_the_papers_lift_out_of_ground_effect() {
-    use formation_drag::geometry::spec::SurfaceSpec;
+    use formation_drag::geometry::SurfaceSpec;
     use formation_drag::scene::Scene;
     for (alpha, paper) in [(-1.0, -0.578), (-5.0, -0.914)] {
         let mut w = SurfaceSpec::rectangular("w", 10.0, 1.0, 120);

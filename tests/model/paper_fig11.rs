@@ -4,8 +4,7 @@
 //! ground. The paper gives a formation total C_D/C_D,s of 0.87 for h → ∞.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::Trim;
 use formation_drag::solve::{Solution, solve};
 

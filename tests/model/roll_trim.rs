@@ -7,11 +7,9 @@
 //! the roll trim must cost: the trailer's induced drag goes up.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::{Scene, Trim};
-use formation_drag::solve::trim_rotation::TrimRotation;
-use formation_drag::solve::{Solution, SolveError, solve};
+use formation_drag::solve::{Solution, SolveError, TrimRotation, solve};
 
 /// A leader and one trailer behind its starboard tip (10 % overlap), in the
 /// leader's upwash gradient, which rolls it to port... or starboard.

@@ -7,12 +7,10 @@
 //! across the roll-up distance.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
+use formation_drag::geometry::{Planform, Spacing, SurfaceSpec, Wake};
 use formation_drag::scene::{Scene, Trim};
-use formation_drag::solve::field::flow;
-use formation_drag::solve::model::Formation;
-use formation_drag::vortex::rollup::RollupSettings;
+use formation_drag::solve::{Formation, flow};
+use formation_drag::vortex::RollupSettings;
 use std::f64::consts::PI;
 
 const B: f64 = 10.0;
@@ -35,7 +33,7 @@ fn rolled(surfaces: Vec<SurfaceSpec>, ground: Option<f64>, core: f64) -> Scene {
 }
 
 /// The solved circulations and the formation of a scene (no trim).
-fn evaluated(s: &Scene) -> (Formation, formation_drag::solve::model::Evaluation) {
+fn evaluated(s: &Scene) -> (Formation, formation_drag::solve::Evaluation) {
     let f = Formation::new(&s.clone().validated().unwrap());
     let e = f.evaluate(&vec![0.0; f.aircraft_count()]).unwrap();
     (f, e)
@@ -48,7 +46,7 @@ fn gamma_max(g: &[f64]) -> f64 {
 
 /// The circulation `∮ v · dl` around a circle of radius `r` about `c` in
 /// the plane `x = c.x` (counter-clockwise seen from downstream, about `+x`).
-fn circulation(e: &formation_drag::solve::model::Evaluation, c: [f64; 3], r: f64) -> f64 {
+fn circulation(e: &formation_drag::solve::Evaluation, c: [f64; 3], r: f64) -> f64 {
     let n = 400;
     let points: Vec<[f64; 3]> = (0..n)
         .map(|k| {
@@ -180,7 +178,7 @@ fn nothing_jumps_as_a_trailer_crosses_the_roll_up_distance() {
     println!("drag across the merge points: {wide:e} over ±0.01 span, {narrow:e} over ±1e-4");
     assert!(narrow < 0.05 * wide, "a jump: {narrow:e} against {wide:e}");
     use formation_drag::advice::advise;
-    use formation_drag::advice::settings::{AdviceSettings, Objective};
+    use formation_drag::advice::{AdviceSettings, Objective};
     let settings = AdviceSettings {
         objective: Objective::Own,
         core_radius: 0.05 * B / lead.root_chord,

@@ -3,7 +3,7 @@
 //! reached the parser, the solver or the allocator and failed there
 //! (quadratic parsing, "singular system", an abort), without naming the key.
 
-use formation_drag::geometry::spec::SurfaceSpec;
+use formation_drag::geometry::SurfaceSpec;
 use formation_drag::scene::{MAX_YAML_DEPTH, Scene, check_yaml_depth};
 use formation_drag::sweep::{Axis, MAX_POINTS, Param, sweep};
 

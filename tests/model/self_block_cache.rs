@@ -3,7 +3,7 @@
 //! circulations and loads, to the bit, as one built afresh there.
 
 use formation_drag::scene::Scene;
-use formation_drag::solve::model::Formation;
+use formation_drag::solve::Formation;
 
 #[test]
 fn moved_formation_with_cached_blocks_equals_a_fresh_one() {

@@ -5,11 +5,8 @@
 //! where that must hold (close to the optimum), and for nesting.
 
 use crate::common::*;
-use formation_drag::advice::advise;
-use formation_drag::advice::settings::{AdviceSettings, Objective};
-use formation_drag::advice::sweet_spot::{Check, sweet_spots};
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::advice::{AdviceSettings, Check, Objective, advise, sweet_spots};
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::{Scene, Trim};
 use formation_drag::solve::solve;
 

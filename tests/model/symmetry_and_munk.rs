@@ -1,11 +1,9 @@
 //! Symmetry of a V formation, and Munk's stagger theorem.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::Trim;
-use formation_drag::solve::model::Formation;
-use formation_drag::solve::solve;
+use formation_drag::solve::{Formation, solve};
 
 /// A symmetric V (leader on the centreline, trailers at ±Δy) gives
 /// mirror-equal trailers: same α, C_L, C_D, and opposite side force and roll.
@@ -64,7 +62,7 @@ fn munk_stagger_theorem_holds_with_circulations_fixed() {
     };
     let f0 = build(3.0);
     let e0 = f0.evaluate(&[0.0, 0.0]).unwrap();
-    let total = |loads: &[formation_drag::solve::forces::SurfaceLoads]| loads.iter().map(|l| l.force[0]).sum::<f64>();
+    let total = |loads: &[formation_drag::solve::SurfaceLoads]| loads.iter().map(|l| l.force[0]).sum::<f64>();
     let d0 = total(&e0.loads);
     let split0 = e0.loads[1].force[0] / e0.loads[0].force[0];
     for dx in [1.5, 10.0, 40.0, 200.0] {

@@ -7,8 +7,7 @@
 //! staggered formation of dihedral wings, all with legs along the chord.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::{SectionSpec, Spacing, SurfaceSpec};
+use formation_drag::geometry::{SectionSpec, Spacing, SurfaceSpec, Wake};
 use formation_drag::scene::{NearField, Scene, Trim};
 use formation_drag::solve::{Solution, solve};
 use serde_json::Value;

@@ -10,8 +10,7 @@
 
 use formation_drag::paper::{ModelVariant, three_wings};
 use formation_drag::scene::Scene;
-use formation_drag::solve::trim_rotation::TrimRotation;
-use formation_drag::solve::{Solution, solve};
+use formation_drag::solve::{Solution, TrimRotation, solve};
 
 /// The five-wing V of the advice bench, `panels` strips, core 0.25 chord.
 fn bench_v(panels: usize) -> Scene {

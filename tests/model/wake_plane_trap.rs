@@ -10,11 +10,10 @@
 //! core it converges.
 
 use crate::common::*;
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::Spacing;
+use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::Trim;
 use formation_drag::solve::solve;
-use formation_drag::vortex::core::CoreKind;
+use formation_drag::vortex::CoreKind;
 
 fn trailer_ratio(n: usize, spacing: Spacing, core: f64) -> f64 {
     trailer_ratio_with(n, spacing, core, CoreKind::Vatistas)

@@ -12,8 +12,8 @@ use std::path::Path;
 
 use crate::bag::BagError;
 use crate::node::params::LoadError;
+use formation_drag::SceneFile;
 use formation_drag::scene::{Scene, SceneError};
-use formation_drag::scene_file::SceneFile;
 
 /// A command-line failure, printed as one line naming the file.
 #[derive(Debug, thiserror::Error)]

@@ -9,13 +9,11 @@ use serde::Serialize;
 use super::{CliError, read_scene_file, render};
 use crate::names::setting_name as snake;
 use crate::numbers::fixed;
-use formation_drag::advice::settings::ValidSettings;
-use formation_drag::advice::sweet_spot::{Check, SweetSpot, sweet_spots};
-use formation_drag::advice::{Advice, advise};
-use formation_drag::geometry::lattice::Wake;
+use formation_drag::advice::{Advice, Check, SweetSpot, ValidSettings, advise, sweet_spots};
+use formation_drag::geometry::Wake;
 use formation_drag::scene::{Scene, Trim};
-use formation_drag::solve::trim_rotation::TrimRotation;
-use formation_drag::vortex::core::CoreKind;
+use formation_drag::solve::TrimRotation;
+use formation_drag::vortex::CoreKind;
 
 /// The shares of the saving whose regions `--sweet-spot` gives.
 const KEEP: [f64; 2] = [0.9, 0.5];

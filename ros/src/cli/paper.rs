@@ -181,7 +181,7 @@ fn outside(x: f64, [lo, hi]: [f64; 2]) -> f64 {
 
 /// The three wakes where the advice puts a trailer (`formation_drag::paper::wakes`).
 fn wakes(out: &Path, md: &mut String) -> Result<(), CliError> {
-    use formation_drag::geometry::lattice::Wake;
+    use formation_drag::geometry::Wake;
     use formation_drag::paper::wakes::*;
     let fail = |source| CliError::Advice {
         path: "paper (wakes)".into(),
@@ -372,7 +372,7 @@ fn wakes(out: &Path, md: &mut String) -> Result<(), CliError> {
 /// The F-16-like trailer's sweet-spot ellipses at its optimum 3 spans
 /// behind, in `wake` (`paper::wakes::f16_sweet_spot`), in metres.
 fn sweet_spot_outlines(
-    wake: formation_drag::geometry::lattice::Wake,
+    wake: formation_drag::geometry::Wake,
 ) -> Result<Vec<crate::plot::Region>, formation_drag::advice::AdviceError> {
     let (at, spot) = formation_drag::paper::wakes::f16_sweet_spot(wake, 3.0)?;
     Ok(spot
@@ -477,10 +477,12 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
         "| α₁ | Δx | Δy_opt | Δz_opt | trailer min | paper min (at Δy = 5) |"
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|");
-    let free = formation_drag::paper::table1_free(60, formation_drag::solve::trim_rotation::TrimRotation::Normals)
-        .map_err(|source| CliError::Advice {
-            path: "paper".into(),
-            source,
+    let free =
+        formation_drag::paper::table1_free(60, formation_drag::solve::TrimRotation::Normals).map_err(|source| {
+            CliError::Advice {
+                path: "paper".into(),
+                source,
+            }
         })?;
     for r in &free {
         let _ = writeln!(
@@ -505,7 +507,7 @@ pub fn run(out: &Path, step: f64) -> Result<String, CliError> {
     let paper_model = fig11(ModelVariant::paper(120), &heights).map_err(fail)?;
     let physical = fig11(
         ModelVariant {
-            wake: formation_drag::geometry::lattice::Wake::Freestream,
+            wake: formation_drag::geometry::Wake::Freestream,
             ..ModelVariant::cored()
         },
         &heights,

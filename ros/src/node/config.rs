@@ -11,12 +11,11 @@ use documented::DocumentedFields;
 use serde::{Deserialize, Serialize};
 
 use formation_drag::InvalidValue;
-use formation_drag::advice::settings::{AdviceSettings, Objective, ValidSettings};
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::{Planform, Spacing, SurfaceSpec};
+use formation_drag::advice::{AdviceSettings, Objective, ValidSettings};
+use formation_drag::geometry::{Planform, Spacing, SurfaceSpec, Wake};
 use formation_drag::scene::{MIN_FORMATION_PANELS, NearField, Trim};
-use formation_drag::solve::trim_rotation::TrimRotation;
-use formation_drag::vortex::rollup::RollupSettings;
+use formation_drag::solve::TrimRotation;
+use formation_drag::vortex::RollupSettings;
 
 /// A configuration value that cannot be used: the model's
 /// [`InvalidValue`], its key a parameter's name.

@@ -24,8 +24,7 @@ use super::msgs::{
     Point, Pose, PoseStamped, Quaternion, Time, TransformStamped, Vector3Stamped, WingAdvice,
 };
 use super::tf::flight_path_transform;
-use formation_drag::advice::settings::{Objective, ValidSettings};
-use formation_drag::advice::{Advice, AdviceStatus, WarmStart, advise_from, ratios_from};
+use formation_drag::advice::{Advice, AdviceStatus, Objective, ValidSettings, WarmStart, advise_from, ratios_from};
 use formation_drag::scene::Scene;
 use formation_drag::solve::Solution;
 

@@ -13,8 +13,7 @@ use tokio::sync::watch;
 
 use super::cycle::{Job, Recommendation};
 use super::worker::Worker;
-use formation_drag::advice::settings::ValidSettings;
-use formation_drag::advice::{WarmStart, advise_from};
+use formation_drag::advice::{ValidSettings, WarmStart, advise_from};
 
 /// One step to run: the formation, the settings, the iteration budget.
 #[derive(Clone)]

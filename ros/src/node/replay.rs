@@ -17,7 +17,7 @@ use super::msgs::{Odometry, PoseStamped, Range, TfMessage, Time};
 use super::tf::TfBuffer;
 use super::topics::{self, InputTopic, Kind, TF, TF_STATIC_TOPIC, TF_TOPIC, type_name};
 use crate::bag::{BagError, BagReader, Topic, cdr};
-use formation_drag::advice::settings::ValidSettings;
+use formation_drag::advice::ValidSettings;
 
 /// What the replay made of a bag's topics and messages.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -49,7 +49,7 @@ use super::tf::TfBuffer;
 use super::topics::{self, Kind, OutputTopics, RosType};
 use super::watchdog::{Stalled, Watchdog};
 use super::worker::{Worker, WorkerError};
-use formation_drag::advice::settings::ValidSettings;
+use formation_drag::advice::ValidSettings;
 
 /// How often the tick loop reads `use_sim_time` (ros2-client tells no
 /// callback of it) and asks the watchdog.

@@ -2,7 +2,7 @@
 //! whose recommendation has settled (its optimum converged inside the
 //! allowed region), the ellipses of the local quadratic model around it
 //! that keep 90 % and 50 % of its saving
-//! ([`formation_drag::advice::sweet_spot`], [`Check::Ellipse`]).
+//! ([`formation_drag::advice::sweet_spots`], [`Check::Ellipse`]).
 //!
 //! Nine trimmed solves a trailer, so they are not recomputed every cycle:
 //! a trailer's spot is carried from the last recommendation while its
@@ -10,9 +10,7 @@
 //! one the spot was computed at, and recomputed for every settled trailer
 //! when one of them has moved further or has none.
 
-use formation_drag::advice::settings::ValidSettings;
-use formation_drag::advice::sweet_spot::{Check, SweetSpot, sweet_spots};
-use formation_drag::advice::{Advice, AdviceStatus};
+use formation_drag::advice::{Advice, AdviceStatus, Check, SweetSpot, ValidSettings, sweet_spots};
 use formation_drag::scene::Scene;
 
 /// The shares of the saving whose regions are published.

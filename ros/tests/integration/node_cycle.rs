@@ -6,7 +6,7 @@
 
 use formation_drag::advice::advise;
 use formation_drag::scene::{Scene, Trim};
-use formation_drag::solve::trim_rotation::TrimRotation;
+use formation_drag::solve::TrimRotation;
 use formation_drag_ros::node::config::{AltitudeSource, NodeConfig, PoseReference, PoseSource};
 use formation_drag_ros::node::cycle::{CycleState, Optimiser, Recommendation, run};
 use formation_drag_ros::node::inputs::Inputs;
@@ -608,7 +608,7 @@ fn out_of_order_and_negative_stamps_are_refused_and_flagged() {
 #[test]
 fn the_rolled_up_wake_gives_the_library_numbers() {
     let mut c = config();
-    c.model.wake = formation_drag::geometry::lattice::Wake::Rollup;
+    c.model.wake = formation_drag::geometry::Wake::Rollup;
     c.model.rollup_distance = 1.0;
     c.model.rollup_core = 0.04;
     let truth = direct(&c, Some(HEIGHT));
@@ -663,7 +663,7 @@ fn a_trailer_whose_wing_cannot_carry_its_lift_is_left_out() {
 fn a_kinked_wing_is_flagged_in_diagnostics() {
     let mut c = config();
     c.wing.dihedral_deg = 30.0;
-    c.model.wake = formation_drag::geometry::lattice::Wake::Chord;
+    c.model.wake = formation_drag::geometry::Wake::Chord;
     let out = converged(&c, 0.3);
     assert_matches(&out, &direct(&c, Some(HEIGHT)));
     let quiet = &out.diagnostics.status[0];
@@ -736,7 +736,7 @@ fn a_trailer_through_another_is_left_out() {
 /// recommendation. Without a polar the total-drag fields are NaN.
 #[test]
 fn the_total_drag_and_the_sweet_spot_are_published() {
-    use formation_drag::advice::sweet_spot::{Check, sweet_spots};
+    use formation_drag::advice::{Check, sweet_spots};
     use formation_drag_ros::node::sweet_spot::KEEP;
     let plain = converged(&config(), 0.4);
     assert!(

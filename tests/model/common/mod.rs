@@ -3,8 +3,7 @@
 
 pub mod hostile;
 
-use formation_drag::geometry::lattice::Wake;
-use formation_drag::geometry::spec::{Spacing, SurfaceSpec};
+use formation_drag::geometry::{Spacing, SurfaceSpec, Wake};
 use formation_drag::scene::{Scene, Trim};
 
 /// A flat rectangular wing at an incidence.
