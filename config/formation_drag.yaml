@@ -84,7 +84,7 @@
       tolerance: 1.0e-05          # converged when no offset moves more, leader spans
 
     optimizer:                    # how the optimiser runs beside the cycles, which publish every drag ratio at rate_hz regardless
-      background: true            # wall clock: a background task, whose latest result each cycle publishes with its age (read-only);
+      background: true            # (fixed) wall clock: a background task, whose latest result each cycle publishes with its age;
                                   # with use_sim_time (and in the bag replay) it runs inline, so that the output depends on the inputs only
       iterations_per_cycle: 2     # SQP iterations per step (per cycle inline, per result in the background), each going on from the last
 

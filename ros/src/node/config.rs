@@ -353,15 +353,15 @@ pub struct NodeConfig {
     pub use_sim_time: bool,
     /// An input older than this is stale: its aircraft is left out.
     pub stale_timeout_s: f64,
-    /// Aircraft ids, each with its topics under `<id>/`.
+    /// (fixed) Aircraft ids, each with its topics under `<id>/`.
     pub aircraft_ids: Vec<String>,
     /// The id of the aircraft the others fly relative to.
     pub leader: String,
-    /// The message each aircraft's pose comes in: `pose`
+    /// (fixed) The message each aircraft's pose comes in: `pose`
     /// (geometry_msgs/msg/PoseStamped on `<id>/<topics.pose>`) or `odom`
     /// (nav_msgs/msg/Odometry on `<id>/<topics.odom>`).
     pub pose_source: PoseSource,
-    /// Where the leader's height above ground comes from: `range` (its
+    /// (fixed) Where the leader's height above ground comes from: `range` (its
     /// sensor_msgs/msg/Range on `<id>/<topics.altitude>`), `pose_z` (its
     /// pose's z above `ground_elevation`) or `none` (out of ground effect).
     pub altitude_source: AltitudeSource,
@@ -393,18 +393,18 @@ pub struct NodeConfig {
     /// different instants give the offsets of one instant: at 50 m/s, poses
     /// 50 ms apart otherwise put Δx 2.5 m off.
     pub time_align: bool,
-    /// Reliability of the input subscriptions: `best_effort` (sensor-data
+    /// (fixed) Reliability of the input subscriptions: `best_effort` (sensor-data
     /// QoS) or `reliable`.
     pub input_reliability: InputReliability,
-    /// Depth of the keep-last history of the input subscriptions.
+    /// (fixed) Depth of the keep-last history of the input subscriptions.
     pub input_depth: usize,
-    /// Publish a `visualization_msgs/msg/MarkerArray` for RViz.
+    /// (fixed) Publish a `visualization_msgs/msg/MarkerArray` for RViz.
     pub publish_markers: bool,
-    /// Topic names.
+    /// (fixed) Topic names.
     pub topics: TopicParams,
     /// The lattice every wing is modelled with.
     pub model: ModelParams,
-    /// Every aircraft's wing, unless `aircraft.<id>` overrides it.
+    /// (fixed) Every aircraft's wing, unless `aircraft.<id>` overrides it.
     pub wing: WingParams,
     /// Per-aircraft wings, keyed by id; keys not given come from `wing`.
     pub aircraft: BTreeMap<String, WingParams>,
@@ -414,7 +414,7 @@ pub struct NodeConfig {
     pub optimizer: OptimizerParams,
     /// `/diagnostics`, under diagnostic_updater's parameter names.
     pub diagnostic_updater: DiagnosticParams,
-    /// Start as a managed (lifecycle) node: unconfigured, publishing only once activated through ~/change_state.
+    /// (fixed) Start as a managed (lifecycle) node: unconfigured, publishing only once activated through ~/change_state.
     pub managed: bool,
 }
 
@@ -442,7 +442,7 @@ impl Default for DiagnosticParams {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
 #[serde(deny_unknown_fields, default)]
 pub struct OptimizerParams {
-    /// On the wall clock, run the optimiser in a background task that
+    /// (fixed) On the wall clock, run the optimiser in a background task that
     /// takes the newest cycle's formation each time it has a result, so
     /// that no cycle waits for it. With `use_sim_time`, and in the bag
     /// replay, it always runs inline: each cycle runs its next
@@ -552,23 +552,53 @@ pub fn range(name: &str) -> Option<Range> {
 /// one line, so that the two cannot drift apart. `None` for a name no field
 /// has.
 pub fn description(name: &str) -> Option<String> {
-    let docs = |found: Result<&'static str, documented::Error>| found.ok().map(str::to_owned);
     let doc = match name.split_once('.') {
-        None => docs(NodeConfig::get_field_docs(name)),
-        Some(("topics", key)) => docs(TopicParams::get_field_docs(key)),
-        Some(("model", key)) => docs(ModelParams::get_field_docs(key)),
-        Some(("advice", key)) => docs(AdviceParams::get_field_docs(key)),
-        Some(("optimizer", key)) => docs(OptimizerParams::get_field_docs(key)),
-        Some(("diagnostic_updater", key)) => docs(DiagnosticParams::get_field_docs(key)),
-        Some(("wing", key)) => docs(WingParams::get_field_docs(key))
-            .map(|d| format!("Every aircraft's wing, unless aircraft.<id> overrides it: {d}")),
-        Some(("aircraft", rest)) => {
-            let (id, key) = rest.split_once('.')?;
-            docs(WingParams::get_field_docs(key)).map(|d| format!("The wing of aircraft {id}: {d}"))
+        Some(("wing", _)) => {
+            format!(
+                "Every aircraft's wing, unless aircraft.<id> overrides it: {}",
+                field_docs(name)?
+            )
         }
-        Some(_) => None,
-    }?;
+        Some(("aircraft", rest)) => format!(
+            "The wing of aircraft {}: {}",
+            rest.split_once('.')?.0,
+            field_docs(name)?
+        ),
+        _ => field_docs(name)?.to_owned(),
+    };
     Some(doc.split_whitespace().collect::<Vec<_>>().join(" "))
+}
+
+/// The doc comment of the configuration field that parameter `name` sets
+/// (`None`: no such field). `aircraft.<id>.<key>` is `WingParams`' `key`.
+fn field_docs(name: &str) -> Option<&'static str> {
+    match name.split_once('.') {
+        None => NodeConfig::get_field_docs(name),
+        Some(("topics", key)) => TopicParams::get_field_docs(key),
+        Some(("model", key)) => ModelParams::get_field_docs(key),
+        Some(("advice", key)) => AdviceParams::get_field_docs(key),
+        Some(("optimizer", key)) => OptimizerParams::get_field_docs(key),
+        Some(("diagnostic_updater", key)) => DiagnosticParams::get_field_docs(key),
+        Some(("wing", key)) => WingParams::get_field_docs(key),
+        Some(("aircraft", rest)) => WingParams::get_field_docs(rest.split_once('.').map_or("", |(_, key)| key)),
+        Some(_) => return None,
+    }
+    .ok()
+}
+
+/// How a field's doc comment marks a parameter fixed once the node runs
+/// (one that creates or names DDS entities, or only seeds others at
+/// start-up): its first word. The marker is the type's, so a field and its
+/// mutability are declared in one place, and `ros2 param describe` shows it.
+pub const FIXED: &str = "(fixed)";
+
+/// Whether parameter `name` is fixed once the node runs: its field's doc
+/// comment, or that of a group it belongs to (`topics`, `wing`), begins
+/// with [`FIXED`].
+pub fn is_fixed(name: &str) -> bool {
+    let ends = name.match_indices('.').map(|(i, _)| i).chain([name.len()]);
+    ends.filter_map(|end| field_docs(&name[..end]))
+        .any(|doc| doc.starts_with(FIXED))
 }
 
 /// The diagnostics periods the node accepts, seconds.

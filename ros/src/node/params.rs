@@ -96,26 +96,9 @@ pub struct Parameters {
     values: BTreeMap<String, ParameterValue>,
 }
 
-/// Parameters that create or name DDS entities, or that only seed others
-/// at start-up (`wing.*`): fixed once the node runs.
-fn read_only(name: &str) -> bool {
-    [
-        "aircraft_ids",
-        "pose_source",
-        "altitude_source",
-        "input_reliability",
-        "input_depth",
-        "publish_markers",
-        "optimizer.background",
-        "managed",
-    ]
-    .contains(&name)
-        || name.starts_with("topics.")
-        || name.starts_with("wing.")
-}
-
 /// What `ros2 param describe` shows of the parameter `name` (declared as
-/// `value`): [`config::description`], [`config::range`] and whether it is read-only.
+/// `value`): [`config::description`], [`config::range`] and whether it is read-only
+/// ([`config::is_fixed`]).
 pub fn descriptor(name: &str, value: &ParameterValue) -> ParameterDescriptor {
     let range = match config::range(name) {
         Some(Range::Float([from_value, to_value])) => NumericRange::FloatingPointRange {
@@ -132,7 +115,7 @@ pub fn descriptor(name: &str, value: &ParameterValue) -> ParameterDescriptor {
     };
     ParameterDescriptor {
         description: config::description(name).unwrap_or_default(),
-        read_only: read_only(name),
+        read_only: config::is_fixed(name),
         range,
         ..ParameterDescriptor::from_value(name, value)
     }
@@ -556,7 +539,7 @@ impl Parameters {
     /// may stand for a double), and the whole configuration valid.
     pub fn with_runtime_change(&self, name: &str, value: &ParameterValue) -> Result<(Self, NodeConfig), ParamError> {
         let declared = self.values.get(name).ok_or_else(|| ParamError::Unknown(name.into()))?;
-        if read_only(name) {
+        if config::is_fixed(name) {
             return Err(ParamError::ReadOnly(name.into()));
         }
         let v = coerce(name, declared, value.clone())?;

@@ -411,6 +411,41 @@ fn every_parameter_describes_itself() {
 
 /// A described range is the one the node enforces: its ends are accepted
 /// and values just outside refused, at start-up and at run time.
+/// The dotted names of the shipped file's parameters (and groups) whose
+/// comment begins with "(fixed)", read by indentation.
+fn fixed_in_shipped_file() -> Vec<String> {
+    let mut path: Vec<(usize, String)> = Vec::new();
+    let mut fixed = Vec::new();
+    for line in shipped().lines().filter(|l| !l.trim_start().starts_with('#')) {
+        let Some((key, rest)) = line.split_once(':') else {
+            continue;
+        };
+        let indent = key.len() - key.trim_start().len();
+        path.retain(|(i, _)| *i < indent);
+        path.push((indent, key.trim().to_owned()));
+        if rest
+            .split_once('#')
+            .is_some_and(|(_, c)| c.trim_start().starts_with("(fixed)"))
+        {
+            // Below `/**` and `ros__parameters`.
+            fixed.push(path[2..].iter().map(|(_, k)| k.as_str()).collect::<Vec<_>>().join("."));
+        }
+    }
+    fixed
+}
+
+#[test]
+fn the_fixed_parameters_are_those_the_shipped_file_marks() {
+    let marked = fixed_in_shipped_file();
+    assert_eq!(marked.len(), 10, "{marked:?}");
+    let p = Parameters::default();
+    for (name, _) in p.iter() {
+        let in_marked = marked.iter().any(|m| name == m || name.starts_with(&format!("{m}.")));
+        assert_eq!(node_config::is_fixed(name), in_marked, "{name}");
+    }
+    assert!(node_config::is_fixed("optimizer.background") && !node_config::is_fixed("optimizer.iterations_per_cycle"));
+}
+
 #[test]
 fn described_ranges_are_the_enforced_ones() {
     let p = Parameters::default();
