@@ -311,6 +311,26 @@ fn trim_near(
     }
 }
 
+/// Whose drag ratio an optimisation minimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Minimised {
+    /// The formation's, `Σ D / Σ D_s` ([`Objective::Formation`]).
+    Formation,
+    /// One aircraft's own, by its index in the formation ([`Objective::Own`]).
+    Aircraft(usize),
+}
+
+/// Where trailer `k`'s offset along `axis` (0: Δy, 1: Δz) sits in the
+/// optimiser's vector `[Δy₀, Δz₀, Δy₁, …]`.
+const fn at(k: usize, axis: usize) -> usize {
+    2 * k + axis
+}
+
+/// Trailer `k`'s `[Δy, Δz]` in the optimiser's vector `x`.
+fn pair(x: &[f64], k: usize) -> [f64; 2] {
+    [x[at(k, 0)], x[at(k, 1)]]
+}
+
 /// An aircraft's drag and rolling moment in one trimmed state.
 struct State {
     drag: Vec<f64>,
@@ -323,7 +343,8 @@ impl Model<'_> {
     fn shifts(&self, x: &[f64]) -> Vec<[f64; 3]> {
         let mut shift = vec![[0.0; 3]; self.pivots.len()];
         for (k, &a) in self.trailers.iter().enumerate() {
-            shift[a] = [0.0, x[2 * k] - self.x0[2 * k], x[2 * k + 1] - self.x0[2 * k + 1]];
+            let ([dy, dz], [y0, z0]) = (pair(x, k), pair(&self.x0, k));
+            shift[a] = [0.0, dy - y0, dz - z0];
         }
         shift
     }
@@ -384,33 +405,28 @@ impl Model<'_> {
     }
 
     /// Weights of the aircraft's drags in the ratio minimised.
-    fn weights(&self, who: Option<usize>) -> Vec<f64> {
+    fn weights(&self, of: Minimised) -> Vec<f64> {
         let total: f64 = self.solo_drag.iter().sum();
         (0..self.solo_drag.len())
-            .map(|a| match who {
-                Some(w) if w == a => 1.0 / self.solo_drag[a],
-                Some(_) => 0.0,
-                None => 1.0 / total,
+            .map(|a| match of {
+                Minimised::Aircraft(w) if w == a => 1.0 / self.solo_drag[a],
+                Minimised::Aircraft(_) => 0.0,
+                Minimised::Formation => 1.0 / total,
             })
             .collect()
     }
 
-    fn ratio(&self, st: &State, who: Option<usize>) -> f64 {
-        st.drag.iter().zip(self.weights(who)).map(|(d, w)| d * w).sum()
+    fn ratio(&self, st: &State, of: Minimised) -> f64 {
+        st.drag.iter().zip(self.weights(of)).map(|(d, w)| d * w).sum()
     }
 
     /// The gradient of the ratio over the offsets of `movers` (indices
     /// into the trailers), and the derivatives of every aircraft's roll
     /// (aircraft × offsets of the movers; zero when no roll limit needs
     /// them), at `x`.
-    fn gradient(
-        &mut self,
-        x: &[f64],
-        movers: &[usize],
-        who: Option<usize>,
-    ) -> Result<(Vec<f64>, DMatrix<f64>), SolveError> {
+    fn gradient(&mut self, x: &[f64], movers: &[usize], of: Minimised) -> Result<(Vec<f64>, DMatrix<f64>), SolveError> {
         let aircraft: Vec<usize> = movers.iter().map(|&t| self.trailers[t]).collect();
-        let weights = self.weights(who);
+        let weights = self.weights(of);
         let (step, targets, n) = (SENSITIVITY_STEP * self.span, self.targets.clone(), x.len());
         let adjoint = self.settings.max_roll.is_none();
         let h = self.here_at(x)?;
@@ -430,7 +446,7 @@ impl Model<'_> {
         let slope = h.slope.get_or_insert_with(|| DMatrix::zeros(s.delta.nrows(), n));
         for (k, &t) in movers.iter().enumerate() {
             for d in 0..2 {
-                slope.set_column(2 * t + d, &s.delta.column(2 * k + d));
+                slope.set_column(at(t, d), &s.delta.column(at(k, d)));
             }
         }
         h.trimmed.jacobian = s.trim_jacobian;
@@ -444,12 +460,12 @@ impl Model<'_> {
     /// Gaussians of deviation `sigma` spans: the cubature
     /// `E f ≈ (1/2n) Σᵢ f(x ± σ√n eᵢ)` over the `n` coordinates, exact for
     /// polynomials of degree 3.
-    fn expected_ratio(&mut self, x: &[f64], sigma: f64, who: Option<usize>) -> Result<f64, SolveError> {
+    fn expected_ratio(&mut self, x: &[f64], sigma: f64, of: Minimised) -> Result<f64, SolveError> {
         let points = self.cubature(x, sigma);
         let mut sum = 0.0;
         for p in &points {
             let st = self.state(p)?;
-            sum += self.ratio(&st, who);
+            sum += self.ratio(&st, of);
         }
         Ok(sum / points.len() as f64)
     }
@@ -540,15 +556,15 @@ struct Sub<'a, 'b> {
     model: &'a mut Model<'b>,
     x: Vec<f64>,
     movers: Vec<usize>,
-    who: Option<usize>,
+    of: Minimised,
 }
 
 impl Sub<'_, '_> {
     fn full(&self, v: &[f64]) -> Vec<f64> {
         let mut x = self.x.clone();
         for (k, &t) in self.movers.iter().enumerate() {
-            x[2 * t] = v[2 * k];
-            x[2 * t + 1] = v[2 * k + 1];
+            x[at(t, 0)] = v[at(k, 0)];
+            x[at(t, 1)] = v[at(k, 1)];
         }
         x
     }
@@ -565,14 +581,14 @@ impl Problem for Sub<'_, '_> {
         let aircraft: Vec<usize> = self.movers.iter().map(|&t| self.model.trailers[t]).collect();
         let g = self.model.constraints(&x, &st, &aircraft);
         let f = match self.model.settings.robust_sigma {
-            None => self.model.ratio(&st, self.who),
-            Some(sigma) => self.model.expected_ratio(&x, sigma, self.who)?,
+            None => self.model.ratio(&st, self.of),
+            Some(sigma) => self.model.expected_ratio(&x, sigma, self.of)?,
         };
         Ok((f, g))
     }
     fn derivatives(&mut self, v: &[f64]) -> Result<Derivatives, SolveError> {
         let x = self.full(v);
-        let (nominal, roll) = self.model.gradient(&x, &self.movers, self.who)?;
+        let (nominal, roll) = self.model.gradient(&x, &self.movers, self.of)?;
         let grad = match self.model.settings.robust_sigma {
             None => nominal,
             // The cubature's gradient: the mean of its points' gradients.
@@ -580,7 +596,7 @@ impl Problem for Sub<'_, '_> {
                 let points = self.model.cubature(&x, sigma);
                 let mut sum = vec![0.0; v.len()];
                 for p in &points {
-                    let (g, _) = self.model.gradient(p, &self.movers, self.who)?;
+                    let (g, _) = self.model.gradient(p, &self.movers, self.of)?;
                     sum.iter_mut().zip(g).for_each(|(s, g)| *s += g);
                 }
                 sum.iter().map(|s| s / points.len() as f64).collect()
@@ -776,7 +792,7 @@ pub fn advise_from(
                 && !near
                 && model.state(&start).is_ok_and(|there| {
                     let feasible = model.constraints(&start, &there, &movers).iter().all(|g| *g <= 0.0);
-                    feasible && model.ratio(&there, None) < model.ratio(&here, None)
+                    feasible && model.ratio(&there, Minimised::Formation) < model.ratio(&here, Minimised::Formation)
                 });
             if better {
                 start
@@ -797,7 +813,14 @@ pub fn advise_from(
     match settings.objective {
         Objective::Formation => {
             let start = (hessian(0), owed(0));
-            let r = run(&mut model, &x, (&all, None), (&lower, &upper), start, &sqp)?;
+            let r = run(
+                &mut model,
+                &x,
+                (&all, Minimised::Formation),
+                (&lower, &upper),
+                start,
+                &sqp,
+            )?;
             statuses.iter_mut().for_each(|s| *s = r.status);
             x = r.x_full;
             hessians.push(r.hessian);
@@ -812,9 +835,9 @@ pub fn advise_from(
             for _round in 0..settings.max_iterations {
                 let before = x.clone();
                 for k in 0..trailers.len() {
-                    let who = (&[k][..], Some(trailers[k]));
+                    let own = (&[k][..], Minimised::Aircraft(trailers[k]));
                     let start = (Some(&hessians[k][..]), None);
-                    let r = run(&mut model, &x, who, (&lower, &upper), start, &sqp)?;
+                    let r = run(&mut model, &x, own, (&lower, &upper), start, &sqp)?;
                     statuses[k] = r.status;
                     x = r.x_full;
                     hessians[k] = r.hessian;
@@ -896,8 +919,8 @@ fn wake_start(model: &Model, overlap: f64) -> Vec<f64> {
                 _ => (y, te),
             },
         };
-        x[2 * k] = y - lead[1];
-        x[2 * k + 1] = z - lead[2];
+        x[at(k, 0)] = y - lead[1];
+        x[at(k, 1)] = z - lead[2];
         placed.push((a, [p[0], y, z]));
     }
     x
@@ -937,7 +960,7 @@ fn bounds(x0: &[f64], settings: &ValidSettings, span: f64) -> (Vec<f64>, Vec<f64
 fn reach(base: &Formation, trailers: &[usize], x0: &[f64], (lower, upper): (&[f64], &[f64])) -> Vec<[f64; 2]> {
     let mut reach = vec![[0.0; 2]; base.aircraft_count()];
     for (k, &a) in trailers.iter().enumerate() {
-        reach[a] = [0, 1].map(|d| (upper[2 * k + d] - x0[2 * k + d]).max(x0[2 * k + d] - lower[2 * k + d]));
+        reach[a] = [0, 1].map(|d| (upper[at(k, d)] - x0[at(k, d)]).max(x0[at(k, d)] - lower[at(k, d)]));
     }
     reach
 }
@@ -998,17 +1021,17 @@ fn report(
         .iter()
         .enumerate()
         .map(|(k, &a)| {
-            let (dy, dz) = (x[2 * k], x[2 * k + 1]);
-            let bounds = [(lower[2 * k], upper[2 * k], 0), (lower[2 * k + 1], upper[2 * k + 1], 1)];
+            let [dy, dz] = pair(x, k);
+            let bounds = [0, 1].map(|d| (lower[at(k, d)], upper[at(k, d)], d));
             let tol = 10.0 * sqp.step_tolerance;
             // Held variables (lower = upper) are not limits the optimum met.
             let pinned = bounds.iter().filter(|(lo, hi, d)| {
-                let v = x[2 * k + d];
+                let v = x[at(k, *d)];
                 lo < hi && ((v - lo).abs() < tol || (v - hi).abs() < tol)
             });
             let on_range = pinned.clone().any(|(lo, hi, d)| {
                 let r = if *d == 0 { settings.dy_range } else { settings.dz_range };
-                let v = x[2 * k + d];
+                let v = x[at(k, *d)];
                 ((v - lo).abs() < tol && (lo - r[0] * span).abs() < 1e-12)
                     || ((v - hi).abs() < tol && (hi - r[1] * span).abs() < 1e-12)
             });
@@ -1031,11 +1054,11 @@ fn report(
             };
             TrailerAdvice {
                 id: ids[a].clone(),
-                offset: [model.pivots[a][0] - model.pivots[leader][0], x0[2 * k], x0[2 * k + 1]],
+                offset: [model.pivots[a][0] - model.pivots[leader][0], x0[at(k, 0)], x0[at(k, 1)]],
                 cd_ratio: now.aircraft[a].cd_ratio.unwrap_or(f64::NAN),
                 cl_roll: now.aircraft[a].cl_roll,
                 recommended: [dy, dz],
-                correction: [dy - x0[2 * k], dz - x0[2 * k + 1]],
+                correction: [dy - x0[at(k, 0)], dz - x0[at(k, 1)]],
                 cd_ratio_recommended: rec.aircraft[a].cd_ratio.unwrap_or(f64::NAN),
                 cl_roll_recommended: rec.aircraft[a].cl_roll,
                 total_drag_ratio: now.aircraft[a].total_drag_ratio,
@@ -1067,28 +1090,23 @@ struct Run {
 }
 
 /// One optimisation of the offsets of `movers` (indices into the
-/// trailers) for the ratio of `who` (the formation's if `None`), the
+/// trailers) for the ratio of `of`, the
 /// other offsets held at `x`, from the quasi-Newton matrix and the update
 /// it owes of the previous run (`start`).
 fn run(
     model: &mut Model,
     x: &[f64],
-    (movers, who): (&[usize], Option<usize>),
+    (movers, of): (&[usize], Minimised),
     (lower, upper): (&[f64], &[f64]),
     (hessian, owed): (Option<&[Vec<f64>]>, Option<Secant>),
     s: &SqpSettings,
 ) -> Result<Run, SolveError> {
-    let pick = |v: &[f64]| {
-        movers
-            .iter()
-            .flat_map(|&t| [v[2 * t], v[2 * t + 1]])
-            .collect::<Vec<f64>>()
-    };
+    let pick = |v: &[f64]| movers.iter().flat_map(|&t| pair(v, t)).collect::<Vec<f64>>();
     let mut sub = Sub {
         model,
         x: x.to_vec(),
         movers: movers.to_vec(),
-        who,
+        of,
     };
     let bounds = (&pick(lower)[..], &pick(upper)[..]);
     let r: SqpResult = minimize_owed(&mut sub, &pick(x), bounds, (hessian, owed.as_ref()), s)?;
