@@ -373,7 +373,11 @@ impl Model<'_> {
         match self.here.take() {
             Some(h) if h.x == x => Ok(self.here.insert(h)),
             last => {
-                let moved = self.base.with_positions(&self.positions_at(x));
+                // Moved from the last placement rather than from the base,
+                // a placement keeps the blocks of the aircraft that stayed
+                // (one trailer moves alone when it minimises its own drag).
+                let from = last.as_ref().map_or(&self.base, |h| &h.formation);
+                let moved = from.with_positions(&self.positions_at(x));
                 let near = last.as_ref().map(Here::near);
                 match trim_near(&moved, &self.targets, x, near, INNER_TRIM_TOLERANCE) {
                     Ok(trimmed) => {

@@ -22,7 +22,7 @@ use super::{Advice, AdviceError, advice_model};
 use crate::scene::Scene;
 use crate::solve::model::Formation;
 use crate::solve::trim::trim;
-use crate::solve::{SolveError, targets};
+use crate::solve::{SolveError, TrimRotation, targets};
 
 /// Hessian step, leader spans.
 const HESSIAN_STEP: f64 = 0.01;
@@ -99,6 +99,12 @@ impl Landscape {
         }
         let cored = cored.validated().map_err(SolveError::from)?;
         let base = Formation::new(&cored);
+        // Built first, the frame where every trailer is advised serves
+        // each scan point, which moves one trailer: only its rows and
+        // columns are computed again.
+        if base.trim_rotation == TrimRotation::Normals {
+            base.frame().map_err(AdviceError::from)?;
+        }
         let positions = base.specs.iter().map(|s| s.position).collect();
         Ok(Landscape {
             base,

@@ -24,6 +24,15 @@ fn owners(lattices: &[Lattice]) -> Vec<(usize, usize)> {
         .collect()
 }
 
+/// An earlier placement's velocity matrices, and which of their blocks
+/// hold in this one: `same[t][k]` when surface `t`'s points and surface
+/// `k`'s sheet, image and rolled-up pair are what they were.
+#[derive(Clone, Copy)]
+pub struct Reuse<'a> {
+    pub matrices: &'a [Vec<f64>; 3],
+    pub same: &'a [Vec<bool>],
+}
+
 /// Which points of the lattices a velocity matrix is of.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Site {
@@ -387,8 +396,10 @@ impl VortexSystem {
     /// points of every surface (`at`), one per component: entry `(i, j)` of
     /// matrix `d` is component `d` of the velocity at point `i` induced by
     /// unit circulation on horseshoe `j`, images included; each surface's
-    /// own sheet from its self block.
-    pub fn velocity_matrices(&self, lattices: &[Lattice], at: Site) -> [Vec<f64>; 3] {
+    /// own sheet from its self block. The blocks `reuse` marks are copied
+    /// from its matrices instead: the same kernels on the same points and
+    /// sheets would give them again, to the bit.
+    pub fn velocity_matrices(&self, lattices: &[Lattice], at: Site, reuse: Option<Reuse>) -> [Vec<f64>; 3] {
         let n = self.unknowns();
         let rows = owners(lattices);
         let mut w = [vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]];
@@ -411,7 +422,14 @@ impl VortexSystem {
             for (k, sheet) in self.sheets.iter().enumerate() {
                 let range = self.offsets[k]..self.offsets[k + 1];
                 let [ox, oy, oz] = &mut row;
-                let mut out = [&mut ox[range.clone()], &mut oy[range.clone()], &mut oz[range]];
+                let mut out = [&mut ox[range.clone()], &mut oy[range.clone()], &mut oz[range.clone()]];
+                if let Some(old) = reuse.as_ref().filter(|u| u.same[t][k]) {
+                    let from = r * n + range.start..r * n + range.end;
+                    out.iter_mut()
+                        .zip(old.matrices)
+                        .for_each(|(o, m)| o.copy_from_slice(&m[from.clone()]));
+                    continue;
+                }
                 if k == t {
                     out.iter_mut()
                         .zip(own)

@@ -10,7 +10,7 @@ use crate::util::Slots;
 use crate::vortex::core::{Core, CoreKind};
 use crate::vortex::rollup::{Design, FarPair, Merge, RollupSettings};
 
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use rayon::prelude::*;
 
@@ -25,6 +25,10 @@ use super::target::{self, Target};
 /// The rolled-up pairs of each surface, keyed by the bits of their merge
 /// points, strength and ground (NaN: none).
 type FarPairs = Arc<Slots<[u64; 8], FarPair>>;
+
+/// What a copy of a formation shares: the self blocks, the rolled-up pairs,
+/// the frame, and the earlier frame to keep blocks of.
+type Caches = (Arc<SelfBlockCache>, FarPairs, OnceLock<Arc<Frame>>, Option<Arc<Frame>>);
 
 /// The surfaces of a scene, discretised, grouped into aircraft. Surfaces
 /// are indexed in the scene's order, aircraft in the order of their first
@@ -80,6 +84,9 @@ pub struct Formation {
     /// With [`TrimRotation::Normals`], the influence of this placement,
     /// built by the first evaluation and shared by every later one.
     frame: OnceLock<Arc<Frame>>,
+    /// The frame of the placement this one was moved from, whose blocks
+    /// between unmoved surfaces the first build keeps (and then lets go).
+    earlier: Mutex<Option<Arc<Frame>>>,
 }
 
 /// One evaluation: geometry at the trim rotations, circulations, loads.
@@ -222,6 +229,7 @@ impl Formation {
             roll_trim: scene.trim == Trim::LiftAndRoll,
             self_cache: Arc::default(),
             frame: OnceLock::new(),
+            earlier: Mutex::new(None),
         };
         let targets = target::of(scene.trim, &f.main_cl_targets(), f.leader);
         let fixed = |t: Target| match t {
@@ -240,30 +248,35 @@ impl Formation {
     /// The same formation with its surfaces' root quarter chords moved to
     /// `positions` (the ground stays where it was). Self-influence blocks
     /// already computed are reused: a surface that has only moved costs no
-    /// new self block, and the same positions share the frame.
+    /// new self block, the same positions share the frame, and other
+    /// positions keep this frame's blocks between the surfaces that stayed.
     pub fn with_positions(&self, positions: &[[f64; 3]]) -> Formation {
         let mut specs = self.specs.clone();
         specs.iter_mut().zip(positions).for_each(|(s, p)| s.position = *p);
         let same = self.specs.iter().zip(positions).all(|(s, p)| s.position == *p);
-        let frame = if same { self.frame.clone() } else { OnceLock::new() };
-        let caches = (self.self_cache.clone(), self.far_pairs.clone(), frame);
+        let (frame, earlier) = match same {
+            true => (self.frame.clone(), None),
+            false => (OnceLock::new(), self.frame.get().cloned()),
+        };
+        let caches = (self.self_cache.clone(), self.far_pairs.clone(), frame, earlier);
         self.copy_with(specs, self.ground_z, caches)
     }
 
     /// The same formation over the ground `z = zg`, with caches of its own
     /// (but the designs, which no ground changes).
     pub(crate) fn with_ground(&self, zg: f64) -> Formation {
-        let caches = (Arc::default(), Arc::default(), OnceLock::new());
+        let caches = (Arc::default(), Arc::default(), OnceLock::new(), None);
         self.copy_with(self.specs.clone(), Some(zg), caches)
     }
 
     /// This formation with `specs` over `ground_z`, with the caches of self
-    /// blocks, rolled-up pairs and the frame given.
+    /// blocks, rolled-up pairs and the frame given, and the earlier frame
+    /// to keep blocks of.
     fn copy_with(
         &self,
         specs: Vec<SurfaceSpec>,
         ground_z: Option<f64>,
-        (self_cache, far_pairs, frame): (Arc<SelfBlockCache>, FarPairs, OnceLock<Arc<Frame>>),
+        (self_cache, far_pairs, frame, earlier): Caches,
     ) -> Formation {
         Formation {
             specs,
@@ -285,6 +298,7 @@ impl Formation {
             roll_trim: self.roll_trim,
             self_cache,
             frame,
+            earlier: Mutex::new(earlier),
         }
     }
 
@@ -556,7 +570,8 @@ impl Formation {
         }
         let (lattices, system) = self.geometry(&vec![0.0; self.aircraft_count()])?;
         let blocks = self.solver_blocks(&lattices, &system);
-        let frame = Arc::new(Frame::new(lattices, system, blocks));
+        let earlier = self.earlier.lock().map_or(None, |mut e| e.take());
+        let frame = Arc::new(Frame::new(lattices, system, blocks, earlier.as_deref()));
         Ok(self.frame.get_or_init(|| frame).clone())
     }
 

@@ -434,7 +434,7 @@ fn partials(
     let w_mat = match &e.frame {
         Some(frame) => &frame.station,
         None => {
-            computed = e.system.velocity_matrices(&e.lattices, Site::Station);
+            computed = e.system.velocity_matrices(&e.lattices, Site::Station, None);
             &computed
         }
     };
