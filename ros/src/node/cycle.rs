@@ -255,7 +255,7 @@ fn exclusion(track: &Track, now: Time, config: &NodeConfig) -> Option<Missing> {
 
 /// Unit vectors (aft, starboard) of the leader's flight-path frame, in
 /// the frame its pose is in, or why there is none.
-fn flight_path_axes(leader: &PoseState, config: &NodeConfig) -> Result<([f64; 2], [f64; 2]), String> {
+fn flight_path_axes(leader: &PoseState, config: &NodeConfig) -> Result<([f64; 2], [f64; 2]), LeaderError> {
     let horizontal = |v: [f64; 3]| {
         let n = v[0].hypot(v[1]);
         (n, [v[0] / n, v[1] / n])
@@ -265,7 +265,7 @@ fn flight_path_axes(leader: &PoseState, config: &NodeConfig) -> Result<([f64; 2]
         _ => {
             let (n, d) = horizontal(leader.forward);
             if n < 1e-6 {
-                return Err("the leader points vertically: no heading".into());
+                return Err(LeaderError::NoHeading);
             }
             d
         }
@@ -307,8 +307,44 @@ fn offset(p: &PoseState, leader: &PoseState, axes: ([f64; 2], [f64; 2]), config:
     }
 }
 
-/// The leader's height above ground, with a note when it is unknown.
-fn leader_height(track: &Track, now: Time, config: &NodeConfig) -> Result<(Option<f64>, Option<String>), String> {
+/// Why the leader cannot be placed this cycle: its formation then has no
+/// frame (its `Display` is the message its wing says it with).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+enum LeaderError {
+    /// Too slow for a heading from its velocity, and its body x axis
+    /// vertical.
+    #[error("the leader points vertically: no heading")]
+    NoHeading,
+    /// Its pose refused for the height (altitude from the pose: not above
+    /// `ground_elevation`).
+    #[error("pose refused: {0}")]
+    PoseRefused(InputError),
+}
+
+/// Why the leader's height above ground is unknown, its range being used:
+/// ground effect is then left out (its `Display` is the note its wing
+/// says it with).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+enum NoHeight {
+    /// Its newest range was refused.
+    #[error("altitude refused ({0}): ground effect left out")]
+    Refused(InputError),
+    /// No range received yet.
+    #[error("no altitude received: ground effect left out")]
+    NotReceived,
+    /// Its newest range is older than `stale_timeout_s`; the field is its
+    /// age, s.
+    #[error("altitude {0:.3} s old: ground effect left out")]
+    Stale(f64),
+}
+
+/// The leader's height above ground, m, with why it is unknown when it is
+/// to be used; an error when the pose it is taken from is below ground.
+fn leader_height(
+    track: &Track,
+    now: Time,
+    config: &NodeConfig,
+) -> Result<(Option<f64>, Option<NoHeight>), LeaderError> {
     match config.altitude_source {
         AltitudeSource::None => Ok((None, None)),
         AltitudeSource::PoseZ => {
@@ -317,19 +353,17 @@ fn leader_height(track: &Track, now: Time, config: &NodeConfig) -> Result<(Optio
             if h > 0.0 {
                 Ok((Some(h), None))
             } else {
-                Err(format!("pose refused: {}", InputError::BelowGround(-h)))
+                Err(LeaderError::PoseRefused(InputError::BelowGround(-h)))
             }
         }
         AltitudeSource::Range => {
-            let note = |why: String| Ok((None, Some(format!("{why}: ground effect left out"))));
+            let unknown = |why: NoHeight| Ok((None, Some(why)));
             if let Some(r) = &track.height_rejected {
-                return note(format!("altitude refused ({})", r.why));
+                return unknown(NoHeight::Refused(r.why.clone()));
             }
             match &track.height {
-                None => note("no altitude received".into()),
-                Some(h) if age(now, h.stamp) > config.stale_timeout_s => {
-                    note(format!("altitude {:.3} s old", age(now, h.stamp)))
-                }
+                None => unknown(NoHeight::NotReceived),
+                Some(h) if age(now, h.stamp) > config.stale_timeout_s => unknown(NoHeight::Stale(age(now, h.stamp))),
                 Some(h) => Ok((h.height, None)),
             }
         }
@@ -604,8 +638,9 @@ fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: 
         }
     };
     let leader_state = leader_state.and_then(|p| {
-        let axes = flight_path_axes(&p, config).map_err(Missing::InvalidInput)?;
-        let h = leader_height(&inputs.tracks[lead], now, config).map_err(Missing::InvalidInput)?;
+        let invalid = |e: LeaderError| Missing::InvalidInput(e.to_string());
+        let axes = flight_path_axes(&p, config).map_err(invalid)?;
+        let h = leader_height(&inputs.tracks[lead], now, config).map_err(invalid)?;
         Ok((p, axes, h))
     });
     let (lp, axes, (height, note)) = match leader_state {
@@ -637,7 +672,7 @@ fn observe(config: &NodeConfig, inputs: &Inputs, now: Time, lead: usize, wings: 
         offset: [0.0; 3],
     }];
     wings[lead].status = WingAdvice::STATUS_LEADER;
-    wings[lead].message = note.unwrap_or_default();
+    wings[lead].message = note.map(|n| n.to_string()).unwrap_or_default();
     if !relative {
         wings[lead].input_age = age(now, lp.stamp);
     }
