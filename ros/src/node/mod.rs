@@ -1,7 +1,8 @@
 //! The ROS 2 node: parameters and the ROS command line ([`params`],
 //! [`args`], [`config`]), the messages ([`msgs`]), the inputs and their
 //! checks ([`inputs`]), the frames tf2 connects ([`tf`]), the pure cycle
-//! that turns them into advice ([`cycle`]) and the sweet spots it is
+//! that turns them into advice ([`cycle`]: each wing's state, `wing`,
+//! mapped to the messages by `publish`) and the sweet spots it is
 //! published with ([`sweet_spot`]), its [`diagnostics`], its [`lifecycle`]
 //! when managed ([`managed`]), and its life on DDS ([`ros`]), secured or
 //! not ([`security`]): its clock ([`clock`]), the threads its cycles run on
@@ -22,6 +23,7 @@ pub mod managed;
 pub mod msgs;
 pub mod optimizer;
 pub mod params;
+mod publish;
 pub mod replay;
 pub mod ros;
 pub mod scale;
@@ -31,4 +33,5 @@ pub mod sweet_spot;
 pub mod tf;
 pub mod topics;
 pub mod watchdog;
+mod wing;
 pub mod worker;
