@@ -258,15 +258,21 @@ pub fn table1_free(panels: usize, trim_rotation: TrimRotation) -> Result<Vec<Fre
         .collect()
 }
 
-/// Fig. 11: the formation total of the three-wing V (Δx = 30, Δy = 5,
-/// Δz = 0, α₁ = 5°) against the height `h₁` (root chords; `None` = ∞).
+/// Fig. 11's leader incidence α₁, degrees.
+pub const FIG11_ALPHA_DEG: f64 = 5.0;
+/// Fig. 11's Δx, root chords (trailing edge to leading edge).
+pub const FIG11_DX: f64 = 30.0;
+
+/// Fig. 11: the formation total of the three-wing V (Δx = [`FIG11_DX`],
+/// Δy = 5, Δz = 0, α₁ = [`FIG11_ALPHA_DEG`]) against the height `h₁` (root
+/// chords; `None` = ∞).
 pub fn fig11(m: ModelVariant, heights: &[Option<f64>]) -> Result<Vec<(Option<f64>, f64)>, SolveError> {
     heights
         .par_iter()
         .map(|&h| {
             Ok((
                 h,
-                solve(&three_wings(m, 5.0, 30.0, 5.0, 0.0, h))?
+                solve(&three_wings(m, FIG11_ALPHA_DEG, FIG11_DX, 5.0, 0.0, h))?
                     .total_cd_ratio
                     .unwrap_or(f64::NAN),
             ))
@@ -279,17 +285,34 @@ pub fn fig11(m: ModelVariant, heights: &[Option<f64>]) -> Result<Vec<(Option<f64
 /// (this lattice's C_Lα, 4.84 /rad, fits both), against the height of its
 /// quarter chord (chords): `C_L(h)/C_L(OGE)` for each α.
 pub fn fig16(heights: &[f64]) -> Result<Vec<(f64, f64, f64)>, SolveError> {
-    let at = |alpha: f64, h: Option<f64>| -> Result<f64, SolveError> {
-        let mut w = SurfaceSpec::rectangular("wing", 10.0, 1.0, 120);
-        w.alpha_deg = alpha;
-        w.zero_lift_alpha_deg = FIG16_ZERO_LIFT_DEG;
-        Ok(solve(&alone(w, h))?.surfaces[0].cl)
-    };
-    let (o1, o5) = (at(-1.0, None)?, at(-5.0, None)?);
+    let [o1, o5] = fig16_oge()?;
+    let [(a1, _), (a5, _)] = FIG16_PAPER_OGE;
     heights
         .par_iter()
-        .map(|&h| Ok((h, at(-1.0, Some(h))? / o1, at(-5.0, Some(h))? / o5)))
+        .map(|&h| Ok((h, fig16_cl(a1, Some(h))? / o1, fig16_cl(a5, Some(h))? / o5)))
         .collect()
+}
+
+/// The paper's out-of-ground C_L of the Fig. 16 wing: (α, C_L) at the two
+/// incidences of [`fig16`].
+pub const FIG16_PAPER_OGE: [(f64, f64); 2] = [(-1.0, -0.578), (-5.0, -0.914)];
+
+/// This lattice's out-of-ground C_L of the Fig. 16 wing at the incidences
+/// of [`FIG16_PAPER_OGE`]: what its zero-lift angle was chosen to match.
+pub fn fig16_oge() -> Result<[f64; 2], SolveError> {
+    Ok([
+        fig16_cl(FIG16_PAPER_OGE[0].0, None)?,
+        fig16_cl(FIG16_PAPER_OGE[1].0, None)?,
+    ])
+}
+
+/// C_L of the Fig. 16 wing at `alpha` (degrees), its quarter chord `h`
+/// chords above the ground (`None`: out of ground effect).
+fn fig16_cl(alpha: f64, h: Option<f64>) -> Result<f64, SolveError> {
+    let mut w = SurfaceSpec::rectangular("wing", 10.0, 1.0, 120);
+    w.alpha_deg = alpha;
+    w.zero_lift_alpha_deg = FIG16_ZERO_LIFT_DEG;
+    Ok(solve(&alone(w, h))?.surfaces[0].cl)
 }
 
 /// One surface flying at its own incidence, chord wake, singular vortex.

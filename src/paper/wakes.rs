@@ -32,6 +32,7 @@ use crate::advice::{AdviceError, advise};
 use crate::geometry::lattice::Wake;
 use crate::geometry::spec::{Spacing, SurfaceSpec};
 use crate::scene::Scene;
+use crate::vortex::{MAX_DISTANCE, SPREITER_SACKS};
 
 /// The F-16-like wing's span, m.
 pub const F16_SPAN: f64 = 9.45;
@@ -205,6 +206,15 @@ pub fn f16_sweet_spot(wake: Wake, dx: f64) -> Result<([f64; 2], SweetSpot), Advi
 /// α = 5°), the wings started at the paper's Δy = 5 per row, with each
 /// wake; the cores 5 % of the span.
 pub fn five_wing_optima() -> Result<Vec<WakeOptimum>, AdviceError> {
+    let v = five_wing_v();
+    let rows = ([Wake::Chord, Wake::Freestream, Wake::Rollup].par_iter())
+        .map(|&wake| optima("five-wing V", &v, wake, 0.5))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(rows.into_iter().flatten().collect())
+}
+
+/// The five-wing V of [`five_wing_optima`], at its start.
+pub fn five_wing_v() -> Scene {
     let wing = |id: &str, x: f64, y: f64| {
         let mut w = SurfaceSpec::rectangular(id, 10.0, 1.0, 40);
         w.spacing = Spacing::Cosine;
@@ -212,17 +222,28 @@ pub fn five_wing_optima() -> Result<Vec<WakeOptimum>, AdviceError> {
         w.position = [x, y, 0.0];
         w
     };
-    let v = Scene::from_surfaces(vec![
+    Scene::from_surfaces(vec![
         wing("lead", 0.0, 0.0),
         wing("left1", 11.0, -8.5),
         wing("right1", 11.0, 8.5),
         wing("left2", 22.0, -17.0),
         wing("right2", 22.0, 17.0),
-    ]);
-    let rows = ([Wake::Chord, Wake::Freestream, Wake::Rollup].par_iter())
-        .map(|&wake| optima("five-wing V", &v, wake, 0.5))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(rows.into_iter().flatten().collect())
+    ])
+}
+
+/// The leader's roll-up distance in `scene`, its spans: Spreiter and
+/// Sacks's `0.28 · A/C_L`, the rolled-up wake's when the scene sets no
+/// distance, with the leader's aspect ratio and its C_L alone in free air
+/// (its design loading, by which its sheet rolls up).
+pub fn rollup_spans(scene: &Scene) -> Result<f64, crate::SolveError> {
+    let w = &scene.surfaces[0];
+    let aspect = 2.0 * w.span / (w.root_chord * (1.0 + w.taper));
+    let alone = Scene {
+        wake: Wake::Freestream,
+        ..Scene::from_surfaces(vec![w.clone()])
+    };
+    let cl = crate::solve::solve(&alone)?.surfaces[0].cl.abs();
+    Ok((SPREITER_SACKS * aspect / cl).min(MAX_DISTANCE))
 }
 
 /// The rolled-up wake's optimum height as the trailer drops back: one row
