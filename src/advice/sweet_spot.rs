@@ -21,7 +21,7 @@ use super::settings::ValidSettings;
 use super::{Advice, AdviceError, advice_model};
 use crate::scene::Scene;
 use crate::solve::model::Formation;
-use crate::solve::trim::trim;
+use crate::solve::trim::{Start, TRIM_TOLERANCE, Trimmed, trim, trim_from};
 use crate::solve::{SolveError, TrimRotation, targets};
 
 /// Hessian step, leader spans.
@@ -79,6 +79,9 @@ struct Landscape {
     base: Formation,
     scene: Scene,
     positions: Vec<[f64; 3]>,
+    /// The trim where every trailer is advised, which each scan point's
+    /// trim starts from (a step of a few per cent of the span away).
+    trimmed: Trimmed,
 }
 
 impl Landscape {
@@ -106,10 +109,13 @@ impl Landscape {
             base.frame().map_err(AdviceError::from)?;
         }
         let positions = base.specs.iter().map(|s| s.position).collect();
+        let scene = cored.into_inner();
+        let trimmed = trim(&base, &targets(&scene, &base))?;
         Ok(Landscape {
             base,
-            scene: cored.into_inner(),
+            scene,
             positions,
+            trimmed,
         })
     }
 
@@ -122,7 +128,12 @@ impl Landscape {
             p[s][2] += d[1];
         }
         let f = self.base.with_positions(&p);
-        let t = trim(&f, &targets(&self.scene, &f))?;
+        let start = Start {
+            delta: &self.trimmed.delta,
+            gamma: &self.trimmed.eval.gamma,
+            jacobian: self.trimmed.jacobian.as_ref(),
+        };
+        let t = trim_from(&f, &targets(&self.scene, &f), Some(start), TRIM_TOLERANCE)?;
         Ok((f.aircraft_drag(&t.eval)[a], f.aircraft_cl(&t.eval)[a]))
     }
 }
