@@ -3,16 +3,16 @@
 //! heights of a formation and publishes, every cycle, each wing's drag ratio
 //! and where to fly; [`bag`] reads and writes rosbag2 bags so that a replay
 //! ([`node::replay`]) drives the node's own cycle on bag time; [`cli`] is the
-//! `formation-drag` command, and [`plot`] draws its sweeps.
+//! `formation-drag` command, and `plot` draws its sweeps.
 #![deny(missing_docs)]
 
 pub mod bag;
-pub mod bounded;
+pub(crate) mod bounded;
 pub mod cli;
-pub mod names;
+pub(crate) mod names;
 pub mod node;
-pub mod numbers;
-pub mod plot;
+pub(crate) mod numbers;
+pub(crate) mod plot;
 
 /// The allocator of every binary: mimalloc keeps the memory it was given,
 /// where glibc's returned the model's large matrices (a frame's are

@@ -1,15 +1,15 @@
 //! rosbag2 bags: a directory with a `metadata.yaml` and its storage files,
 //! MCAP or sqlite3. [`BagReader`] streams the messages in log-time order in
-//! bounded memory; [`writer::BagWriter`] writes MCAP with `ros2msg` schemas
+//! bounded memory; `writer::BagWriter` writes MCAP with `ros2msg` schemas
 //! and a `metadata.yaml` that `ros2 bag info`, the `rosbags` package and
 //! Foxglove read. Messages are CDR ([`cdr`]).
 
 pub mod cdr;
-pub mod metadata;
+pub(crate) mod metadata;
 mod read_mcap;
 mod read_sqlite;
-pub mod schema;
-pub mod writer;
+pub(crate) mod schema;
+pub(crate) mod writer;
 
 use std::path::{Path, PathBuf};
 

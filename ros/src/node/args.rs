@@ -4,7 +4,7 @@
 //! - `--params-file F`, `-p`/`--param name:=value`
 //! - `-r`/`--remap from:=to`, with `__ns:=/ns` and `__node:=name`
 //!   (`__name` too), optionally prefixed `node:` to target one node
-//! - `-e`/`--enclave /path`: the SROS2 enclave ([`super::security`])
+//! - `-e`/`--enclave /path`: the SROS2 enclave (`super::security`)
 //! - `--log-level LEVEL` (every logger's) and `--log-level NAME:=LEVEL`
 //!   (one logger's), as rcl takes them: [`LogLevels`], which
 //!   [`super::logging`] applies

@@ -14,7 +14,7 @@
 //! the first still publishes: two sources for one aircraft, whose poses,
 //! alternating, would otherwise make the offsets jump between and beyond
 //! both. Every string an input brings is repeated bounded and escaped
-//! ([`crate::bounded::echo`]).
+//! (`crate::bounded::echo`).
 
 use nalgebra::{Quaternion as NQuat, UnitQuaternion, Vector3};
 

@@ -4,12 +4,12 @@
 //! parameters, validating every change before it is applied. It takes
 //! `/tf` and `/tf_static` ([`super::tf`]), broadcasts the leader's
 //! flight-path frame, and, managed, follows its lifecycle
-//! ([`super::managed`]).
+//! (`super::managed`).
 //!
 //! The tick loop never waits on anything but its wake-ups: a cycle runs on
-//! a [`Worker`] while the loop goes on listening, so that a signal ends the
+//! a `Worker` while the loop goes on listening, so that a signal ends the
 //! node at once whatever the cycle's size, a change of time source re-arms
-//! it within [`HOUSEKEEPING`], and the [`Watchdog`] sees a cycle that never
+//! it within [`HOUSEKEEPING`], and the `Watchdog` sees a cycle that never
 //! returns as it sees one that never publishes, and a DDS participant whose
 //! threads ended.
 
@@ -448,7 +448,7 @@ fn tf_qos(is_static: bool) -> QosProfile {
 
 /// Runs the node until Ctrl-C (SIGINT) or SIGTERM: sets up its entities
 /// (its log then also on `/rosout`), then runs the tick loop. Ends with
-/// [`NodeError::Stalled`] when the watchdog finds it silent.
+/// `NodeError::Stalled` when the watchdog finds it silent.
 pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)

@@ -80,12 +80,6 @@ impl Watchdog {
         self.limit = (period * PERIODS).max(cycle_cost * CYCLES).max(MIN_LIMIT);
     }
 
-    /// How long the node may go without advice, while it has reason to advise,
-    /// before it gives up.
-    pub fn limit(&self) -> Duration {
-        self.limit
-    }
-
     /// A cycle at the node's time `t` published its advice at `now`.
     pub fn published(&mut self, now: Instant, t: Time) {
         self.published = now;
@@ -156,7 +150,7 @@ mod tests {
     fn inputs_without_advice_stall() {
         let t0 = Instant::now();
         let mut w = Watchdog::new(t0, 100 * MS, 10 * MS);
-        assert_eq!(w.limit(), MIN_LIMIT);
+        assert_eq!(w.limit, MIN_LIMIT);
         for k in 0..80u32 {
             w.input(t0 + k * 100 * MS);
         }
@@ -205,9 +199,9 @@ mod tests {
     fn limit_is_periods_or_cycles() {
         let t0 = Instant::now();
         let mut w = Watchdog::new(t0, 2000 * MS, 10 * MS);
-        assert_eq!(w.limit(), 20_000 * MS);
+        assert_eq!(w.limit, 20_000 * MS);
         w.set_rate(50 * MS, 3000 * MS);
-        assert_eq!(w.limit(), 12_000 * MS);
+        assert_eq!(w.limit, 12_000 * MS);
     }
 
     /// Under sim time, a /clock standing within two periods of the last
