@@ -28,7 +28,7 @@ pub struct FlightPath {
 
 impl FlightPath {
     /// The world position of `offset` (aft, starboard, up), m.
-    pub fn to_world(&self, [x, y, z]: [f64; 3]) -> [f64; 3] {
+    pub fn to_world(self, [x, y, z]: [f64; 3]) -> [f64; 3] {
         let (a, s, o) = (self.aft, self.starboard, self.origin);
         [o[0] + x * a[0] + y * s[0], o[1] + x * a[1] + y * s[1], o[2] + z]
     }
