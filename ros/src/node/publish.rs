@@ -415,11 +415,7 @@ fn wing_marker(config: &NodeConfig, header: &Header, id: &str, marker: i32, at: 
         r#type: Marker::CUBE,
         action: Marker::ADD,
         pose: Pose {
-            position: Point {
-                x: at[0],
-                y: at[1],
-                z: at[2],
-            },
+            position: point(at),
             orientation: Quaternion::default(),
         },
         scale: Point {
@@ -493,11 +489,7 @@ fn sweet_spot_markers(s: &SpotShape, at: [f64; 3], id: i32, header: &Header) -> 
             r#type: Marker::CYLINDER,
             action: Marker::ADD,
             pose: Pose {
-                position: Point {
-                    x: at[0],
-                    y: at[1],
-                    z: at[2],
-                },
+                position: point(at),
                 orientation,
             },
             scale: Point {
@@ -514,4 +506,9 @@ fn sweet_spot_markers(s: &SpotShape, at: [f64; 3], id: i32, header: &Header) -> 
             ..Marker::default()
         })
         .collect()
+}
+
+/// A point of the flight-path frame as a message, m.
+fn point([x, y, z]: [f64; 3]) -> Point {
+    Point { x, y, z }
 }
