@@ -4,6 +4,7 @@ pub mod live;
 pub mod optimize;
 pub mod paper;
 mod paper_flight_tests;
+mod prose;
 pub mod replay;
 pub mod solve;
 pub mod sweep;

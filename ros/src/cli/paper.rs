@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::CliError;
+use super::prose::{extent, halves, pct, pct0, range, range_of};
 use formation_drag::paper::wakes::{CoreRow, DescentRow, FLIGHT_TEST_BELOW, FLIGHT_TEST_OVERLAP, WakeOptimum};
 use formation_drag::paper::{
     FIG11_ALPHA_DEG, FIG11_DX, FIG16_PAPER_OGE, FIG16_ZERO_LIFT_DEG, FreeOptimum, ModelVariant, TABLE1, Table1Row,
@@ -195,38 +196,6 @@ const FA18: &str = "wake: chord\nsurfaces:\n  - {id: lead, span: 11.34, root_cho
 
 /// The five-wing V of Figs 9–10 (Δx₁ = Δx₂ = 10, Δz = 0, α₁ = 5°), 40 strips.
 const FIVE: &str = "wake: chord\nsurfaces:\n  - {id: lead, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5}\n  - {id: left1, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [11, -5, 0]}\n  - {id: right1, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [11, 5, 0]}\n  - {id: left2, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [22, -10, 0]}\n  - {id: right2, span: 10, root_chord: 1, panels: 40, spacing: uniform, alpha_deg: 5, position: [22, 10, 0]}\n";
-
-/// A percentage of the span.
-pub(super) fn pct(x: f64) -> String {
-    format!("{:.1}", 100.0 * x)
-}
-
-/// A percentage, whole.
-pub(super) fn pct0(x: f64) -> String {
-    format!("{:.0}", 100.0 * x)
-}
-
-/// `lo–hi`, or one figure when both read the same.
-pub(super) fn range(lo: String, hi: String) -> String {
-    if lo == hi { lo } else { format!("{lo}–{hi}") }
-}
-
-/// The least and the greatest of `values`.
-pub(super) fn extent(values: impl IntoIterator<Item = f64>) -> [f64; 2] {
-    (values.into_iter()).fold([f64::MAX, f64::MIN], |[lo, hi], v| [lo.min(v), hi.max(v)])
-}
-
-/// [`range`] of `values` each written by `write`.
-pub(super) fn range_of(values: impl IntoIterator<Item = f64>, write: fn(f64) -> String) -> String {
-    let [lo, hi] = extent(values);
-    range(write(lo), write(hi))
-}
-
-/// `x` in whole halves, by `to` (round, floor or ceil), as plainly as it
-/// reads: 1.5, 4.
-pub(super) fn halves(x: f64, to: fn(f64) -> f64) -> String {
-    format!("{}", to(2.0 * x) / 2.0)
-}
 
 /// Spacings as prose: "2", "2 and 3", "2, 3 and 5".
 fn and_list(values: &[f64]) -> String {
@@ -793,19 +762,13 @@ fn fig16_intro(oge: [f64; 2]) -> String {
 }
 
 #[cfg(test)]
-pub(super) mod tests {
+mod tests {
     //! The prose's figures are the computed values: each paragraph, given
     //! values unlike today's report, writes those.
 
     use super::*;
+    use crate::cli::prose::writes;
     use formation_drag::geometry::Wake;
-
-    /// Fails naming the first of `figures` that `prose` lacks.
-    pub(crate) fn writes(prose: &str, figures: &[&str]) {
-        for f in figures {
-            assert!(prose.contains(f), "{f:?} missing from:\n{prose}");
-        }
-    }
 
     fn optimum(wake: Wake, dx: f64, overlap: f64, dz: f64, ratio: f64) -> WakeOptimum {
         WakeOptimum {

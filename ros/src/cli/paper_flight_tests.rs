@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 
 use super::CliError;
-use super::paper::{halves, pct, pct0, range, range_of};
+use super::prose::{extent, halves, pct, pct0, range, range_of};
 use formation_drag::paper::flight_tests::{
     CORE, FLIGHT_TESTS, FlightTest, HASC95, Prediction, SIGMAS, hasc95_comparison, predictions,
 };
@@ -170,8 +170,8 @@ fn missed_prose(rows: &[Prediction]) -> String {
     let trim = extent_points(rows.iter().map(|r| r.saving_untrimmed - r.saving));
     let spot = |k: usize, axis: usize| range_of(near().map(|(_, r)| r.spot[k][axis]), pct0);
     let [deep, wide] = [
-        super::paper::extent(near().map(|(_, r)| r.spot[1][1])),
-        super::paper::extent(near().map(|(_, r)| r.spot[1][0])),
+        extent(near().map(|(_, r)| r.spot[1][1])),
+        extent(near().map(|(_, r)| r.spot[1][0])),
     ];
     format!(
         "\n**The target is missed.** The trimmed, rolled-up saving lies above every measured band: by about {}× at \
@@ -220,7 +220,7 @@ fn missed_prose(rows: &[Prediction]) -> String {
 /// `[lo, hi]` of fractions `values` as points (per cent), widened to whole
 /// halves: "0.5–3" for 0.6 to 2.8.
 fn extent_points(values: impl IntoIterator<Item = f64>) -> String {
-    let [lo, hi] = super::paper::extent(values.into_iter().map(|v| 100.0 * v));
+    let [lo, hi] = extent(values.into_iter().map(|v| 100.0 * v));
     range(halves(lo, f64::floor), halves(hi, f64::ceil))
 }
 
@@ -267,7 +267,7 @@ mod tests {
     //! unlike today's report, its paragraphs write those.
 
     use super::*;
-    use crate::cli::paper::tests::writes;
+    use crate::cli::prose::writes;
     use formation_drag::geometry::Wake;
 
     /// A prediction at `(overlap, depth)` saving `saving` (`trim` more

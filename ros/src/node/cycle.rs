@@ -25,13 +25,15 @@
 
 use super::config::{AltitudeSource, NodeConfig, PoseReference};
 use super::flight_path::FlightPath;
+pub use super::flight_path::flight_path_frame;
 use super::inputs::{InputError, Inputs, PoseState, Track, age, ahead};
 use super::msgs::{
     DiagnosticArray, Float64, FormationAdvice, MarkerArray, PoseStamped, Time, TransformStamped, Vector3Stamped,
 };
-use super::publish;
-use super::wing::{Advised, Missing, Present, Wing, WingState};
-use formation_drag::advice::{Advice, AdviceError, Objective, ValidSettings, WarmStart, advise_from, ratios_from};
+use super::publish::{self, Messages};
+use super::report::{CycleReport, Predicted, Totals};
+use super::wing::{Advised, Missing, Present, SpotShape, Wing, WingState};
+use formation_drag::advice::{Advice, AdviceError, ValidSettings, WarmStart, advise_from, ratios_from};
 use formation_drag::scene::Scene;
 use formation_drag::solve::Solution;
 
@@ -85,6 +87,22 @@ impl Recommendation {
             sweet,
             moved,
         }
+    }
+}
+
+impl Advised {
+    /// The recommendation `r` has for trailer `id`, matched by aircraft id
+    /// (none when it has none for it).
+    fn of(r: &Recommendation, id: &str) -> Option<Self> {
+        let (k, t) = r.advice.trailers.iter().enumerate().find(|(_, t)| t.id == id)?;
+        Some(Advised {
+            recommended: t.recommended,
+            drag_ratio: t.cd_ratio_recommended,
+            total_drag_ratio: t.total_drag_ratio_recommended,
+            status: t.status,
+            moved: r.moved.get(k).copied().filter(|m| m.is_finite()),
+            sweet: r.sweet.iter().find(|s| s.spot.id == id).and_then(SpotShape::of),
+        })
     }
 }
 
@@ -181,11 +199,6 @@ impl Ticker {
 
 /// The node's name unless `__node` renames it.
 pub const NODE_NAME: &str = "formation_drag_node";
-
-/// The frame id of the offsets: the leader's flight-path frame.
-pub fn flight_path_frame(config: &NodeConfig) -> String {
-    format!("{}/flight_path", config.leader)
-}
 
 /// Why an aircraft is out of this cycle's model.
 fn exclusion(track: &Track, now: Time, config: &NodeConfig) -> Option<Missing> {
@@ -427,33 +440,6 @@ struct Setup<'a> {
     lead: usize,
 }
 
-/// What one cycle made of the formation, before any message: the stages'
-/// result, which [`super::publish`] maps to the messages.
-pub(super) struct CycleReport {
-    /// Each aircraft's wing, in `aircraft_ids` order.
-    pub(super) wings: Vec<Wing>,
-    /// The leader's index into `wings`.
-    pub(super) lead: usize,
-    /// The newest stamp among the inputs the model used (zero: no model).
-    pub(super) stamp: Time,
-    /// With world poses, where the leader's flight-path frame is (none when
-    /// the leader could not be placed).
-    pub(super) path: Option<FlightPath>,
-    /// The formation's figures, when it could be modelled.
-    pub(super) totals: Option<Totals>,
-    /// What the model's solution warns of (a kinked wing's near-field
-    /// artefact, an aircraft without a solo flight, a chord wake through
-    /// the ground).
-    pub(super) warnings: Vec<String>,
-    /// The stamp of the recommendation reported beside the ratios (none
-    /// yet).
-    pub(super) recommendation: Option<Time>,
-    /// Whose drag the optimiser minimises.
-    pub(super) objective: Objective,
-    /// The formation modelled, for an optimiser beside the cycles.
-    pub(super) job: Option<Job>,
-}
-
 impl CycleReport {
     /// The report of the cycle whose stages made `wings`, `modelled` and
     /// `totals`, its recommendation stamped `recommendation`.
@@ -464,12 +450,12 @@ impl CycleReport {
         totals: Option<Totals>,
         recommendation: Option<Time>,
     ) -> Self {
-        let (stamp, path, warnings, job) = match modelled {
+        let (stamp, path, warnings) = match modelled {
             Some(m) => {
                 let warnings = m.present.map_or_else(Vec::new, |s| s.warnings);
-                (m.observed.newest, m.observed.path, warnings, m.job)
+                (m.observed.newest, m.observed.path, warnings)
             }
-            None => (Time::default(), None, Vec::new(), None),
+            None => (Time::default(), None, Vec::new()),
         };
         CycleReport {
             wings,
@@ -480,29 +466,8 @@ impl CycleReport {
             warnings,
             recommendation,
             objective: setup.settings.objective,
-            job,
         }
     }
-}
-
-/// The formation's figures of one cycle (the `fill` stage's result).
-pub(super) struct Totals {
-    /// `Σ D / Σ D_s` now (none: an aircraft has no solo flight).
-    pub(super) ratio: Option<f64>,
-    /// The total-drag (fuel-flow) ratio now (none without drag polars).
-    pub(super) total_drag: Option<f64>,
-    /// At the recommended offsets (none: no recommendation yet).
-    pub(super) recommended: Option<Predicted>,
-}
-
-/// The formation's figures predicted at the recommended offsets.
-pub(super) struct Predicted {
-    /// `Σ D / Σ D_s`.
-    pub(super) ratio: f64,
-    /// The total-drag (fuel-flow) ratio (none without drag polars).
-    pub(super) total_drag: Option<f64>,
-    /// Trimmed solves the optimiser used for the recommendation.
-    pub(super) evaluations: usize,
 }
 
 /// Runs one cycle at `now` (the node's clock: wall or simulated) from the
@@ -539,8 +504,29 @@ pub fn run(
     let totals = modelled
         .as_ref()
         .and_then(|m| fill(&setup, &mut wings, m, recommendation));
+    let mut modelled = modelled;
+    let job = modelled.as_mut().and_then(|m| m.job.take());
     let report = CycleReport::new(&setup, wings, modelled, totals, recommendation.map(|r| r.stamp));
-    publish::output(config, inputs, now, report, state)
+    let Messages {
+        advice,
+        drag_ratios,
+        offsets,
+        setpoints,
+        flight_path,
+        diagnostics,
+        markers,
+    } = publish::messages(config, inputs, now, &report);
+    CycleOutput {
+        advice,
+        drag_ratios,
+        offsets,
+        setpoints,
+        flight_path,
+        diagnostics,
+        markers,
+        state,
+        job,
+    }
 }
 
 /// The leader this cycle: its pose (made up at `now` with relative poses),

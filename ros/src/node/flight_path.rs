@@ -11,6 +11,11 @@
 use super::config::NodeConfig;
 use super::msgs::{PoseStamped, Quaternion, Time, WingAdvice};
 
+/// The frame id of the offsets: the leader's flight-path frame.
+pub fn flight_path_frame(config: &NodeConfig) -> String {
+    format!("{}/flight_path", config.leader)
+}
+
 /// The flight-path frame of one cycle, in world ENU.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlightPath {

@@ -25,6 +25,7 @@ pub(crate) mod optimizer;
 pub mod params;
 mod publish;
 pub mod replay;
+mod report;
 pub mod ros;
 pub(crate) mod scale;
 pub(crate) mod security;

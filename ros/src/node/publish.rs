@@ -1,4 +1,4 @@
-//! The messages of one cycle: [`output`] maps the cycle's
+//! The messages of one cycle: [`messages`] maps the cycle's
 //! [`CycleReport`] to `FormationAdvice` and its `WingAdvice`s, each
 //! aircraft's drag ratio, recommended offset and setpoint, the flight-path
 //! frame's transform, `/diagnostics` and the RViz markers.
@@ -12,25 +12,38 @@
 use formation_drag::advice::{AdviceStatus, Objective};
 
 use super::config::NodeConfig;
-use super::cycle::{CycleOutput, CycleReport, CycleState, flight_path_frame};
-use super::flight_path::{setpoint, world_frame};
+use super::flight_path::{flight_path_frame, setpoint, world_frame};
 use super::inputs::{Inputs, Track, age};
 use super::msgs::{
     ColorRgba, DiagnosticArray, DiagnosticStatus, Float64, FormationAdvice, Header, KeyValue, Marker, MarkerArray,
-    Point, Pose, Quaternion, Time, Vector3Stamped, WingAdvice,
+    Point, Pose, PoseStamped, Quaternion, Time, TransformStamped, Vector3Stamped, WingAdvice,
 };
+use super::report::CycleReport;
 use super::tf::flight_path_transform;
 use super::wing::{Advised, Missing, Present, SpotShape, Wing, WingState};
 
-/// The messages of the cycle `report`, with `state` for the next cycle;
-/// `inputs` and `now` as the cycle had them (the diagnostics' ages).
-pub(super) fn output(
-    config: &NodeConfig,
-    inputs: &Inputs,
-    now: Time,
-    report: CycleReport,
-    state: CycleState,
-) -> CycleOutput {
+/// The messages one cycle publishes (all of `super::cycle::CycleOutput`
+/// but what the next cycle and the optimiser take from it).
+pub(super) struct Messages {
+    /// On `topics.advice`: the whole cycle, every aircraft, leader first.
+    pub(super) advice: FormationAdvice,
+    /// Per aircraft: `<id>/drag_ratio`.
+    pub(super) drag_ratios: Vec<Float64>,
+    /// Per aircraft: `<id>/recommended_offset`.
+    pub(super) offsets: Vec<Vector3Stamped>,
+    /// Per aircraft: `<id>/formation_setpoint`, once settled.
+    pub(super) setpoints: Vec<Option<PoseStamped>>,
+    /// `/tf`: the leader's flight-path frame in the world.
+    pub(super) flight_path: Option<TransformStamped>,
+    /// On `topics.diagnostics`.
+    pub(super) diagnostics: DiagnosticArray,
+    /// On `topics.markers`.
+    pub(super) markers: MarkerArray,
+}
+
+/// The messages of the cycle `report`; `inputs` and `now` as the cycle had
+/// them (the diagnostics' ages).
+pub(super) fn messages(config: &NodeConfig, inputs: &Inputs, now: Time, report: &CycleReport) -> Messages {
     let frame = flight_path_frame(config);
     let header = Header {
         stamp: report.stamp,
@@ -57,18 +70,16 @@ pub(super) fn output(
             },
         })
         .collect();
-    CycleOutput {
+    Messages {
         drag_ratios: wings.iter().map(|w| Float64 { data: w.drag_ratio }).collect(),
         offsets,
         setpoints,
         flight_path: report
             .path
             .map(|p| flight_path_transform(&p, world_frame(config), &frame)),
-        diagnostics: diagnostics(config, inputs, &report, &header, now),
-        markers: markers(config, &report, &header),
-        advice: formation_advice(config, &report, header, wings),
-        state,
-        job: report.job,
+        diagnostics: diagnostics(config, inputs, report, &header, now),
+        markers: markers(config, report, &header),
+        advice: formation_advice(config, report, header, wings),
     }
 }
 

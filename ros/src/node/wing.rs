@@ -1,6 +1,6 @@
 //! What one cycle knows of each wing, in the model's terms: whether it is
 //! the leader, a trailer with its figures now and its recommendation, or
-//! left out and why ([`WingState`]). The cycle's stages ([`super::cycle`])
+//! left out and why ([`WingState`]). The cycle's stages (`super::cycle`)
 //! produce these; [`super::publish`] alone turns them into messages, so
 //! that a wing's state is a type here and a status code and NaNs only on
 //! the wire.
@@ -11,7 +11,6 @@
 use formation_drag::advice::AdviceStatus;
 use formation_drag::solve::Solution;
 
-use super::cycle::Recommendation;
 use super::sweet_spot::{KEEP, Spot};
 
 /// Why a wing's numbers are missing this cycle, with the message that says
@@ -174,20 +173,6 @@ pub(super) struct Advised {
 }
 
 impl Advised {
-    /// The recommendation `r` has for trailer `id`, matched by aircraft id
-    /// (none when it has none for it).
-    pub(super) fn of(r: &Recommendation, id: &str) -> Option<Self> {
-        let (k, t) = r.advice.trailers.iter().enumerate().find(|(_, t)| t.id == id)?;
-        Some(Advised {
-            recommended: t.recommended,
-            drag_ratio: t.cd_ratio_recommended,
-            total_drag_ratio: t.total_drag_ratio_recommended,
-            status: t.status,
-            moved: r.moved.get(k).copied().filter(|m| m.is_finite()),
-            sweet: r.sweet.iter().find(|s| s.spot.id == id).and_then(SpotShape::of),
-        })
-    }
-
     /// Whether the optimiser is still on its way to an optimum: it stopped
     /// at its per-cycle budget, its anytime state.
     pub(super) fn settling(&self) -> bool {
