@@ -30,7 +30,7 @@ use super::inputs::{InputError, Inputs, PoseState, Track, age, ahead};
 use super::msgs::{
     DiagnosticArray, Float64, FormationAdvice, MarkerArray, PoseStamped, Time, TransformStamped, Vector3Stamped,
 };
-use super::publish::{self, Messages};
+use super::publish;
 use super::report::{CycleReport, Predicted, Totals};
 use super::wing::{Advised, Missing, Present, SpotShape, Wing, WingState};
 use formation_drag::advice::{Advice, AdviceError, ValidSettings, WarmStart, advise_from, ratios_from};
@@ -507,23 +507,15 @@ pub fn run(
     let mut modelled = modelled;
     let job = modelled.as_mut().and_then(|m| m.job.take());
     let report = CycleReport::new(&setup, wings, modelled, totals, recommendation.map(|r| r.stamp));
-    let Messages {
-        advice,
-        drag_ratios,
-        offsets,
-        setpoints,
-        flight_path,
-        diagnostics,
-        markers,
-    } = publish::messages(config, inputs, now, &report);
+    let m = publish::messages(config, inputs, now, &report);
     CycleOutput {
-        advice,
-        drag_ratios,
-        offsets,
-        setpoints,
-        flight_path,
-        diagnostics,
-        markers,
+        advice: m.advice,
+        drag_ratios: m.drag_ratios,
+        offsets: m.offsets,
+        setpoints: m.setpoints,
+        flight_path: m.flight_path,
+        diagnostics: m.diagnostics,
+        markers: m.markers,
         state,
         job,
     }
