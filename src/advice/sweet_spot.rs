@@ -22,7 +22,7 @@ use super::{Advice, AdviceError, advice_model};
 use crate::scene::Scene;
 use crate::solve::model::Formation;
 use crate::solve::trim::{Start, TRIM_TOLERANCE, Trimmed, trim, trim_from};
-use crate::solve::{SolveError, TrimRotation, targets};
+use crate::solve::{SolveError, targets};
 
 /// Hessian step, leader spans.
 const HESSIAN_STEP: f64 = 0.01;
@@ -102,14 +102,11 @@ impl Landscape {
         }
         let cored = cored.validated().map_err(SolveError::from)?;
         let base = Formation::new(&cored);
-        // Built first, the frame where every trailer is advised serves
-        // each scan point, which moves one trailer: only its rows and
-        // columns are computed again.
-        if base.trim_rotation == TrimRotation::Normals {
-            base.frame().map_err(AdviceError::from)?;
-        }
         let positions = base.specs.iter().map(|s| s.position).collect();
         let scene = cored.into_inner();
+        // Trimmed first, the placement where every trailer is advised has
+        // its frame (with the normals trim), which each scan point keeps
+        // but for the one trailer it moves.
         let trimmed = trim(&base, &targets(&scene, &base))?;
         Ok(Landscape {
             base,

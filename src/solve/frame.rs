@@ -18,7 +18,6 @@
 //! control point `i` changes with its aircraft's `δ` by
 //! `t_i · (x̂ + V_i Γ)`, `t_i = ∂n_i/∂δ`, and the loads not at all.
 //!
-//!
 //! A placement that moves only some surfaces of an earlier one (a sweet
 //! spot's scan moves one trailer at a time; an aircraft minimising its own
 //! drag moves alone) keeps the earlier frame's blocks between surfaces

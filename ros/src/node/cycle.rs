@@ -496,7 +496,7 @@ pub fn run(
         latest: previous.and_then(|p| p.latest.clone()),
     };
     let warm = previous.and_then(|p| p.warm.as_ref());
-    let modelled = observe(&setup, inputs, now, &mut wings).map(|o| model(&setup, o, warm, &mut wings, &mut state));
+    let mut modelled = observe(&setup, inputs, now, &mut wings).map(|o| model(&setup, o, warm, &mut wings, &mut state));
     let recommendation = match optimiser {
         Optimiser::Inline { .. } => state.latest.as_ref(),
         Optimiser::Beside(r) => r,
@@ -504,7 +504,6 @@ pub fn run(
     let totals = modelled
         .as_ref()
         .and_then(|m| fill(&setup, &mut wings, m, recommendation));
-    let mut modelled = modelled;
     let job = modelled.as_mut().and_then(|m| m.job.take());
     let report = CycleReport::new(&setup, wings, modelled, totals, recommendation.map(|r| r.stamp));
     let m = publish::messages(config, inputs, now, &report);
