@@ -23,7 +23,7 @@
 //! 5 × 40 replay the optimiser then never settled; without the update it
 //! settles where it did with it made at the old point).
 
-use clarabel::algebra::CscMatrix;
+use clarabel::algebra::{BlockConcatenate, CscMatrix, MatrixMathMut};
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 
 /// Powell's damping: the BFGS update is damped when `sᵀy` falls below
@@ -162,39 +162,18 @@ fn qp_step(
     lo: &[f64],
     hi: &[f64],
 ) -> Result<(Vec<f64>, Vec<f64>), QpFailure> {
-    let n = grad.len();
-    let m = g.len();
-    // P: upper triangle of B, column by column.
-    let mut p_cols = vec![0usize];
-    let (mut p_rows, mut p_vals) = (Vec::new(), Vec::new());
-    for j in 0..n {
-        for (i, row) in b.iter().enumerate().take(j + 1) {
-            if row[j] != 0.0 {
-                p_rows.push(i);
-                p_vals.push(row[j]);
-            }
-        }
-        p_cols.push(p_rows.len());
+    let (n, m) = (grad.len(), g.len());
+    // P: the upper triangle of B.
+    let p = CscMatrix::from(b).to_triu();
+    // A p ≤ c: the constraints' rows, then p ≤ hi, then −p ≤ −lo.
+    let mut minus = CscMatrix::identity(n);
+    minus.negate();
+    let bounds = CscMatrix::vcat(&CscMatrix::identity(n), &minus);
+    let a = match m {
+        0 => bounds,
+        _ => bounds.and_then(|b| CscMatrix::vcat(&CscMatrix::from(jac), &b)),
     }
-    let p = CscMatrix::new(n, n, p_cols, p_rows, p_vals);
-    // A p ≤ c: constraint rows, then p ≤ hi, then −p ≤ −lo.
-    let rows = m + 2 * n;
-    let mut a_cols = vec![0usize];
-    let (mut a_rows, mut a_vals) = (Vec::new(), Vec::new());
-    for j in 0..n {
-        for (k, jr) in jac.iter().enumerate() {
-            if jr[j] != 0.0 {
-                a_rows.push(k);
-                a_vals.push(jr[j]);
-            }
-        }
-        a_rows.push(m + j);
-        a_vals.push(1.0);
-        a_rows.push(m + n + j);
-        a_vals.push(-1.0);
-        a_cols.push(a_rows.len());
-    }
-    let a = CscMatrix::new(rows, n, a_cols, a_rows, a_vals);
+    .map_err(|_| QpFailure::Numerical)?;
     let mut c: Vec<f64> = g.iter().map(|v| -v).collect();
     c.extend(hi.iter().copied());
     c.extend(lo.iter().map(|v| -v));
@@ -202,7 +181,7 @@ fn qp_step(
         verbose: false,
         ..DefaultSettings::default()
     };
-    let cones = [NonnegativeConeT(rows)];
+    let cones = [NonnegativeConeT(m + 2 * n)];
     let mut solver = DefaultSolver::new(&p, grad, &a, &c, &cones, settings).map_err(|_| QpFailure::Numerical)?;
     solver.solve();
     match solver.solution.status {
