@@ -22,7 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let params = top.join("tests/data/replay_params.yaml");
     let p = Parameters::load(&[params.display().to_string()], &[], &format!("/{NODE_NAME}"))?;
     let config = p.config()?;
-    let settings = config.advice.settings()?;
+    let settings = config.advice_settings()?;
     let mut bag = BagReader::open(&top.join("tests/data/formation3_2s"))?;
     let summary = replay::<BagError>(
         &mut bag,

@@ -107,17 +107,23 @@ impl Default for RollupSettings {
 impl RollupSettings {
     /// Checks the values; the error names the key (`rollup.distance`).
     pub fn validate(&self) -> Result<(), InvalidValue> {
+        self.validate_as(["rollup.distance", "rollup.core"])
+    }
+
+    /// [`RollupSettings::validate`], the error naming `distance` or `core`
+    /// by the keys a caller spells them with (a node's flat parameters).
+    pub fn validate_as(&self, [distance, core]: [&str; 2]) -> Result<(), InvalidValue> {
         if let Some(d) = self.distance
             && !(d.is_finite() && d > 0.0 && d <= MAX_DISTANCE)
         {
             return Err(InvalidValue::new(
-                "rollup.distance",
+                distance,
                 format!("must be in (0, {MAX_DISTANCE}] spans, got {d}"),
             ));
         }
         if !(self.core.is_finite() && (0.0..0.5).contains(&self.core)) {
             return Err(InvalidValue::new(
-                "rollup.core",
+                core,
                 format!("must be in [0, 0.5) spans, got {}", self.core),
             ));
         }

@@ -205,7 +205,8 @@ pub struct ModelParams {
     pub wake: Wake,
     /// With `wake: rollup`, the roll-up distance behind each wing's
     /// trailing edge, spans; 0: Spreiter and Sacks's `0.28·A/C_L`.
-    pub rollup_distance: f64,
+    #[serde(with = "zero_is_none")]
+    pub rollup_distance: Option<f64>,
     /// With `wake: rollup`, the rolled-up vortices' core radius, spans.
     pub rollup_core: f64,
     /// Which vortices' wash the near-field forces take: the node's default
@@ -227,7 +228,7 @@ impl Default for ModelParams {
             panels: 40,
             spacing: Spacing::Cosine,
             wake: Wake::Freestream,
-            rollup_distance: r.distance.unwrap_or(0.0),
+            rollup_distance: r.distance,
             rollup_core: r.core,
             near_field: NearField::LiftingLine,
             trim: Trim::ConstantLift,
@@ -236,40 +237,38 @@ impl Default for ModelParams {
 }
 
 impl ModelParams {
-    /// The scene's roll-up settings, checked (ROS parameters have no null:
-    /// a distance of 0 is Spreiter and Sacks's).
+    /// The scene's roll-up settings, checked.
     pub fn rollup(&self) -> Result<RollupSettings, ConfigError> {
         let r = RollupSettings {
-            distance: (self.rollup_distance != 0.0).then_some(self.rollup_distance),
+            distance: self.rollup_distance,
             core: self.rollup_core,
         };
-        r.validate().map_err(|e| {
-            let key = if e.key.ends_with("distance") {
-                "model.rollup_distance"
-            } else {
-                "model.rollup_core"
-            };
-            ConfigError::new(key, e.why)
-        })?;
+        r.validate_as(["model.rollup_distance", "model.rollup_core"])?;
         Ok(r)
     }
 }
 
-/// The optimiser's settings as ROS parameters (which have no null: 0
-/// switches the optional limits off). Lengths in leader spans, the core in
-/// leader root chords; see [`AdviceSettings`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, DocumentedFields)]
-#[serde(deny_unknown_fields, default)]
+/// The optimiser's settings as ROS parameters: the library's
+/// [`AdviceSettings`] itself, spelled for ROS by serde's remote derive, so
+/// that the node holds one shape of them (the compiler checks that the
+/// fields here are `AdviceSettings`' own). ROS parameters have no null: 0
+/// switches the optional limits off. Lengths in leader spans, the core in
+/// leader root chords. The doc comments here are what `ros2 param
+/// describe` shows.
+#[derive(Serialize, Deserialize, DocumentedFields)]
+#[serde(remote = "AdviceSettings", deny_unknown_fields, default = "AdviceSettings::default")]
 pub struct AdviceParams {
     /// What the advice minimises: `formation` (the total induced drag) or
     /// `own` (each trailer its own drag, the others held).
     pub objective: Objective,
     /// The lateral offsets a trailer may be advised to, [min, max], leader
     /// spans from the leader, positive starboard.
-    pub dy_range: Vec<f64>,
+    #[serde(with = "min_max")]
+    pub dy_range: [f64; 2],
     /// The vertical offsets a trailer may be advised to, [min, max], leader
     /// spans from the leader, positive up.
-    pub dz_range: Vec<f64>,
+    #[serde(with = "min_max")]
+    pub dz_range: [f64; 2],
     /// Keep every trailer's lateral offset and advise its height alone.
     pub hold_dy: bool,
     /// The farthest one advice moves a trailer, laterally and vertically
@@ -280,9 +279,11 @@ pub struct AdviceParams {
     pub min_separation: f64,
     /// Largest |rolling-moment coefficient| a trailer may be advised into;
     /// 0: no limit.
-    pub max_roll: f64,
+    #[serde(with = "zero_is_none")]
+    pub max_roll: Option<f64>,
     /// Position error σ of the robust objective, spans; 0: nominal.
-    pub robust_sigma: f64,
+    #[serde(with = "zero_is_none")]
+    pub robust_sigma: Option<f64>,
     /// The vortex core radius of the optimiser's model, leader root chords:
     /// it keeps a trailer's drag mesh-independent where the leader's wake
     /// crosses its wing.
@@ -297,48 +298,34 @@ pub struct AdviceParams {
     pub tolerance: f64,
 }
 
-impl Default for AdviceParams {
-    fn default() -> Self {
-        let d = AdviceSettings::default();
-        AdviceParams {
-            objective: d.objective,
-            dy_range: d.dy_range.to_vec(),
-            dz_range: d.dz_range.to_vec(),
-            hold_dy: d.hold_dy,
-            trust_radius: d.trust_radius,
-            min_separation: d.min_separation,
-            max_roll: d.max_roll.unwrap_or(0.0),
-            robust_sigma: d.robust_sigma.unwrap_or(0.0),
-            core_radius: d.core_radius,
-            trim_rotation: d.trim_rotation,
-            max_iterations: d.max_iterations,
-            tolerance: d.tolerance,
-        }
+/// A `[min, max]` pair as a ROS parameter, a double array of any length:
+/// one of another length is refused saying what the pair is.
+mod min_max {
+    use serde::de::Error;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[f64; 2], s: S) -> Result<S::Ok, S::Error> {
+        v.as_slice().serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+        let v = Vec::<f64>::deserialize(d)?;
+        <[f64; 2]>::try_from(v.as_slice()).map_err(|_| D::Error::custom(format!("must be [min, max], got {v:?}")))
     }
 }
 
-impl AdviceParams {
-    /// The library's settings, checked.
-    pub fn settings(&self) -> Result<ValidSettings, ConfigError> {
-        let pair = |k: &str, v: &[f64]| -> Result<[f64; 2], ConfigError> {
-            <[f64; 2]>::try_from(v).or_else(|_| bad(format!("advice.{k}"), format!("must be [min, max], got {v:?}")))
-        };
-        let off = |v: f64| (v != 0.0).then_some(v);
-        let s = AdviceSettings {
-            objective: self.objective,
-            dy_range: pair("dy_range", &self.dy_range)?,
-            dz_range: pair("dz_range", &self.dz_range)?,
-            hold_dy: self.hold_dy,
-            trust_radius: self.trust_radius,
-            min_separation: self.min_separation,
-            max_roll: off(self.max_roll),
-            robust_sigma: off(self.robust_sigma),
-            core_radius: self.core_radius,
-            trim_rotation: self.trim_rotation,
-            max_iterations: self.max_iterations,
-            tolerance: self.tolerance,
-        };
-        Ok(s.validated()?)
+/// An optional number as a ROS parameter, which has no null: 0 is none
+/// (which the library's spelling cannot confuse: it refuses `Some(0)`).
+mod zero_is_none {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_f64(v.unwrap_or(0.0))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        let v = f64::deserialize(d)?;
+        Ok((v != 0.0).then_some(v))
     }
 }
 
@@ -409,7 +396,8 @@ pub struct NodeConfig {
     /// Per-aircraft wings, keyed by id; keys not given come from `wing`.
     pub aircraft: BTreeMap<String, WingParams>,
     /// What the optimiser may advise.
-    pub advice: AdviceParams,
+    #[serde(with = "AdviceParams")]
+    pub advice: AdviceSettings,
     /// How the optimiser runs beside the cycles.
     pub optimizer: OptimizerParams,
     /// `/diagnostics`, under diagnostic_updater's parameter names.
@@ -490,7 +478,7 @@ impl Default for NodeConfig {
             model: ModelParams::default(),
             wing: WingParams::default(),
             aircraft: BTreeMap::new(),
-            advice: AdviceParams::default(),
+            advice: AdviceSettings::default(),
             optimizer: OptimizerParams::default(),
             diagnostic_updater: DiagnosticParams::default(),
             managed: false,
@@ -624,7 +612,7 @@ impl NodeConfig {
                     "none: a drag ratio compares drags at one lift; constant_lift or lift_and_roll",
                 );
             }
-            Trim::LiftAndRoll if self.advice.max_roll != 0.0 => {
+            Trim::LiftAndRoll if self.advice.max_roll.is_some() => {
                 return bad(
                     "advice.max_roll",
                     "bounds an untrimmed rolling moment, which model.trim: lift_and_roll holds at zero: set it to 0",
@@ -732,8 +720,14 @@ impl NodeConfig {
                 );
             }
         }
-        self.advice.settings()?;
+        self.advice_settings()?;
         Ok(())
+    }
+
+    /// The optimiser's settings, validated (their keys are the parameters'
+    /// names: `advice.*`).
+    pub fn advice_settings(&self) -> Result<ValidSettings, ConfigError> {
+        Ok(self.advice.clone().validated()?)
     }
 
     /// The wing of aircraft `id`.

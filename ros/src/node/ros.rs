@@ -287,7 +287,7 @@ fn node_options(params: &Parameters, shared: &Arc<Mutex<Shared>>, changed: &Arc<
                 return Ok(());
             }
             let (params, config) = s.params.with_runtime_change(name, value).map_err(|e| e.to_string())?;
-            s.settings = config.advice.settings().map_err(|e| e.to_string())?;
+            s.settings = config.advice_settings().map_err(|e| e.to_string())?;
             s.params = params;
             s.config = Arc::new(config);
             notify.notify_one();
@@ -463,7 +463,7 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
         security,
         enclave,
     } = launch;
-    let settings = config.advice.settings().map_err(ParamError::from)?;
+    let settings = config.advice_settings().map_err(ParamError::from)?;
     let shared = Arc::new(Mutex::new(Shared {
         params: params.clone(),
         config: Arc::new(config.clone()),

@@ -81,7 +81,7 @@ proptest! {
             ..Range::default()
         };
         inputs.apply(0, (&InputMsg::Range(range), None), now, (&c, &TfBuffer::default()));
-        let settings = c.advice.settings().unwrap();
+        let settings = c.advice_settings().unwrap();
         let out = run(&c, &settings, &inputs, now, None, Optimiser::Inline { iterations: 3 });
         prop_assert_eq!(out.advice.wings.len(), 3);
     }
@@ -113,7 +113,7 @@ proptest! {
         let pose = PoseStamped::new("lead/map", now, [p[0], p[1], p[2]], Quaternion::from_yaw(0.3));
         let mut inputs = Inputs::new(&c);
         inputs.apply(0, (&InputMsg::Pose(pose), None), now, (&c, &tf));
-        let settings = c.advice.settings().unwrap();
+        let settings = c.advice_settings().unwrap();
         let out = run(&c, &settings, &inputs, now, None, Optimiser::Inline { iterations: 1 });
         prop_assert_eq!(out.advice.wings.len(), 2);
     }

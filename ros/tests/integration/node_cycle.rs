@@ -80,7 +80,7 @@ fn enu_at(c: &NodeConfig, yaw: f64, offsets: &[[f64; 3]], height: f64) -> Inputs
 fn converged(c: &NodeConfig, yaw: f64) -> formation_drag_ros::node::cycle::CycleOutput {
     run(
         c,
-        &c.advice.settings().unwrap(),
+        &c.advice_settings().unwrap(),
         &enu_inputs(c, yaw),
         NOW,
         None,
@@ -99,7 +99,7 @@ fn direct(c: &NodeConfig, ground: Option<f64>) -> formation_drag::advice::Advice
         surfaces,
         ..scene(c)
     };
-    advise(&scene, &c.advice.settings().unwrap()).unwrap()
+    advise(&scene, &c.advice_settings().unwrap()).unwrap()
 }
 
 fn assert_matches(out: &formation_drag_ros::node::cycle::CycleOutput, truth: &formation_drag::advice::Advice) {
@@ -137,7 +137,7 @@ fn enu_world_poses_give_the_library_numbers_at_any_heading() {
     for yaw in [0.0, 1.1, -2.5] {
         let out = run(
             &c,
-            &c.advice.settings().unwrap(),
+            &c.advice_settings().unwrap(),
             &enu_inputs(&c, yaw),
             NOW,
             None,
@@ -164,7 +164,7 @@ fn ned_world_poses_give_the_same_advice() {
         ned.tracks[i].on_pose(&stamped("world_ned", [p[1], p[0], -p[2]], q, NOW), NOW, &c);
     }
     ned.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     assert_matches(&run(&c, &s, &ned, NOW, None, CONVERGED), &direct(&c, Some(HEIGHT)));
 }
 
@@ -179,7 +179,7 @@ fn leader_relative_poses_need_no_leader_pose() {
         inputs.tracks[k + 1].on_pose(&stamped("lead/base_link", flu, Quaternion::default(), NOW), NOW, &c);
     }
     inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     assert_matches(&run(&c, &s, &inputs, NOW, None, CONVERGED), &direct(&c, Some(HEIGHT)));
 }
 
@@ -223,7 +223,7 @@ fn odometry_heading_follows_the_velocity() {
         };
         inputs.tracks[i].on_odometry(&o, NOW, &c);
     }
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
     for (k, o) in OFFSETS.iter().enumerate() {
         let w = &out.advice.wings[k + 1];
@@ -263,7 +263,7 @@ fn poses_of_different_instants_are_aligned_along_the_track() {
         }
     }
     inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
     assert_matches(&out, &direct(&c, Some(HEIGHT)));
     // The speed that aligned them is in each aircraft's diagnostics.
@@ -300,7 +300,7 @@ fn relative_poses_are_aligned_by_their_own_drift() {
         }
     }
     inputs.tracks[0].on_range(&range(HEIGHT, NOW), NOW, &c);
-    let out = run(&c, &c.advice.settings().unwrap(), &inputs, NOW, None, CONVERGED);
+    let out = run(&c, &c.advice_settings().unwrap(), &inputs, NOW, None, CONVERGED);
     for (k, o) in OFFSETS.iter().enumerate() {
         let w = &out.advice.wings[k + 1];
         assert!((w.dx - o[0]).abs() < 1e-9, "{}: dx {} vs {}", w.id, w.dx, o[0]);
@@ -310,7 +310,7 @@ fn relative_poses_are_aligned_by_their_own_drift() {
 #[test]
 fn stale_and_invalid_inputs_are_left_out_and_flagged() {
     let c = config();
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let mut inputs = enu_inputs(&c, 0.0);
     // right1's pose is 0.6 s old at the cycle, over the 0.5 s timeout.
     let later = Time {
@@ -371,7 +371,7 @@ fn scene(c: &NodeConfig) -> Scene {
 #[test]
 fn no_leader_no_model() {
     let c = config();
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let mut inputs = enu_inputs(&c, 0.0);
     inputs.tracks[0].pose = None;
     let out = run(&c, &s, &inputs, NOW, None, CONVERGED);
@@ -392,7 +392,7 @@ fn no_leader_no_model() {
 #[test]
 fn ratios_do_not_wait_for_the_optimiser() {
     let c = config();
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let truth = direct(&c, Some(HEIGHT));
     let out = run(&c, &s, &enu_inputs(&c, 0.3), NOW, None, Optimiser::Beside(None));
     let w = &out.advice.wings;
@@ -423,7 +423,7 @@ fn ratios_do_not_wait_for_the_optimiser() {
 #[test]
 fn a_recommendation_of_earlier_poses_comes_with_its_age() {
     let c = config();
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let earlier = Recommendation {
         stamp: Time {
             sec: NOW.sec - 1,
@@ -459,7 +459,7 @@ fn a_recommendation_of_earlier_poses_comes_with_its_age() {
 #[test]
 fn an_inline_budget_spreads_the_optimisation_over_cycles() {
     let c = config();
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let truth = direct(&c, Some(HEIGHT));
     let inputs = enu_inputs(&c, 0.3);
     let budgeted = |n: usize, iterations: usize| {
@@ -518,7 +518,7 @@ fn an_inline_budget_spreads_the_optimisation_over_cycles() {
 #[test]
 fn one_bad_aircraft_is_left_out_and_the_others_advised() {
     let c = config();
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let advised = |w: &WingAdvice| w.drag_ratio.is_finite() && w.recommended_dy.is_finite();
     for (y, why) in [(1e300, "f64 still resolves"), (1e6, "beyond 1000 spans")] {
         let inputs = enu_at(&c, 0.3, &[OFFSETS[0], [11.5, y, 0.3]], HEIGHT);
@@ -566,7 +566,7 @@ fn one_bad_aircraft_is_left_out_and_the_others_advised() {
 #[test]
 fn out_of_order_and_negative_stamps_are_refused_and_flagged() {
     let c = config();
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let mut inputs = enu_inputs(&c, 0.3);
     let older = Time {
         sec: NOW.sec - 1,
@@ -609,7 +609,7 @@ fn out_of_order_and_negative_stamps_are_refused_and_flagged() {
 fn the_rolled_up_wake_gives_the_library_numbers() {
     let mut c = config();
     c.model.wake = formation_drag::geometry::Wake::Rollup;
-    c.model.rollup_distance = 1.0;
+    c.model.rollup_distance = Some(1.0);
     c.model.rollup_core = 0.04;
     let truth = direct(&c, Some(HEIGHT));
     let freestream = direct(&config(), Some(HEIGHT));
@@ -626,7 +626,7 @@ fn the_rolled_up_wake_gives_the_library_numbers() {
 #[test]
 fn a_trailer_whose_wing_cannot_carry_its_lift_is_left_out() {
     let c = config();
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let h = std::f64::consts::FRAC_PI_4;
     for q in [
         Quaternion {
@@ -704,7 +704,7 @@ fn the_roll_trim_holds_the_trailers_level() {
         );
         assert!(w.drag_ratio > u.drag_ratio, "{} {}", w.drag_ratio, u.drag_ratio);
     }
-    c.advice.max_roll = 0.01;
+    c.advice.max_roll = Some(0.01);
     let e = c.validate().unwrap_err().to_string();
     assert!(e.contains("advice.max_roll"), "{e}");
 }
@@ -715,7 +715,7 @@ fn the_roll_trim_holds_the_trailers_level() {
 #[test]
 fn a_trailer_through_another_is_left_out() {
     let c = config();
-    let s = c.advice.settings().unwrap();
+    let s = c.advice_settings().unwrap();
     let [a, _] = OFFSETS;
     let through = [a[0] + 0.2, a[1] + 3.0, a[2] + 0.01];
     let out = run(&c, &s, &enu_at(&c, 0.3, &[a, through], HEIGHT), NOW, None, CONVERGED);
@@ -785,7 +785,7 @@ fn the_total_drag_and_the_sweet_spot_are_published() {
         surfaces,
         ..scene(&c)
     };
-    let settings = c.advice.settings().unwrap();
+    let settings = c.advice_settings().unwrap();
     let spots = sweet_spots(&s, &settings, &truth, &KEEP, Check::Ellipse).unwrap();
     for (w, spot) in out.advice.wings[1..].iter().zip(&spots) {
         assert_eq!(w.status, WingAdvice::STATUS_OK);

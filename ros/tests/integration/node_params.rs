@@ -160,6 +160,13 @@ fn bad_parameters_are_refused_by_name() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("advice.dy_range"), "{e}");
+    let e = load(&wrap("    advice: {dz_range: [-1.0, 0.0, 1.0]}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("advice.dz_range") && e.contains("must be [min, max], got [-1.0, 0.0, 1.0]"),
+        "{e}"
+    );
     let e = load(&wrap("    aircraft: {left1: {span: -3.0}}\n"))
         .unwrap_err()
         .to_string();
