@@ -23,6 +23,8 @@
 //! messages are built from that report in one place (`publish`), which
 //! alone knows the status codes and where the wire wants NaN.
 
+use std::sync::Arc;
+
 use super::config::{AltitudeSource, NodeConfig, PoseReference};
 use super::flight_path::FlightPath;
 pub use super::flight_path::flight_path_frame;
@@ -32,7 +34,7 @@ use super::msgs::{
 };
 use super::publish;
 use super::report::{CycleReport, Predicted, Totals};
-use super::wing::{Advised, Missing, Present, SpotShape, Wing, WingState};
+use super::wing::{Advised, Invalid, Missing, ModelFailure, NoData, Present, SpotShape, Wing, WingState};
 use formation_drag::advice::{Advice, AdviceError, ValidSettings, WarmStart, advise_from, ratios_from};
 use formation_drag::scene::Scene;
 use formation_drag::solve::Solution;
@@ -205,27 +207,27 @@ fn exclusion(track: &Track, now: Time, config: &NodeConfig) -> Option<Missing> {
     if let Some(r) = &track.pose_rejected
         && !matches!(r.why, InputError::OutOfOrder { .. })
     {
-        return Some(Missing::InvalidInput(format!("pose refused: {}", r.why)));
+        return Some(Missing::InvalidInput(Invalid::PoseRefused(r.why.clone())));
     }
     let Some(p) = &track.pose else {
-        return Some(Missing::NoData("no pose received".into()));
+        return Some(Missing::NoData(NoData::NoPose));
     };
     let a = age(now, p.stamp);
     if a > config.stale_timeout_s {
-        return Some(Missing::Stale(format!(
-            "pose {a:.3} s old, over stale_timeout_s {}",
-            config.stale_timeout_s
-        )));
+        return Some(Missing::Stale {
+            age: a,
+            timeout: config.stale_timeout_s,
+        });
     }
     if let Some(by) = ahead(p.stamp, now, config.stale_timeout_s) {
-        return Some(Missing::InvalidInput(format!("pose {}", InputError::FutureStamp(by))));
+        return Some(Missing::InvalidInput(Invalid::FutureStamp(by)));
     }
     None
 }
 
 /// Unit vectors (aft, starboard) of the leader's flight-path frame, in
 /// the frame its pose is in, or why there is none.
-fn flight_path_axes(leader: &PoseState, config: &NodeConfig) -> Result<([f64; 2], [f64; 2]), LeaderError> {
+fn flight_path_axes(leader: &PoseState, config: &NodeConfig) -> Result<([f64; 2], [f64; 2]), Invalid> {
     let horizontal = |v: [f64; 3]| {
         let n = v[0].hypot(v[1]);
         (n, [v[0] / n, v[1] / n])
@@ -235,7 +237,7 @@ fn flight_path_axes(leader: &PoseState, config: &NodeConfig) -> Result<([f64; 2]
         _ => {
             let (n, d) = horizontal(leader.forward);
             if n < 1e-6 {
-                return Err(LeaderError::NoHeading);
+                return Err(Invalid::NoHeading);
             }
             d
         }
@@ -277,20 +279,6 @@ fn offset(p: &PoseState, leader: &PoseState, axes: ([f64; 2], [f64; 2]), config:
     }
 }
 
-/// Why the leader cannot be placed this cycle: its formation then has no
-/// frame (its `Display` is the message its wing says it with).
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-enum LeaderError {
-    /// Too slow for a heading from its velocity, and its body x axis
-    /// vertical.
-    #[error("the leader points vertically: no heading")]
-    NoHeading,
-    /// Its pose refused for the height (altitude from the pose: not above
-    /// `ground_elevation`).
-    #[error("pose refused: {0}")]
-    PoseRefused(InputError),
-}
-
 /// Why the leader's height above ground is unknown, its range being used:
 /// ground effect is then left out (its `Display` is the note its wing
 /// says it with).
@@ -310,11 +298,7 @@ enum NoHeight {
 
 /// The leader's height above ground, m, with why it is unknown when it is
 /// to be used; an error when the pose it is taken from is below ground.
-fn leader_height(
-    track: &Track,
-    now: Time,
-    config: &NodeConfig,
-) -> Result<(Option<f64>, Option<NoHeight>), LeaderError> {
+fn leader_height(track: &Track, now: Time, config: &NodeConfig) -> Result<(Option<f64>, Option<NoHeight>), Invalid> {
     match config.altitude_source {
         AltitudeSource::None => Ok((None, None)),
         AltitudeSource::PoseZ => {
@@ -323,7 +307,7 @@ fn leader_height(
             if h > 0.0 {
                 Ok((Some(h), None))
             } else {
-                Err(LeaderError::PoseRefused(InputError::BelowGround(-h)))
+                Err(Invalid::PoseRefused(InputError::BelowGround(-h)))
             }
         }
         AltitudeSource::Range => {
@@ -490,7 +474,7 @@ pub fn run(
         optimiser,
         lead: ids.iter().position(|id| *id == config.leader).unwrap_or(0),
     };
-    let mut wings = vec![Wing::missing(Missing::NoData(String::new())); ids.len()];
+    let mut wings = vec![Wing::missing(Missing::NoData(NoData::NotYet)); ids.len()];
     let mut state = CycleState {
         warm: None,
         latest: previous.and_then(|p| p.latest.clone()),
@@ -536,9 +520,9 @@ fn place_leader(setup: &Setup, inputs: &Inputs, now: Time) -> Result<Leader, Mis
     } else if let Some(why) = exclusion(t, now, config) {
         return Err(why);
     } else {
-        t.pose.ok_or(Missing::NoData("no pose received".into()))?
+        t.pose.ok_or(Missing::NoData(NoData::NoPose))?
     };
-    let invalid = |e: LeaderError| Missing::InvalidInput(e.to_string());
+    let invalid = Missing::InvalidInput;
     let axes = flight_path_axes(&pose, config).map_err(invalid)?;
     let (height, no_height) = leader_height(t, now, config).map_err(invalid)?;
     Ok(Leader {
@@ -632,7 +616,10 @@ fn members_at(
         let o = offset(&aligned(&p, instant, config), leader, axes, config);
         if !o.iter().all(|v| v.abs() <= reach) {
             // Beyond any formation: left out, and says where it is.
-            let why = format!("{:.3e} m from the leader, beyond {MAX_OFFSET_SPANS} spans", norm(o));
+            let why = Invalid::OutOfReach {
+                distance: norm(o),
+                spans: MAX_OFFSET_SPANS,
+            };
             wings[i] = Wing::missing(Missing::InvalidInput(why));
             continue;
         }
@@ -650,8 +637,10 @@ fn wait_for_leader(config: &NodeConfig, lead: usize, wings: &mut [Wing], why: Mi
         *w = if i == lead {
             Wing::missing(why.clone())
         } else {
-            let wait = format!("waiting for the leader {}: {}", config.leader, why.message());
-            Wing::missing(Missing::Waiting(wait))
+            Wing::missing(Missing::Waiting {
+                leader: config.leader.clone(),
+                why: Box::new(why.clone()),
+            })
         };
     }
 }
@@ -715,15 +704,16 @@ fn model(
         match culprit(&e, &observed.members, ids) {
             Some(k) if k > 0 => {
                 let m = observed.members.remove(k);
-                wings[m.index] = Wing::missing(Missing::ModelFailed(format!("left out: {e}")));
+                wings[m.index] = Wing::missing(Missing::ModelFailed(ModelFailure::LeftOut(Arc::new(e))));
             }
             Some(_) if observed.height.is_some() => {
                 observed.height = None;
                 observed.notes.push(format!("ground effect left out: {e}"));
             }
             _ => {
+                let e = Arc::new(e);
                 for m in &observed.members {
-                    wings[m.index].state = WingState::Excluded(Missing::ModelFailed(format!("the model failed: {e}")));
+                    wings[m.index].state = WingState::Excluded(Missing::ModelFailed(ModelFailure::Failed(e.clone())));
                 }
                 return Modelled {
                     observed,

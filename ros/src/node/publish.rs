@@ -189,10 +189,10 @@ fn status(state: &WingState) -> u8 {
 fn missing_status(why: &Missing) -> u8 {
     match why {
         Missing::NoData(_) => WingAdvice::STATUS_NO_DATA,
-        Missing::Stale(_) => WingAdvice::STATUS_STALE,
+        Missing::Stale { .. } => WingAdvice::STATUS_STALE,
         Missing::InvalidInput(_) => WingAdvice::STATUS_INVALID_INPUT,
         Missing::ModelFailed(_) => WingAdvice::STATUS_MODEL_FAILED,
-        Missing::Waiting(_) => WingAdvice::STATUS_WAITING,
+        Missing::Waiting { .. } => WingAdvice::STATUS_WAITING,
     }
 }
 
@@ -369,14 +369,14 @@ fn inputs_status(id: &str, t: &Track, w: &Wing, now: Time) -> DiagnosticStatus {
 /// is `message`), its track `t`, and whether its height was clamped.
 fn inputs_level(w: &Wing, t: &Track, clamped: bool, message: &str) -> u8 {
     match &w.state {
-        WingState::Excluded(Missing::Stale(_) | Missing::NoData(_)) => DiagnosticStatus::STALE,
+        WingState::Excluded(Missing::Stale { .. } | Missing::NoData(_)) => DiagnosticStatus::STALE,
         WingState::Excluded(Missing::InvalidInput(_) | Missing::ModelFailed(_)) => DiagnosticStatus::ERROR,
         // A refused sample the aircraft goes on without (an out-of-order
         // pose, a refused height) is a warning.
         _ if t.pose_rejected.is_some() || t.height_rejected.is_some() || clamped => DiagnosticStatus::WARN,
         // The optimiser's normal states, whose message says how it is
         // getting on.
-        WingState::Excluded(Missing::Waiting(_)) | WingState::Trailer { advice: None, .. } => DiagnosticStatus::OK,
+        WingState::Excluded(Missing::Waiting { .. }) | WingState::Trailer { advice: None, .. } => DiagnosticStatus::OK,
         WingState::Trailer { advice: Some(a), .. } if a.settling() => DiagnosticStatus::OK,
         _ if !message.is_empty() => DiagnosticStatus::WARN,
         _ => DiagnosticStatus::OK,

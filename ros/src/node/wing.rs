@@ -8,40 +8,92 @@
 //! Offsets are from the leader's root quarter chord, in metres, in the
 //! leader's flight-path frame: x aft, y starboard, z up.
 
-use formation_drag::advice::AdviceStatus;
+use std::sync::Arc;
+
+use formation_drag::advice::{AdviceError, AdviceStatus};
 use formation_drag::solve::Solution;
 
+use super::inputs::InputError;
 use super::sweet_spot::{KEEP, Spot};
 
-/// Why a wing's numbers are missing this cycle, with the message that says
-/// why (the status each is published with: [`super::publish`]).
-#[derive(Clone, Debug, PartialEq)]
+/// Why a wing's numbers are missing this cycle; its `Display` is the
+/// message the wing says it with, its class the status it is published
+/// with ([`super::publish`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub(super) enum Missing {
-    /// No input received yet, or no numbers for it yet (the message empty,
-    /// or naming what is missing).
-    NoData(String),
-    /// The newest input is older than `stale_timeout_s`.
-    Stale(String),
+    /// No input received yet, or no numbers for it yet.
+    #[error("{0}")]
+    NoData(NoData),
+    /// The newest pose is older than `stale_timeout_s`.
+    #[error("pose {age:.3} s old, over stale_timeout_s {timeout}")]
+    Stale {
+        /// The pose's age at the cycle, s.
+        age: f64,
+        /// The node's `stale_timeout_s`.
+        timeout: f64,
+    },
     /// An input refused, or a position no formation has.
-    InvalidInput(String),
+    #[error("{0}")]
+    InvalidInput(Invalid),
     /// The model failed with the wing in it.
-    ModelFailed(String),
+    #[error("{0}")]
+    ModelFailed(ModelFailure),
     /// Nothing failed: the formation this wing flies in cannot be modelled
-    /// yet (no leader).
-    Waiting(String),
+    /// yet, as its leader cannot be placed.
+    #[error("waiting for the leader {leader}: {why}")]
+    Waiting {
+        /// The leader's id.
+        leader: String,
+        /// Why the leader cannot be placed.
+        why: Box<Missing>,
+    },
 }
 
-impl Missing {
-    /// Why, as the wing's message says it.
-    pub(super) fn message(&self) -> &str {
-        match self {
-            Missing::NoData(m)
-            | Missing::Stale(m)
-            | Missing::InvalidInput(m)
-            | Missing::ModelFailed(m)
-            | Missing::Waiting(m) => m,
-        }
-    }
+/// Why there are no numbers for a wing (yet).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub(super) enum NoData {
+    /// Not reached yet by this cycle's stages (no message).
+    #[error("")]
+    NotYet,
+    /// No pose of it has arrived.
+    #[error("no pose received")]
+    NoPose,
+}
+
+/// An input the cycle cannot use, or a placement no formation has.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub(super) enum Invalid {
+    /// Its newest pose was refused (not for its order: an out-of-order
+    /// pose is dropped and the newer one used).
+    #[error("pose refused: {0}")]
+    PoseRefused(InputError),
+    /// Its pose is stamped ahead of the cycle by this many seconds.
+    #[error("pose {}", InputError::FutureStamp(*.0))]
+    FutureStamp(f64),
+    /// The leader is too slow for a heading from its velocity, and its body
+    /// x axis vertical: its formation has no frame.
+    #[error("the leader points vertically: no heading")]
+    NoHeading,
+    /// A trailer this far from the leader, m: beyond any formation.
+    #[error("{distance:.3e} m from the leader, beyond {spans} spans")]
+    OutOfReach {
+        /// Its distance from the leader, m.
+        distance: f64,
+        /// The reach of a formation, leader spans.
+        spans: f64,
+    },
+}
+
+/// How the model failed with a wing in it.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub(super) enum ModelFailure {
+    /// The wing was left out of the formation's model because of this
+    /// failure (the others are modelled without it).
+    #[error("left out: {0}")]
+    LeftOut(Arc<AdviceError>),
+    /// The formation's model failed as a whole.
+    #[error("the model failed: {0}")]
+    Failed(Arc<AdviceError>),
 }
 
 /// One wing in one cycle.
@@ -68,7 +120,7 @@ impl Wing {
     /// or how its recommendation is getting on (empty: nothing to say).
     pub(super) fn message(&self) -> String {
         match &self.state {
-            WingState::Excluded(why) => why.message().to_owned(),
+            WingState::Excluded(why) => why.to_string(),
             WingState::Leader { notes, .. } => notes.join("; "),
             WingState::Trailer { advice: None, .. } => {
                 "waiting for the optimiser's first recommendation for this formation".into()
@@ -217,5 +269,44 @@ impl SpotShape {
             angle: long[1].atan2(long[0]),
             semi,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reasons read as the wire's `message` spells them (an operator's
+    /// `ros2 topic echo` and the golden bags hold these words).
+    #[test]
+    fn reasons_say_what_the_wire_says() {
+        let stale = Missing::Stale {
+            age: 0.61249,
+            timeout: 0.5,
+        };
+        assert_eq!(stale.to_string(), "pose 0.612 s old, over stale_timeout_s 0.5");
+        let ahead = Missing::InvalidInput(Invalid::FutureStamp(2.0));
+        assert_eq!(
+            ahead.to_string(),
+            "pose stamped 2.000 s ahead of the node's clock (a wall stamp under sim time, or the reverse?)"
+        );
+        let far = Invalid::OutOfReach {
+            distance: 1.25e6,
+            spans: 1000.0,
+        };
+        assert_eq!(far.to_string(), "1.250e6 m from the leader, beyond 1000 spans");
+        let refused = Invalid::PoseRefused(InputError::BelowGround(3.0));
+        let waiting = Missing::Waiting {
+            leader: "lead".into(),
+            why: Box::new(Missing::InvalidInput(refused.clone())),
+        };
+        assert_eq!(
+            waiting.to_string(),
+            format!(
+                "waiting for the leader lead: pose refused: {}",
+                InputError::BelowGround(3.0)
+            )
+        );
+        assert_eq!(Missing::NoData(NoData::NotYet).to_string(), "");
     }
 }
