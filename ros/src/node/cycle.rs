@@ -443,7 +443,6 @@ impl CycleReport {
         };
         CycleReport {
             wings,
-            lead: setup.lead,
             stamp,
             path,
             totals,

@@ -9,7 +9,7 @@
 //! ENU (REP 103), in `world_frame` without a `_ned` suffix.
 
 use super::config::NodeConfig;
-use super::msgs::{PoseStamped, Quaternion, Time, WingAdvice};
+use super::msgs::{PoseStamped, Quaternion, Time};
 
 /// The frame id of the offsets: the leader's flight-path frame.
 pub fn flight_path_frame(config: &NodeConfig) -> String {
@@ -44,34 +44,22 @@ impl FlightPath {
     }
 }
 
-/// Whether a trailer's recommendation is settled: an optimum, converged
-/// or on a bound of the allowed offsets (not one trust-region step on the
-/// way to one, nor the best point of an optimiser that stopped).
-pub fn is_settled(status: u8) -> bool {
-    matches!(status, WingAdvice::STATUS_OK | WingAdvice::STATUS_AT_BOUND)
-}
-
 /// The world frame the node's world outputs are in: `world_frame`, ENU.
 pub fn world_frame(config: &NodeConfig) -> &str {
     config.world_frame.strip_suffix("_ned").unwrap_or(&config.world_frame)
 }
 
-/// Where trailer `w` is advised to fly: the offset it is advised (its
-/// `dx` now, the recommended `dy`, `dz`) in the world, level, heading
-/// with the leader, stamped with the poses `path` was placed from;
-/// `None` for the leader, and while its recommendation is not settled (an
-/// optimum: converged, or on a bound of the allowed offsets).
-pub fn setpoint(path: &FlightPath, w: &WingAdvice, leader: bool, config: &NodeConfig) -> Option<PoseStamped> {
-    let offset = [w.dx, w.recommended_dy, w.recommended_dz];
-    if leader || !is_settled(w.status) || !offset.iter().all(|v| v.is_finite()) {
-        return None;
-    }
-    Some(PoseStamped::new(
+/// The setpoint of a trailer advised to fly at `offset` (aft, starboard,
+/// up, m: [`super::wing::Wing::settled_target`]): that offset in the
+/// world, level, heading along the flight path, stamped at the poses'
+/// instant.
+pub fn setpoint(path: &FlightPath, offset: [f64; 3], config: &NodeConfig) -> PoseStamped {
+    PoseStamped::new(
         world_frame(config),
         path.stamp,
         path.to_world(offset),
         Quaternion::from_yaw(path.yaw()),
-    ))
+    )
 }
 
 #[cfg(test)]
@@ -104,14 +92,7 @@ mod tests {
             world_frame: "earth_ned".into(),
             ..NodeConfig::default()
         };
-        let mut w = WingAdvice {
-            status: WingAdvice::STATUS_AT_BOUND,
-            dx: 11.0,
-            recommended_dy: 8.0,
-            recommended_dz: 1.0,
-            ..WingAdvice::default()
-        };
-        let s = setpoint(&path, &w, false, &c).unwrap();
+        let s = setpoint(&path, [11.0, 8.0, 1.0], &c);
         assert_eq!(s.header.frame_id, "earth");
         assert_eq!(s.header.stamp, path.stamp);
         assert_eq!(
@@ -120,18 +101,5 @@ mod tests {
         );
         let h = std::f64::consts::FRAC_PI_4;
         assert!((s.pose.orientation.z - h.sin()).abs() < 1e-15 && (s.pose.orientation.w - h.cos()).abs() < 1e-15);
-        assert_eq!(setpoint(&path, &w, true, &c), None);
-        for status in [
-            WingAdvice::STATUS_TRUST_REGION,
-            WingAdvice::STATUS_NOT_CONVERGED,
-            WingAdvice::STATUS_SETTLING,
-            WingAdvice::STATUS_WAITING,
-        ] {
-            w.status = status;
-            assert_eq!(setpoint(&path, &w, false, &c), None);
-        }
-        w.status = WingAdvice::STATUS_OK;
-        w.recommended_dz = f64::NAN;
-        assert_eq!(setpoint(&path, &w, false, &c), None);
     }
 }

@@ -56,8 +56,8 @@ pub(super) fn messages(config: &NodeConfig, inputs: &Inputs, now: Time, report: 
         .zip(&report.wings)
         .map(|(id, w)| wing_advice(id, w))
         .collect();
-    let setpoints = (wings.iter().enumerate())
-        .map(|(i, w)| report.path.and_then(|p| setpoint(&p, w, i == report.lead, config)))
+    let setpoints = (report.wings.iter())
+        .map(|w| (report.path.zip(w.settled_target())).map(|(p, target)| setpoint(&p, target, config)))
         .collect();
     let offsets = wings
         .iter()

@@ -14,8 +14,6 @@ use super::wing::Wing;
 pub(super) struct CycleReport {
     /// Each aircraft's wing, in `aircraft_ids` order.
     pub(super) wings: Vec<Wing>,
-    /// The leader's index into `wings`.
-    pub(super) lead: usize,
     /// The newest stamp among the inputs the model used (zero: no model).
     pub(super) stamp: Time,
     /// With world poses, where the leader's flight-path frame is (none when

@@ -129,6 +129,20 @@ impl Wing {
         }
     }
 
+    /// Where it is advised to fly (its x offset now, the recommended y and
+    /// z, m), once its recommendation is settled: an optimum, converged or
+    /// on a bound of the allowed offsets (not a trust-region step on the
+    /// way to one, nor the best point of an optimiser that stopped). None
+    /// for the leader, which is advised to fly where it is.
+    pub(super) fn settled_target(&self) -> Option<[f64; 3]> {
+        let WingState::Trailer { now, advice: Some(a) } = &self.state else {
+            return None;
+        };
+        let settled = matches!(a.status, AdviceStatus::Converged | AdviceStatus::AtBound);
+        let target = [now.offset[0], a.recommended[0], a.recommended[1]];
+        (settled && target.iter().all(|v| v.is_finite())).then_some(target)
+    }
+
     /// Its figures where it is now, once the model has given them.
     pub(super) fn present(&self) -> Option<&Present> {
         match &self.state {
@@ -308,5 +322,61 @@ mod tests {
             )
         );
         assert_eq!(Missing::NoData(NoData::NotYet).to_string(), "");
+    }
+
+    /// A trailer 11 m aft, advised 8 m starboard and 1 m up.
+    fn advised(status: AdviceStatus, recommended: [f64; 2]) -> Wing {
+        let now = Present {
+            offset: [11.0, 7.0, 0.5],
+            drag_ratio: Some(0.8),
+            cl: 0.5,
+            alpha_deg: 4.0,
+            roll_moment: 0.0,
+            aileron_deg: 0.0,
+            total_drag_ratio: None,
+            height: None,
+        };
+        let advice = Advised {
+            recommended,
+            drag_ratio: 0.7,
+            total_drag_ratio: None,
+            status,
+            moved: None,
+            sweet: None,
+        };
+        Wing {
+            input_age: Some(0.0),
+            state: WingState::Trailer {
+                now,
+                advice: Some(advice),
+            },
+        }
+    }
+
+    /// Only an optimum is a setpoint: converged, or on a bound.
+    #[test]
+    fn only_a_settled_recommendation_is_a_target() {
+        for status in [AdviceStatus::Converged, AdviceStatus::AtBound] {
+            assert_eq!(advised(status, [8.0, 1.0]).settled_target(), Some([11.0, 8.0, 1.0]));
+        }
+        for status in [
+            AdviceStatus::TrustRegion,
+            AdviceStatus::NotConverged,
+            AdviceStatus::Stalled,
+            AdviceStatus::Infeasible,
+            AdviceStatus::NumericalFailure,
+        ] {
+            assert_eq!(advised(status, [8.0, 1.0]).settled_target(), None, "{status:?}");
+        }
+        assert_eq!(advised(AdviceStatus::Converged, [8.0, f64::NAN]).settled_target(), None);
+        let leader = Wing {
+            input_age: None,
+            state: WingState::Leader {
+                now: None,
+                notes: vec![],
+            },
+        };
+        assert_eq!(leader.settled_target(), None);
+        assert_eq!(Wing::missing(Missing::NoData(NoData::NoPose)).settled_target(), None);
     }
 }
