@@ -6,9 +6,9 @@
 //! (one trimmed evaluation of the optimiser's model, warm-started), and
 //! reports the optimiser's latest recommendation beside it. The optimiser
 //! runs either inside the cycle, a fixed number of iterations per cycle
-//! from its own state ([`Optimiser::Inline`]: simulated time and bag
+//! from its own state ([`Optimizer::Inline`]: simulated time and bag
 //! replay, so that the output is a function of the inputs), or beside it
-//! ([`Optimiser::Beside`]: the live node's background task, whose latest
+//! ([`Optimizer::Beside`]: the live node's background task, whose latest
 //! result the cycle is handed), so that the ratios never wait for it.
 //!
 //! Offsets are from the leader's root quarter chord, in metres, in the
@@ -43,7 +43,7 @@ use super::sweet_spot::{Spot, moved, spots};
 
 /// Where a cycle's recommendation comes from.
 #[derive(Clone, Copy, Debug)]
-pub enum Optimiser<'a> {
+pub enum Optimizer<'a> {
     /// The cycle runs the optimiser's next `iterations` SQP iterations
     /// itself, after the ratios, going on from the previous cycle's state.
     Inline {
@@ -419,7 +419,7 @@ struct Setup<'a> {
     /// The optimiser's settings.
     settings: &'a ValidSettings,
     /// Where the recommendation comes from.
-    optimiser: Optimiser<'a>,
+    optimiser: Optimizer<'a>,
     /// The leader's index into `aircraft_ids`.
     lead: usize,
 }
@@ -464,7 +464,7 @@ pub fn run(
     inputs: &Inputs,
     now: Time,
     previous: Option<&CycleState>,
-    optimiser: Optimiser,
+    optimiser: Optimizer,
 ) -> CycleOutput {
     let ids = &config.aircraft_ids;
     let setup = Setup {
@@ -481,8 +481,8 @@ pub fn run(
     let warm = previous.and_then(|p| p.warm.as_ref());
     let mut modelled = observe(&setup, inputs, now, &mut wings).map(|o| model(&setup, o, warm, &mut wings, &mut state));
     let recommendation = match optimiser {
-        Optimiser::Inline { .. } => state.latest.as_ref(),
-        Optimiser::Beside(r) => r,
+        Optimizer::Inline { .. } => state.latest.as_ref(),
+        Optimizer::Beside(r) => r,
     };
     let totals = modelled
         .as_ref()
@@ -736,13 +736,13 @@ fn solve(
 ) -> Result<Solution, AdviceError> {
     let settings = setup.settings;
     let (now_solution, w) = match setup.optimiser {
-        Optimiser::Inline { iterations } => advise_from(scene, &settings.step(iterations), warm).map(|(a, w)| {
+        Optimizer::Inline { iterations } => advise_from(scene, &settings.step(iterations), warm).map(|(a, w)| {
             let now = a.now.clone();
             let last = state.latest.take();
             state.latest = Some(Recommendation::new(stamp, a, scene, settings, last.as_ref()));
             (now, w)
         })?,
-        Optimiser::Beside(_) => ratios_from(scene, settings, warm)?,
+        Optimizer::Beside(_) => ratios_from(scene, settings, warm)?,
     };
     state.warm = Some(w);
     Ok(now_solution)

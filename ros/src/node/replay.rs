@@ -169,7 +169,7 @@ pub fn replay<E: From<BagError>>(
         clock = t;
         progress(summary.messages);
         if ticker.due(t as i64, period) {
-            let inline = cycle::Optimiser::Inline {
+            let inline = cycle::Optimizer::Inline {
                 iterations: config.optimizer.iterations_per_cycle,
             };
             let mut out = cycle::run(config, settings, &inputs, now, state.as_ref(), inline);

@@ -724,9 +724,9 @@ impl Ticks {
         let beside = background.then(|| (settings.clone(), iterations));
         let out = self.worker.run(move || {
             let optimiser = if background {
-                cycle::Optimiser::Beside(latest.as_ref())
+                cycle::Optimizer::Beside(latest.as_ref())
             } else {
-                cycle::Optimiser::Inline { iterations }
+                cycle::Optimizer::Inline { iterations }
             };
             cycle::run(&config, &settings, &snapshot, now, previous.as_ref(), optimiser)
         });

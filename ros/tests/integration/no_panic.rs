@@ -9,7 +9,7 @@
 use crate::hostile::{cases, number};
 use formation_drag_ros::bag::cdr::decode;
 use formation_drag_ros::node::config::NodeConfig;
-use formation_drag_ros::node::cycle::{Optimiser, run};
+use formation_drag_ros::node::cycle::{Optimizer, run};
 use formation_drag_ros::node::inputs::{InputMsg, Inputs};
 use formation_drag_ros::node::msgs::{
     Clock, Header, Odometry, Point, PoseStamped, Quaternion, Range, TfMessage, Time, Transform, TransformStamped,
@@ -82,7 +82,7 @@ proptest! {
         };
         inputs.apply(0, (&InputMsg::Range(range), None), now, (&c, &TfBuffer::default()));
         let settings = c.advice_settings().unwrap();
-        let out = run(&c, &settings, &inputs, now, None, Optimiser::Inline { iterations: 3 });
+        let out = run(&c, &settings, &inputs, now, None, Optimizer::Inline { iterations: 3 });
         prop_assert_eq!(out.advice.wings.len(), 3);
     }
 
@@ -114,7 +114,7 @@ proptest! {
         let mut inputs = Inputs::new(&c);
         inputs.apply(0, (&InputMsg::Pose(pose), None), now, (&c, &tf));
         let settings = c.advice_settings().unwrap();
-        let out = run(&c, &settings, &inputs, now, None, Optimiser::Inline { iterations: 1 });
+        let out = run(&c, &settings, &inputs, now, None, Optimizer::Inline { iterations: 1 });
         prop_assert_eq!(out.advice.wings.len(), 2);
     }
 }

@@ -8,7 +8,7 @@ use formation_drag::advice::advise;
 use formation_drag::scene::{Scene, Trim};
 use formation_drag::solve::TrimRotation;
 use formation_drag_ros::node::config::{AltitudeSource, NodeConfig, PoseReference, PoseSource};
-use formation_drag_ros::node::cycle::{CycleState, Optimiser, Recommendation, run};
+use formation_drag_ros::node::cycle::{CycleState, Optimizer, Recommendation, run};
 use formation_drag_ros::node::inputs::Inputs;
 use formation_drag_ros::node::msgs::{
     Header, Odometry, Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, Range, Time, WingAdvice,
@@ -18,7 +18,7 @@ const NOW: Time = Time { sec: 100, nanosec: 0 };
 
 /// The optimiser run inline to convergence within one cycle, so that a
 /// cycle's recommendation is the library's advice.
-const CONVERGED: Optimiser = Optimiser::Inline { iterations: usize::MAX };
+const CONVERGED: Optimizer = Optimizer::Inline { iterations: usize::MAX };
 
 /// A small, quick formation: three AR 10 wings of 12 strips.
 fn config() -> NodeConfig {
@@ -394,7 +394,7 @@ fn ratios_do_not_wait_for_the_optimiser() {
     let c = config();
     let s = c.advice_settings().unwrap();
     let truth = direct(&c, Some(HEIGHT));
-    let out = run(&c, &s, &enu_inputs(&c, 0.3), NOW, None, Optimiser::Beside(None));
+    let out = run(&c, &s, &enu_inputs(&c, 0.3), NOW, None, Optimizer::Beside(None));
     let w = &out.advice.wings;
     assert!((w[0].drag_ratio - truth.now.aircraft[0].cd_ratio.unwrap()).abs() < 1e-9);
     for (k, t) in truth.trailers.iter().enumerate() {
@@ -439,7 +439,7 @@ fn a_recommendation_of_earlier_poses_comes_with_its_age() {
         &enu_inputs(&c, 0.3),
         NOW,
         None,
-        Optimiser::Beside(Some(&earlier)),
+        Optimizer::Beside(Some(&earlier)),
     );
     assert!((out.advice.recommendation_age - 0.5).abs() < 1e-12);
     assert_eq!(out.advice.recommendation_stamp, earlier.stamp);
@@ -466,7 +466,7 @@ fn an_inline_budget_spreads_the_optimisation_over_cycles() {
         let mut state: Option<CycleState> = None;
         let mut outs = Vec::new();
         for _ in 0..n {
-            let mut out = run(&c, &s, &inputs, NOW, state.as_ref(), Optimiser::Inline { iterations });
+            let mut out = run(&c, &s, &inputs, NOW, state.as_ref(), Optimizer::Inline { iterations });
             state = Some(std::mem::take(&mut out.state));
             outs.push(out);
         }
