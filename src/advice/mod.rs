@@ -198,7 +198,7 @@ pub struct WarmStart {
     /// The quasi-Newton matrix of each optimisation (one for the formation
     /// objective, one per trailer for their own), and the update the
     /// formation objective's still owes for its last step (see [`sqp`]).
-    hessians: Vec<Vec<Vec<f64>>>,
+    hessians: Vec<DMatrix<f64>>,
     owed: Vec<Option<Secant>>,
     /// Every surface's position at the recommendation: the owed updates
     /// are made only where the next advice starts at that same placement
@@ -532,7 +532,7 @@ impl Model<'_> {
 
     /// The Jacobian of [`Model::constraints`] over the offsets of `movers`
     /// (indices into the trailers), given the roll derivatives.
-    fn constraint_jacobian(&self, x: &[f64], roll: &DMatrix<f64>, movers: &[usize]) -> Vec<Vec<f64>> {
+    fn constraint_jacobian(&self, x: &[f64], roll: &DMatrix<f64>, movers: &[usize]) -> DMatrix<f64> {
         let p = self.pivots_at(x);
         let (pairs, s2) = self.pairs();
         let mut jac: Vec<Vec<f64>> = pairs
@@ -550,7 +550,7 @@ impl Model<'_> {
                 jac.push(row.iter().map(|r| -r).collect());
             }
         }
-        jac
+        DMatrix::from_fn(jac.len(), 2 * movers.len(), |i, j| jac[i][j])
     }
 }
 
@@ -767,7 +767,7 @@ pub fn advise_from(
         step_tolerance: settings.tolerance * span,
         ..SqpSettings::default()
     };
-    let hessian = |k: usize| warm.and_then(|w| w.hessians.get(k)).map(Vec::as_slice);
+    let hessian = |k: usize| warm.and_then(|w| w.hessians.get(k));
     let owed = |k: usize| warm.and_then(|w| w.owed.get(k).cloned().flatten());
     // Warm, the optimiser goes on from the previous recommendation (within
     // this cycle's bounds), so that a few iterations per cycle track the
@@ -832,7 +832,7 @@ pub fn advise_from(
         }
         Objective::Own => {
             hessians = (0..trailers.len())
-                .map(|k| hessian(k).map_or(Vec::new(), <[_]>::to_vec))
+                .map(|k| hessian(k).cloned().unwrap_or_else(|| DMatrix::zeros(0, 0)))
                 .collect();
             // Each turn changes the others' problems: no update is owed
             // from one turn to the next (see `sqp`).
@@ -840,7 +840,7 @@ pub fn advise_from(
                 let before = x.clone();
                 for k in 0..trailers.len() {
                     let own = (&[k][..], Minimised::Aircraft(trailers[k]));
-                    let start = (Some(&hessians[k][..]), None);
+                    let start = (Some(&hessians[k]), None);
                     let r = run(&mut model, &x, own, (&lower, &upper), start, &sqp)?;
                     statuses[k] = r.status;
                     x = r.x_full;
@@ -1089,7 +1089,7 @@ fn report(
 struct Run {
     x_full: Vec<f64>,
     status: SqpStatus,
-    hessian: Vec<Vec<f64>>,
+    hessian: DMatrix<f64>,
     owed: Option<Secant>,
 }
 
@@ -1102,7 +1102,7 @@ fn run(
     x: &[f64],
     (movers, of): (&[usize], Minimised),
     (lower, upper): (&[f64], &[f64]),
-    (hessian, owed): (Option<&[Vec<f64>]>, Option<Secant>),
+    (hessian, owed): (Option<&DMatrix<f64>>, Option<Secant>),
     s: &SqpSettings,
 ) -> Result<Run, SolveError> {
     let pick = |v: &[f64]| movers.iter().flat_map(|&t| pair(v, t)).collect::<Vec<f64>>();

@@ -25,6 +25,7 @@
 
 use clarabel::algebra::{BlockConcatenate, CscMatrix, MatrixMathMut};
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
+use nalgebra::DMatrix;
 
 /// Powell's damping: the BFGS update is damped when `sᵀy` falls below
 /// this fraction of `sᵀBs`, to keep `B` positive definite (Nocedal and
@@ -132,14 +133,15 @@ pub struct SqpResult {
     pub evaluations: usize,
     pub status: SqpStatus,
     /// The quasi-Newton matrix at the end, to start a nearby run from.
-    pub hessian: Vec<Vec<f64>>,
+    pub hessian: DMatrix<f64>,
     /// The update of `hessian` still owed for the last step, when the run
     /// stopped on its iteration limit right after it.
     pub owed: Option<Secant>,
 }
 
-/// `∇f` and the Jacobian of `g`, one row per constraint.
-pub type Derivatives = (Vec<f64>, Vec<Vec<f64>>);
+/// `∇f` and the Jacobian of `g`, one row per constraint (a matrix of no
+/// rows without constraints).
+pub type Derivatives = (Vec<f64>, DMatrix<f64>);
 
 struct Counted<'a, P: Problem> {
     p: &'a mut P,
@@ -155,23 +157,23 @@ impl<P: Problem> Counted<'_, P> {
 
 /// Solves the QP subproblem: the step and the constraints' multipliers.
 fn qp_step(
-    b: &[Vec<f64>],
+    b: &DMatrix<f64>,
     grad: &[f64],
     g: &[f64],
-    jac: &[Vec<f64>],
+    jac: &DMatrix<f64>,
     lo: &[f64],
     hi: &[f64],
 ) -> Result<(Vec<f64>, Vec<f64>), QpFailure> {
     let (n, m) = (grad.len(), g.len());
     // P: the upper triangle of B.
-    let p = CscMatrix::from(b).to_triu();
+    let p = csc(b).to_triu();
     // A p ≤ c: the constraints' rows, then p ≤ hi, then −p ≤ −lo.
     let mut minus = CscMatrix::identity(n);
     minus.negate();
     let bounds = CscMatrix::vcat(&CscMatrix::identity(n), &minus);
     let a = match m {
         0 => bounds,
-        _ => bounds.and_then(|b| CscMatrix::vcat(&CscMatrix::from(jac), &b)),
+        _ => bounds.and_then(|b| CscMatrix::vcat(&csc(jac), &b)),
     }
     .map_err(|_| QpFailure::Numerical)?;
     let mut c: Vec<f64> = g.iter().map(|v| -v).collect();
@@ -193,6 +195,12 @@ fn qp_step(
     }
 }
 
+/// `m` as clarabel's compressed sparse columns, its zeros left out.
+fn csc(m: &DMatrix<f64>) -> CscMatrix {
+    let rows: Vec<Vec<f64>> = m.row_iter().map(|r| r.iter().copied().collect()).collect();
+    CscMatrix::from(&rows)
+}
+
 /// `v` within `[lo, hi]`; `hi` when the bounds cross (they never should:
 /// the caller's bounds are checked, but a panic must not be the answer).
 fn clip(v: f64, lo: f64, hi: f64) -> f64 {
@@ -209,7 +217,7 @@ pub fn minimize<P: Problem>(
     p: &mut P,
     x0: &[f64],
     bounds: (&[f64], &[f64]),
-    hessian: Option<&[Vec<f64>]>,
+    hessian: Option<&DMatrix<f64>>,
     s: &SqpSettings,
 ) -> Result<SqpResult, P::Error> {
     minimize_owed(p, x0, bounds, (hessian, None), s)
@@ -224,20 +232,15 @@ pub fn minimize_owed<P: Problem>(
     p: &mut P,
     x0: &[f64],
     (lower, upper): (&[f64], &[f64]),
-    (hessian, owed): (Option<&[Vec<f64>]>, Option<&Secant>),
+    (hessian, owed): (Option<&DMatrix<f64>>, Option<&Secant>),
     s: &SqpSettings,
 ) -> Result<SqpResult, P::Error> {
     let n = p.dim();
     let mut c = Counted { p, count: 0 };
     let x: Vec<f64> = (0..n).map(|i| clip(x0[i], lower[i], upper[i])).collect();
     let (f, g) = c.eval(&x)?;
-    let start = hessian.filter(|h| h.len() == n && h.iter().all(|r| r.len() == n));
-    let b: Vec<Vec<f64>> = match start {
-        Some(h) => h.to_vec(),
-        None => (0..n)
-            .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
-            .collect(),
-    };
+    let start = hessian.filter(|h| h.shape() == (n, n));
+    let b = start.cloned().unwrap_or_else(|| DMatrix::identity(n, n));
     // An update owed by a run of another size, or without its matrix, is
     // dropped.
     let owed = owed.filter(|o| start.is_some() && o.x.len() == n);
@@ -261,29 +264,29 @@ struct Iterate {
     x: Vec<f64>,
     f: f64,
     g: Vec<f64>,
-    b: Vec<Vec<f64>>,
+    b: DMatrix<f64>,
     owed: Option<Secant>,
 }
 
 /// `∇f + Jᵀλ`: the Lagrangian's gradient.
-fn lagrangian(grad: &[f64], jac: &[Vec<f64>], lambda: &[f64]) -> Vec<f64> {
+fn lagrangian(grad: &[f64], jac: &DMatrix<f64>, lambda: &[f64]) -> Vec<f64> {
     (0..grad.len())
-        .map(|i| grad[i] + jac.iter().zip(lambda).map(|(row, l)| l * row[i]).sum::<f64>())
+        .map(|i| grad[i] + (jac.column(i).iter().zip(lambda)).map(|(j, l)| l * j).sum::<f64>())
         .collect()
 }
 
 /// Powell's damped BFGS update of `b` for the step `sv` and the change
 /// `yv` of the Lagrangian's gradient; the first one scales `b` by
 /// `yᵀy/sᵀy` unless it is `scaled` already.
-fn damped_bfgs(b: &mut [Vec<f64>], sv: &[f64], yv: &[f64], scaled: &mut bool) {
+fn damped_bfgs(b: &mut DMatrix<f64>, sv: &[f64], yv: &[f64], scaled: &mut bool) {
     let n = sv.len();
     let sy: f64 = sv.iter().zip(yv).map(|(a, b)| a * b).sum();
     if !*scaled && sy > 0.0 {
         let yy: f64 = yv.iter().map(|v| v * v).sum();
-        b.iter_mut().flatten().for_each(|v| *v *= yy / sy);
+        b.iter_mut().for_each(|v| *v *= yy / sy);
         *scaled = true;
     }
-    let bs: Vec<f64> = (0..n).map(|i| (0..n).map(|j| b[i][j] * sv[j]).sum()).collect();
+    let bs: Vec<f64> = (0..n).map(|i| (0..n).map(|j| b[(i, j)] * sv[j]).sum()).collect();
     let sbs: f64 = sv.iter().zip(&bs).map(|(a, b)| a * b).sum();
     if sbs > CURVATURE_FLOOR {
         let theta = if sy >= DAMPING_THRESHOLD * sbs {
@@ -296,7 +299,7 @@ fn damped_bfgs(b: &mut [Vec<f64>], sv: &[f64], yv: &[f64], scaled: &mut bool) {
         if sr > CURVATURE_FLOOR {
             for i in 0..n {
                 for j in 0..n {
-                    b[i][j] += r[i] * r[j] / sr - bs[i] * bs[j] / sbs;
+                    b[(i, j)] += r[i] * r[j] / sr - bs[i] * bs[j] / sbs;
                 }
             }
         }
@@ -326,7 +329,7 @@ fn iterate<P: Problem>(
         return Ok((status, 0));
     }
     let (mut grad, mut jac) = c.p.derivatives(x)?;
-    if let Some(o) = owed.filter(|o| o.lambda.len() == jac.len()) {
+    if let Some(o) = owed.filter(|o| o.lambda.len() == jac.nrows()) {
         let sv: Vec<f64> = (0..n).map(|i| x[i] - o.x[i]).collect();
         let l1 = lagrangian(&grad, &jac, &o.lambda);
         let yv: Vec<f64> = (0..n).map(|i| l1[i] - o.lagrangian[i]).collect();
@@ -335,7 +338,7 @@ fn iterate<P: Problem>(
     let mut mu = 1.0;
     for iteration in 1..=s.max_iterations {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if !(finite(&grad) && jac.iter().all(|r| finite(r)) && finite(g) && f.is_finite()) {
+        if !(finite(&grad) && finite(jac.as_slice()) && finite(g) && f.is_finite()) {
             // A derivative the model cannot give (a failed or singular
             // evaluation nearby): stop at the best point so far.
             return Ok((SqpStatus::NumericalFailure, iteration));
@@ -422,7 +425,7 @@ mod tests {
         fn derivatives(&mut self, x: &[f64]) -> Result<Derivatives, ()> {
             let q = x[1] - x[0] * x[0];
             let grad = vec![-2.0 * (1.0 - x[0]) - 400.0 * x[0] * q, 200.0 * q];
-            Ok((grad, vec![vec![2.0 * x[0], 2.0 * x[1]]]))
+            Ok((grad, DMatrix::from_row_slice(1, 2, &[2.0 * x[0], 2.0 * x[1]])))
         }
     }
 
@@ -448,7 +451,7 @@ mod tests {
             Ok(((x[0] - 3.0).powi(2) + 2.0 * (x[1] + 1.0).powi(2), vec![]))
         }
         fn derivatives(&mut self, x: &[f64]) -> Result<Derivatives, ()> {
-            Ok((vec![2.0 * (x[0] - 3.0), 4.0 * (x[1] + 1.0)], vec![]))
+            Ok((vec![2.0 * (x[0] - 3.0), 4.0 * (x[1] + 1.0)], DMatrix::zeros(0, 2)))
         }
     }
 
@@ -481,7 +484,7 @@ mod tests {
     /// the minimum at once, and a second iteration that finds no step.
     #[test]
     fn a_warm_hessian_takes_the_newton_step() {
-        let exact = vec![vec![2.0, 0.0], vec![0.0, 4.0]];
+        let exact = DMatrix::from_row_slice(2, 2, &[2.0, 0.0, 0.0, 4.0]);
         let bounds: (&[f64], &[f64]) = (&[-10.0, -10.0], &[10.0, 10.0]);
         let s = SqpSettings::default();
         let r = minimize(&mut Bowl, &[0.0, 0.0], bounds, Some(&exact), &s).unwrap();
