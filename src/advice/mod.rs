@@ -498,8 +498,9 @@ impl Model<'_> {
     }
 
     /// Constraints `g ≤ 0`: separation of every pair, the wings' clearance
-    /// ([`Clearance`]), then roll limits.
-    fn constraints(&self, x: &[f64], st: &State, movers: &[usize]) -> Vec<f64> {
+    /// ([`Clearance`]), then the roll limits of `aircraft` (indices into the
+    /// formation's aircraft, not into the trailers as `movers` elsewhere).
+    fn constraints(&self, x: &[f64], st: &State, aircraft: &[usize]) -> Vec<f64> {
         let p = self.pivots_at(x);
         let (pairs, s2) = self.pairs();
         let mut g: Vec<f64> = pairs
@@ -508,7 +509,7 @@ impl Model<'_> {
             .collect();
         g.extend(self.clearance.rows(&self.shifts(x)).iter().map(|r| r.value));
         if let Some(m) = self.settings.max_roll {
-            for &a in movers {
+            for &a in aircraft {
                 g.push((st.roll[a] - m) / m);
                 g.push((-st.roll[a] - m) / m);
             }
@@ -789,13 +790,13 @@ pub fn advise_from(
             let start = clip(&start);
             let here = model.state(&x0)?;
             let now_state = model.here.take();
-            let movers: Vec<usize> = model.trailers.clone();
+            let aircraft: Vec<usize> = model.trailers.clone();
             // Already in the wakes, the trailers are as good a start.
             let near = (0..x0.len()).all(|i| (start[i] - x0[i]).abs() <= WAKE_NEAR * span);
             let better = inside
                 && !near
                 && model.state(&start).is_ok_and(|there| {
-                    let feasible = model.constraints(&start, &there, &movers).iter().all(|g| *g <= 0.0);
+                    let feasible = model.constraints(&start, &there, &aircraft).iter().all(|g| *g <= 0.0);
                     feasible && model.ratio(&there, Minimised::Formation) < model.ratio(&here, Minimised::Formation)
                 });
             if better {
