@@ -66,4 +66,10 @@ pub use solve::{Solution, SolveError, TrimRotation, solve};
 pub mod internals {
     pub use crate::solve::sensitivity::{ObjectiveGradient, Sensitivity, objective_gradient, sensitivities};
     pub use crate::solve::trim::trim;
+
+    /// [`Formation`](crate::solve::Formation)'s influence matrix as placed,
+    /// row-major, and where each surface's unknowns start in it.
+    pub fn influence_at_rest(f: &crate::solve::Formation) -> Result<(Vec<f64>, Vec<usize>), crate::SolveError> {
+        f.influence_at_rest()
+    }
 }

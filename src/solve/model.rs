@@ -600,6 +600,15 @@ impl Formation {
         Ok(loads(&system, &lattices, gamma, &self.moment_points()))
     }
 
+    /// The influence matrix as placed, at no trim rotation (row-major,
+    /// ground images and far wakes included), and where each surface's
+    /// unknowns start in it (one more entry: their count): what a study of
+    /// its blocks between surfaces reads (`examples/block_ranks.rs`).
+    pub(crate) fn influence_at_rest(&self) -> Result<(Vec<f64>, Vec<usize>), SolveError> {
+        let (lattices, system) = self.geometry(&vec![0.0; self.aircraft_count()])?;
+        Ok((system.influence_matrix(&lattices), system.offsets.clone()))
+    }
+
     /// Solves the boundary conditions and the loads at trim rotations
     /// `delta` (radians, nose up, one per aircraft).
     pub fn evaluate(&self, delta: &[f64]) -> Result<Evaluation, SolveError> {
