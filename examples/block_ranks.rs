@@ -5,10 +5,10 @@
 //!
 //! A block of `m × n` kernel values of rank `r` at a tolerance costs an
 //! adaptive cross approximation about `(m + n)·r` of them instead of
-//! `m·n`: the last column is that share of the whole matrix's kernel
-//! values, self blocks counted whole. The tolerance is relative to the
-//! whole matrix's largest singular value (what the solve's accuracy sees),
-//! and, for comparison, to each block's own.
+//! `m·n`: the lines after each table give that share of the whole
+//! matrix's kernel values, self blocks counted whole. The tolerance is
+//! relative to the whole matrix's largest singular value (what the solve's
+//! accuracy sees), and, in the last column, to each block's own.
 //!
 //! ```sh
 //! cargo run --release --example block_ranks
@@ -42,13 +42,14 @@ fn v_of_20(ground: Option<f64>) -> Scene {
 
 /// One block between two aircraft's surfaces.
 struct Block {
-    /// The distance between the two wings' root quarter chords, spans.
+    /// The distance between the two wings' scene positions, spans.
     distance: f64,
     /// Its rank at each of [`TOLERANCES`] times the whole matrix's largest
     /// singular value.
     global: [usize; 2],
-    /// Its rank at each of [`TOLERANCES`] times its own largest.
-    own: [usize; 2],
+    /// Its rank at the first of [`TOLERANCES`] times its own largest
+    /// singular value.
+    own: usize,
     /// Its size (rows = columns: every wing has the same strips).
     size: usize,
 }
@@ -89,7 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 rows.push(Block {
                     distance: d,
                     global: TOLERANCES.map(|t| rank(t, top)),
-                    own: TOLERANCES.map(|t| rank(t, s[0])),
+                    own: rank(TOLERANCES[0], s[0]),
                     size: r1 - r0,
                 });
             }
@@ -112,7 +113,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             let g8 = median_max(&inside, |b| b.global[0]);
             let g6 = median_max(&inside, |b| b.global[1]);
-            let o8 = median_max(&inside, |b| b.own[0]);
+            let o8 = median_max(&inside, |b| b.own);
             println!(
                 "| {}–{} | {} | {}, {} | {}, {} | {}, {} |",
                 w[0],

@@ -195,10 +195,11 @@ fn qp_step(
     }
 }
 
-/// `m` as clarabel's compressed sparse columns, its zeros left out.
+/// `m` as clarabel's compressed sparse columns, its zeros left out
+/// (clarabel reads it row by row: the rows of `m` are the columns of its
+/// transpose, contiguous).
 fn csc(m: &DMatrix<f64>) -> CscMatrix {
-    let rows: Vec<Vec<f64>> = m.row_iter().map(|r| r.iter().copied().collect()).collect();
-    CscMatrix::from(&rows)
+    CscMatrix::from(m.transpose().as_slice().chunks(m.ncols().max(1)))
 }
 
 /// `v` within `[lo, hi]`; `hi` when the bounds cross (they never should:

@@ -159,7 +159,9 @@ pub fn run(
     let files: Vec<String> = params.iter().map(|f| f.display().to_string()).collect();
     let p = Parameters::load(&files, overrides, &format!("/{NODE_NAME}"))?;
     let config = p.config().map_err(LoadError::from)?;
-    let settings = (config.advice_settings()).map_err(|e| LoadError::from(ParamError::from(e)))?;
+    let settings = config
+        .advice_settings()
+        .map_err(|e| LoadError::from(ParamError::from(e)))?;
     topics::check(&config, &naming()).map_err(|e| CliError::Usage(e.to_string()))?;
     let mut bag = BagReader::open(input)?;
     let topics = OutputTopics::new(&config, &naming());

@@ -589,28 +589,6 @@ pub fn is_fixed(name: &str) -> bool {
         .any(|doc| doc.starts_with(FIXED))
 }
 
-/// The first parameter under `key` (dotted, as the node declares it) that
-/// is fixed and differs between the configuration trees `now` and `was`.
-fn first_fixed_difference(key: &str, now: &serde_json::Value, was: &serde_json::Value) -> Option<String> {
-    use serde_json::Value::Object;
-    let under = |k: &str| {
-        if key.is_empty() {
-            k.to_owned()
-        } else {
-            format!("{key}.{k}")
-        }
-    };
-    match (now, was) {
-        (Object(a), Object(b)) => {
-            let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
-            let null = serde_json::Value::Null;
-            (keys.into_iter())
-                .find_map(|k| first_fixed_difference(&under(k), a.get(k).unwrap_or(&null), b.get(k).unwrap_or(&null)))
-        }
-        _ => (now != was && is_fixed(key)).then(|| key.to_owned()),
-    }
-}
-
 /// The diagnostics periods the node accepts, seconds.
 pub const DIAGNOSTIC_PERIOD_RANGE: [f64; 2] = [1e-3, 3600.0];
 
@@ -744,19 +722,6 @@ impl NodeConfig {
         }
         self.advice_settings()?;
         Ok(())
-    }
-
-    /// Checks `self` as a change of the running node's configuration
-    /// `previous` (Clarabel's `validate_as_update`): every value as
-    /// [`NodeConfig::validate`] checks it, and no parameter that is fixed
-    /// once the node runs ([`is_fixed`]) differs, whichever path the change
-    /// came by. The error names the first fixed parameter that differs.
-    pub fn validate_as_update(&self, previous: &NodeConfig) -> Result<(), ConfigError> {
-        let tree = |c: &NodeConfig| serde_json::to_value(c).unwrap_or(serde_json::Value::Null);
-        if let Some(key) = first_fixed_difference("", &tree(self), &tree(previous)) {
-            return bad(key, "is fixed once the node runs: restart it with the new value");
-        }
-        self.validate()
     }
 
     /// The optimiser's settings, validated (their keys are the parameters'

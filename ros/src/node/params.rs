@@ -545,20 +545,12 @@ impl Parameters {
         let v = coerce(name, declared, value.clone())?;
         let mut next = self.clone();
         next.values.insert(name.to_owned(), v);
-        let config = next.typed()?;
-        config.validate_as_update(&self.typed()?)?;
+        let config = next.config()?;
         Ok((next, config))
     }
 
     /// The typed configuration, validated.
     pub fn config(&self) -> Result<NodeConfig, ParamError> {
-        let config = self.typed()?;
-        config.validate()?;
-        Ok(config)
-    }
-
-    /// The typed configuration, its values unchecked.
-    fn typed(&self) -> Result<NodeConfig, ParamError> {
         let mut root = Map::new();
         for (name, v) in &self.values {
             let mut node = &mut root;
@@ -584,6 +576,7 @@ impl Parameters {
         }
         let config: NodeConfig = serde_path_to_error::deserialize(Json::Object(root))
             .map_err(|e| ParamError::Config(ConfigError::new(e.path().to_string(), e.inner().to_string())))?;
+        config.validate()?;
         Ok(config)
     }
 }

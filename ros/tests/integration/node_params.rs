@@ -232,26 +232,6 @@ fn long_values_are_refused_with_a_prefix() {
     assert!(e.contains("advice.dy_range") && e.contains("5000 elements"), "{e}");
 }
 
-/// A configuration swapped in while the node runs keeps every fixed
-/// parameter: `validate_as_update` names the first one that differs, and
-/// checks the other values as `validate` does.
-#[test]
-fn an_update_keeps_the_fixed_parameters() {
-    let was = NodeConfig::default();
-    let mut now = was.clone();
-    now.advice.trust_radius = 0.05;
-    now.rate_hz = 5.0;
-    assert_eq!(now.validate_as_update(&was), Ok(()));
-    now.topics.advice = "elsewhere".into();
-    assert_eq!(now.validate_as_update(&was).unwrap_err().0.key, "topics.advice");
-    let mut now = was.clone();
-    now.aircraft_ids.push("left3".into());
-    assert_eq!(now.validate_as_update(&was).unwrap_err().0.key, "aircraft_ids");
-    let mut now = was.clone();
-    now.advice.trust_radius = -1.0;
-    assert_eq!(now.validate_as_update(&was).unwrap_err().0.key, "advice.trust_radius");
-}
-
 #[test]
 fn runtime_changes_are_validated_before_they_apply() {
     let p = Parameters::default();
@@ -268,6 +248,13 @@ fn runtime_changes_are_validated_before_they_apply() {
     assert_eq!(
         p.with_runtime_change("topics.advice", &P::String("x".into())),
         Err(ParamError::ReadOnly("topics.advice".into()))
+    );
+    let e = p
+        .with_runtime_change("advice.trust_radius", &P::Double(-1.0))
+        .unwrap_err();
+    assert!(
+        matches!(&e, ParamError::Config(c) if c.0.key == "advice.trust_radius"),
+        "{e}"
     );
     assert!(p.with_runtime_change("rate_hz", &P::Double(0.0)).is_err());
     assert!(p.with_runtime_change("rate_hz", &P::Double(f64::NAN)).is_err());
