@@ -16,11 +16,15 @@ Each advice's header stamp is the newest pose stamp it used; the poses are
 stamped with the wall clock at publishing, so latency = arrival time −
 stamp, which includes the wait for the node's next tick (up to one period),
 the cycle (model and optimiser) and DDS both ways. Prints the median and
-p99, the cycle times the node reported, and when the first advice (and the
-first with every aircraft) arrived after the node subscribed.
+p99, the cycle times the node reported, when the first advice (and the
+first with every aircraft) arrived after the node subscribed, and the
+node's core use over the run by thread: the cycle ("fd cycle" and rayon's
+"fd model N"), the optimiser beside it ("fd optimiser", its pool "fd
+optimiser N") and the rest (DDS, tokio), from /proc's per-thread CPU times.
 """
 
 import math
+import os
 import statistics
 import sys
 import time
@@ -31,6 +35,26 @@ from interop_common import wait_until
 from node_common import GOOD, Advice, Feeder, Node, flight_to_world, ids_of, script_args, stopped_after, v_offset
 
 SETTLED = (0, 1, 2)  # ok, at_bound, trust_region
+
+
+def thread_cpu(pid):
+    """CPU seconds (user + system) of each of the process's threads, by
+    the group its name puts it in: cycle, optimiser or other."""
+    tick = os.sysconf('SC_CLK_TCK')
+    groups = {'cycle': 0.0, 'optimiser': 0.0, 'other': 0.0}
+    for tid in os.listdir(f'/proc/{pid}/task'):
+        try:
+            with open(f'/proc/{pid}/task/{tid}/stat') as f:
+                stat = f.read()
+        except FileNotFoundError:  # the thread ended
+            continue
+        name = stat[stat.index('(') + 1:stat.rindex(')')]
+        fields = stat[stat.rindex(')') + 2:].split()
+        cpu = (int(fields[11]) + int(fields[12])) / tick  # utime, stime
+        group = ('optimiser' if name.startswith('fd optimiser')
+                 else 'cycle' if name.startswith(('fd cycle', 'fd model')) else 'other')
+        groups[group] += cpu
+    return groups
 
 
 def main():
@@ -62,6 +86,7 @@ def main():
             k += 1
 
         start_wall = time.time() - (time.monotonic() - start)
+        cpu_before, cpu_from = thread_cpu(fd.proc.pid), time.monotonic()
         next_at = time.monotonic()
         warm_up = None
         while time.monotonic() - start < seconds:
@@ -74,6 +99,7 @@ def main():
             m = advice.last()
             if warm_up is None and m is not None and all(w.status in GOOD for w in m.wings):
                 warm_up = len(advice.msgs)
+        cpu_after, cpu_wall = thread_cpu(fd.proc.pid), time.monotonic() - cpu_from
         msgs = list(zip(advice.msgs, arrivals))[warm_up or 0:]
         stamp = lambda t: t.sec + t.nanosec * 1e-9
         gaps = [b - a for (_, a), (_, b) in zip(msgs, msgs[1:])]
@@ -111,6 +137,9 @@ def main():
             print(f'settled {settled[0] - step_at:.2f} s after a 0.1-span step')
         else:
             print('not settled after the step')
+        used = {g: (cpu_after[g] - cpu_before[g]) / cpu_wall for g in cpu_after}
+        print(f'cores used over {cpu_wall:.1f} s (of {os.cpu_count()}): cycle {used["cycle"]:.2f}, '
+              f'optimiser {used["optimiser"]:.2f}, other {used["other"]:.2f}')
         with open(f'/proc/{fd.proc.pid}/status') as f:
             hwm = next((line.split()[1] for line in f if line.startswith('VmHWM')), '?')
         print(f'node peak RSS {int(hwm) / 1024:.0f} MiB' if hwm != '?' else 'node peak RSS unknown')

@@ -48,7 +48,7 @@ use super::security::{self, SecurityEnv};
 use super::tf::TfBuffer;
 use super::topics::{self, Kind, OutputTopics, RosType};
 use super::watchdog::{Stalled, Watchdog};
-use super::worker::{Worker, WorkerError};
+use super::worker::{Share, Worker, WorkerError};
 use formation_drag::advice::ValidSettings;
 
 /// How often the tick loop reads `use_sim_time` (ros2-client tells no
@@ -450,6 +450,15 @@ fn tf_qos(is_static: bool) -> QosProfile {
 /// (its log then also on `/rosout`), then runs the tick loop. Ends with
 /// `NodeError::Stalled` when the watchdog finds it silent.
 pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
+    // The cycle's parallel parts, named so that a thread's core use can be
+    // told from the optimiser's ("fd optimiser N") and DDS's; built before
+    // anything runs on it (else rayon's defaults stand, unnamed).
+    let named = rayon::ThreadPoolBuilder::new()
+        .thread_name(|i| format!("fd model {i}"))
+        .build_global();
+    if let Err(e) = named {
+        tracing::debug!("rayon's pool was built already: {e}");
+    }
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -533,8 +542,8 @@ pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
         outputs,
         updater: Updater::new(&naming),
         lifecycle,
-        worker: Worker::spawn("formation_drag cycle")?,
-        background: Background::spawn(&rt, Worker::spawn("formation_drag optimiser")?),
+        worker: Worker::spawn("fd cycle", Share::Full)?,
+        background: Background::spawn(&rt, Worker::spawn("fd optimiser", Share::Leftover)?),
     };
     let ended = rt.block_on(ticks.run(&node));
     // Readers and writers first (they live in the runtime's tasks), then the
