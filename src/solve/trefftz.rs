@@ -40,6 +40,8 @@
 //! Vortex cores as in the near field: a surface's own traces singular on
 //! itself, every other trace and every image on the formation's core.
 
+use rayon::prelude::*;
+
 use super::assembly::VortexSystem;
 use crate::geometry::lattice::Lattice;
 use crate::util::{cross, dot};
@@ -179,12 +181,11 @@ pub(crate) fn trefftz_drag(system: &VortexSystem, lattices: &[Lattice], gamma: &
         .map(|(k, s)| vortices(&plane.traces(s), gamma_of(k), s.sign()))
         .collect();
     let none = Vec::new();
-    let mut out = TrefftzDrag {
-        surface: vec![0.0; sheets.len()],
-        own: vec![0.0; sheets.len()],
-    };
-    for (k, lattice) in lattices.iter().enumerate() {
+    // Each surface's strip sums on its own (in the same order on any
+    // thread count: the same bits), the surfaces on both cores.
+    let per_surface = |(k, lattice): (usize, &Lattice)| {
         let (g, t, own_image) = (gamma_of(k), &traces[k], image.get(k).unwrap_or(&none));
+        let (mut own_sum, mut surface_sum) = (0.0, 0.0);
         for (i, frac) in station_fractions(lattice).into_iter().enumerate() {
             let (a, b) = (t[i], t[i + 1]);
             let p = [a[0] + frac * (b[0] - a[0]), a[1] + frac * (b[1] - a[1])];
@@ -198,9 +199,14 @@ pub(crate) fn trefftz_drag(system: &VortexSystem, lattices: &[Lattice], gamma: &
             // n |Δs| = d × Δs = (−Δz, Δy) in the plane.
             let (dy, dz) = (b[0] - a[0], b[1] - a[1]);
             let drag = |[v, w]: [f64; 2]| -0.5 * g[i] * (-v * dz + w * dy);
-            out.own[k] += drag(self_wash);
-            out.surface[k] += drag(others);
+            own_sum += drag(self_wash);
+            surface_sum += drag(others);
         }
+        (own_sum, surface_sum)
+    };
+    let sums: Vec<(f64, f64)> = lattices.par_iter().enumerate().map(per_surface).collect();
+    TrefftzDrag {
+        surface: sums.iter().map(|s| s.1).collect(),
+        own: sums.iter().map(|s| s.0).collect(),
     }
-    out
 }

@@ -18,8 +18,8 @@ stamp, which includes the wait for the node's next tick (up to one period),
 the cycle (model and optimiser) and DDS both ways. Prints the median and
 p99, the cycle times the node reported, when the first advice (and the
 first with every aircraft) arrived after the node subscribed, and the
-node's core use over the run by thread: the cycle ("fd cycle" and rayon's
-"fd model N"), the optimiser beside it ("fd optimiser", its pool "fd
+node's core use over the run by thread: the cycle ("fd cycle" and its
+pool's "fd cycle N"), the optimiser beside it ("fd optimiser", "fd
 optimiser N") and the rest (DDS, tokio), from /proc's per-thread CPU times.
 """
 
@@ -52,7 +52,7 @@ def thread_cpu(pid):
         fields = stat[stat.rindex(')') + 2:].split()
         cpu = (int(fields[11]) + int(fields[12])) / tick  # utime, stime
         group = ('optimiser' if name.startswith('fd optimiser')
-                 else 'cycle' if name.startswith(('fd cycle', 'fd model')) else 'other')
+                 else 'cycle' if name.startswith('fd cycle') else 'other')
         groups[group] += cpu
     return groups
 
@@ -130,7 +130,8 @@ def main():
         print(f'cycle time: median {1e3 * statistics.median(cyc):.1f} ms, p99 {1e3 * p(cyc, 0.99):.1f} ms')
         ages = sorted(m.recommendation_age for m, _ in msgs if math.isfinite(m.recommendation_age))
         if ages:
-            print(f'recommendation age: median {1e3 * statistics.median(ages):.1f} ms, p99 {1e3 * p(ages, 0.99):.1f} ms')
+            print(f'recommendation age: median {1e3 * statistics.median(ages):.1f} ms, '
+                  f'p90 {1e3 * p(ages, 0.90):.1f} ms, p99 {1e3 * p(ages, 0.99):.1f} ms')
         print(f'largest gap between advice messages {1e3 * max(gaps, default=0):.1f} ms, '
               f'skipped ticks {sum(m.skipped_ticks for m, _ in msgs)}')
         if settled:

@@ -450,15 +450,6 @@ fn tf_qos(is_static: bool) -> QosProfile {
 /// (its log then also on `/rosout`), then runs the tick loop. Ends with
 /// `NodeError::Stalled` when the watchdog finds it silent.
 pub fn run(launch: Launch, rosout: &Rosout) -> Result<(), NodeError> {
-    // The cycle's parallel parts, named so that a thread's core use can be
-    // told from the optimiser's ("fd optimiser N") and DDS's; built before
-    // anything runs on it (else rayon's defaults stand, unnamed).
-    let named = rayon::ThreadPoolBuilder::new()
-        .thread_name(|i| format!("fd model {i}"))
-        .build_global();
-    if let Err(e) = named {
-        tracing::debug!("rayon's pool was built already: {e}");
-    }
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()

@@ -5,19 +5,21 @@
 //! blocking pool held the node's exit at a signal until it ended. The tick
 //! loop stops awaiting the job instead, and the process exits without it.
 //!
-//! A worker either competes for the cores as any thread does
-//! ([`Share::Full`]: the cycle, whose parallel parts run on rayon's global
-//! pool) or takes what the others leave ([`Share::Leftover`]: the optimiser
-//! beside the cycles). A leftover worker's thread, and the rayon pool of its
-//! own that its jobs' parallel parts run on, run at [`LEFTOVER_NICE`]: on
-//! a machine the cycle and the optimiser both keep busy, the kernel's
-//! scheduler then gives the cycle's threads about nine tenths of the cores
-//! (CFS weights 1024 against 110), so that the ratios do not wait for the
-//! optimiser's kernels. Sharing rayon's global pool instead, the cycle's
-//! parallel jobs queued behind the optimiser's. The OS priority is the
-//! mechanism because rayon has none (a job queued is run in turn); nice is
-//! Linux's per-thread attribute, set through rustix (a safe wrapper of the
-//! system call); elsewhere the worker runs at the normal priority.
+//! Each worker runs its jobs on a rayon pool of its own, a thread per core,
+//! so that a job's parallel parts run where the job does: on rayon's global
+//! pool, a job called from outside it slept on a latch at every parallel
+//! loop while the pool's threads worked (three threads for two cores, and a
+//! wake-up each time), and the cycle's loops queued behind the optimiser's
+//! (a job queued is run in turn). A worker either competes for the cores
+//! as any thread does ([`Share::Full`]: the cycle) or takes what the others
+//! leave ([`Share::Leftover`]: the optimiser beside the cycles), its pool's
+//! threads [`LEFTOVER_NICE`] below the process: on a machine both keep
+//! busy, the kernel's scheduler then gives the cycle about nine tenths of
+//! the cores (CFS weights 1024 against 110), so that the ratios do not wait
+//! for the optimiser's kernels. The OS priority is the mechanism because
+//! rayon has none; nice is Linux's per-thread attribute, set through rustix
+//! (a safe wrapper of the system call); elsewhere both run at the normal
+//! priority.
 
 use std::panic::AssertUnwindSafe;
 use std::sync::mpsc;
@@ -29,11 +31,10 @@ type Task = Box<dyn FnOnce() + Send>;
 /// How much of the machine a worker's jobs get.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Share {
-    /// As much as any thread; parallel parts on rayon's global pool.
+    /// As much as any thread.
     Full,
-    /// What the other threads leave: its jobs run on a rayon pool of its
-    /// own (as many threads as the global one), [`LEFTOVER_NICE`] below
-    /// the process's priority.
+    /// What the other threads leave: its pool's threads [`LEFTOVER_NICE`]
+    /// below the process's priority.
     Leftover,
 }
 
@@ -61,21 +62,15 @@ pub struct Worker {
 }
 
 impl Worker {
-    /// The thread, named `name` (a leftover worker's pool threads are
-    /// `name` and their index: Linux shows a thread's first 15 bytes).
+    /// The worker named `name`: its thread, which hands each job to its
+    /// pool and waits, and its pool's threads, `name` and their index
+    /// (Linux shows a thread's first 15 bytes).
     pub fn spawn(name: &str, share: Share) -> std::io::Result<Self> {
         let (tasks, rx) = mpsc::channel::<Task>();
-        let pool = match share {
-            Share::Full => None,
-            Share::Leftover => Some(leftover_pool(name)?),
-        };
-        // A leftover worker's jobs run on its pool: its own thread only waits.
+        let pool = pool(name, share)?;
         std::thread::Builder::new()
             .name(name.into())
-            .spawn(move || match pool {
-                None => rx.into_iter().for_each(|task| task()),
-                Some(pool) => rx.into_iter().for_each(|task| pool.install(task)),
-            })?;
+            .spawn(move || rx.into_iter().for_each(|task| pool.install(task)))?;
         Ok(Worker { tasks })
     }
 
@@ -108,16 +103,17 @@ impl Worker {
     }
 }
 
-/// A rayon pool of as many threads as the global one, named `name` and
-/// their index, each [`LEFTOVER_NICE`] below the process's priority.
-fn leftover_pool(name: &str) -> std::io::Result<rayon::ThreadPool> {
+/// A rayon pool of a thread per core, named `name` and their index, each
+/// [`LEFTOVER_NICE`] below the process's priority when `share` says so.
+fn pool(name: &str, share: Share) -> std::io::Result<rayon::ThreadPool> {
     let name = name.to_string();
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(rayon::current_num_threads())
-        .thread_name(move |i| format!("{name} {i}"))
-        .start_handler(|_| lower_priority())
-        .build()
-        .map_err(std::io::Error::other)
+    let builder = rayon::ThreadPoolBuilder::new().thread_name(move |i| format!("{name} {i}"));
+    match share {
+        Share::Full => builder,
+        Share::Leftover => builder.start_handler(|_| lower_priority()),
+    }
+    .build()
+    .map_err(std::io::Error::other)
 }
 
 /// Raises the calling thread's nice by [`LEFTOVER_NICE`], to 19 at most
@@ -166,34 +162,38 @@ mod tests {
         assert_eq!(rt.block_on(w.run(|| 1)).unwrap(), 1);
     }
 
-    /// A leftover worker's job runs at the lowered priority, and so do its
-    /// parallel parts, on its own pool's threads; a full worker's at the
-    /// caller's.
+    /// A job runs on its worker's pool, parallel parts included: a leftover
+    /// worker's at the lowered priority, a full worker's at the caller's.
     #[cfg(target_os = "linux")]
     #[test]
     fn a_leftover_worker_runs_below_the_others() {
         let rt = tokio::runtime::Builder::new_current_thread().build().unwrap();
         let base = nice();
-        let full = Worker::spawn("test full", Share::Full).unwrap();
-        assert_eq!(rt.block_on(full.run(nice)).unwrap(), base);
-        let low = Worker::spawn("test low", Share::Leftover).unwrap();
-        let seen = rt.block_on(low.run(|| {
-            use rayon::prelude::*;
-            let parts: Vec<(i32, Option<String>)> = (0..64)
-                .into_par_iter()
-                .map(|_| (nice(), std::thread::current().name().map(str::to_string)))
-                .collect();
-            (nice(), parts)
-        }));
-        let (own, parts) = seen.unwrap();
-        let expected = (base + LEFTOVER_NICE).min(19);
-        assert_eq!(own, expected);
-        for (n, name) in parts {
-            assert_eq!(n, expected);
-            assert!(
-                name.is_some_and(|s| s.starts_with("test low")),
-                "a part ran off the worker's pool"
-            );
+        let seen = |name: &str, share| {
+            let w = Worker::spawn(name, share).unwrap();
+            let prefix = format!("{name} ");
+            rt.block_on(w.run(move || {
+                use rayon::prelude::*;
+                let on_pool = |_| {
+                    let named = std::thread::current().name().is_some_and(|s| s.starts_with(&prefix));
+                    (nice(), named)
+                };
+                (0..64)
+                    .into_par_iter()
+                    .map(on_pool)
+                    .chain([on_pool(0)])
+                    .collect::<Vec<_>>()
+            }))
+            .unwrap()
+        };
+        for (name, share, expected) in [
+            ("test full", Share::Full, base),
+            ("test low", Share::Leftover, (base + LEFTOVER_NICE).min(19)),
+        ] {
+            for (n, named) in seen(name, share) {
+                assert_eq!(n, expected, "{name}");
+                assert!(named, "{name}: a part ran off the worker's pool");
+            }
         }
     }
 }
