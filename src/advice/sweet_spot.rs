@@ -18,7 +18,7 @@
 use serde::Serialize;
 
 use super::settings::ValidSettings;
-use super::{Advice, AdviceError, advice_model};
+use super::{Advice, AdviceError, TrailerAdvice, advice_model};
 use crate::scene::Scene;
 use crate::solve::model::Formation;
 use crate::solve::trim::{Start, TRIM_TOLERANCE, Trimmed, trim, trim_from};
@@ -147,13 +147,17 @@ fn eigen(h: [[f64; 2]; 2]) -> ([[f64; 2]; 2], [f64; 2]) {
     ([[co, s], [-s, co]], [l0, l1])
 }
 
-/// The sweet spots of every trailer of `advice` (given for `scene` under
-/// `settings`) for each share of the saving in `keep` (each in (0, 1)),
-/// scanned or not as `check` says.
+/// The sweet spots of the trailers of `advice` (given for `scene` under
+/// `settings`) named in `only` (`None`: every trailer), in `advice`'s
+/// order, for each share of the saving in `keep` (each in (0, 1)), scanned
+/// or not as `check` says. A trailer's spot does not depend on which others
+/// are asked for: every scan point moves it alone from where every trailer
+/// is advised.
 pub fn sweet_spots(
     scene: &Scene,
     settings: &ValidSettings,
     advice: &Advice,
+    only: Option<&[&str]>,
     keep: &[f64],
     check: Check,
 ) -> Result<Vec<SweetSpot>, AdviceError> {
@@ -162,7 +166,8 @@ pub fn sweet_spots(
     let span = f.span(f.aircraft_main[f.leader]);
     let h = HESSIAN_STEP * span;
     let mut out = Vec::new();
-    for t in &advice.trailers {
+    let asked = |t: &&TrailerAdvice| only.is_none_or(|ids| ids.contains(&t.id.as_str()));
+    for t in advice.trailers.iter().filter(asked) {
         let Some(a) = f.aircraft_ids.iter().position(|id| *id == t.id) else {
             continue;
         };

@@ -354,7 +354,7 @@ pub fn predict(test: &FlightTest, wake: Wake) -> Result<Prediction, AdviceError>
         .copied()
         .chain(contour.map(|(level, _)| level / saving))
         .collect();
-    let spots = sweet_spots(&start, &settings, &advice, &keep, Check::Scan)?;
+    let spots = sweet_spots(&start, &settings, &advice, None, &keep, Check::Scan)?;
     let (levels, contour_level) = spots[0].levels.split_at(KEEP.len());
     let contour_width = contour_level.first().and_then(|l| l.scanned).map(|d| d[2] + d[3]);
     let (_, saving_untrimmed, _) = optimum_trimmed(test, wake, CORE, Trim::ConstantLift)?;

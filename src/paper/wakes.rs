@@ -198,7 +198,7 @@ pub fn f16_sweet_spot(wake: Wake, dx: f64) -> Result<([f64; 2], SweetSpot), Advi
     let s = f16_pair(wake, dx, 0.86, -0.05);
     let settings = own_settings(f16_core()).validated()?;
     let a = flown(&s, &settings)?;
-    let mut spots = sweet_spots(&s, &settings, &a, &[0.9, 0.5], Check::Ellipse)?;
+    let mut spots = sweet_spots(&s, &settings, &a, None, &[0.9, 0.5], Check::Ellipse)?;
     Ok((a.trailers[0].recommended, spots.remove(0)))
 }
 

@@ -32,15 +32,20 @@ fn the_scanned_region_is_where_full_solves_find_the_level() {
     .unwrap();
     let s = v();
     let advice = advise(&s, &settings).unwrap();
-    let spots = sweet_spots(&s, &settings, &advice, &[0.99, 0.9, 0.5], Check::Scan).unwrap();
+    let spots = sweet_spots(&s, &settings, &advice, None, &[0.99, 0.9, 0.5], Check::Scan).unwrap();
     assert_eq!(spots.len(), 2);
     // The ellipses alone are the same ellipses, with no scan.
-    let quick = sweet_spots(&s, &settings, &advice, &[0.99, 0.9, 0.5], Check::Ellipse).unwrap();
+    let quick = sweet_spots(&s, &settings, &advice, None, &[0.99, 0.9, 0.5], Check::Ellipse).unwrap();
     for (q, full) in quick.iter().zip(&spots) {
         for (lq, lf) in q.levels.iter().zip(&full.levels) {
             assert_eq!((lq.axes, lq.ellipse, lq.scanned), (lf.axes, lf.ellipse, None));
         }
     }
+    // A trailer's spot asked for alone is the same, to the bit: the node
+    // computes only those of the trailers whose spots it cannot carry.
+    let right = sweet_spots(&s, &settings, &advice, Some(&["right"]), &[0.99, 0.9, 0.5], Check::Scan).unwrap();
+    assert_eq!(right.len(), 1);
+    assert_eq!(right[0], spots[1]);
     // The advice's model of the scene, every trailer at its recommendation.
     let mut model = Scene {
         core_radius: settings.core_radius,

@@ -81,7 +81,7 @@ pub fn run(path: &Path, json: bool, sweet_spot: bool) -> Result<String, CliError
     };
     let advice = advise(&file.scene, &file.advice).map_err(advice_error)?;
     let sweet_spots = match sweet_spot {
-        true => Some(sweet_spots(&file.scene, &file.advice, &advice, &KEEP, Check::Scan).map_err(advice_error)?),
+        true => Some(sweet_spots(&file.scene, &file.advice, &advice, None, &KEEP, Check::Scan).map_err(advice_error)?),
         false => None,
     };
     let model = Flown::new(&file.scene, &file.advice);

@@ -786,7 +786,7 @@ fn the_total_drag_and_the_sweet_spot_are_published() {
         ..scene(&c)
     };
     let settings = c.advice_settings().unwrap();
-    let spots = sweet_spots(&s, &settings, &truth, &KEEP, Check::Ellipse).unwrap();
+    let spots = sweet_spots(&s, &settings, &truth, None, &KEEP, Check::Ellipse).unwrap();
     for (w, spot) in out.advice.wings[1..].iter().zip(&spots) {
         assert_eq!(w.status, WingAdvice::STATUS_OK);
         let long = spot.levels[0].axes[1];
