@@ -171,6 +171,14 @@ fn param_parser() -> impl clap::builder::TypedValueParser<Value = Param> {
     clap::builder::PossibleValuesParser::new(Param::NAMES).try_map(|s| s.parse::<Param>())
 }
 
+/// Runs a model command on rayon's pool: called from outside it, every
+/// parallel loop of the model would put this thread to sleep on a latch
+/// and wake it again (a fifth of a replay's wall time). The live commands,
+/// which wait on DDS, stay off it.
+fn on_pool<T: Send>(command: impl FnOnce() -> T + Send) -> T {
+    rayon::scope(|_| command())
+}
+
 fn main() -> ExitCode {
     // Our warnings; the DDS stack's noise off. `RUST_LOG=formation_drag::advice=debug`
     // shows the optimiser's iterations.
@@ -178,13 +186,13 @@ fn main() -> ExitCode {
     let _ = formation_drag_ros::node::logging::init("warn", &Default::default(), "");
     let args = Args::parse();
     let result = match args.command {
-        Command::Solve { scene, json } => cli::solve::run(&scene, json),
+        Command::Solve { scene, json } => on_pool(|| cli::solve::run(&scene, json)),
         Command::Optimize {
             scene,
             json,
             sweet_spot,
-        } => cli::optimize::run(&scene, json, sweet_spot),
-        Command::Paper { out, step } => cli::paper::run(&out, step),
+        } => on_pool(|| cli::optimize::run(&scene, json, sweet_spot)),
+        Command::Paper { out, step } => on_pool(|| cli::paper::run(&out, step)),
         Command::Sim {
             count,
             rate,
@@ -219,7 +227,7 @@ fn main() -> ExitCode {
             params,
             param,
             csv,
-        } => cli::replay::run(&bag, &out, params.as_deref(), &param, csv.as_deref()),
+        } => on_pool(|| cli::replay::run(&bag, &out, params.as_deref(), &param, csv.as_deref())),
         Command::Echo {
             topic,
             count,
@@ -263,7 +271,7 @@ fn main() -> ExitCode {
                     return ExitCode::FAILURE;
                 }
             }
-            cli::sweep::run(&scene, &axes, &unit, &out)
+            on_pool(|| cli::sweep::run(&scene, &axes, &unit, &out))
         }
     };
     match result {
