@@ -37,12 +37,7 @@ use formation_drag::scene::Scene;
 use formation_drag::solve::{TrimRotation, targets, trimmed};
 
 fn scene() -> Scene {
-    let mut yaml = String::from("wake: freestream\nground_height: 2\nsurfaces:\n");
-    for (id, x, y) in [("a", 0, 0), ("b", 11, -8), ("c", 11, 8), ("d", 22, -16), ("e", 22, 16)] {
-        yaml +=
-            &format!("  - {{id: {id}, span: 10, root_chord: 1, panels: 60, alpha_deg: 5, position: [{x}, {y}, 0]}}\n");
-    }
-    Scene::from_yaml(&yaml).unwrap()
+    Scene::from_yaml(include_str!("advice_case.yaml")).unwrap()
 }
 
 /// The wall time of one call of `f`.
@@ -86,6 +81,12 @@ fn drifted(s: &Scene, d: [f64; 3]) -> Scene {
 }
 
 fn main() {
+    // On rayon's pool, as the node's workers and the command run the model:
+    // called from outside it, every parallel loop would sleep on a latch.
+    rayon::scope(|_| bench());
+}
+
+fn bench() {
     // `cargo bench` passes `--bench`; `cargo test --all-targets` runs this
     // too, once each, as a check that it works.
     let benching = std::env::args().any(|a| a == "--bench");
