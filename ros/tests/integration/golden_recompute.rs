@@ -88,14 +88,10 @@ fn every_golden_cycle_recomputed_cold_agrees() {
             worst.offsets += 1;
         }
     }
-    // Every wing's ratio, and most trailers' recommendations (the first
-    // cycles are still settling), were compared.
-    assert_eq!(worst.ratios, 120);
-    assert!(
-        worst.offsets >= 60,
-        "{} settled recommendations compared",
-        worst.offsets
-    );
+    // Every wing's ratio and every trailer's recommendation were compared
+    // (the golden parameters give the optimiser 40 iterations a cycle: it
+    // settles in each).
+    assert_eq!((worst.ratios, worst.offsets), (120, 80));
     eprintln!(
         "worst: ratio {:.1e}, offset {:.1e} span, predicted ratio {:.1e} ({} ratios, {} recommendations)",
         worst.ratio, worst.offset, worst.predicted, worst.ratios, worst.offsets
