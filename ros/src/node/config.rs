@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use formation_drag::InvalidValue;
 use formation_drag::advice::{AdviceSettings, Objective, ValidSettings};
 use formation_drag::geometry::{Planform, Spacing, SurfaceSpec, Wake};
-use formation_drag::scene::{MIN_FORMATION_PANELS, NearField, Trim};
+use formation_drag::scene::{MIN_FORMATION_PANELS, NearField, Scene, Trim};
 use formation_drag::solve::TrimRotation;
 use formation_drag::vortex::RollupSettings;
 
@@ -754,6 +754,27 @@ impl NodeConfig {
             cd0: (w.cd0 != 0.0).then_some(w.cd0),
             k_viscous: w.k_viscous,
             ..SurfaceSpec::rectangular(id, w.span, w.root_chord, self.model.panels)
+        }
+    }
+
+    /// The model's scene of the aircraft `at` (id and root quarter chord,
+    /// formation frame, m), the leader's wing `ground_height` m above the
+    /// ground (none: no ground): the paper's singular model, which the
+    /// advice flies with its own core (`advice.core_radius`) and trim
+    /// rotation.
+    pub fn scene(&self, at: &[(&str, [f64; 3])], ground_height: Option<f64>) -> Scene {
+        Scene {
+            wake: self.model.wake,
+            // Checked with the configuration.
+            rollup: self.model.rollup().unwrap_or_default(),
+            core_radius: 0.0,
+            core_model: Default::default(),
+            ground_height,
+            trim: self.model.trim,
+            trim_rotation: Default::default(),
+            near_field: self.model.near_field,
+            leader: Some(self.leader.clone()),
+            surfaces: at.iter().map(|(id, p)| self.surface(id, *p)).collect(),
         }
     }
 }

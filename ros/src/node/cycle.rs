@@ -358,26 +358,12 @@ struct Member {
     offset: [f64; 3],
 }
 
-/// The scene of the members, leader first: the paper's singular model
-/// (the advice flies it with its own core, `advice.core_radius`, and its own
-/// trim rotation).
+/// The scene of the members, leader first ([`NodeConfig::scene`]).
 fn scene_of(config: &NodeConfig, members: &[Member], height: Option<f64>) -> Scene {
-    Scene {
-        wake: config.model.wake,
-        // Checked with the configuration.
-        rollup: config.model.rollup().unwrap_or_default(),
-        core_radius: 0.0,
-        core_model: Default::default(),
-        ground_height: height,
-        trim: config.model.trim,
-        trim_rotation: Default::default(),
-        near_field: config.model.near_field,
-        leader: Some(config.leader.clone()),
-        surfaces: members
-            .iter()
-            .map(|m| config.surface(&config.aircraft_ids[m.index], m.offset))
-            .collect(),
-    }
+    let at: Vec<(&str, [f64; 3])> = (members.iter())
+        .map(|m| (config.aircraft_ids[m.index].as_str(), m.offset))
+        .collect();
+    config.scene(&at, height)
 }
 
 /// What the inputs say this cycle (the `observe` stage): the aircraft

@@ -89,23 +89,14 @@ mod tests {
     /// A leader and two trailers near their optimum, advised to convergence.
     fn converged_v() -> (Scene, ValidSettings, Advice) {
         let c = NodeConfig::default();
-        let surfaces = [
-            ("lead", [0.0; 3]),
-            ("left1", [11.0, -9.2, 0.0]),
-            ("right1", [11.0, 9.2, 0.0]),
-        ];
-        let scene = Scene {
-            wake: c.model.wake,
-            rollup: c.model.rollup().unwrap(),
-            core_radius: 0.0,
-            core_model: Default::default(),
-            ground_height: None,
-            trim: c.model.trim,
-            trim_rotation: Default::default(),
-            near_field: c.model.near_field,
-            leader: Some("lead".into()),
-            surfaces: surfaces.iter().map(|(id, at)| c.surface(id, *at)).collect(),
-        };
+        let scene = c.scene(
+            &[
+                ("lead", [0.0; 3]),
+                ("left1", [11.0, -9.2, 0.0]),
+                ("right1", [11.0, 9.2, 0.0]),
+            ],
+            None,
+        );
         let settings = c.advice_settings().unwrap();
         let advice = advise(&scene, &settings).unwrap();
         assert!(advice.trailers.iter().all(|t| t.status == AdviceStatus::Converged));

@@ -353,19 +353,9 @@ fn stale_and_invalid_inputs_are_left_out_and_flagged() {
     assert!(d[2].values.iter().any(|kv| kv.key == "last_refusal"));
 }
 
+/// The configuration's scene with no surfaces yet (its leader `lead`).
 fn scene(c: &NodeConfig) -> Scene {
-    Scene {
-        rollup: c.model.rollup().unwrap(),
-        wake: c.model.wake,
-        core_radius: 0.0,
-        core_model: Default::default(),
-        ground_height: None,
-        trim: c.model.trim,
-        trim_rotation: Default::default(),
-        near_field: c.model.near_field,
-        leader: Some("lead".into()),
-        surfaces: vec![],
-    }
+    c.scene(&[], None)
 }
 
 #[test]
