@@ -43,7 +43,7 @@ use crate::solve::model::Formation;
 use crate::solve::sensitivity::{objective_gradient, sensitivities};
 use crate::solve::target::Target;
 use crate::solve::trim::{Start, TRIM_TOLERANCE, Trimmed, trim, trim_from};
-use crate::solve::{Solution, SolveError, solution, targets};
+use crate::solve::{FarField, Solution, SolveError, solution, targets};
 use clearance::Clearance;
 use sqp::{Derivatives, Problem, Secant, SqpResult, SqpSettings, SqpStatus, minimize_owed};
 
@@ -657,7 +657,7 @@ fn present(scene: &Scene, settings: &ValidSettings, warm: Option<&WarmStart>) ->
         Some(w) => trim_near(&base, &targets, &x0, Some(w.near()), TRIM_TOLERANCE)?,
         None => trim(&base, &targets)?,
     };
-    let now = solution(&cored, &base, &now_trim)?;
+    let now = solution(&cored, &base, &now_trim, FarField::Checked)?;
     Ok(Present {
         cored,
         base,
@@ -1005,7 +1005,8 @@ fn recommendation(
         .iter_mut()
         .zip(positions)
         .for_each(|(spec, p)| spec.position = p);
-    Ok((solution(&scene, &at, &t)?, t))
+    // Only its ratios are read (`report`): no far-field checks.
+    Ok((solution(&scene, &at, &t, FarField::Skipped)?, t))
 }
 
 /// The advice of every trailer at the recommendation `x`.

@@ -237,13 +237,26 @@ pub fn trimmed(scene: &Scene) -> Result<(Formation, Trimmed), SolveError> {
 /// warnings.
 pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
     let (f, t) = trimmed(scene)?;
-    solution(scene, &f, &t)
+    solution(scene, &f, &t, FarField::Checked)
+}
+
+/// Whether a solution carries the far-field cross-checks: each surface's
+/// Trefftz-plane drag and, from it, the kink check and its warnings (a
+/// pass over every station and trace, a tenth of a 20-aircraft cycle).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum FarField {
+    /// Computed: what is published or printed.
+    Checked,
+    /// Left out (`cdi_trefftz` and `total_cdi_trefftz` NaN, no
+    /// `kink_excess`): a solution of which only the ratios are read.
+    Skipped,
 }
 
 /// The solution of a scene from its formation `f` trimmed to `t` (as
 /// [`trimmed`] gives, or a trim warm-started from a nearby one): the
-/// results of [`solve`], with the solo flights for the drag ratios.
-pub(crate) fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solution, SolveError> {
+/// results of [`solve`], with the solo flights for the drag ratios, and the
+/// far-field checks as `far` says.
+pub(crate) fn solution(scene: &Scene, f: &Formation, t: &Trimmed, far: FarField) -> Result<Solution, SolveError> {
     let mut solo = SoloCache::default();
     let cl = f.aircraft_cl(&t.eval);
     // A trimmed aircraft flies alone at its target, which its trim met to
@@ -286,7 +299,7 @@ pub(crate) fn solution(scene: &Scene, f: &Formation, t: &Trimmed) -> Result<Solu
             Err(e) => return Err(e),
         });
     }
-    let mut solution = assemble_solution(scene, f, t, &cl, &solo_of);
+    let mut solution = assemble_solution(scene, f, t, (&cl, &solo_of), far);
     solution.warnings.extend(notes);
     Ok(solution)
 }
@@ -369,10 +382,19 @@ fn ratio(d: f64, ds: f64) -> Option<f64> {
     (ds.abs() > 0.0).then(|| d / ds)
 }
 
-fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo: &[Option<SoloFlight>]) -> Solution {
+fn assemble_solution(
+    scene: &Scene,
+    f: &Formation,
+    t: &Trimmed,
+    (cl, solo): (&[f64], &[Option<SoloFlight>]),
+    far: FarField,
+) -> Solution {
     let (e, delta) = (&t.eval, &t.delta);
-    let trefftz = trefftz::trefftz_drag(&e.system, &e.lattices, &e.gamma);
-    let kinks = kink::kink_excess(&e.system, &e.lattices, &e.gamma, &trefftz);
+    let checked = (far == FarField::Checked).then(|| {
+        let trefftz = trefftz::trefftz_drag(&e.system, &e.lattices, &e.gamma);
+        let kinks = kink::kink_excess(&e.system, &e.lattices, &e.gamma, &trefftz);
+        (trefftz, kinks)
+    });
     let mut surfaces = Vec::new();
     for (s, spec) in f.specs.iter().enumerate() {
         let a = f.aircraft_of[s];
@@ -392,8 +414,8 @@ fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo
             alpha_deg: spec.alpha_deg + delta[a].to_degrees(),
             cl: 2.0 * l.force[2] / area,
             cdi,
-            cdi_trefftz: 2.0 * trefftz.surface[s] / area,
-            kink_excess: kinks[s],
+            cdi_trefftz: checked.as_ref().map_or(f64::NAN, |(tr, _)| 2.0 * tr.surface[s] / area),
+            kink_excess: checked.as_ref().and_then(|(_, k)| k[s]),
             cy: 2.0 * l.force[1] / area,
             cl_roll: f.roll_coefficient(s, l.moment[0]),
             cd_solo,
@@ -446,7 +468,9 @@ fn assemble_solution(scene: &Scene, f: &Formation, t: &Trimmed, cl: &[f64], solo
         total_cd_ratio: solo_total.and_then(|d| ratio(total_drag, d)),
         total_drag_ratio: polar_sums.and_then(|(d, ds)| ratio(d, ds)),
         total_cdi: 2.0 * total_drag / lead_area,
-        total_cdi_trefftz: 2.0 * trefftz.total() / lead_area,
+        total_cdi_trefftz: checked
+            .as_ref()
+            .map_or(f64::NAN, |(tr, _)| 2.0 * tr.total() / lead_area),
         trim_iterations: t.iterations,
         solver: match e.solver.method() {
             Method::Single => "single LU".into(),
