@@ -242,7 +242,8 @@ pub fn solve(scene: &Scene) -> Result<Solution, SolveError> {
 
 /// Whether a solution carries the far-field cross-checks: each surface's
 /// Trefftz-plane drag and, from it, the kink check and its warnings (a
-/// pass over every station and trace, a tenth of a 20-aircraft cycle).
+/// pass over every station and trace: about a tenth of a 20 × 40 node
+/// cycle's CPU in a profile, before the pass ran on both cores).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum FarField {
     /// Computed: what is published or printed.

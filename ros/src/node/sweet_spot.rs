@@ -123,7 +123,8 @@ mod tests {
             [marked.clone(), fresh[1].clone()]
         );
         // Its recommendation moved further than CARRY: computed again.
-        marked.at[0] += 2.0 * CARRY * 10.0;
+        let span = scene.main_surface(scene.leader_id()).unwrap().span;
+        marked.at[0] += 2.0 * CARRY * span;
         assert_eq!(spots(&scene, &settings, &advice, &[marked]), fresh);
     }
 }

@@ -13,10 +13,11 @@
 //! (a job queued is run in turn). A worker either competes for the cores
 //! as any thread does ([`Share::Full`]: the cycle) or takes what the others
 //! leave ([`Share::Leftover`]: the optimiser beside the cycles), its pool's
-//! threads [`LEFTOVER_NICE`] below the process: on a machine both keep
-//! busy, the kernel's scheduler then gives the cycle about nine tenths of
-//! the cores (CFS weights 1024 against 110), so that the ratios do not wait
-//! for the optimiser's kernels. The OS priority is the mechanism because
+//! threads [`LEFTOVER_NICE`] below the process: while both want the cores,
+//! the kernel's scheduler gives the cycle about nine tenths of them (by
+//! CFS's weights, 1024 against 110; the cycle idles between ticks, so over
+//! a run it uses less), so that the ratios do not wait for the optimiser's
+//! kernels. The OS priority is the mechanism because
 //! rayon has none; nice is Linux's per-thread attribute, set through rustix
 //! (a safe wrapper of the system call); elsewhere both run at the normal
 //! priority.

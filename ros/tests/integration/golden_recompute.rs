@@ -10,7 +10,7 @@
 
 use std::path::Path;
 
-use formation_drag::advice::{AdviceStatus, advise, ratios_from};
+use formation_drag::advice::{AdviceStatus, advise};
 use formation_drag_ros::bag::{BagError, BagReader};
 use formation_drag_ros::node::cycle::{Job, NODE_NAME};
 use formation_drag_ros::node::msgs::{FormationAdvice, WingAdvice};
@@ -51,8 +51,10 @@ fn every_golden_cycle_recomputed_cold_agrees() {
     assert_eq!(cycles.len(), 40, "every cycle modelled the formation");
     let mut worst = Worst::default();
     for (advice, job) in &cycles {
-        let (now, _) = ratios_from(&job.scene, &settings, None).unwrap();
+        // A cold optimisation; its `now` is the cold trim where the
+        // aircraft are (what `ratios_from` gives without a warm start).
         let cold = advise(&job.scene, &settings).unwrap();
+        let now = &cold.now;
         for w in &advice.wings {
             let a = now.aircraft.iter().find(|a| a.id == w.id).unwrap();
             let d = (w.drag_ratio - a.cd_ratio.unwrap()).abs();
