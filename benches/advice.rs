@@ -21,7 +21,9 @@
 //!   optimiser's budget (`iterations_per_cycle` 2 SQP iterations, the
 //!   node's default), warm-started from the cycles before it, both while
 //!   the optimiser is still on its way from the V (three such cycles
-//!   behind it, the formation drifting as above) and once it has settled.
+//!   behind it, the formation drifting as above) and once it has settled;
+//!   and the live node's step of the same budget beside the cycles, which
+//!   starts from the formation the cycle placed for its ratios.
 //!
 //! Each case is timed in turn with one evaluation, pair by pair, and the
 //! median of the pairs' ratios is the figure: it holds when the machine's
@@ -31,7 +33,7 @@
 
 use std::time::{Duration, Instant};
 
-use formation_drag::advice::{AdviceSettings, ValidSettings, advise, advise_from};
+use formation_drag::advice::{AdviceSettings, ValidSettings, advise, advise_from, advise_placed, ratios_from};
 use formation_drag::internals::{objective_gradient, sensitivities};
 use formation_drag::scene::Scene;
 use formation_drag::solve::{TrimRotation, targets, trimmed};
@@ -207,6 +209,17 @@ fn bench() {
     let (d, r) = timed(runs, &mut unit, || advise_from(&next, &inline, Some(&state)).unwrap());
     rows.push((
         "a replay cycle (2 SQP iterations), settled, after one cycle's drift",
+        d,
+        r,
+    ));
+    // The live node's optimiser beside the cycles: the same step, from the
+    // formation the cycle placed and trimmed for its ratios.
+    let (placed, _) = ratios_from(&next, &settings, Some(&state)).unwrap();
+    let (d, r) = timed(runs, &mut unit, || {
+        advise_placed(&placed, &inline, Some(&state)).unwrap()
+    });
+    rows.push((
+        "the optimiser's step beside the cycles (2 SQP iterations), settled, from the cycle's placement",
         d,
         r,
     ));

@@ -21,13 +21,18 @@
 //! by the adjoint method (one solve
 //! for the objective, one per trim rotation) unless a roll limit needs the
 //! derivatives of every trailer's roll too, then by the direct method.
-//! [`advise_from`] starts from the previous cycle's [`WarmStart`].
+//! [`advise_from`] starts from the previous cycle's [`WarmStart`], and
+//! [`advise_placed`] from the formation a cycle has already placed and
+//! trimmed for its ratios ([`Placed`], from [`ratios_from`]).
 
 mod clearance;
+mod placed;
 pub(crate) mod settings;
 pub(crate) mod sqp;
 pub(crate) mod sweet_spot;
 
+pub use placed::Placed;
+use placed::advice_model;
 pub use settings::{AdviceSettings, Objective, ValidSettings};
 pub use sweet_spot::{Check, SpotLevel, SweetSpot, sweet_spots};
 
@@ -38,12 +43,12 @@ use serde::Serialize;
 
 use crate::InvalidValue;
 use crate::geometry::lattice::Wake;
-use crate::scene::{Scene, ValidScene};
+use crate::scene::Scene;
 use crate::solve::model::Formation;
 use crate::solve::sensitivity::{objective_gradient, sensitivities};
 use crate::solve::target::Target;
-use crate::solve::trim::{Start, TRIM_TOLERANCE, Trimmed, trim, trim_from};
-use crate::solve::{FarField, Solution, SolveError, solution, targets};
+use crate::solve::trim::{Start, TRIM_TOLERANCE, Trimmed, trim_from};
+use crate::solve::{FarField, Solution, SolveError, solution};
 use clearance::Clearance;
 use sqp::{Derivatives, Problem, Secant, SqpResult, SqpSettings, SqpStatus, minimize_owed};
 
@@ -611,93 +616,33 @@ impl Problem for Sub<'_, '_> {
     }
 }
 
-/// The optimiser's model where the aircraft are now: the cored scene, its
-/// formation, the trim there and its solution.
-struct Present {
-    cored: ValidScene,
-    base: Formation,
-    targets: Vec<Target>,
-    trailers: Vec<usize>,
-    pivots: Vec<[f64; 3]>,
-    /// The trailers' offsets now, `[Δy₀, Δz₀, Δy₁, …]`.
-    x0: Vec<f64>,
-    unknowns: usize,
-    now_trim: Trimmed,
-    now: Solution,
-    /// Whether the warm start given fitted this formation (and was used).
-    warm_fits: bool,
-}
-
-/// The advice's model of a scene: its core (`settings.core_radius` leader
-/// chords) and its trim rotation.
-pub(crate) fn advice_model(scene: &Scene, settings: &ValidSettings) -> Scene {
-    let lead_chord = scene.main_surface(scene.leader_id()).map_or(1.0, |s| s.root_chord);
-    Scene {
-        core_radius: settings.core_radius * lead_chord,
-        trim_rotation: settings.trim_rotation,
-        ..scene.clone()
-    }
-}
-
-/// [`Present`] for a scene, its trim started from `warm` when that fits.
-fn present(scene: &Scene, settings: &ValidSettings, warm: Option<&WarmStart>) -> Result<Present, AdviceError> {
-    let cored = advice_model(scene, settings).validated().map_err(SolveError::from)?;
-    let base = Formation::new(&cored);
-    let targets = targets(&cored, &base);
-    let trailers: Vec<usize> = (0..base.aircraft_count()).filter(|&a| a != base.leader).collect();
-    let pivots: Vec<[f64; 3]> = (0..base.aircraft_count()).map(|a| base.pivot(a)).collect();
-    let leader_at = pivots[base.leader];
-    let x0: Vec<f64> = trailers
-        .iter()
-        .flat_map(|&a| [pivots[a][1] - leader_at[1], pivots[a][2] - leader_at[2]])
-        .collect();
-    let unknowns = base.bodies.iter().map(|b| b.len()).sum();
-    let warm = warm.filter(|w| w.fits(&base.aircraft_ids, unknowns, x0.len()));
-    let now_trim = match warm {
-        Some(w) => trim_near(&base, &targets, &x0, Some(w.near()), TRIM_TOLERANCE)?,
-        None => trim(&base, &targets)?,
-    };
-    let now = solution(&cored, &base, &now_trim, FarField::Checked)?;
-    Ok(Present {
-        cored,
-        base,
-        targets,
-        trailers,
-        pivots,
-        x0,
-        unknowns,
-        now_trim,
-        now,
-        warm_fits: warm.is_some(),
-    })
-}
-
 /// Every aircraft's trimmed drag ratio where it is now, in the optimiser's
 /// model (its core and trim), without optimising: what the advice reports
 /// as [`Advice::now`], for a cycle that publishes ratios while the
-/// optimiser runs elsewhere. The trim starts from `warm` (the previous
-/// call's, or an advice's) when it fits, and the returned state starts the
-/// next call; it carries `warm`'s optimiser state on.
+/// optimiser runs elsewhere ([`Placed::solution`]; the same state starts
+/// that optimiser's [`advise_placed`]). The trim starts from `warm` (the
+/// previous call's, or an advice's) when it fits, and the returned state
+/// starts the next call; it carries `warm`'s optimiser state on.
 pub fn ratios_from(
     scene: &Scene,
     settings: &ValidSettings,
     warm: Option<&WarmStart>,
-) -> Result<(Solution, WarmStart), AdviceError> {
-    let p = present(scene, settings, warm)?;
-    let warm = warm.filter(|_| p.warm_fits);
+) -> Result<(Placed, WarmStart), AdviceError> {
+    let (p, fits) = Placed::new(scene, settings, warm)?;
+    let warm = warm.filter(|_| fits);
     let next = WarmStart {
         aircraft: p.base.aircraft_ids.clone(),
         unknowns: p.unknowns,
-        offsets: p.x0,
-        delta: p.now_trim.delta,
-        gamma: p.now_trim.eval.gamma,
-        jacobian: p.now_trim.jacobian,
+        offsets: p.x0.clone(),
+        delta: p.now_trim.delta.clone(),
+        gamma: p.now_trim.eval.gamma.clone(),
+        jacobian: p.now_trim.jacobian.clone(),
         slope: None,
         hessians: warm.map(|w| w.hessians.clone()).unwrap_or_default(),
         owed: warm.map(|w| w.owed.clone()).unwrap_or_default(),
         placed: warm.map(|w| w.placed.clone()).unwrap_or_default(),
     };
-    Ok((p.now, next))
+    Ok((p, next))
 }
 
 /// Advice for a scene: its surfaces where they are now, optimised as
@@ -716,7 +661,33 @@ pub fn advise_from(
     settings: &ValidSettings,
     warm: Option<&WarmStart>,
 ) -> Result<(Advice, WarmStart), AdviceError> {
-    let Present {
+    let (placed, fits) = Placed::new(scene, settings, warm)?;
+    optimise(placed, fits, settings, warm)
+}
+
+/// As [`advise_from`], from the formation already placed and trimmed where
+/// its aircraft are (a cycle's [`ratios_from`]) instead of its scene: the
+/// same advice to the trim's tolerance, without placing the formation
+/// again. The state is copied (its frame shared); placed in another model
+/// (another core or trim rotation than `settings`'), it is placed again.
+pub fn advise_placed(
+    placed: &Placed,
+    settings: &ValidSettings,
+    warm: Option<&WarmStart>,
+) -> Result<(Advice, WarmStart), AdviceError> {
+    let (placed, fits) = placed.for_settings(settings, warm)?;
+    optimise(placed, fits, settings, warm)
+}
+
+/// The optimisation of [`advise_from`] from the formation `placed`, with
+/// `warm` when it fits it.
+fn optimise(
+    placed: Placed,
+    warm_fits: bool,
+    settings: &ValidSettings,
+    warm: Option<&WarmStart>,
+) -> Result<(Advice, WarmStart), AdviceError> {
+    let Placed {
         cored,
         base,
         targets,
@@ -726,8 +697,7 @@ pub fn advise_from(
         unknowns,
         now_trim,
         now,
-        warm_fits,
-    } = present(scene, settings, warm)?;
+    } = placed;
     let warm = warm.filter(|_| warm_fits);
     let span = base.span(base.aircraft_main[base.leader]);
     let solo_drag: Vec<f64> = now

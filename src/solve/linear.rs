@@ -55,6 +55,7 @@ pub(crate) enum Method {
 }
 
 /// A factored system, reusable for several right-hand sides.
+#[derive(Clone)]
 pub(crate) struct BlockSolver {
     n: usize,
     /// Row-major `n × n`.
@@ -71,6 +72,7 @@ pub(crate) struct BlockSolver {
 /// A dense LU factorisation with partial pivoting, run sequentially: at
 /// these sizes faer's own threading costs more than it gains, and the
 /// kernels already use both cores.
+#[derive(Clone)]
 struct Lu {
     lu: Mat<f64>,
     fwd: Vec<usize>,

@@ -90,6 +90,7 @@ pub struct Formation {
 }
 
 /// One evaluation: geometry at the trim rotations, circulations, loads.
+#[derive(Clone)]
 pub struct Evaluation {
     /// Each surface's lattice as placed (at rest, normals turned, with
     /// [`TrimRotation::Normals`]).

@@ -66,6 +66,7 @@ pub(crate) fn unknowns(f: &Formation, targets: &[Target]) -> Vec<Unknown> {
 }
 
 /// A trimmed evaluation.
+#[derive(Clone)]
 pub struct Trimmed {
     /// The trim variables: the trim rotation of each aircraft about its
     /// pivot, radians, positive nose up (zero for an untrimmed one); then,

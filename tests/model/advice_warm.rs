@@ -1,10 +1,11 @@
 //! The warm start of the advice (`advise_from`): the next cycle's advice
 //! from the previous one's state is the cold advice of the same scene, to
-//! the optimiser's tolerance; it is deterministic; and a state that does
-//! not fit the scene is ignored.
+//! the optimiser's tolerance; it is deterministic; a state that does not
+//! fit the scene is ignored; and the advice from a formation a cycle has
+//! already placed (`advise_placed`) is the advice from its scene.
 
 use crate::common::*;
-use formation_drag::advice::{Advice, ValidSettings, advise, advise_from};
+use formation_drag::advice::{Advice, AdviceSettings, ValidSettings, advise, advise_from, advise_placed, ratios_from};
 use formation_drag::geometry::{Spacing, Wake};
 use formation_drag::scene::{Scene, Trim};
 
@@ -104,4 +105,31 @@ fn a_warm_start_of_another_formation_is_ignored() {
     let cold = advise(&s, &settings).unwrap();
     let (warm, _) = advise_from(&s, &settings, Some(&other)).unwrap();
     assert_eq!(warm, cold);
+}
+
+/// The formation a cycle placed and trimmed for its ratios (`ratios_from`)
+/// starts the same advice as its scene, to the bit, the next state
+/// included: in the model it was placed in (the optimiser's budget of a
+/// cycle, as beside the live node), and placed again in another (a larger
+/// core), which the advice of the first model would not have given.
+#[test]
+fn the_placed_formation_starts_the_advice_of_its_scene() {
+    let s = v(20);
+    let settings = ValidSettings::default();
+    let (first, state) = advise_from(&s, &settings, None).unwrap();
+    let next = flown(&s, &first, 0.03);
+    let (placed, _) = ratios_from(&next, &settings, Some(&state)).unwrap();
+    let step = settings.step(2);
+    let from_scene = advise_from(&next, &step, Some(&state)).unwrap();
+    assert_eq!(advise_placed(&placed, &step, Some(&state)).unwrap(), from_scene);
+    assert_eq!(*placed.solution(), from_scene.0.now);
+    let wider = AdviceSettings {
+        core_radius: 2.0 * settings.core_radius,
+        ..AdviceSettings::default()
+    }
+    .validated()
+    .unwrap();
+    let elsewhere = advise_from(&next, &wider, Some(&state)).unwrap();
+    assert_eq!(advise_placed(&placed, &wider, Some(&state)).unwrap(), elsewhere);
+    assert_ne!(elsewhere.0.now, from_scene.0.now);
 }

@@ -35,7 +35,7 @@ use super::msgs::{
 use super::publish;
 use super::report::{CycleReport, Predicted, Totals};
 use super::wing::{Advised, Invalid, Missing, ModelFailure, NoData, Present, SpotShape, Wing, WingState};
-use formation_drag::advice::{Advice, AdviceError, ValidSettings, WarmStart, advise_from, ratios_from};
+use formation_drag::advice::{Advice, AdviceError, Placed, ValidSettings, WarmStart, advise_from, ratios_from};
 use formation_drag::scene::Scene;
 use formation_drag::solve::Solution;
 
@@ -118,14 +118,27 @@ pub struct CycleState {
 }
 
 /// The formation one cycle modelled, for an optimiser that runs beside the
-/// cycles: its scene and the stamp of its poses.
-#[derive(Clone, Debug, PartialEq)]
+/// cycles: its scene, the stamp of its poses, and the cycle's model of it.
+#[derive(Clone, Debug)]
 pub struct Job {
     /// The formation the cycle modelled, leader first, each aircraft at its
     /// offset in the leader's flight-path frame.
     pub scene: Scene,
     /// The newest stamp among the inputs it used: the cycle's `header.stamp`.
     pub stamp: Time,
+    /// The scene placed, trimmed and solved in the optimiser's model, as
+    /// the cycle published its ratios from: the optimiser starts there
+    /// instead of placing the formation again (`None` inline, where the
+    /// cycle's own advice starts there).
+    pub placed: Option<Arc<Placed>>,
+}
+
+/// Two jobs are the same when they ask for the same formation at the same
+/// stamp: the placed state is the scene's, computed from it.
+impl PartialEq for Job {
+    fn eq(&self, other: &Self) -> bool {
+        self.scene == other.scene && self.stamp == other.stamp
+    }
 }
 
 /// The messages one cycle publishes.
@@ -673,10 +686,11 @@ fn model(
     loop {
         let scene = scene_of(setup.config, &observed.members, observed.height);
         let e = match solve(setup, &scene, observed.newest, warm, state) {
-            Ok(now_solution) => {
+            Ok((now_solution, placed)) => {
                 let job = Some(Job {
                     scene,
                     stamp: observed.newest,
+                    placed,
                 });
                 return Modelled {
                     observed,
@@ -712,26 +726,30 @@ fn model(
 
 /// The ratios now of `scene` (poses stamped `stamp`) from the last trim
 /// `warm`, the trim going into `state`; inline, with the optimiser's next
-/// step, its recommendation into `state` too.
+/// step, its recommendation into `state` too; beside, with the formation
+/// placed for the optimiser's next step.
 fn solve(
     setup: &Setup,
     scene: &Scene,
     stamp: Time,
     warm: Option<&WarmStart>,
     state: &mut CycleState,
-) -> Result<Solution, AdviceError> {
+) -> Result<(Solution, Option<Arc<Placed>>), AdviceError> {
     let settings = setup.settings;
-    let (now_solution, w) = match setup.optimiser {
+    let (now_solution, placed, w) = match setup.optimiser {
         Optimizer::Inline { iterations } => advise_from(scene, &settings.step(iterations), warm).map(|(a, w)| {
             let now = a.now.clone();
             let last = state.latest.take();
             state.latest = Some(Recommendation::new(stamp, a, scene, settings, last.as_ref()));
-            (now, w)
+            (now, None, w)
         })?,
-        Optimizer::Beside(_) => ratios_from(scene, settings, warm)?,
+        Optimizer::Beside(_) => {
+            let (placed, w) = ratios_from(scene, settings, warm)?;
+            (placed.solution().clone(), Some(Arc::new(placed)), w)
+        }
     };
     state.warm = Some(w);
-    Ok(now_solution)
+    Ok((now_solution, placed))
 }
 
 /// The `fill` stage: the members' figures now, and the latest

@@ -1,6 +1,8 @@
 //! The live node's optimiser beside the cycles: a task that takes the
 //! newest cycle's formation, runs the next few SQP iterations on it from
-//! its own state ([`advise_from`] with a small iteration budget), stores
+//! its own state ([`advise_placed`] with a small iteration budget, from
+//! the formation as the cycle placed and trimmed it for its ratios, so
+//! that the step does not place it again), stores
 //! the result for the next cycle to publish, and starts again on whatever
 //! formation is newest then, with the sweet spots of what has settled
 //! ([`super::sweet_spot`]). Cycles never wait for it; formations it had no
@@ -13,7 +15,7 @@ use tokio::sync::watch;
 
 use super::cycle::{Job, Recommendation};
 use super::worker::Worker;
-use formation_drag::advice::{ValidSettings, WarmStart, advise_from};
+use formation_drag::advice::{ValidSettings, WarmStart, advise_from, advise_placed};
 
 /// One step to run: the formation, the settings, the iteration budget.
 #[derive(Clone)]
@@ -50,7 +52,13 @@ impl Background {
                     iterations,
                 } = step;
                 let run = move || {
-                    let (advice, next) = advise_from(&job.scene, &settings.step(iterations), from.as_ref())?;
+                    // From the cycle's own placement of the formation, when it
+                    // handed one on.
+                    let step = settings.step(iterations);
+                    let (advice, next) = match &job.placed {
+                        Some(placed) => advise_placed(placed, &step, from.as_ref())?,
+                        None => advise_from(&job.scene, &step, from.as_ref())?,
+                    };
                     let r = Recommendation::new(job.stamp, advice, &job.scene, &settings, before.as_ref());
                     Ok::<_, formation_drag::advice::AdviceError>((r, next))
                 };

@@ -377,8 +377,8 @@ fn no_leader_no_model() {
 
 /// With the optimiser beside the cycle and no result from it yet, the
 /// cycle still gives every ratio (the library's, where the aircraft are),
-/// says the recommendation is not there yet, and hands on the formation
-/// for the optimiser.
+/// says the recommendation is not there yet, and hands on the formation,
+/// placed as it published it, for the optimiser.
 #[test]
 fn ratios_do_not_wait_for_the_optimiser() {
     let c = config();
@@ -405,6 +405,11 @@ fn ratios_do_not_wait_for_the_optimiser() {
     let job = out.job.expect("the formation for the optimiser");
     assert_eq!(job.stamp, NOW);
     assert_eq!(job.scene.surfaces.len(), 3);
+    // Placed as the cycle published it, for the optimiser to start from.
+    let placed = job.placed.expect("the cycle's placement of the formation");
+    for (wing, a) in w.iter().zip(&placed.solution().aircraft) {
+        assert_eq!(Some(wing.drag_ratio), a.cd_ratio, "{}", wing.id);
+    }
 }
 
 /// A result of the optimiser for poses half a second older is reported
