@@ -17,7 +17,7 @@ stamped with the wall clock at publishing, so latency = arrival time −
 stamp, which includes the wait for the node's next tick (up to one period),
 the cycle (model and optimiser) and DDS both ways. Prints the median and
 p99, the cycle times the node reported, when the first advice (and the
-first with every aircraft) arrived after the node subscribed, and the
+first with every trailer settled) arrived after the node subscribed, and the
 node's core use over the run by thread: the cycle ("fd cycle" and its
 pool's "fd cycle N"), the optimiser beside it ("fd optimiser", "fd
 optimiser N") and the rest (DDS, tokio), from /proc's per-thread CPU times.
@@ -122,7 +122,7 @@ def main():
         print(f'the node subscribed to every pose {subscribed:.2f} s after its start; its advice publisher '
               f'matched {matched if matched is not None else float("nan"):.2f} s after that')
         print(f'first advice {first:.2f} s after the node subscribed, '
-              f'first with every aircraft modelled {arrivals[warm_up - 1] - start_wall if warm_up else float("nan"):.2f} s')
+              f'first with every trailer settled {arrivals[warm_up - 1] - start_wall if warm_up else float("nan"):.2f} s')
         print(f'{len(lat)} advice messages over the {span:.1f} s after the first settled one '
               f'({(len(msgs) - 1) / span:.2f} Hz) from {k} pose sets')
         print(f'latency pose publish -> advice arrival: median {1e3 * statistics.median(lat):.1f} ms, '

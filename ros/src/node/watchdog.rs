@@ -25,8 +25,11 @@ pub const PERIODS: u32 = 10;
 /// The shortest limit: a fast rate's ten periods are within the scheduling
 /// noise of a loaded machine.
 pub const MIN_LIMIT: Duration = Duration::from_secs(5);
-/// A cycle's expected cost times this is the shortest limit too.
-pub const CYCLES: u32 = 4;
+/// A cycle's expected cost times this is the shortest limit too: the
+/// estimate is low on purpose (`scale`), a first cycle (cold, the
+/// optimiser's first step beside it) took up to three times the median,
+/// and machines differ about threefold.
+pub const CYCLES: u32 = 10;
 
 /// The node stopped advising while it had reason to, or cannot advise.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -201,7 +204,7 @@ mod tests {
         let mut w = Watchdog::new(t0, 2000 * MS, 10 * MS);
         assert_eq!(w.limit, 20_000 * MS);
         w.set_rate(50 * MS, 3000 * MS);
-        assert_eq!(w.limit, 12_000 * MS);
+        assert_eq!(w.limit, 30_000 * MS);
     }
 
     /// Under sim time, a /clock standing within two periods of the last
