@@ -628,8 +628,8 @@ pub fn ratios_from(
     settings: &ValidSettings,
     warm: Option<&WarmStart>,
 ) -> Result<(Placed, WarmStart), AdviceError> {
-    let (p, fits) = Placed::new(scene, settings, warm)?;
-    let warm = warm.filter(|_| fits);
+    let p = Placed::new(scene, settings, warm)?;
+    let warm = p.fitting(warm);
     let next = WarmStart {
         aircraft: p.base.aircraft_ids.clone(),
         unknowns: p.unknowns,
@@ -661,8 +661,7 @@ pub fn advise_from(
     settings: &ValidSettings,
     warm: Option<&WarmStart>,
 ) -> Result<(Advice, WarmStart), AdviceError> {
-    let (placed, fits) = Placed::new(scene, settings, warm)?;
-    optimise(placed, fits, settings, warm)
+    optimise(Placed::new(scene, settings, warm)?, settings, warm)
 }
 
 /// As [`advise_from`], from the formation already placed and trimmed where
@@ -675,18 +674,17 @@ pub fn advise_placed(
     settings: &ValidSettings,
     warm: Option<&WarmStart>,
 ) -> Result<(Advice, WarmStart), AdviceError> {
-    let (placed, fits) = placed.for_settings(settings, warm)?;
-    optimise(placed, fits, settings, warm)
+    optimise(placed.for_settings(settings, warm)?, settings, warm)
 }
 
 /// The optimisation of [`advise_from`] from the formation `placed`, with
 /// `warm` when it fits it.
 fn optimise(
     placed: Placed,
-    warm_fits: bool,
     settings: &ValidSettings,
     warm: Option<&WarmStart>,
 ) -> Result<(Advice, WarmStart), AdviceError> {
+    let warm = placed.fitting(warm);
     let Placed {
         cored,
         base,
@@ -698,7 +696,6 @@ fn optimise(
         now_trim,
         now,
     } = placed;
-    let warm = warm.filter(|_| warm_fits);
     let span = base.span(base.aircraft_main[base.leader]);
     let solo_drag: Vec<f64> = now
         .aircraft
@@ -714,7 +711,7 @@ fn optimise(
     }
     let here = Here {
         x: x0.clone(),
-        formation: base.with_positions(&base.specs.iter().map(|s| s.position).collect::<Vec<_>>()),
+        formation: base.shared_copy(),
         trimmed: now_trim,
         slope: warm.and_then(|w| w.slope.clone()),
     };

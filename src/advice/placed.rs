@@ -63,12 +63,8 @@ impl std::fmt::Debug for Placed {
 
 impl Placed {
     /// `scene` in the model of `settings`, trimmed from `warm` when it fits
-    /// (the same aircraft and horseshoes); with whether it did.
-    pub(super) fn new(
-        scene: &Scene,
-        settings: &ValidSettings,
-        warm: Option<&WarmStart>,
-    ) -> Result<(Self, bool), AdviceError> {
+    /// (the same aircraft and horseshoes, [`Placed::fitting`]).
+    pub(super) fn new(scene: &Scene, settings: &ValidSettings, warm: Option<&WarmStart>) -> Result<Self, AdviceError> {
         let cored = advice_model(scene, settings).validated().map_err(SolveError::from)?;
         let base = Formation::new(&cored);
         let targets = targets(&cored, &base);
@@ -86,7 +82,7 @@ impl Placed {
             None => trim(&base, &targets)?,
         };
         let now = solution(&cored, &base, &now_trim, FarField::Checked)?;
-        let placed = Placed {
+        Ok(Placed {
             cored: Arc::new(cored),
             base,
             targets,
@@ -96,26 +92,25 @@ impl Placed {
             unknowns,
             now_trim,
             now,
-        };
-        Ok((placed, warm.is_some()))
+        })
     }
 
-    /// This state for an advice in the model of `settings`, from `warm`:
-    /// a copy when it is that model (its frame shared), else the scene
-    /// placed again in it; with whether `warm` fits.
-    pub(super) fn for_settings(
-        &self,
-        settings: &ValidSettings,
-        warm: Option<&WarmStart>,
-    ) -> Result<(Self, bool), AdviceError> {
+    /// `warm` when it was made for this formation's aircraft, horseshoes
+    /// and trailers' offsets (the trim here started from it).
+    pub(super) fn fitting<'w>(&self, warm: Option<&'w WarmStart>) -> Option<&'w WarmStart> {
+        warm.filter(|w| w.fits(&self.base.aircraft_ids, self.unknowns, self.x0.len()))
+    }
+
+    /// This state for an advice in the model of `settings`: a copy when it
+    /// is that model (its frame shared), else the scene placed again in it,
+    /// trimmed from `warm`.
+    pub(super) fn for_settings(&self, settings: &ValidSettings, warm: Option<&WarmStart>) -> Result<Self, AdviceError> {
         if advice_model(&self.cored, settings) != **self.cored {
             return Placed::new(&self.cored, settings, warm);
         }
-        let fits = warm.is_some_and(|w| w.fits(&self.base.aircraft_ids, self.unknowns, self.x0.len()));
-        let positions: Vec<[f64; 3]> = self.base.specs.iter().map(|s| s.position).collect();
-        let copy = Placed {
+        Ok(Placed {
             cored: self.cored.clone(),
-            base: self.base.with_positions(&positions),
+            base: self.base.shared_copy(),
             targets: self.targets.clone(),
             trailers: self.trailers.clone(),
             pivots: self.pivots.clone(),
@@ -123,8 +118,7 @@ impl Placed {
             unknowns: self.unknowns,
             now_trim: self.now_trim.clone(),
             now: self.now.clone(),
-        };
-        Ok((copy, fits))
+        })
     }
 
     /// Every aircraft's trimmed drag ratio where it is, far field checked.

@@ -263,6 +263,13 @@ impl Formation {
         self.copy_with(specs, self.ground_z, caches)
     }
 
+    /// The same formation at the same positions, sharing every cache with
+    /// this one, the frame included.
+    pub(crate) fn shared_copy(&self) -> Formation {
+        let positions: Vec<[f64; 3]> = self.specs.iter().map(|s| s.position).collect();
+        self.with_positions(&positions)
+    }
+
     /// The same formation over the ground `z = zg`, with caches of its own
     /// (but the designs, which no ground changes).
     pub(crate) fn with_ground(&self, zg: f64) -> Formation {
